@@ -1,0 +1,492 @@
+//! The system to simulate, in SI units, with its validation.
+//!
+//! Every field documents its unit, default (as used by the scenario files)
+//! and allowed range. [`SystemConfig::validate`] checks all of them and names
+//! the offending parameter by its scenario key path.
+
+use serde::{Deserialize, Serialize};
+
+use crate::atmosphere::Atmosphere;
+use crate::drag_table::DragTable;
+use crate::error::ConfigError;
+use crate::reel::ResistanceLaw;
+use crate::units::{mass_from_weight_lbf, FOOT_M, POUND_FORCE_N, STANDARD_GRAVITY_M_S2};
+
+/// A 3-vector in SI units (x forward, y to the side, z up).
+pub type Vec3 = [f64; 3];
+
+/// How an end body moves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum EndMotion {
+    /// Moves under the forces acting on it (default).
+    #[default]
+    Free,
+    /// Held at its initial position (an anchor).
+    Fixed,
+    /// Moves at a constant velocity, m/s, whatever the forces (a towing aircraft).
+    PrescribedVelocity {
+        /// Velocity, m/s.
+        velocity_m_s: Vec3,
+    },
+}
+
+/// One end body: the lead (node 0) or the follower (node n).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BodyConfig {
+    /// Mass of the body alone, kg (> 0). For the lead this excludes the
+    /// tether line, which is added while it is on the reel.
+    pub mass_kg: f64,
+    /// Drag reference area S, m² (>= 0).
+    pub reference_area_m2: f64,
+    /// Drag coefficient against Mach number.
+    pub drag: DragTable,
+    /// Multiplier on the drag table (> 0; default 1). The thesis scales the
+    /// lead's curve by the follower/lead drag-coefficient ratio.
+    pub drag_ratio: f64,
+    /// How the body moves (default free).
+    pub motion: EndMotion,
+}
+
+/// Damping of the Voigt tether elements.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Damping {
+    /// Element damping ratio ζ (>= 0): `c_i = 2 ζ √(k_i m_b)` with `m_b` the
+    /// bead mass. The thesis' "damping constant 0.30" read this way.
+    Ratio {
+        /// Damping ratio, dimensionless.
+        ratio: f64,
+    },
+    /// Material viscous coefficient ηA, N·s (>= 0): `c_i = ηA / l_i`, the
+    /// damping analogue of `k_i = EA / l_i`.
+    Viscous {
+        /// ηA in N·s.
+        coefficient_n_s: f64,
+    },
+}
+
+/// The tether line and its discretisation into beads.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TetherConfig {
+    /// Unstretched length L, m (> 0).
+    pub length_m: f64,
+    /// Mass per unit length, kg/m (> 0).
+    pub linear_density_kg_m: f64,
+    /// Line diameter, m (>= 0).
+    pub diameter_m: f64,
+    /// Axial stiffness EA, N (force per unit strain, > 0).
+    pub axial_stiffness_n: f64,
+    /// Element damping.
+    pub damping: Damping,
+    /// Skin-friction drag coefficient C_sf along the line (>= 0).
+    pub skin_friction_cd: f64,
+    /// Flat-plate drag coefficient C_fp normal to the line (>= 0).
+    pub flat_plate_cd: f64,
+    /// Number of beads n−1 between the two bodies (>= 1); elements = beads + 1.
+    pub beads: usize,
+}
+
+/// The reel on the lead body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReelConfig {
+    /// Spool radius r, m (> 0).
+    pub radius_m: f64,
+    /// Spool mass without line, kg (>= 0). Spool inertia is
+    /// `I_r = (m_reel + m_l (L − s)) r² / 2`.
+    pub mass_kg: f64,
+    /// Resistance law F_r(s, s').
+    pub resistance: ResistanceLaw,
+    /// Constant friction added to the law while the reel turns, N (>= 0;
+    /// the "+ 1" term of eqs. 23–24, default 0).
+    pub friction_n: f64,
+}
+
+/// How the line gets into the air.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "kebab-case")]
+pub enum Deployment {
+    /// Beads start on the lead and are released one by one as line pays out.
+    PopOut,
+    /// Every bead is in the air from the start; element lengths, bead masses,
+    /// stiffness and damping scale with line out s.
+    AllOut {
+        /// Line already out at the start, m (0 <= s0 < L).
+        initial_line_out_m: f64,
+        /// Direction in which the initial line lies from the lead (unit
+        /// vector; `None`: opposite to the lead's initial velocity, or −x).
+        direction: Option<Vec3>,
+    },
+    /// The whole line is out from the start, straight and unstretched, and
+    /// there is no reel.
+    FullyDeployed {
+        /// Direction from the lead to the follower (`None`: opposite to the
+        /// lead's initial velocity, or −x when it is zero).
+        direction: Option<Vec3>,
+    },
+}
+
+/// Initial state and separation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InitialConditions {
+    /// Lead position at t = 0, m (z is the altitude above the ground).
+    pub lead_position_m: Vec3,
+    /// Lead velocity at t = 0, m/s.
+    pub lead_velocity_m_s: Vec3,
+    /// Follower velocity at t = 0, m/s (`None`: the lead's).
+    pub follower_velocity_m_s: Option<Vec3>,
+    /// Separation time, s (>= 0): before it the whole system moves as one
+    /// rigid body and the reel is locked.
+    pub separation_time_s: f64,
+}
+
+/// Gravity, air and wind. The environment is flat Earth: z up, ground at z = 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Environment {
+    /// Gravitational acceleration, m/s² (>= 0; default 9.80665).
+    pub gravity_m_s2: f64,
+    /// Atmosphere model (default US 1976).
+    pub atmosphere: Atmosphere,
+    /// Constant wind velocity, m/s (default zero).
+    pub wind_m_s: Vec3,
+    /// Whether the ground plane z = 0 stops bodies and beads (default true).
+    pub ground: bool,
+}
+
+/// Integration settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolverConfig {
+    /// Simulated end time, s (> 0; the run starts at 0).
+    pub end_time_s: f64,
+    /// Relative tolerance (default 1e-6, > 0).
+    pub rtol: f64,
+    /// Absolute tolerance, in the state's SI units (default 1e-6, > 0).
+    pub atol: f64,
+    /// Largest step, s (`None`: unbounded).
+    pub max_step_s: Option<f64>,
+    /// Pop-out: the shortest exit element, as a fraction of the interior
+    /// element length (0 < f < 0.5, default 0.25). A bead is released when
+    /// the exit line reaches its element's length plus this, so the new exit
+    /// element is never shorter (see `deployment`).
+    pub exit_min_length_fraction: f64,
+    /// Largest number of steps before the run fails (default 10⁷).
+    pub max_steps: u64,
+}
+
+/// Definition of steady state after the line is fully out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SteadyStateConfig {
+    /// Band on the follower–lead relative speed |v_f − v_l|, m/s (> 0,
+    /// default 0.3048 = 1 ft/s). Time to steady state is the last time
+    /// after full deployment at which the relative speed leaves this band.
+    pub relative_speed_band_m_s: f64,
+}
+
+/// Everything that defines a run, in SI units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SystemConfig {
+    /// Lead body (node 0), carrying the reel.
+    pub lead: BodyConfig,
+    /// Follower body (node n).
+    pub follower: BodyConfig,
+    /// The line.
+    pub tether: TetherConfig,
+    /// The reel.
+    pub reel: ReelConfig,
+    /// Deployment method.
+    pub deployment: Deployment,
+    /// Initial conditions.
+    pub initial: InitialConditions,
+    /// Environment.
+    pub environment: Environment,
+    /// Integration settings.
+    pub solver: SolverConfig,
+    /// Steady-state definition.
+    pub steady_state: SteadyStateConfig,
+}
+
+fn check(ok: bool, key: &str, value: f64, unit: &str, expected: &str) -> Result<(), ConfigError> {
+    if ok {
+        Ok(())
+    } else {
+        let v = if unit.is_empty() {
+            format!("{value}")
+        } else {
+            format!("{value} {unit}")
+        };
+        Err(ConfigError::new(key, v, expected))
+    }
+}
+
+fn positive(key: &str, v: f64, unit: &str) -> Result<(), ConfigError> {
+    check(v.is_finite() && v > 0.0, key, v, unit, "a finite value > 0")
+}
+
+fn non_negative(key: &str, v: f64, unit: &str) -> Result<(), ConfigError> {
+    check(
+        v.is_finite() && v >= 0.0,
+        key,
+        v,
+        unit,
+        "a finite value >= 0",
+    )
+}
+
+fn finite_vec(key: &str, v: &Vec3, unit: &str) -> Result<(), ConfigError> {
+    for (i, c) in v.iter().enumerate() {
+        check(
+            c.is_finite(),
+            &format!("{key}[{i}]"),
+            *c,
+            unit,
+            "a finite number",
+        )?;
+    }
+    Ok(())
+}
+
+fn direction(key: &str, v: &Option<Vec3>) -> Result<(), ConfigError> {
+    if let Some(d) = v {
+        finite_vec(key, d, "")?;
+        let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        check(n > 0.0, key, n, "", "a non-zero direction vector")?;
+    }
+    Ok(())
+}
+
+impl BodyConfig {
+    fn validate(&self, key: &str) -> Result<(), ConfigError> {
+        positive(&format!("{key}.mass"), self.mass_kg, "kg")?;
+        non_negative(&format!("{key}.area"), self.reference_area_m2, "m^2")?;
+        positive(&format!("{key}.drag_ratio"), self.drag_ratio, "")?;
+        if let EndMotion::PrescribedVelocity { velocity_m_s } = &self.motion {
+            finite_vec(&format!("{key}.velocity"), velocity_m_s, "m/s")?;
+        }
+        Ok(())
+    }
+}
+
+impl SystemConfig {
+    /// Checks every parameter; the error names the first invalid one by its
+    /// scenario key path, its value and what is allowed.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.lead.validate("lead")?;
+        self.follower.validate("follower")?;
+        let t = &self.tether;
+        positive("tether.length", t.length_m, "m")?;
+        positive("tether.linear_density", t.linear_density_kg_m, "kg/m")?;
+        non_negative("tether.diameter", t.diameter_m, "m")?;
+        positive("tether.stiffness", t.axial_stiffness_n, "N")?;
+        match t.damping {
+            Damping::Ratio { ratio } => non_negative("tether.damping_ratio", ratio, "")?,
+            Damping::Viscous { coefficient_n_s } => {
+                non_negative("tether.damping_coefficient", coefficient_n_s, "N s")?
+            }
+        }
+        non_negative("tether.skin_friction_coefficient", t.skin_friction_cd, "")?;
+        non_negative("tether.flat_plate_coefficient", t.flat_plate_cd, "")?;
+        if t.beads < 1 || t.beads > 100_000 {
+            return Err(ConfigError::new(
+                "tether.beads",
+                t.beads,
+                "a whole number of beads from 1 to 100000",
+            ));
+        }
+        positive("reel.radius", self.reel.radius_m, "m")?;
+        non_negative("reel.mass", self.reel.mass_kg, "kg")?;
+        non_negative("reel.friction", self.reel.friction_n, "N")?;
+        self.reel.resistance.validate()?;
+        match &self.deployment {
+            Deployment::PopOut => {}
+            Deployment::AllOut {
+                initial_line_out_m,
+                direction: d,
+            } => {
+                check(
+                    initial_line_out_m.is_finite()
+                        && *initial_line_out_m >= 0.0
+                        && *initial_line_out_m < t.length_m,
+                    "deployment.initial_line_out",
+                    *initial_line_out_m,
+                    "m",
+                    &format!("0 <= line out < tether.length ({} m)", t.length_m),
+                )?;
+                direction("deployment.direction", d)?;
+            }
+            Deployment::FullyDeployed { direction: d } => direction("deployment.direction", d)?,
+        }
+        let i = &self.initial;
+        finite_vec("release.position", &i.lead_position_m, "m")?;
+        finite_vec("release.velocity", &i.lead_velocity_m_s, "m/s")?;
+        if let Some(v) = &i.follower_velocity_m_s {
+            finite_vec("follower.initial_velocity", v, "m/s")?;
+        }
+        non_negative("release.separation_time", i.separation_time_s, "s")?;
+        if self.environment.ground {
+            check(
+                i.lead_position_m[2] >= 0.0,
+                "release.altitude",
+                i.lead_position_m[2],
+                "m",
+                "an altitude >= 0 (the ground is at z = 0)",
+            )?;
+        }
+        let e = &self.environment;
+        non_negative("environment.gravity", e.gravity_m_s2, "m/s^2")?;
+        e.atmosphere.validate()?;
+        finite_vec("environment.wind", &e.wind_m_s, "m/s")?;
+        let s = &self.solver;
+        positive("simulation.end_time", s.end_time_s, "s")?;
+        check(
+            s.rtol.is_finite() && s.rtol >= 1e-14 && s.rtol <= 1.0,
+            "simulation.rtol",
+            s.rtol,
+            "",
+            "a relative tolerance from 1e-14 to 1",
+        )?;
+        positive("simulation.atol", s.atol, "")?;
+        if let Some(h) = s.max_step_s {
+            positive("simulation.max_step", h, "s")?;
+        }
+        check(
+            s.exit_min_length_fraction.is_finite()
+                && s.exit_min_length_fraction > 0.0
+                && s.exit_min_length_fraction < 0.5,
+            "simulation.exit_min_length_fraction",
+            s.exit_min_length_fraction,
+            "",
+            "a fraction of the element length in (0, 0.5)",
+        )?;
+        check(
+            s.max_steps >= 1,
+            "simulation.max_steps",
+            s.max_steps as f64,
+            "",
+            "at least 1",
+        )?;
+        positive(
+            "steady_state.band",
+            self.steady_state.relative_speed_band_m_s,
+            "m/s",
+        )?;
+        Ok(())
+    }
+
+    /// The thesis' nominal case (Frost 1999, Table 2), converted to SI:
+    /// lead 1962 lbf and follower 19.62 lbf, both 1.77 ft², drag ratio 2,
+    /// 500 ft/s forward at 25,000 ft, 1000 ft of 0.01 lbf/ft line of
+    /// diameter 0.0082 ft and EA 62,500 lbf, damping ratio 0.30,
+    /// C_sf 0.007, C_fp 1.1, reel radius 0.25 ft and weight 5 lbf with no
+    /// resistance, separation at 0 s, 45 s simulated, 100 beads, pop-out.
+    ///
+    /// ```
+    /// let c = tether_core::SystemConfig::frost1999_nominal();
+    /// assert!(c.validate().is_ok());
+    /// assert_eq!(c.tether.beads, 100);
+    /// ```
+    pub fn frost1999_nominal() -> Self {
+        let ft2 = FOOT_M * FOOT_M;
+        let lead_table = DragTable::generic_low_drag_bomb();
+        SystemConfig {
+            lead: BodyConfig {
+                mass_kg: mass_from_weight_lbf(1962.0),
+                reference_area_m2: 1.77 * ft2,
+                drag: lead_table.clone(),
+                drag_ratio: 1.0,
+                motion: EndMotion::Free,
+            },
+            follower: BodyConfig {
+                mass_kg: mass_from_weight_lbf(19.62),
+                reference_area_m2: 1.77 * ft2,
+                drag: lead_table,
+                drag_ratio: 2.0,
+                motion: EndMotion::Free,
+            },
+            tether: TetherConfig {
+                length_m: 1000.0 * FOOT_M,
+                linear_density_kg_m: mass_from_weight_lbf(0.01) / FOOT_M,
+                diameter_m: 0.0082 * FOOT_M,
+                axial_stiffness_n: 62_500.0 * POUND_FORCE_N,
+                damping: Damping::Ratio { ratio: 0.30 },
+                skin_friction_cd: 0.007,
+                flat_plate_cd: 1.1,
+                beads: 100,
+            },
+            reel: ReelConfig {
+                radius_m: 0.25 * FOOT_M,
+                mass_kg: mass_from_weight_lbf(5.0),
+                resistance: ResistanceLaw::None,
+                friction_n: 0.0,
+            },
+            deployment: Deployment::PopOut,
+            initial: InitialConditions {
+                lead_position_m: [0.0, 0.0, 25_000.0 * FOOT_M],
+                lead_velocity_m_s: [500.0 * FOOT_M, 0.0, 0.0],
+                follower_velocity_m_s: None,
+                separation_time_s: 0.0,
+            },
+            environment: Environment {
+                gravity_m_s2: STANDARD_GRAVITY_M_S2,
+                atmosphere: Atmosphere::Us1976,
+                wind_m_s: [0.0; 3],
+                ground: true,
+            },
+            solver: SolverConfig::default(),
+            steady_state: SteadyStateConfig::default(),
+        }
+    }
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        SolverConfig {
+            end_time_s: 45.0,
+            rtol: 1e-6,
+            atol: 1e-6,
+            max_step_s: None,
+            exit_min_length_fraction: 0.25,
+            max_steps: 10_000_000,
+        }
+    }
+}
+
+impl Default for SteadyStateConfig {
+    fn default() -> Self {
+        SteadyStateConfig {
+            relative_speed_band_m_s: FOOT_M,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nominal_is_valid() {
+        SystemConfig::frost1999_nominal().validate().unwrap();
+    }
+
+    #[test]
+    fn negative_mass_is_named() {
+        let mut c = SystemConfig::frost1999_nominal();
+        c.follower.mass_kg = -1.0;
+        let e = c.validate().unwrap_err();
+        assert_eq!(e.key, "follower.mass");
+        assert!(e.to_string().contains("-1 kg"), "{e}");
+    }
+
+    #[test]
+    fn zero_beads_rejected() {
+        let mut c = SystemConfig::frost1999_nominal();
+        c.tether.beads = 0;
+        assert_eq!(c.validate().unwrap_err().key, "tether.beads");
+    }
+
+    #[test]
+    fn nan_tolerance_rejected() {
+        let mut c = SystemConfig::frost1999_nominal();
+        c.solver.rtol = f64::NAN;
+        assert_eq!(c.validate().unwrap_err().key, "simulation.rtol");
+    }
+}

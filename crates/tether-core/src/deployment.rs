@@ -1,0 +1,146 @@
+//! Deployment: the initial geometry of each method and the pop-out bead
+//! release.
+//!
+//! # Pop-out release and the short exit element
+//! All beads start on the lead. The *exit element* joins the lead to the last
+//! released node m (at first the follower); its unstretched length is the line
+//! out s minus the lengths of the elements already released. Releasing a bead
+//! the moment the exit line reaches one element length would leave a new exit
+//! element of zero length, with stiffness EA/l → ∞, which would collapse the
+//! explicit step size. Instead, bead j is released when the exit line reaches
+//! its element's length **plus** a minimum length `l_min`
+//! (`simulation.exit_min_length_fraction` × the interior element length,
+//! default 0.25). So the exit element's length stays within
+//! `[l_min, l_int + l_min]` and its stiffness never exceeds EA/l_min. At
+//! separation, before the first release, the exit element's stiffness uses
+//! `max(l, l_min)` for the same reason.
+//!
+//! The bead is placed on the straight line from the lead to node m, dividing
+//! it in the ratio of the two new unstretched lengths, so both new elements
+//! carry exactly the strain — hence the elastic force — of the old exit
+//! element. Its velocity keeps the strain *rate* of both: it is the linear
+//! interpolation of the end velocities plus the stretched pay-out speed
+//! `(1 − f)(1 + ε) s'` along the line. The lead loses the bead's mass and
+//! keeps its velocity.
+
+use nalgebra::Vector3;
+
+use crate::config::{Deployment, Vec3};
+use crate::error::ConfigError;
+use crate::model::{pos, set_pos, set_vel, vel, Params};
+
+/// Unit direction in which the line lies initially from the lead: the given
+/// one, or opposite to the lead's initial velocity, or −x.
+pub fn initial_direction(p: &Params) -> Vector3<f64> {
+    let given = match &p.config.deployment {
+        Deployment::AllOut { direction, .. } | Deployment::FullyDeployed { direction } => {
+            *direction
+        }
+        Deployment::PopOut => None,
+    };
+    if let Some(d) = given {
+        return Vector3::from(d).normalize();
+    }
+    let v = Vector3::from(p.config.initial.lead_velocity_m_s);
+    if v.norm() > 0.0 {
+        -v.normalize()
+    } else {
+        -Vector3::x()
+    }
+}
+
+/// The initial state vector of a run (see [`crate::model`] for the layout).
+pub fn initial_state(p: &Params) -> Result<Vec<f64>, ConfigError> {
+    let n = p.chain.elements;
+    let l = p.config.tether.length_m;
+    let mut y = vec![0.0; p.dim()];
+    let p0 = Vector3::from(p.config.initial.lead_position_m);
+    let v0 = Vector3::from(p.config.initial.lead_velocity_m_s);
+    let vf: Vector3<f64> = p
+        .config
+        .initial
+        .follower_velocity_m_s
+        .map(Vector3::from)
+        .unwrap_or(v0);
+    let line_out = match &p.config.deployment {
+        Deployment::PopOut => 0.0,
+        Deployment::AllOut {
+            initial_line_out_m, ..
+        } => *initial_line_out_m,
+        Deployment::FullyDeployed { .. } => l,
+    };
+    let dir = initial_direction(p);
+    for i in 0..=n {
+        let frac = if matches!(p.config.deployment, Deployment::PopOut) {
+            if i == n {
+                1.0
+            } else {
+                0.0
+            }
+        } else {
+            p.chain.arc_length_to_node_m(i) / l
+        };
+        let pi = p0 + dir * (frac * line_out);
+        let vi = if matches!(p.config.deployment, Deployment::PopOut) {
+            if i == n {
+                vf
+            } else {
+                v0
+            }
+        } else {
+            v0 + (vf - v0) * frac
+        };
+        if p.config.environment.ground && pi.z < 0.0 {
+            return Err(ConfigError::new(
+                "deployment.direction",
+                format!("{:?}", dir.as_slice()),
+                format!(
+                    "a direction that keeps the line above the ground (node {i} would start at z = {:.3} m)",
+                    pi.z
+                ),
+            ));
+        }
+        set_pos(&mut y, i, &pi);
+        set_vel(&mut y, i, &vi);
+    }
+    let r = p.reel_index();
+    y[r] = line_out;
+    y[r + 1] = 0.0;
+    Ok(y)
+}
+
+/// Releases bead `j` (pop-out), whose node m = j + 1 is the last released
+/// node: sets the bead's position and velocity in `y` as described in the
+/// module documentation.
+pub fn release_bead(p: &Params, y: &mut [f64], j: usize) {
+    let m = j + 1;
+    let r = p.reel_index();
+    let s = y[r];
+    let rate = y[r + 1];
+    let exit_rest = s - p.chain.suffix_length_m[m];
+    let new_exit_rest = exit_rest - p.chain.rest_length_m[j];
+    let p0 = pos(y, 0);
+    let v0 = vel(y, 0);
+    let pm = pos(y, m);
+    let vm = vel(y, m);
+    let delta = pm - p0;
+    let d = delta.norm();
+    if exit_rest <= 0.0 || d == 0.0 {
+        set_pos(y, j, &p0);
+        set_vel(y, j, &v0);
+        return;
+    }
+    let f = (new_exit_rest / exit_rest).clamp(0.0, 1.0);
+    let u = delta / d;
+    let strain = d / exit_rest - 1.0;
+    let pb = p0 + delta * f;
+    let v_lin = v0 + (vm - v0) * f;
+    let vb = v_lin + u * ((1.0 - f) * (1.0 + strain) * rate);
+    set_pos(y, j, &pb);
+    set_vel(y, j, &vb);
+}
+
+/// A 3-vector from a slice position.
+pub(crate) fn to_vec3(v: &Vector3<f64>) -> Vec3 {
+    [v.x, v.y, v.z]
+}

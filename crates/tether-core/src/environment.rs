@@ -1,0 +1,91 @@
+//! The environment the system flies in: the field acceleration acting on every
+//! mass (gravity, and in a rotating frame its fictitious terms) and the air.
+//!
+//! Only the flat-Earth frame exists today (z up, ground at z = 0, non-rotating,
+//! inertial). The model reads the environment only through
+//! [`EnvironmentModel::field_acceleration`] and [`EnvironmentModel::air`], so an
+//! orbital (Hill) frame can be added as another variant without touching the
+//! force models.
+
+use nalgebra::Vector3;
+
+use crate::atmosphere::Atmosphere;
+use crate::config::Environment;
+
+/// Air at a point: density, speed of sound and wind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Air {
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Speed of sound, m/s.
+    pub speed_of_sound_m_s: f64,
+}
+
+/// The environment models the engine knows.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EnvironmentModel {
+    /// Flat, non-rotating Earth with uniform gravity −g ẑ and an atmosphere
+    /// that depends on altitude z.
+    FlatEarth {
+        /// Gravitational acceleration, m/s².
+        gravity_m_s2: f64,
+        /// Atmosphere model.
+        atmosphere: Atmosphere,
+        /// Constant wind, m/s.
+        wind_m_s: Vector3<f64>,
+    },
+}
+
+impl EnvironmentModel {
+    /// The model for a configuration's environment section.
+    pub fn from_config(e: &Environment) -> Self {
+        EnvironmentModel::FlatEarth {
+            gravity_m_s2: e.gravity_m_s2,
+            atmosphere: e.atmosphere.clone(),
+            wind_m_s: Vector3::from(e.wind_m_s),
+        }
+    }
+
+    /// Acceleration of the field on any mass at position `_p_m` moving at
+    /// `_v_m_s`, m/s² (gravity; in a rotating frame also the fictitious terms).
+    #[inline]
+    pub fn field_acceleration(&self, _p_m: &Vector3<f64>, _v_m_s: &Vector3<f64>) -> Vector3<f64> {
+        match self {
+            EnvironmentModel::FlatEarth { gravity_m_s2, .. } => {
+                Vector3::new(0.0, 0.0, -gravity_m_s2)
+            }
+        }
+    }
+
+    /// Air at position `p_m`.
+    #[inline]
+    pub fn air(&self, p_m: &Vector3<f64>) -> Air {
+        match self {
+            EnvironmentModel::FlatEarth { atmosphere, .. } => {
+                let (rho, a) = atmosphere.density_and_sound_speed(p_m[2]);
+                Air {
+                    density_kg_m3: rho,
+                    speed_of_sound_m_s: a,
+                }
+            }
+        }
+    }
+
+    /// Wind velocity at position `_p_m`, m/s.
+    #[inline]
+    pub fn wind(&self, _p_m: &Vector3<f64>) -> Vector3<f64> {
+        match self {
+            EnvironmentModel::FlatEarth { wind_m_s, .. } => *wind_m_s,
+        }
+    }
+
+    /// Whether there is any air at all (false skips every drag computation).
+    pub fn has_air(&self) -> bool {
+        match self {
+            EnvironmentModel::FlatEarth { atmosphere, .. } => {
+                !matches!(atmosphere, Atmosphere::Vacuum)
+                    && !matches!(atmosphere, Atmosphere::Constant { density_kg_m3, .. } if *density_kg_m3 == 0.0)
+            }
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! Work counters of an integration run.
+
+/// Counts of the work done by a [`Stepper`](super::Stepper).
+///
+/// `rhs_evals` counts every evaluation of [`OdeSystem::rhs`](super::OdeSystem::rhs):
+/// the one at the initial point, the trial one of the initial-step heuristic,
+/// six per step attempt (the seventh stage is reused as the next first stage,
+/// FSAL) and one after every [`Stepper::restart`](super::Stepper::restart) or
+/// continuation from an event. Event-function calls are counted separately in
+/// `event_evals`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps (including steps later truncated at an event).
+    pub accepted: u64,
+    /// Rejected step attempts (error too large or a non-finite stage).
+    pub rejected: u64,
+    /// Evaluations of the right-hand side `f(t, y)`.
+    pub rhs_evals: u64,
+    /// Evaluations of the event functions (`OdeSystem::events`).
+    pub event_evals: u64,
+}
+
+impl Stats {
+    /// Adds the counts of `other` to `self` (e.g. to total several runs).
+    pub fn merge(&mut self, other: &Stats) {
+        self.accepted += other.accepted;
+        self.rejected += other.rejected;
+        self.rhs_evals += other.rhs_evals;
+        self.event_evals += other.event_evals;
+    }
+
+    /// Step attempts so far, `accepted + rejected`.
+    pub fn attempts(&self) -> u64 {
+        self.accepted + self.rejected
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn merge_adds_counts() {
+        let mut a = Stats {
+            accepted: 1,
+            rejected: 2,
+            rhs_evals: 3,
+            event_evals: 4,
+        };
+        let b = Stats {
+            accepted: 10,
+            rejected: 20,
+            rhs_evals: 30,
+            event_evals: 40,
+        };
+        a.merge(&b);
+        assert_eq!(
+            a,
+            Stats {
+                accepted: 11,
+                rejected: 22,
+                rhs_evals: 33,
+                event_evals: 44
+            }
+        );
+        assert_eq!(a.attempts(), 33);
+        assert_eq!(Stats::default().attempts(), 0);
+    }
+}

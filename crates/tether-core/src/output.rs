@@ -1,0 +1,204 @@
+//! What a run reports while it goes: samples at the output rate, events and
+//! accepted steps, delivered to an [`Observer`]. The library does no I/O: a
+//! caller that wants files writes them from an observer.
+
+use serde::Serialize;
+
+/// Position, velocity and acceleration of an end body (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct BodyState {
+    /// Position, m.
+    pub position_m: [f64; 3],
+    /// Velocity, m/s.
+    pub velocity_m_s: [f64; 3],
+    /// Acceleration, m/s².
+    pub acceleration_m_s2: [f64; 3],
+}
+
+/// The state of the system at one output time, taken from the dense output.
+///
+/// One `Sample` is reused by the driver for every output time (no allocation
+/// per sample); an observer copies what it keeps.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Sample {
+    /// Time, s.
+    pub time_s: f64,
+    /// Lead body.
+    pub lead: BodyState,
+    /// Follower body.
+    pub follower: BodyState,
+    /// Line out s, m.
+    pub line_out_m: f64,
+    /// Line-out rate s', m/s.
+    pub line_out_rate_m_s: f64,
+    /// Reel resistance (law + friction) acting now, N (0 when the reel is
+    /// locked or stalled).
+    pub reel_resistance_n: f64,
+    /// Tension of every element, N, indexed along the full chain from the
+    /// lead (element 0 is the exit element); 0 for elements not yet in the air.
+    pub tension_n: Vec<f64>,
+    /// Position of every bead 1..n−1, m (`bead_position_m[j-1]` is bead j);
+    /// NaN for a bead not yet released.
+    pub bead_position_m: Vec<[f64; 3]>,
+    /// Largest element tension, N.
+    pub max_tension_n: f64,
+    /// Index of the element carrying it.
+    pub max_tension_element: usize,
+}
+
+/// Kinds of reported event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EventName {
+    /// The bodies separate.
+    Separation,
+    /// A bead leaves the reel (pop-out).
+    BeadRelease,
+    /// All line is out; the reel locks.
+    LineFullyOut,
+    /// The reel stops turning.
+    ReelStall,
+    /// A stalled reel turns again.
+    ReelRestart,
+    /// Snatch: the lead–follower distance peaks after full deployment.
+    Snatch,
+    /// A body or bead reaches the ground.
+    GroundImpact,
+}
+
+impl EventName {
+    /// The kebab-case name used in files.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            EventName::Separation => "separation",
+            EventName::BeadRelease => "bead-release",
+            EventName::LineFullyOut => "line-fully-out",
+            EventName::ReelStall => "reel-stall",
+            EventName::ReelRestart => "reel-restart",
+            EventName::Snatch => "snatch",
+            EventName::GroundImpact => "ground-impact",
+        }
+    }
+}
+
+/// A discrete event of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Event {
+    /// Time, s, located on the dense output.
+    pub time_s: f64,
+    /// What happened.
+    pub kind: EventName,
+    /// Which node or element, in words (e.g. "bead 99", "lead").
+    pub detail: String,
+}
+
+/// Facts about a run, given to [`Observer::on_start`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunInfo {
+    /// Number of beads n−1.
+    pub beads: usize,
+    /// Number of elements n.
+    pub elements: usize,
+    /// Simulated end time, s.
+    pub end_time_s: f64,
+}
+
+/// Receives a run's output as it is produced. Every method has an empty
+/// default, so an observer implements only what it needs.
+pub trait Observer {
+    /// Called once before the first sample.
+    fn on_start(&mut self, _info: &RunInfo) {}
+    /// Called at each output time, in increasing time order.
+    fn on_sample(&mut self, _sample: &Sample) {}
+    /// Called at each event, after the samples up to its time.
+    fn on_event(&mut self, _event: &Event) {}
+    /// Called after each accepted step from `t0_s` to `t1_s`.
+    fn on_step(&mut self, _t0_s: f64, _t1_s: f64) {}
+}
+
+/// An observer that keeps nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoOutput;
+
+impl Observer for NoOutput {}
+
+/// An observer that records every sample and event into arrays.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Recorder {
+    /// Output times, s.
+    pub time_s: Vec<f64>,
+    /// Lead states, one per output time.
+    pub lead: Vec<BodyState>,
+    /// Follower states, one per output time.
+    pub follower: Vec<BodyState>,
+    /// Line out, m.
+    pub line_out_m: Vec<f64>,
+    /// Line-out rate, m/s.
+    pub line_out_rate_m_s: Vec<f64>,
+    /// Reel resistance, N.
+    pub reel_resistance_n: Vec<f64>,
+    /// Element tensions, N: `elements` values per output time, row-major.
+    pub tension_n: Vec<f64>,
+    /// Bead positions, m: `beads` triples per output time, row-major (NaN
+    /// before release).
+    pub bead_position_m: Vec<[f64; 3]>,
+    /// Largest tension at each output time, N.
+    pub max_tension_n: Vec<f64>,
+    /// Element carrying it.
+    pub max_tension_element: Vec<usize>,
+    /// Events in time order.
+    pub events: Vec<Event>,
+    /// Accepted step end times, s.
+    pub step_times_s: Vec<f64>,
+    /// Number of elements.
+    pub elements: usize,
+    /// Number of beads.
+    pub beads: usize,
+}
+
+impl Observer for Recorder {
+    fn on_start(&mut self, info: &RunInfo) {
+        self.elements = info.elements;
+        self.beads = info.beads;
+    }
+    fn on_sample(&mut self, s: &Sample) {
+        self.time_s.push(s.time_s);
+        self.lead.push(s.lead);
+        self.follower.push(s.follower);
+        self.line_out_m.push(s.line_out_m);
+        self.line_out_rate_m_s.push(s.line_out_rate_m_s);
+        self.reel_resistance_n.push(s.reel_resistance_n);
+        self.tension_n.extend_from_slice(&s.tension_n);
+        self.bead_position_m.extend_from_slice(&s.bead_position_m);
+        self.max_tension_n.push(s.max_tension_n);
+        self.max_tension_element.push(s.max_tension_element);
+    }
+    fn on_event(&mut self, e: &Event) {
+        self.events.push(e.clone());
+    }
+    fn on_step(&mut self, _t0: f64, t1: f64) {
+        self.step_times_s.push(t1);
+    }
+}
+
+/// Forwards everything to two observers in turn.
+pub struct Tee<'a, A: Observer + ?Sized, B: Observer + ?Sized>(pub &'a mut A, pub &'a mut B);
+
+impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
+    fn on_start(&mut self, info: &RunInfo) {
+        self.0.on_start(info);
+        self.1.on_start(info);
+    }
+    fn on_sample(&mut self, s: &Sample) {
+        self.0.on_sample(s);
+        self.1.on_sample(s);
+    }
+    fn on_event(&mut self, e: &Event) {
+        self.0.on_event(e);
+        self.1.on_event(e);
+    }
+    fn on_step(&mut self, t0: f64, t1: f64) {
+        self.0.on_step(t0, t1);
+        self.1.on_step(t0, t1);
+    }
+}

@@ -1,0 +1,160 @@
+//! The summary of a run: every metric in SI units, `None` where the thing
+//! measured did not happen (the line never fully out, no impact, …).
+//!
+//! Extremes (maximum tension, acceleration, line-out rate) are taken at every
+//! accepted integration step and every output sample.
+//!
+//! **Time to steady state** is defined as follows. From the time the line is
+//! fully out until the first ground impact of the lead or follower (or the end
+//! of the run), track the relative speed `|v_follower − v_lead|`. The time to
+//! steady state is the last time in that window at which the relative speed
+//! is above the band of [`crate::config::SteadyStateConfig`] (or the full-out
+//! time if it never is). If the relative speed is still above the band at the
+//! end of the window, steady state was not reached and the metric is `None`.
+
+use serde::Serialize;
+
+use crate::units::STANDARD_GRAVITY_M_S2;
+
+/// Every summary metric of a run (SI units; `None` when it did not occur).
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct Summary {
+    /// Time the line is fully out (the reel locks), s.
+    pub line_fully_out_time_s: Option<f64>,
+    /// Snatch time: first maximum of the lead–follower distance after the line
+    /// is fully out, s.
+    pub snatch_time_s: Option<f64>,
+    /// Largest tension at or after the line is fully out (the snatch load), N.
+    pub snatch_load_n: Option<f64>,
+    /// Largest element tension over the run, N.
+    pub max_tension_n: f64,
+    /// When it occurred, s.
+    pub max_tension_time_s: f64,
+    /// Which element carried it (0 = at the lead).
+    pub max_tension_element: usize,
+    /// Largest follower acceleration magnitude, in units of standard gravity.
+    pub max_follower_accel_g: f64,
+    /// Largest line-out rate, m/s.
+    pub max_line_out_rate_m_s: f64,
+    /// Time to steady state, s (definition in the module documentation).
+    pub time_to_steady_state_s: Option<f64>,
+    /// Lead ground-impact time, s.
+    pub lead_impact_time_s: Option<f64>,
+    /// Follower ground-impact time, s.
+    pub follower_impact_time_s: Option<f64>,
+    /// Horizontal distance of the lead from the release point at impact (or
+    /// at the end of the run), m.
+    pub lead_range_m: f64,
+    /// Horizontal distance of the follower from the release point at impact
+    /// (or at the end of the run), m.
+    pub follower_range_m: f64,
+    /// Range of the same lead body dropped without a tether, m (None if it does
+    /// not reach the ground within the end time).
+    pub untethered_lead_range_m: Option<f64>,
+    /// Lead impact-point deviation from the untethered lead's, along the
+    /// initial heading, m (negative: short).
+    pub lead_impact_deviation_m: Option<f64>,
+    /// Number of beads released (pop-out) or in the air.
+    pub beads_released: usize,
+    /// Simulated end time, s.
+    pub end_time_s: f64,
+    /// Accepted integration steps.
+    pub steps_accepted: u64,
+    /// Rejected integration steps.
+    pub steps_rejected: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+    /// Wall-clock time of the run, s (the only field that is not
+    /// deterministic).
+    pub wall_time_s: f64,
+}
+
+/// Running extremes and times, updated by the driver.
+#[derive(Debug, Clone)]
+pub(crate) struct Tracker {
+    pub s: Summary,
+    pub band: f64,
+    pub lock_time: Option<f64>,
+    pub last_outside_band: Option<f64>,
+    pub window_open: bool,
+    pub last_rel_speed: f64,
+}
+
+impl Tracker {
+    pub fn new(band: f64) -> Self {
+        Tracker {
+            s: Summary::default(),
+            band,
+            lock_time: None,
+            last_outside_band: None,
+            window_open: false,
+            last_rel_speed: 0.0,
+        }
+    }
+
+    /// Records the state at an accepted point or sample.
+    pub fn observe(
+        &mut self,
+        t: f64,
+        tensions: &[f64],
+        follower_accel: f64,
+        line_out_rate: f64,
+        rel_speed: f64,
+    ) {
+        let (mut tmax, mut imax) = (0.0, 0usize);
+        for (i, &t) in tensions.iter().enumerate() {
+            if t > tmax {
+                tmax = t;
+                imax = i;
+            }
+        }
+        if tmax > self.s.max_tension_n {
+            self.s.max_tension_n = tmax;
+            self.s.max_tension_time_s = t;
+            self.s.max_tension_element = imax;
+        }
+        if self.lock_time.is_some() {
+            let snatch = self.s.snatch_load_n.get_or_insert(0.0);
+            if tmax > *snatch {
+                *snatch = tmax;
+            }
+        }
+        let g = follower_accel / STANDARD_GRAVITY_M_S2;
+        if g > self.s.max_follower_accel_g {
+            self.s.max_follower_accel_g = g;
+        }
+        if line_out_rate > self.s.max_line_out_rate_m_s {
+            self.s.max_line_out_rate_m_s = line_out_rate;
+        }
+        if self.window_open {
+            self.last_rel_speed = rel_speed;
+            if rel_speed > self.band {
+                self.last_outside_band = Some(t);
+            }
+        }
+    }
+
+    pub fn line_locked(&mut self, t: f64) {
+        self.lock_time = Some(t);
+        self.s.line_fully_out_time_s = Some(t);
+        self.window_open = true;
+        self.s.snatch_load_n.get_or_insert(0.0);
+    }
+
+    pub fn close_window(&mut self) {
+        self.window_open = false;
+    }
+
+    pub fn finish(&mut self) {
+        self.s.time_to_steady_state_s = match self.lock_time {
+            None => None,
+            Some(lock) => {
+                if self.last_rel_speed > self.band {
+                    None
+                } else {
+                    Some(self.last_outside_band.unwrap_or(lock).max(lock))
+                }
+            }
+        };
+    }
+}
