@@ -18,8 +18,10 @@ use tether_core::integrator::{Dopri5, IntegrationError, OdeSystem, StepOutcome, 
 /// Mass ratio moon / (earth + moon).
 const MU: f64 = 0.012277471;
 /// Initial state `[x, y, x', y']`.
+#[allow(clippy::excessive_precision)] // digits as published by HNW
 const Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.00158510637908252240537862224];
 /// Period of the orbit.
+#[allow(clippy::excessive_precision)] // digits as published by HNW
 const PERIOD: f64 = 17.0652165601579625588917206249;
 
 /// Restricted three-body problem in the rotating frame.

@@ -176,9 +176,10 @@ pub struct SolverConfig {
 /// Definition of steady state after the line is fully out.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SteadyStateConfig {
-    /// Band on the follower–lead relative speed |v_f − v_l|, m/s (> 0,
-    /// default 0.3048 = 1 ft/s). Time to steady state is the last time
-    /// after full deployment at which the relative speed leaves this band.
+    /// Band on the follower–lead speed difference `| |v_f| − |v_l| |`, m/s
+    /// (> 0, default 0.6096 = 2 ft/s). Time to steady state is the last time
+    /// after full deployment at which the speed difference is outside this
+    /// band (see [`crate::summary`]).
     pub relative_speed_band_m_s: f64,
 }
 
@@ -453,7 +454,7 @@ impl Default for SolverConfig {
 impl Default for SteadyStateConfig {
     fn default() -> Self {
         SteadyStateConfig {
-            relative_speed_band_m_s: FOOT_M,
+            relative_speed_band_m_s: 2.0 * FOOT_M,
         }
     }
 }

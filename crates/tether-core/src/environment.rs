@@ -9,7 +9,7 @@
 
 use nalgebra::Vector3;
 
-use crate::atmosphere::Atmosphere;
+use crate::atmosphere::{us1976_table, Atmosphere, Us1976Table};
 use crate::config::Environment;
 
 /// Air at a point: density, speed of sound and wind.
@@ -22,7 +22,7 @@ pub struct Air {
 }
 
 /// The environment models the engine knows.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub enum EnvironmentModel {
     /// Flat, non-rotating Earth with uniform gravity −g ẑ and an atmosphere
     /// that depends on altitude z.
@@ -33,6 +33,9 @@ pub enum EnvironmentModel {
         atmosphere: Atmosphere,
         /// Constant wind, m/s.
         wind_m_s: Vector3<f64>,
+        /// The shared US 1976 table when the atmosphere is US 1976 (looked up
+        /// once here rather than at every evaluation).
+        us1976: Option<&'static Us1976Table>,
     },
 }
 
@@ -43,6 +46,7 @@ impl EnvironmentModel {
             gravity_m_s2: e.gravity_m_s2,
             atmosphere: e.atmosphere.clone(),
             wind_m_s: Vector3::from(e.wind_m_s),
+            us1976: matches!(e.atmosphere, Atmosphere::Us1976).then(us1976_table),
         }
     }
 
@@ -61,14 +65,23 @@ impl EnvironmentModel {
     #[inline]
     pub fn air(&self, p_m: &Vector3<f64>) -> Air {
         match self {
-            EnvironmentModel::FlatEarth { atmosphere, .. } => {
-                let (rho, a) = atmosphere.density_and_sound_speed(p_m[2]);
+            EnvironmentModel::FlatEarth { atmosphere, us1976, .. } => {
+                let (rho, a) = match us1976 {
+                    Some(table) => table.density_and_sound_speed(p_m[2]),
+                    None => atmosphere.density_and_sound_speed(p_m[2]),
+                };
                 Air {
                     density_kg_m3: rho,
                     speed_of_sound_m_s: a,
                 }
             }
         }
+    }
+
+    /// Air density at position `p_m`, kg/m³ (the beads need no speed of sound).
+    #[inline]
+    pub fn air_density(&self, p_m: &Vector3<f64>) -> f64 {
+        self.air(p_m).density_kg_m3
     }
 
     /// Wind velocity at position `_p_m`, m/s.

@@ -65,6 +65,10 @@ pub struct Params {
     pub exit_min_length_m: f64,
     /// Whether drag is computed at all.
     pub has_air: bool,
+    /// Stiffness EA/l of each element at full deployment, N/m.
+    pub element_k: Vec<f64>,
+    /// Damping coefficient of each element at full deployment, N·s/m.
+    pub element_c: Vec<f64>,
 }
 
 /// Kinds of event the model monitors.
@@ -169,7 +173,18 @@ impl Params {
         };
         let env = EnvironmentModel::from_config(&config.environment);
         let has_air = env.has_air();
+        let element_k: Vec<f64> = chain.rest_length_m.iter().map(|l| t.axial_stiffness_n / l).collect();
+        let element_c = element_k
+            .iter()
+            .zip(&chain.rest_length_m)
+            .map(|(k, l)| match t.damping {
+                Damping::Ratio { ratio } => 2.0 * ratio * (k * chain.bead_mass_kg).sqrt(),
+                Damping::Viscous { coefficient_n_s } => coefficient_n_s / l,
+            })
+            .collect();
         Ok(Params {
+            element_k,
+            element_c,
             reel: Reel {
                 law: config.reel.resistance.clone(),
                 friction_n: config.reel.friction_n,
@@ -548,80 +563,104 @@ impl OdeSystem for TetherOde<'_> {
         let (s, rate) = self.line_out(y);
         let bead_mass = self.bead_mass(s);
         let has_air = p.has_air;
-
-        // Pass 1: air at every node in the air; zero the forces.
-        for i in std::iter::once(0).chain(m..=n) {
-            self.scratch.force[i] = Vector3::zeros();
-            if has_air {
-                let pi = pos(y, i);
-                let air = p.env.air(&pi);
-                self.scratch.density[i] = air.density_kg_m3;
-                self.scratch.sound[i] = air.speed_of_sound_m_s;
-                self.scratch.v_air[i] = vel(y, i) - p.env.wind(&pi);
-            }
-        }
-
-        // Pass 2: elements — tension and line drag.
-        let mut exit_tension = 0.0;
-        let mut k = 0;
-        while let Some(spec) = self.element(k, s, rate) {
-            let (tension, g) = self.element_tension(y, &spec, bead_mass);
-            let f = g.unit * tension;
-            self.scratch.force[spec.a] += f;
-            self.scratch.force[spec.b] -= f;
-            if has_air {
-                for node in [spec.a, spec.b] {
-                    let d = p.line_drag.on_node(
-                        self.scratch.density[node],
-                        spec.rest_m.max(0.0),
-                        &g.unit,
-                        &self.scratch.v_air[node],
-                    );
-                    self.scratch.force[node] += d;
-                }
-            }
-            let idx = self.element_index(k);
-            self.scratch.tension[idx] = tension;
-            self.scratch.geometry[idx] = g;
-            if k == 0 {
-                exit_tension = tension;
-            }
-            k += 1;
-        }
-
-        // Pass 3: nodes — field, projectile drag, acceleration.
+        let exit = self.element(0, s, rate).expect("there is always an exit element");
+        let (k_exit, c_exit) = self.stiffness_and_damping(&exit, bead_mass);
+        let end_mass = [self.node_mass(0, s), self.node_mass(n, s)];
+        let mode = &self.mode;
+        let sc = &mut self.scratch;
         dydt.fill(0.0);
+
+        // Released elements' stiffness, damping and rest length scale with
+        // line out in all-out deployment only.
+        let l = p.config.tether.length_m;
+        let running = mode.reel == ReelMode::Running;
+        let (first, k_scale, rest_scale, rate_scale) = match p.method {
+            Method::PopOut => (m, 1.0, 1.0, 0.0),
+            Method::AllOut => (
+                1,
+                l / s.max(ALL_OUT_LINE_FLOOR_FRACTION * l),
+                s / l,
+                if running { rate / l } else { 0.0 },
+            ),
+            Method::FullyDeployed => (1, 1.0, 1.0, 0.0),
+        };
+        let c_scale = match p.config.tether.damping {
+            Damping::Ratio { .. } => 1.0,
+            Damping::Viscous { .. } => k_scale,
+        };
+        // Beads that fly freely get their acceleration as soon as both their
+        // elements are done; everything else waits for the general pass.
+        let fast_beads = !mode.joined;
+
+        // Air at the lead and at the first airborne node.
+        air_at(p, sc, y, 0, true);
+        air_at(p, sc, y, first, first == n);
+        sc.force[0] = Vector3::zeros();
+        sc.force[first] = Vector3::zeros();
+
+        // The exit element (its length and stiffness follow the reel).
+        let exit_tension = apply_element(p, sc, y, &exit, k_exit, c_exit, 0);
+
+        // Released elements, one sweep: element e joins nodes e and e + 1;
+        // after it, node e has all its forces.
+        let inv_bead_mass = 1.0 / bead_mass;
+        for e in first..n {
+            let b = e + 1;
+            air_at(p, sc, y, b, b == n);
+            sc.force[b] = Vector3::zeros();
+            let full = p.chain.rest_length_m[e];
+            let spec = ElementSpec {
+                a: e,
+                b,
+                rest_m: full * rest_scale,
+                rest_rate_m_s: full * rate_scale,
+                stiffness_length_m: full,
+            };
+            apply_element(p, sc, y, &spec, p.element_k[e] * k_scale, p.element_c[e] * c_scale, e);
+            if fast_beads && !mode.down[e] {
+                let a = sc.force[e] * inv_bead_mass + p.env.field_acceleration(&pos(y, e), &vel(y, e));
+                dydt[6 * e..6 * e + 3].copy_from_slice(&y[6 * e + 3..6 * e + 6]);
+                dydt[6 * e + 3..6 * e + 6].copy_from_slice(a.as_slice());
+            }
+        }
+
+        // The end bodies (and, while joined, everything): field, projectile
+        // drag, acceleration.
         let mut total_force = Vector3::zeros();
         let mut total_mass = 0.0;
         for i in std::iter::once(0).chain(m..=n) {
-            let mass = self.node_mass(i, s);
+            let is_end = i == 0 || i == n;
+            if !is_end && fast_beads {
+                continue;
+            }
             let pi = pos(y, i);
             let vi = vel(y, i);
-            let mut f = self.scratch.force[i] + p.env.field_acceleration(&pi, &vi) * mass;
-            if has_air && (i == 0 || i == n) {
+            let mass = if i == 0 {
+                end_mass[0]
+            } else if i == n {
+                end_mass[1]
+            } else {
+                bead_mass
+            };
+            let mut f = sc.force[i] + p.env.field_acceleration(&pi, &vi) * mass;
+            if has_air && is_end {
                 let (table, body) = if i == 0 {
                     (&p.lead_drag, &p.config.lead)
                 } else {
                     (&p.follower_drag, &p.config.follower)
                 };
-                f += projectile_drag(
-                    table,
-                    1.0,
-                    body.reference_area_m2,
-                    self.scratch.density[i],
-                    self.scratch.sound[i],
-                    &self.scratch.v_air[i],
-                );
+                f += projectile_drag(table, 1.0, body.reference_area_m2, sc.density[i], sc.sound[i], &sc.v_air[i]);
             }
-            if self.mode.joined {
+            if mode.joined {
                 total_force += f;
                 total_mass += mass;
                 continue;
             }
-            if self.mode.down[i] {
+            if mode.down[i] {
                 continue;
             }
-            match p.motion(i) {
+            let motion = if is_end { p.motion(i) } else { &EndMotion::Free };
+            match motion {
                 EndMotion::Free => {
                     dydt[6 * i..6 * i + 3].copy_from_slice(vi.as_slice());
                     let a = f / mass;
@@ -633,11 +672,11 @@ impl OdeSystem for TetherOde<'_> {
                 }
             }
         }
-        if self.mode.joined {
+        if mode.joined {
             // Rigid translation of everything in the air.
             let a = total_force / total_mass;
             for i in std::iter::once(0).chain(m..=n) {
-                if self.mode.down[i] || !matches!(p.motion(i), EndMotion::Free) {
+                if mode.down[i] || !matches!(p.motion(i), EndMotion::Free) {
                     continue;
                 }
                 let vi = vel(y, i);
@@ -649,16 +688,10 @@ impl OdeSystem for TetherOde<'_> {
         // Reel.
         let r = p.reel_index();
         if p.method != Method::FullyDeployed {
-            dydt[r] = if self.mode.reel == ReelMode::Running {
-                rate
-            } else {
-                0.0
-            };
-            dydt[r + 1] = p
-                .reel
-                .acceleration_m_s2(self.mode.reel, s, rate, exit_tension);
+            dydt[r] = if running { rate } else { 0.0 };
+            dydt[r + 1] = p.reel.acceleration_m_s2(mode.reel, s, rate, exit_tension);
         }
-        self.scratch.last_t = t;
+        sc.last_t = t;
     }
 
     fn max_events(&self) -> usize {
@@ -702,6 +735,50 @@ impl OdeSystem for TetherOde<'_> {
         ][i % 6];
         node_name(node, self.p.chain.elements) + " " + what
     }
+}
+
+/// Stores the air (density, air-relative velocity, and for end bodies the
+/// speed of sound) at node `i`.
+#[inline(always)]
+fn air_at(p: &Params, sc: &mut Scratch, y: &[f64], i: usize, with_sound: bool) {
+    if p.has_air {
+        let pi = pos(y, i);
+        if with_sound || i == 0 {
+            let air = p.env.air(&pi);
+            sc.density[i] = air.density_kg_m3;
+            sc.sound[i] = air.speed_of_sound_m_s;
+        } else {
+            sc.density[i] = p.env.air_density(&pi);
+        }
+        sc.v_air[i] = vel(y, i) - p.env.wind(&pi);
+    }
+}
+
+/// Adds one element's tension and line drag to the node forces; stores its
+/// tension and geometry under index `idx`; returns the tension, N.
+#[inline(always)]
+fn apply_element(
+    p: &Params,
+    sc: &mut Scratch,
+    y: &[f64],
+    spec: &ElementSpec,
+    k: f64,
+    c: f64,
+    idx: usize,
+) -> f64 {
+    let g = ElementGeometry::between(&pos(y, spec.a), &vel(y, spec.a), &pos(y, spec.b), &vel(y, spec.b));
+    let tension = voigt_tension(k, c, spec.rest_m, spec.rest_rate_m_s, g.length_m, g.length_rate_m_s);
+    let f = g.unit * tension;
+    sc.force[spec.a] += f;
+    sc.force[spec.b] -= f;
+    if p.has_air {
+        for node in [spec.a, spec.b] {
+            sc.force[node] += p.line_drag.on_node(sc.density[node], spec.rest_m, &g.unit, &sc.v_air[node]);
+        }
+    }
+    sc.tension[idx] = tension;
+    sc.geometry[idx] = g;
+    tension
 }
 
 /// Human-readable name of node `i` of a chain with `n` elements.

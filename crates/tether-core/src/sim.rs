@@ -153,7 +153,7 @@ impl Simulation {
             end_time_s: t_end,
         });
         run.emit_samples(&mut ode, &stepper, observer, true);
-        run.observe_point(&mut ode, 0.0, &y0);
+        run.observe_point(&mut ode, 0.0, &y0, None);
         if p.config.initial.separation_time_s == 0.0 && p.method != Method::FullyDeployed {
             observer.on_event(&Event {
                 time_s: 0.0,
@@ -166,11 +166,12 @@ impl Simulation {
             let outcome = stepper.step(&mut ode)?;
             let t = stepper.t();
             observer.on_step(stepper.t_prev(), t);
-            run.emit_samples(&mut ode, &stepper, observer, false);
+            let accepted_point = matches!(outcome, StepOutcome::Accepted | StepOutcome::Finished);
             run.ybuf.copy_from_slice(stepper.y());
             let y = std::mem::take(&mut run.ybuf);
-            run.observe_point(&mut ode, t, &y);
+            run.observe_point(&mut ode, t, &y, accepted_point.then(|| stepper.dydt()));
             run.ybuf = y;
+            run.emit_samples(&mut ode, &stepper, observer, false);
             match outcome {
                 StepOutcome::Accepted => {}
                 StepOutcome::Finished => break,
@@ -275,22 +276,28 @@ struct RunState {
 
 impl RunState {
     /// Updates the extremes at an accepted point.
-    fn observe_point(&mut self, ode: &mut TetherOde<'_>, t: f64, y: &[f64]) {
+    ///
+    /// `dydt` is f(t, y) when the caller has it and the model's scratch holds
+    /// the tensions of that same evaluation (after an accepted step, the
+    /// integrator's last stage is exactly there); otherwise the right-hand
+    /// side is evaluated again.
+    fn observe_point(&mut self, ode: &mut TetherOde<'_>, t: f64, y: &[f64], dydt: Option<&[f64]>) {
         let n = ode.p.chain.elements;
-        ode.rhs(t, y, &mut self.dbuf);
+        let d: &[f64] = match dydt {
+            Some(d) if ode.last_rhs_time() == t => d,
+            _ => {
+                ode.rhs(t, y, &mut self.dbuf);
+                &self.dbuf
+            }
+        };
         let r = ode.p.reel_index();
-        let af = Vector3::new(
-            self.dbuf[6 * n + 3],
-            self.dbuf[6 * n + 4],
-            self.dbuf[6 * n + 5],
-        )
-        .norm();
+        let af = Vector3::new(d[6 * n + 3], d[6 * n + 4], d[6 * n + 5]).norm();
         let rate = if ode.p.method == Method::FullyDeployed {
             0.0
         } else {
             y[r + 1]
         };
-        let rel = (vel(y, n) - vel(y, 0)).norm();
+        let rel = (vel(y, n).norm() - vel(y, 0).norm()).abs();
         self.tracker.observe(t, ode.tensions(), af, rate, rel);
     }
 

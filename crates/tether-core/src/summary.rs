@@ -6,11 +6,15 @@
 //!
 //! **Time to steady state** is defined as follows. From the time the line is
 //! fully out until the first ground impact of the lead or follower (or the end
-//! of the run), track the relative speed `|v_follower − v_lead|`. The time to
-//! steady state is the last time in that window at which the relative speed
-//! is above the band of [`crate::config::SteadyStateConfig`] (or the full-out
-//! time if it never is). If the relative speed is still above the band at the
-//! end of the window, steady state was not reached and the metric is `None`.
+//! of the run), track the speed difference `| |v_follower| − |v_lead| |` —
+//! the thesis' steady state is "where the lead and follower projectiles fall
+//! at the same speed". (The velocity *vectors* keep differing by the slow
+//! rotation of the towed line as the flight path bends, so their difference is
+//! not used.) The time to steady state is the last time in that window at
+//! which the speed difference is above the band of
+//! [`crate::config::SteadyStateConfig`] (or the full-out time if it never
+//! is). If it is still above the band at the end of the window, steady state
+//! was not reached and the metric is `None`.
 
 use serde::Serialize;
 

@@ -97,6 +97,28 @@ impl DenseOutput {
                         + theta1 * (r[2 * n + i] + theta * (r[3 * n + i] + theta1 * r[4 * n + i])));
         }
     }
+
+    /// Writes `du/dt` at `t` into `out[..min(n, out.len())]` (zero for the
+    /// constant interpolant).
+    pub(crate) fn eval_derivative(&self, t: f64, out: &mut [f64]) {
+        let n = self.n;
+        if self.h == 0.0 {
+            out.iter_mut().take(n).for_each(|o| *o = 0.0);
+            return;
+        }
+        let theta = (t - self.t_old) / self.h;
+        let theta1 = 1.0 - theta;
+        let r = &self.rcont;
+        for (i, o) in out.iter_mut().take(n).enumerate() {
+            let (r2, r3, r4, r5) = (r[n + i], r[2 * n + i], r[3 * n + i], r[4 * n + i]);
+            let p = r4 + theta1 * r5;
+            let q = r3 + theta * p;
+            let rr = r2 + theta1 * q;
+            let dq = p - theta * r5;
+            let drr = -q + theta1 * dq;
+            *o = (rr + theta * drr) / self.h;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -179,6 +201,16 @@ mod tests {
         d.eval(t0 + h - eps, &mut a);
         d.eval(t0 + h, &mut b);
         assert!(((b[0] - a[0]) / eps - k[6][0]).abs() < 1e-5);
+        // The analytic derivative matches both end slopes.
+        d.eval_derivative(t0, &mut a);
+        assert!((a[0] - k[0][0]).abs() < 1e-13);
+        d.eval_derivative(t0 + h, &mut a);
+        assert!((a[0] - k[6][0]).abs() < 1e-13);
+        d.eval_derivative(t0 + 0.37 * h, &mut a);
+        d.eval(t0 + 0.37 * h - eps, &mut b);
+        let mut c = [0.0];
+        d.eval(t0 + 0.37 * h + eps, &mut c);
+        assert!((a[0] - (c[0] - b[0]) / (2.0 * eps)).abs() < 1e-8);
     }
 
     #[test]

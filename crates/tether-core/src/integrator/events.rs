@@ -53,8 +53,7 @@ pub(crate) fn locate_root(
     let mut width_before = t_b - t_a;
     for iter in 0..200 {
         let width = t_b - t_a;
-        // `!(width > tol)` also stops on NaN.
-        if !(width > tol) {
+        if width.is_nan() || width <= tol {
             break;
         }
         let bisect = iter % 2 == 0 && iter > 0 && width > 0.5 * width_before;
@@ -101,6 +100,9 @@ pub(crate) struct EventState {
     g_prev: Vec<f64>,
     /// Values at the right end of the current search interval.
     g_hi: Vec<f64>,
+    /// Values just after the start of the step, for events that start
+    /// exactly on `g = 0`.
+    g_probe: Vec<f64>,
     /// Scratch for trial evaluations.
     g_tmp: Vec<f64>,
     /// Interpolated state at trial times.
@@ -122,6 +124,7 @@ impl EventState {
             max,
             g_prev: vec![0.0; max],
             g_hi: vec![0.0; max],
+            g_probe: vec![0.0; max],
             g_tmp: vec![0.0; max],
             y_ev: vec![0.0; dim],
             pending: vec![false; max],
@@ -176,6 +179,13 @@ impl EventState {
     /// any, and returns `(index, t_event)`. Updates the reference signs to
     /// the values at the returned time (or at `t_new`), and marks other
     /// events that have also crossed by then as pending.
+    ///
+    /// An event whose reference value is exactly 0 takes its reference sign
+    /// from a probe just after the start, `t_prev + 1e-12 max(1, |t|)`, so
+    /// that leaving the surface `g = 0` (e.g. a bounce restarted on the
+    /// ground) is not a crossing but coming back to it is. Events within the
+    /// root tolerance of the earliest one count as simultaneous: the lowest
+    /// index is returned, the others stay pending.
     pub(crate) fn detect<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &mut S,
@@ -191,33 +201,42 @@ impl EventState {
         }
         sys.events(t_new, y_new, &mut self.g_hi[..n]);
         stats.event_evals += 1;
+        let t_probe = t_prev + root_tol(t_prev).min(0.5 * (t_new - t_prev));
+        let mut probed = false;
         let mut t_hi = t_new;
         let mut best: Option<usize> = None;
         for i in 0..n {
             let dir = sys.event_direction(i);
-            let g0 = self.g_prev[i];
-            if !dir.crossed(g0, self.g_hi[i]) {
+            let (mut t_a, mut g_a) = (t_prev, self.g_prev[i]);
+            if g_a == 0.0 {
+                if !probed {
+                    dense.eval(t_probe, &mut self.y_ev);
+                    sys.events(t_probe, &self.y_ev, &mut self.g_probe[..n]);
+                    stats.event_evals += 1;
+                    probed = true;
+                }
+                (t_a, g_a) = (t_probe, self.g_probe[i]);
+            }
+            if t_a >= t_hi || !dir.crossed(g_a, self.g_hi[i]) {
                 continue;
             }
+            let tol = root_tol(t_hi);
             let (g_tmp, y_ev) = (&mut self.g_tmp[..n], &mut self.y_ev);
             let sys_ref = &mut *sys;
             let mut evals = 0u64;
-            let t_root = locate_root(
-                t_prev,
-                g0,
-                t_hi,
-                self.g_hi[i],
-                g0,
-                dir,
-                root_tol(t_hi),
-                |t| {
-                    dense.eval(t, y_ev);
-                    sys_ref.events(t, y_ev, g_tmp);
-                    evals += 1;
-                    g_tmp[i]
-                },
-            );
+            let t_root = locate_root(t_a, g_a, t_hi, self.g_hi[i], g_a, dir, tol, |t| {
+                dense.eval(t, y_ev);
+                sys_ref.events(t, y_ev, g_tmp);
+                evals += 1;
+                g_tmp[i]
+            });
             stats.event_evals += evals;
+            // A root within the tolerance of the current earliest one is
+            // simultaneous with it (and pending); only a clearly earlier one
+            // takes over.
+            if best.is_some() && t_root >= t_hi - tol {
+                continue;
+            }
             if t_root < t_hi {
                 // Values of all events at the new right end.
                 dense.eval(t_root, &mut self.y_ev);
@@ -232,8 +251,12 @@ impl EventState {
             return None;
         };
         for j in 0..n {
-            self.pending[j] =
-                j != best && sys.event_direction(j).crossed(self.g_prev[j], self.g_hi[j]);
+            let g0 = if self.g_prev[j] == 0.0 && probed {
+                self.g_probe[j]
+            } else {
+                self.g_prev[j]
+            };
+            self.pending[j] = j != best && sys.event_direction(j).crossed(g0, self.g_hi[j]);
         }
         self.g_prev[..n].copy_from_slice(&self.g_hi[..n]);
         Some((best, t_hi))

@@ -78,7 +78,7 @@ impl Dopri5 {
 
     /// Largest step size, `> 0` (may be `+inf`, the default).
     pub fn with_h_max(mut self, h_max: f64) -> Result<Self, IntegrationError> {
-        if !(h_max > 0.0) {
+        if h_max.is_nan() || h_max <= 0.0 {
             return Err(IntegrationError::InvalidParameter {
                 name: "h_max",
                 value: h_max,

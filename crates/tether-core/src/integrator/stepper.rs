@@ -122,6 +122,13 @@ impl Stepper {
                 component: sys.component_name(i),
             });
         }
+        if method.h_min > method.h_max {
+            return Err(IntegrationError::InvalidParameter {
+                name: "h_min",
+                value: method.h_min,
+                expected: "<= h_max",
+            });
+        }
         let max_events = sys.max_events();
         let mut s = Stepper {
             rtol: method.rtol,
@@ -193,11 +200,20 @@ impl Stepper {
     /// point. If some event functions changed sign in their
     /// [`Direction`](super::Direction), the roots are located on the dense
     /// output to `|dt| <= 1e-12 max(1, |t|)` and the step is truncated at the
-    /// earliest one (`t = t_event`, `y = dense(t_event)`, `f` re-evaluated
-    /// there), which is returned as [`StepOutcome::Event`]; other events that
-    /// crossed by the same time are returned by the following calls (unless
-    /// [`Stepper::restart`] intervenes). Calling `step` again without a
+    /// earliest one (`t = t_event`, `y = dense(t_event)`; `f` is evaluated
+    /// there by the next call), which is returned as [`StepOutcome::Event`].
+    /// Other events that crossed within that tolerance of the same time are
+    /// returned by the following calls, lowest index first, unless
+    /// [`Stepper::restart`] intervenes. Calling `step` again without a
     /// restart continues from the truncated point.
+    ///
+    /// An event function that is exactly 0 at the start of a step takes its
+    /// reference sign just after the start, so a state left on the surface
+    /// does not re-fire, while coming back to it does. Only sign changes
+    /// between the ends of a step are seen: a step that crosses the same
+    /// surface twice reports nothing, so bound the step with
+    /// [`Dopri5::with_h_max`] below the shortest interval between crossings
+    /// that matters.
     ///
     /// Returns [`StepOutcome::Finished`] when the end time is reached (and
     /// on every later call). The dense output stays valid for
@@ -238,7 +254,7 @@ impl Stepper {
             }
             let h_prop = self.h.min(self.h_max);
             let limit = (16.0 * f64::EPSILON * t.abs().max(1.0)).max(self.h_min);
-            if !(h_prop >= limit) {
+            if h_prop.is_nan() || h_prop < limit {
                 return Err(match non_finite {
                     Some(i) => IntegrationError::NonFinite {
                         t,
@@ -289,10 +305,11 @@ impl Stepper {
             if t_ev < self.t {
                 self.t = t_ev;
                 self.dense.eval(t_ev, &mut self.y);
-                // Needed to continue; a restart replaces it. A non-finite
-                // value here surfaces on the next step.
-                sys.rhs(self.t, &self.y, &mut self.k[0]);
-                self.stats.rhs_evals += 1;
+                // The exact f(t, y) is computed by the next step() (a restart
+                // usually replaces the state first); until then dydt() is the
+                // slope of the dense output.
+                self.dense.eval_derivative(t_ev, &mut self.k[0]);
+                self.f_valid = false;
             }
             return Ok(StepOutcome::Event { index, t: self.t });
         }
@@ -449,7 +466,11 @@ impl Stepper {
         &self.y
     }
 
-    /// `f(t, y)` at the current point.
+    /// `f(t, y)` at the current point. Exception: right after a
+    /// [`StepOutcome::Event`] that truncated a step (until the next `step`
+    /// or `restart`, which evaluate `f`), it is the slope of the dense
+    /// output at the event, a 4th-order approximation of `f` that saves an
+    /// RHS evaluation when the caller restarts anyway.
     pub fn dydt(&self) -> &[f64] {
         &self.k[0]
     }
@@ -685,6 +706,69 @@ mod tests {
             matches!(err, IntegrationError::MaxSteps { steps: 3, .. }),
             "{err:?}"
         );
+    }
+
+    /// Two identical falling events on `y = 1 - t`.
+    struct Twin;
+    impl OdeSystem for Twin {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _y: &[f64], dydt: &mut [f64]) {
+            dydt[0] = -1.0;
+        }
+        fn max_events(&self) -> usize {
+            2
+        }
+        fn n_events(&self) -> usize {
+            2
+        }
+        fn events(&mut self, _t: f64, y: &[f64], g: &mut [f64]) {
+            g[0] = y[0];
+            g[1] = y[0];
+        }
+    }
+
+    #[test]
+    fn simultaneous_events_are_reported_in_turn_unless_restarted() {
+        let m = method();
+        let mut s = Stepper::new(&m, &mut Twin, 0.0, &[1.0], 3.0).unwrap();
+        let mut fired = vec![];
+        while fired.len() < 2 {
+            if let StepOutcome::Event { index, t } = s.step(&mut Twin).unwrap() {
+                fired.push((index, t));
+            }
+        }
+        assert_eq!(fired[0].0, 0);
+        assert_eq!(fired[1], (1, fired[0].1));
+        assert!((fired[0].1 - 1.0).abs() < 1e-11);
+        while s.step(&mut Twin).unwrap() != StepOutcome::Finished {}
+
+        // A restart forgets the pending one.
+        let mut s = Stepper::new(&m, &mut Twin, 0.0, &[1.0], 3.0).unwrap();
+        let t = loop {
+            if let StepOutcome::Event { t, .. } = s.step(&mut Twin).unwrap() {
+                break t;
+            }
+        };
+        s.restart(&mut Twin, t, &[0.0]).unwrap();
+        loop {
+            match s.step(&mut Twin).unwrap() {
+                StepOutcome::Event { index, .. } => panic!("event {index} re-fired"),
+                StepOutcome::Accepted => {}
+                StepOutcome::Finished => break,
+            }
+        }
+        assert!((s.y()[0] - (t - 3.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn h_min_above_h_max_is_rejected() {
+        let m = method().with_h_max(0.1).unwrap().with_h_min(0.2).unwrap();
+        assert!(matches!(
+            Stepper::new(&m, &mut Decay { level: None }, 0.0, &[1.0], 1.0),
+            Err(IntegrationError::InvalidParameter { name: "h_min", .. })
+        ));
     }
 
     #[test]
