@@ -6,7 +6,10 @@ Norsett & Wanner, Solving ODEs I, section II.0) with
 ``scipy.integrate.solve_ivp`` (methods "RK45" and "DOP853", dense output off)
 at rtol = atol in (1e-6, 1e-8, 1e-10) and prints a table of RHS evaluations
 (nfev), steps (len(t) - 1) and the return error: the Euclidean distance
-between the final and the initial position (x, y).
+between the final and the initial position (x, y). When available it also
+runs Hairer's Fortran DOPRI5 through the legacy ``scipy.integrate.ode``
+wrapper ("Hairer DOPRI5": steps = accepted steps; Hairer does not count
+rejections before the first accepted step).
 
 Beside them it prints the figures of the project's example
 ``crates/tether-core/examples/arenstorf.rs``: either the binary given with
@@ -69,6 +72,29 @@ def scipy_row(method: str, tol: float) -> dict:
     }
 
 
+def hairer_row(tol: float) -> dict | None:
+    """Hairer's Fortran DOPRI5 (default parameters, PI controller with
+    beta = 0.04) through the legacy ``scipy.integrate.ode`` wrapper; the
+    same algorithm as tether's, so its counters are a reference for them.
+    Returns None if this SciPy no longer ships the wrapper."""
+    try:
+        from scipy.integrate import ode
+    except ImportError:
+        return None
+    r = ode(arenstorf).set_integrator("dopri5", rtol=tol, atol=tol, nsteps=10**6)
+    r.set_initial_value(Y0, 0.0)
+    y = r.integrate(PERIOD)
+    if not r.successful():
+        raise RuntimeError(f"dopri5 failed at rtol={tol}")
+    iwork = r._integrator.iwork  # IWORK(17..20): NFCN, NSTEP, NACCPT, NREJCT
+    return {
+        "nfev": int(iwork[16]),
+        "steps": int(iwork[18]),
+        "rejected": int(iwork[19]),
+        "return_error": math.hypot(y[0] - Y0[0], y[1] - Y0[1]),
+    }
+
+
 def tether_row(tol: float, binary: str | None) -> dict:
     """One run of the project's example; returns its parsed JSON line."""
     if binary:
@@ -102,6 +128,10 @@ def main() -> int:
             r = scipy_row(method, tol)
             print(f"{tol:>7.0e}  {'scipy ' + method:<14} {r['nfev']:>6} {r['steps']:>6} "
                   f"{'':>8}  {r['return_error']:>12.3e}")
+        h = hairer_row(tol)
+        if h is not None:
+            print(f"{tol:>7.0e}  {'Hairer DOPRI5':<14} {h['nfev']:>6} {h['steps']:>6} "
+                  f"{h['rejected']:>8}  {h['return_error']:>12.3e}")
         if not args.no_tether:
             try:
                 t = tether_row(tol, args.tether)
