@@ -2,4 +2,13 @@
 //! scenario files, output writers, sweeps and optimisation.
 #![deny(missing_docs)]
 
+pub mod cli;
+pub mod commands;
+pub mod exit;
+pub mod output;
 pub mod scenario;
+
+pub mod converge;
+pub mod optimize;
+pub mod plot;
+pub mod sweep;

@@ -8,14 +8,25 @@
 //! the lead, a node on the ground, a fixed anchor) have zero derivatives.
 //!
 //! # Right-hand side
-//! Three passes, all O(n) and allocation-free: (1) air at every flying node;
-//! (2) every element: its geometry ([`ElementGeometry`]), its Voigt tension
-//! ([`voigt_tension`]) and its line drag on both end nodes; (3) every node:
-//! field acceleration, projectile drag on the end bodies, and F/m. The reel's
-//! s'' comes from the exit element's tension ([`Reel`]).
+//! One sweep along the chain, O(n) and allocation-free: the exit element
+//! first, then every released element e (nodes e and e + 1): the air at
+//! its new node, its geometry (as [`ElementGeometry::between`]), its Voigt
+//! tension ([`voigt_tension`]) and its line drag on both end nodes
+//! ([`LineDrag::on_node`], constants folded). After element e, bead e has
+//! all its forces and gets its acceleration F/m + field at once. Then the
+//! end bodies: field, projectile drag and F/m (and, while the bodies are
+//! joined, the rigid motion of everything). The reel's s'' comes from the
+//! exit element's tension ([`Reel`]).
+//!
+//! The sweep works on plain `f64` triples read straight from the state
+//! slice, carries each node's air and accumulated force from one element
+//! to the next, and is compiled once per atmosphere kind (no air, the US
+//! 1976 table, any other model) and per pass kind (free beads, or forces
+//! kept for the joined pass), so the inner loop has no model branches.
 
 use nalgebra::Vector3;
 
+use crate::atmosphere::{Atmosphere, Us1976Table};
 use crate::chain::Chain;
 use crate::config::{Damping, Deployment, EndMotion, SystemConfig};
 use crate::drag_table::DragTable;
@@ -109,12 +120,11 @@ pub struct Mode {
 /// Scratch memory of the right-hand side (sized once).
 #[derive(Debug, Clone)]
 struct Scratch {
+    /// Forces on the nodes that wait for the general pass (the end bodies,
+    /// and every node while joined), N.
     force: Vec<Vector3<f64>>,
-    v_air: Vec<Vector3<f64>>,
-    density: Vec<f64>,
-    sound: Vec<f64>,
+    /// Element tensions, N.
     tension: Vec<f64>,
-    geometry: Vec<ElementGeometry>,
     last_t: f64,
 }
 
@@ -266,18 +276,7 @@ impl<'a> TetherOde<'a> {
             events: Vec::with_capacity(nodes + 8),
             scratch: Scratch {
                 force: vec![Vector3::zeros(); nodes],
-                v_air: vec![Vector3::zeros(); nodes],
-                density: vec![0.0; nodes],
-                sound: vec![1.0; nodes],
                 tension: vec![0.0; n],
-                geometry: vec![
-                    ElementGeometry {
-                        unit: Vector3::zeros(),
-                        length_m: 0.0,
-                        length_rate_m_s: 0.0
-                    };
-                    n
-                ],
                 last_t: f64::NAN,
             },
         };
@@ -562,13 +561,13 @@ impl OdeSystem for TetherOde<'_> {
         let m = self.first_airborne();
         let (s, rate) = self.line_out(y);
         let bead_mass = self.bead_mass(s);
-        let has_air = p.has_air;
-        let exit = self.element(0, s, rate).expect("there is always an exit element");
+        let exit = self
+            .element(0, s, rate)
+            .expect("there is always an exit element");
         let (k_exit, c_exit) = self.stiffness_and_damping(&exit, bead_mass);
         let end_mass = [self.node_mass(0, s), self.node_mass(n, s)];
         let mode = &self.mode;
         let sc = &mut self.scratch;
-        dydt.fill(0.0);
 
         // Released elements' stiffness, damping and rest length scale with
         // line out in all-out deployment only.
@@ -591,48 +590,72 @@ impl OdeSystem for TetherOde<'_> {
         // Beads that fly freely get their acceleration as soon as both their
         // elements are done; everything else waits for the general pass.
         let fast_beads = !mode.joined;
-
-        // Air at the lead and at the first airborne node.
-        air_at(p, sc, y, 0, true);
-        air_at(p, sc, y, first, first == n);
-        sc.force[0] = Vector3::zeros();
-        sc.force[first] = Vector3::zeros();
-
-        // The exit element (its length and stiffness follow the reel).
-        let exit_tension = apply_element(p, sc, y, &exit, k_exit, c_exit, 0);
-
-        // Released elements, one sweep: element e joins nodes e and e + 1;
-        // after it, node e has all its forces.
-        let inv_bead_mass = 1.0 / bead_mass;
-        for e in first..n {
-            let b = e + 1;
-            air_at(p, sc, y, b, b == n);
-            sc.force[b] = Vector3::zeros();
-            let full = p.chain.rest_length_m[e];
-            let spec = ElementSpec {
-                a: e,
-                b,
-                rest_m: full * rest_scale,
-                rest_rate_m_s: full * rate_scale,
-                stiffness_length_m: full,
-            };
-            apply_element(p, sc, y, &spec, p.element_k[e] * k_scale, p.element_c[e] * c_scale, e);
-            if fast_beads && !mode.down[e] {
-                let a = sc.force[e] * inv_bead_mass + p.env.field_acceleration(&pos(y, e), &vel(y, e));
-                dydt[6 * e..6 * e + 3].copy_from_slice(&y[6 * e + 3..6 * e + 6]);
-                dydt[6 * e + 3..6 * e + 6].copy_from_slice(a.as_slice());
-            }
+        if mode.joined {
+            dydt.fill(0.0);
+        } else if m > 1 {
+            // Pop-out beads still on the lead do not move.
+            dydt[6..6 * m].fill(0.0);
         }
+
+        // The environment, resolved once per evaluation. The sweep assumes a
+        // uniform field and wind (flat Earth); a model whose field or wind
+        // varies in space needs its own sweep (this destructuring then stops
+        // compiling).
+        let EnvironmentModel::FlatEarth {
+            gravity_m_s2,
+            wind_m_s,
+            atmosphere,
+            us1976,
+        } = &p.env;
+        let sweep = Sweep {
+            wind: [wind_m_s.x, wind_m_s.y, wind_m_s.z],
+            field: [0.0, 0.0, -gravity_m_s2],
+            drag: LineDragCoefficients::new(&p.line_drag),
+            k_scale,
+            c_scale,
+            rest_scale,
+            rate_scale,
+            inv_bead_mass: 1.0 / bead_mass,
+        };
+        let exit_spec = (k_exit, c_exit, exit.rest_m, exit.rest_rate_m_s);
+        let exit_tension = match (p.has_air, us1976) {
+            (false, _) => {
+                sweep.run::<NoAir>(NoAir, p, y, dydt, sc, mode, first, exit_spec, fast_beads)
+            }
+            (true, Some(table)) => sweep.run(
+                TableAir(table),
+                p,
+                y,
+                dydt,
+                sc,
+                mode,
+                first,
+                exit_spec,
+                fast_beads,
+            ),
+            (true, None) => sweep.run(
+                ModelAir(atmosphere),
+                p,
+                y,
+                dydt,
+                sc,
+                mode,
+                first,
+                exit_spec,
+                fast_beads,
+            ),
+        };
 
         // The end bodies (and, while joined, everything): field, projectile
         // drag, acceleration.
         let mut total_force = Vector3::zeros();
         let mut total_mass = 0.0;
-        for i in std::iter::once(0).chain(m..=n) {
+        let beads_here = if fast_beads { 0..0 } else { m..n };
+        for i in std::iter::once(0)
+            .chain(beads_here)
+            .chain(std::iter::once(n))
+        {
             let is_end = i == 0 || i == n;
-            if !is_end && fast_beads {
-                continue;
-            }
             let pi = pos(y, i);
             let vi = vel(y, i);
             let mass = if i == 0 {
@@ -643,32 +666,43 @@ impl OdeSystem for TetherOde<'_> {
                 bead_mass
             };
             let mut f = sc.force[i] + p.env.field_acceleration(&pi, &vi) * mass;
-            if has_air && is_end {
+            if p.has_air && is_end {
                 let (table, body) = if i == 0 {
                     (&p.lead_drag, &p.config.lead)
                 } else {
                     (&p.follower_drag, &p.config.follower)
                 };
-                f += projectile_drag(table, 1.0, body.reference_area_m2, sc.density[i], sc.sound[i], &sc.v_air[i]);
+                let air = air_at(p, &pi);
+                f += projectile_drag(
+                    table,
+                    1.0,
+                    body.reference_area_m2,
+                    air.density_kg_m3,
+                    air.speed_of_sound_m_s,
+                    &(vi - p.env.wind(&pi)),
+                );
             }
             if mode.joined {
                 total_force += f;
                 total_mass += mass;
                 continue;
             }
+            let out = &mut dydt[6 * i..6 * i + 6];
             if mode.down[i] {
+                out.fill(0.0);
                 continue;
             }
             let motion = if is_end { p.motion(i) } else { &EndMotion::Free };
             match motion {
                 EndMotion::Free => {
-                    dydt[6 * i..6 * i + 3].copy_from_slice(vi.as_slice());
+                    out[..3].copy_from_slice(vi.as_slice());
                     let a = f / mass;
-                    dydt[6 * i + 3..6 * i + 6].copy_from_slice(a.as_slice());
+                    out[3..].copy_from_slice(a.as_slice());
                 }
-                EndMotion::Fixed => {}
+                EndMotion::Fixed => out.fill(0.0),
                 EndMotion::PrescribedVelocity { .. } => {
-                    dydt[6 * i..6 * i + 3].copy_from_slice(vi.as_slice());
+                    out[..3].copy_from_slice(vi.as_slice());
+                    out[3..].fill(0.0);
                 }
             }
         }
@@ -690,6 +724,9 @@ impl OdeSystem for TetherOde<'_> {
         if p.method != Method::FullyDeployed {
             dydt[r] = if running { rate } else { 0.0 };
             dydt[r + 1] = p.reel.acceleration_m_s2(mode.reel, s, rate, exit_tension);
+        } else {
+            dydt[r] = 0.0;
+            dydt[r + 1] = 0.0;
         }
         sc.last_t = t;
     }
@@ -737,48 +774,304 @@ impl OdeSystem for TetherOde<'_> {
     }
 }
 
-/// Stores the air (density, air-relative velocity, and for end bodies the
-/// speed of sound) at node `i`.
-#[inline(always)]
-fn air_at(p: &Params, sc: &mut Scratch, y: &[f64], i: usize, with_sound: bool) {
-    if p.has_air {
-        let pi = pos(y, i);
-        if with_sound || i == 0 {
-            let air = p.env.air(&pi);
-            sc.density[i] = air.density_kg_m3;
-            sc.sound[i] = air.speed_of_sound_m_s;
-        } else {
-            sc.density[i] = p.env.air_density(&pi);
-        }
-        sc.v_air[i] = vel(y, i) - p.env.wind(&pi);
+/// Air at the position `p_m` of an end body (density and speed of sound).
+#[inline]
+fn air_at(p: &Params, p_m: &Vector3<f64>) -> crate::environment::Air {
+    p.env.air(p_m)
+}
+
+/// How the element sweep gets the air density at a node: one
+/// implementation per atmosphere, so that the sweep is compiled once for
+/// each (no air, the US 1976 table, any other model) with no per-node
+/// branch on the model.
+trait AirModel: Copy {
+    /// Whether there is air at all (false: no drag is computed).
+    const HAS_AIR: bool;
+    /// Density, kg/m³, at geometric altitude `z_m`.
+    fn density(self, z_m: f64) -> f64;
+}
+
+/// No air: drag is skipped entirely.
+#[derive(Clone, Copy)]
+struct NoAir;
+
+impl AirModel for NoAir {
+    const HAS_AIR: bool = false;
+    #[inline(always)]
+    fn density(self, _z_m: f64) -> f64 {
+        0.0
     }
 }
 
-/// Adds one element's tension and line drag to the node forces; stores its
-/// tension and geometry under index `idx`; returns the tension, N.
+/// The shared US 1976 table (the fast path).
+#[derive(Clone, Copy)]
+struct TableAir(&'static Us1976Table);
+
+impl AirModel for TableAir {
+    const HAS_AIR: bool = true;
+    #[inline(always)]
+    fn density(self, z_m: f64) -> f64 {
+        self.0.density(z_m)
+    }
+}
+
+/// Any other atmosphere model, through its own lookup.
+#[derive(Clone, Copy)]
+struct ModelAir<'a>(&'a Atmosphere);
+
+impl AirModel for ModelAir<'_> {
+    const HAS_AIR: bool = true;
+    #[inline(always)]
+    fn density(self, z_m: f64) -> f64 {
+        self.0.density_and_sound_speed(z_m).0
+    }
+}
+
+/// What one element hands to the forces on its two end nodes: its unit
+/// vector from its first node to its second (zero when they coincide), its
+/// tension, N, and its rest length, m (the line-drag area). The zero value
+/// stands for "no element" at the ends of the chain.
+#[derive(Clone, Copy)]
+struct ElementForce {
+    u: [f64; 3],
+    tension: f64,
+    rest_m: f64,
+}
+
+impl ElementForce {
+    const NONE: ElementForce = ElementForce {
+        u: [0.0; 3],
+        tension: 0.0,
+        rest_m: 0.0,
+    };
+}
+
+/// One element from node a (position `pa`, velocity `va`) to node b:
+/// geometry as [`ElementGeometry::between`], tension by [`voigt_tension`]
+/// with stiffness `k` (N/m), damping `c` (N·s/m), rest length `rest_m` and
+/// its rate `rest_rate_m_s`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn apply_element(
-    p: &Params,
-    sc: &mut Scratch,
-    y: &[f64],
-    spec: &ElementSpec,
+    pa: &[f64; 3],
+    va: &[f64; 3],
+    pb: &[f64; 3],
+    vb: &[f64; 3],
     k: f64,
     c: f64,
-    idx: usize,
-) -> f64 {
-    let g = ElementGeometry::between(&pos(y, spec.a), &vel(y, spec.a), &pos(y, spec.b), &vel(y, spec.b));
-    let tension = voigt_tension(k, c, spec.rest_m, spec.rest_rate_m_s, g.length_m, g.length_rate_m_s);
-    let f = g.unit * tension;
-    sc.force[spec.a] += f;
-    sc.force[spec.b] -= f;
-    if p.has_air {
-        for node in [spec.a, spec.b] {
-            sc.force[node] += p.line_drag.on_node(sc.density[node], spec.rest_m, &g.unit, &sc.v_air[node]);
+    rest_m: f64,
+    rest_rate_m_s: f64,
+) -> ElementForce {
+    let dp = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
+    let d = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
+    let (u, length_rate) = if d > 0.0 {
+        let inv = 1.0 / d;
+        let u = [dp[0] * inv, dp[1] * inv, dp[2] * inv];
+        let dv = [vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]];
+        (u, u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2])
+    } else {
+        ([0.0; 3], 0.0)
+    };
+    ElementForce {
+        u,
+        tension: voigt_tension(k, c, rest_m, rest_rate_m_s, d, length_rate),
+        rest_m,
+    }
+}
+
+/// The line-drag law of [`LineDrag::on_node`] with its constant factors
+/// folded. On a node moving at `w` relative to air of density ρ, an element
+/// of rest length `l` along `u` acts with `a = u·w` (the speed along it) and
+/// `|w⊥| = √(|w|² − a²)` (across it):
+///
+/// ```text
+/// D = A_fp w + a (A_sf − A_fp) u,   A_sf = ρ l sf |a|,   A_fp = ρ l fp |w⊥|
+/// ```
+///
+/// with `sf = −¼ π d C_sf` and `fp = −¼ d C_fp` (half the element's area on
+/// each node): `D_sf + D_fp` of `on_node` regrouped, `a u` being the
+/// parallel part of `w` and `w − a u` the normal part.
+#[derive(Clone, Copy)]
+struct LineDragCoefficients {
+    sf: f64,
+    fp: f64,
+}
+
+impl LineDragCoefficients {
+    fn new(d: &LineDrag) -> Self {
+        LineDragCoefficients {
+            sf: -0.25 * d.diameter_m * std::f64::consts::PI * d.skin_friction_cd,
+            fp: -0.25 * d.diameter_m * d.flat_plate_cd,
         }
     }
-    sc.tension[idx] = tension;
-    sc.geometry[idx] = g;
-    tension
+
+    /// `(A_fp, a (A_sf − A_fp))` of element `e` on a node with air-relative
+    /// velocity `w` (`w2 = |w|²`) in air of density `rho`.
+    #[inline(always)]
+    fn factors(&self, rho: f64, w: &[f64; 3], w2: f64, e: &ElementForce) -> (f64, f64) {
+        let u = &e.u;
+        let along = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+        let normal_speed = (w2 - along * along).max(0.0).sqrt();
+        let rl = rho * e.rest_m;
+        let a_sf = rl * self.sf * along.abs();
+        let a_fp = rl * self.fp * normal_speed;
+        (a_fp, along * (a_sf - a_fp))
+    }
+}
+
+/// The constants of one element sweep (one right-hand-side evaluation).
+struct Sweep {
+    wind: [f64; 3],
+    field: [f64; 3],
+    drag: LineDragCoefficients,
+    k_scale: f64,
+    c_scale: f64,
+    rest_scale: f64,
+    rate_scale: f64,
+    inv_bead_mass: f64,
+}
+
+/// Position and velocity of node `i` in the state `y`.
+#[inline(always)]
+fn node_state(y: &[f64], i: usize) -> ([f64; 3], [f64; 3]) {
+    let s = &y[6 * i..6 * i + 6];
+    ([s[0], s[1], s[2]], [s[3], s[4], s[5]])
+}
+
+impl Sweep {
+    /// Tension and line drag on a node at `p` moving at `v` between element
+    /// `prev` (which ends at it) and element `next` (which starts at it), N:
+    ///
+    /// ```text
+    /// F = T_next u_next − T_prev u_prev + D(prev) + D(next)
+    ///   = (A_fp,prev + A_fp,next) w + (g_prev − T_prev) u_prev + (g_next + T_next) u_next
+    /// ```
+    ///
+    /// with the drag factors of [`LineDragCoefficients::factors`].
+    #[inline(always)]
+    fn node_force<A: AirModel>(
+        &self,
+        air: A,
+        p: &[f64; 3],
+        v: &[f64; 3],
+        prev: &ElementForce,
+        next: &ElementForce,
+    ) -> [f64; 3] {
+        let (up, un) = (&prev.u, &next.u);
+        if A::HAS_AIR {
+            let w = [
+                v[0] - self.wind[0],
+                v[1] - self.wind[1],
+                v[2] - self.wind[2],
+            ];
+            let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+            let rho = air.density(p[2]);
+            let (fp_prev, g_prev) = self.drag.factors(rho, &w, w2, prev);
+            let (fp_next, g_next) = self.drag.factors(rho, &w, w2, next);
+            let a = fp_prev + fp_next;
+            let (cp, cn) = (g_prev - prev.tension, g_next + next.tension);
+            std::array::from_fn(|j| a * w[j] + cp * up[j] + cn * un[j])
+        } else {
+            let (tp, tn) = (prev.tension, next.tension);
+            std::array::from_fn(|j| tn * un[j] - tp * up[j])
+        }
+    }
+
+    /// The exit element, then every released element in one pass (element
+    /// e joins nodes e and e + 1; once it is done, bead e has all its
+    /// forces). Free beads get their derivatives at once when `fast`;
+    /// otherwise their forces go to the scratch for the general pass. The
+    /// forces on the lead and the follower always go to the scratch.
+    /// Returns the exit element's tension, N.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn run<A: AirModel>(
+        &self,
+        air: A,
+        p: &Params,
+        y: &[f64],
+        dydt: &mut [f64],
+        sc: &mut Scratch,
+        mode: &Mode,
+        first: usize,
+        exit: (f64, f64, f64, f64),
+        fast: bool,
+    ) -> f64 {
+        if fast {
+            self.elements::<A, true>(air, p, y, dydt, sc, mode, first, exit)
+        } else {
+            self.elements::<A, false>(air, p, y, dydt, sc, mode, first, exit)
+        }
+    }
+
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn elements<A: AirModel, const FAST: bool>(
+        &self,
+        air: A,
+        p: &Params,
+        y: &[f64],
+        dydt: &mut [f64],
+        sc: &mut Scratch,
+        mode: &Mode,
+        first: usize,
+        exit: (f64, f64, f64, f64),
+    ) -> f64 {
+        let n = p.chain.elements;
+        let (p_lead, v_lead) = node_state(y, 0);
+        let (mut pa, mut va) = node_state(y, first);
+        let (k, c, rest, rest_rate) = exit;
+        let exit_force = apply_element(&p_lead, &v_lead, &pa, &va, k, c, rest, rest_rate);
+        sc.tension[0] = exit_force.tension;
+        let f_lead = self.node_force(air, &p_lead, &v_lead, &ElementForce::NONE, &exit_force);
+        sc.force[0] = Vector3::from(f_lead);
+
+        let mut prev = exit_force;
+        let nodes_after = y[6 * (first + 1)..6 * (n + 1)].chunks_exact(6);
+        let derivs = dydt[6 * first..6 * n].chunks_exact_mut(6);
+        let consts = p.element_k[first..n]
+            .iter()
+            .zip(&p.element_c[first..n])
+            .zip(&p.chain.rest_length_m[first..n]);
+        let out = sc.tension[first..n]
+            .iter_mut()
+            .zip(&mut sc.force[first..n])
+            .zip(&mode.down[first..n]);
+        for (((node_b, d), ((&k, &c), &full)), ((tension, force), &down)) in
+            nodes_after.zip(derivs).zip(consts).zip(out)
+        {
+            let pb = [node_b[0], node_b[1], node_b[2]];
+            let vb = [node_b[3], node_b[4], node_b[5]];
+            let next = apply_element(
+                &pa,
+                &va,
+                &pb,
+                &vb,
+                k * self.k_scale,
+                c * self.c_scale,
+                full * self.rest_scale,
+                full * self.rate_scale,
+            );
+            *tension = next.tension;
+            let f = self.node_force(air, &pa, &va, &prev, &next);
+            if FAST {
+                if down {
+                    d.fill(0.0);
+                } else {
+                    d[..3].copy_from_slice(&va);
+                    for j in 0..3 {
+                        d[3 + j] = f[j] * self.inv_bead_mass + self.field[j];
+                    }
+                }
+            } else {
+                *force = Vector3::from(f);
+            }
+            (pa, va, prev) = (pb, vb, next);
+        }
+        let f_follower = self.node_force(air, &pa, &va, &prev, &ElementForce::NONE);
+        sc.force[n] = Vector3::from(f_follower);
+        exit_force.tension
+    }
 }
 
 /// Human-readable name of node `i` of a chain with `n` elements.

@@ -1,8 +1,39 @@
-//! Python bindings of tether (placeholder until the Python issue lands).
+//! The native module `tether._tether` of the Python package `tether`.
+//!
+//! It wraps the command line's scenario loader, the engine's runs with
+//! their recorded samples, the standard atmosphere, sweeps and the reel
+//! optimisation. The package `tether` (under `python/`) re-exports it and
+//! adds the pandas and Dask layers.
+//!
+//! Every run releases the GIL while it simulates.
+
+mod atmosphere;
+mod convert;
+mod errors;
+mod optimize;
+mod run;
+mod scenario;
+mod sweep;
+
 use pyo3::prelude::*;
 
 /// The native module `tether._tether`.
 #[pymodule]
-fn _tether(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+fn _tether(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::init(m.py())?;
+    errors::register(m)?;
+    scenario::register(m)?;
+    m.add_class::<run::PyRunResult>()?;
+    m.add_class::<run::PyBody>()?;
+    m.add_class::<run::PyReel>()?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(atmosphere::_atmosphere, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::_sweep_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::_sweep_point, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize::_optimize, m)?)?;
+    m.add("METRIC_COLUMNS", tether_cli::sweep::METRIC_COLUMNS.to_vec())?;
+    m.add("TIMESERIES_COLUMNS", tether_cli::output::timeseries_csv::COLUMNS.to_vec())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

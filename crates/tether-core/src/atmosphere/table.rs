@@ -77,15 +77,34 @@ impl Us1976Table {
     /// against [`us1976`](super::us1976) is below 1e-5 everywhere in range.
     #[inline]
     pub fn density_and_sound_speed(&self, altitude_m: f64) -> (f64, f64) {
-        let z = altitude_m.clamp(MIN_ALTITUDE_M, MAX_ALTITUDE_M);
-        let t = (geopotential_m(z) - H_START_M) * (1.0 / US1976_TABLE_SPACING_M);
-        // `as i64` saturates (NaN → 0); the clamp keeps `i + 1` in bounds
-        // (and lets the compiler drop the bounds checks' branches).
-        let i = (t as i64).clamp(0, self.nodes.len() as i64 - 2) as usize;
-        let f = t - i as f64;
+        let (i, f) = self.locate(altitude_m);
         let [r0, a0] = self.nodes[i];
         let [r1, a1] = self.nodes[i + 1];
         (r0 + f * (r1 - r0), a0 + f * (a1 - a0))
+    }
+
+    /// Density alone (kg/m³) at a geometric altitude (m): exactly the first
+    /// value of [`density_and_sound_speed`](Self::density_and_sound_speed),
+    /// for the beads, which need no speed of sound.
+    #[inline]
+    pub fn density(&self, altitude_m: f64) -> f64 {
+        let (i, f) = self.locate(altitude_m);
+        let r0 = self.nodes[i][0];
+        let r1 = self.nodes[i + 1][0];
+        r0 + f * (r1 - r0)
+    }
+
+    /// Interval `i` (nodes `i`, `i + 1`) and fraction `f` in it of a
+    /// geometric altitude, clamped to the model's range.
+    #[inline(always)]
+    fn locate(&self, altitude_m: f64) -> (usize, f64) {
+        let z = altitude_m.clamp(MIN_ALTITUDE_M, MAX_ALTITUDE_M);
+        let t = (geopotential_m(z) - H_START_M) * (1.0 / US1976_TABLE_SPACING_M);
+        // With z clamped, 0 < t < len - 1 already (NaN → 0 by the
+        // saturating cast); the `min` keeps `i + 1` in bounds whatever
+        // rounding does. (A cast to i64 is cheaper than one to usize.)
+        let i = ((t as i64) as usize).min(self.nodes.len() - 2);
+        (i, t - i as f64)
     }
 }
 
@@ -113,6 +132,15 @@ mod tests {
     }
 
     #[test]
+    fn density_alone_is_the_first_value() {
+        let t = us1976_table();
+        for k in -60..=900 {
+            let z = 100.0 * k as f64 + 0.37;
+            assert_eq!(t.density(z), t.density_and_sound_speed(z).0, "z = {z}");
+        }
+    }
+
+    #[test]
     fn clamps_outside_the_range_and_propagates_nan() {
         let t = us1976_table();
         assert_eq!(
@@ -129,6 +157,7 @@ mod tests {
         );
         let (r, a) = t.density_and_sound_speed(f64::NAN);
         assert!(r.is_nan() && a.is_nan());
+        assert!(t.density(f64::NAN).is_nan());
         assert!(!t.is_empty());
     }
 }

@@ -1,0 +1,346 @@
+//! `tether check SCENARIO [--set KEY=VALUE]... [--json]`
+//!
+//! Validates a scenario without running it (exit 0 if valid, 2 with the
+//! error otherwise) and prints quantities derived from it that decide how
+//! hard it is to integrate:
+//!
+//! - the discretisation: elements n = beads + 1, bead mass
+//!   `m_b = m_l L / (n−1)`, interior element length `l = L/(n−1)` and end
+//!   element length `l/2`;
+//! - the interior element stiffness `k = EA/l` and the longitudinal wave
+//!   speed `c = sqrt(EA/m_l)`;
+//! - the highest natural frequency of the bead chain, `ω_max ≈ 2 sqrt(k/m_b)`
+//!   (the top of the spectrum of an evenly spaced spring–mass chain), and
+//!   the damping ratio of that mode, `ζ_top = c_e ω_max / (2k)` with `c_e`
+//!   the element damping (`2ζ` for a damping ratio ζ);
+//! - the explicit stability step `h ≈ R / ω_max`. R is the distance from the
+//!   origin to the boundary of DOPRI5's stability region along the
+//!   direction of the top mode's eigenvalue `ω(−ζ_top ± i sqrt(1−ζ_top²))`,
+//!   computed from DOPRI5's stability polynomial
+//!   `1 + z + z²/2 + z³/6 + z⁴/24 + z⁵/120 + z⁶/600`. It is ≈ 3.3 for the
+//!   damped modes of a Voigt line (3.31 on the negative real axis, 3.2–3.4
+//!   for ζ between 0.3 and 1), but only ≈ 1.0 on the imaginary axis, i.e. for
+//!   an undamped line;
+//! - for pop-out, the shortest exit element `l_min` (its stiffness
+//!   `EA/l_min` and the frequency `sqrt((EA/l_min + k)/m_b)` of the bead
+//!   next to it, with its own stability step);
+//! - for all-out, the chain frequency and stability step at the initial
+//!   line out s0 (lengths and masses scale with s, so ω grows as L/s0);
+//! - the expected number of steps, `end_time / h` with the smaller of the
+//!   chain and exit-element steps at full deployment: a rough lower bound,
+//!   since accuracy may ask for shorter steps (and all-out starts stiffer).
+
+use serde::Serialize;
+use tether_core::chain::Chain;
+use tether_core::config::{Damping, Deployment, SystemConfig};
+
+use super::{load_scenario, shows_us, simulation_of, Dim, QuantityTable};
+use crate::cli::CheckArgs;
+use crate::exit::CliError;
+
+/// Coefficients of DOPRI5's stability polynomial R(z) = Σ c_k z^k.
+const DOPRI5_STABILITY: [f64; 7] = [
+    1.0,
+    1.0,
+    0.5,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 600.0,
+];
+
+/// |R(z)| of DOPRI5 at z = re + i im.
+fn dopri5_amplification(re: f64, im: f64) -> f64 {
+    // Horner in complex arithmetic.
+    let (mut pr, mut pi) = (0.0, 0.0);
+    for &c in DOPRI5_STABILITY.iter().rev() {
+        let (nr, ni) = (pr * re - pi * im + c, pr * im + pi * re);
+        pr = nr;
+        pi = ni;
+    }
+    (pr * pr + pi * pi).sqrt()
+}
+
+/// Distance from the origin to the boundary of DOPRI5's stability region
+/// along the eigenvalue direction of a mode with damping ratio `zeta`
+/// (0 = the imaginary axis; >= 1 = the negative real axis).
+pub fn dopri5_stability_radius(zeta: f64) -> f64 {
+    let z = zeta.clamp(0.0, 1.0);
+    let (dr, di) = (-z, (1.0 - z * z).sqrt());
+    let stable = |r: f64| dopri5_amplification(r * dr, r * di) <= 1.0 + 1e-12;
+    let step = 1e-3;
+    let mut r = step;
+    while r < 10.0 && stable(r) {
+        r += step;
+    }
+    let (mut lo, mut hi) = (r - step, r);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if stable(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// Stability step of a mode of natural frequency `omega` (rad/s) and damping
+/// ratio `zeta`: overdamped modes (`zeta > 1`) use their fastest real
+/// eigenvalue `ω (ζ + sqrt(ζ² − 1))`.
+fn stable_step(omega: f64, zeta: f64) -> (f64, f64) {
+    let r = dopri5_stability_radius(zeta);
+    let magnitude = if zeta > 1.0 {
+        omega * (zeta + (zeta * zeta - 1.0).sqrt())
+    } else {
+        omega
+    };
+    (r, r / magnitude)
+}
+
+/// Quantities derived from a valid scenario (SI units).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Derived {
+    /// Number of elements n.
+    pub elements: usize,
+    /// Number of beads n − 1.
+    pub beads: usize,
+    /// Bead mass m_l L/(n−1), kg.
+    pub bead_mass_kg: f64,
+    /// Interior element length L/(n−1), m.
+    pub interior_element_length_m: f64,
+    /// End element length, m (half the interior length).
+    pub end_element_length_m: f64,
+    /// Interior element stiffness EA/l, N/m.
+    pub element_stiffness_n_m: f64,
+    /// End element stiffness, N/m.
+    pub end_element_stiffness_n_m: f64,
+    /// Longitudinal wave speed sqrt(EA/m_l), m/s.
+    pub wave_speed_m_s: f64,
+    /// Highest natural frequency of the chain 2 sqrt(k/m_b), rad/s.
+    pub omega_max_rad_s: f64,
+    /// Damping ratio of that mode.
+    pub top_mode_damping_ratio: f64,
+    /// DOPRI5 stability radius along that mode's eigenvalue direction.
+    pub stability_radius: f64,
+    /// Stability step of the chain R/ω_max, s.
+    pub stable_step_s: f64,
+    /// Pop-out: shortest exit element, m.
+    pub exit_min_length_m: Option<f64>,
+    /// Pop-out: stiffness of the shortest exit element EA/l_min, N/m.
+    pub exit_max_stiffness_n_m: Option<f64>,
+    /// Pop-out: frequency of the bead next to the shortest exit element, rad/s.
+    pub exit_omega_rad_s: Option<f64>,
+    /// Pop-out: its stability step, s.
+    pub exit_stable_step_s: Option<f64>,
+    /// All-out: frequency of the chain at the initial line out s0, where
+    /// lengths and masses scale with s (ω grows as L/s), rad/s.
+    pub all_out_start_omega_rad_s: Option<f64>,
+    /// All-out: its stability step, s.
+    pub all_out_start_stable_step_s: Option<f64>,
+    /// Simulated end time, s.
+    pub end_time_s: f64,
+    /// end_time / (smallest stability step): a lower bound on the steps.
+    pub expected_steps: f64,
+}
+
+/// Computes the derived quantities of a configuration.
+pub fn derive(c: &SystemConfig) -> Derived {
+    let t = &c.tether;
+    let chain = Chain::new(t.length_m, t.linear_density_kg_m, t.beads);
+    let l = chain.interior_length_m;
+    let mb = chain.bead_mass_kg;
+    let ea = t.axial_stiffness_n;
+    let k = ea / l;
+    let omega = 2.0 * (k / mb).sqrt();
+    // Element damping coefficient as a function of element stiffness.
+    let damping_of = |ki: f64, li: f64| match t.damping {
+        Damping::Ratio { ratio } => 2.0 * ratio * (ki * mb).sqrt(),
+        Damping::Viscous { coefficient_n_s } => coefficient_n_s / li,
+    };
+    let zeta_top = damping_of(k, l) * omega / (2.0 * k);
+    let (r, h) = stable_step(omega, zeta_top);
+    let mut d = Derived {
+        elements: chain.elements,
+        beads: chain.elements - 1,
+        bead_mass_kg: mb,
+        interior_element_length_m: l,
+        end_element_length_m: chain.rest_length_m[0],
+        element_stiffness_n_m: k,
+        end_element_stiffness_n_m: ea / chain.rest_length_m[0],
+        wave_speed_m_s: (ea / t.linear_density_kg_m).sqrt(),
+        omega_max_rad_s: omega,
+        top_mode_damping_ratio: zeta_top,
+        stability_radius: r,
+        stable_step_s: h,
+        exit_min_length_m: None,
+        exit_max_stiffness_n_m: None,
+        exit_omega_rad_s: None,
+        exit_stable_step_s: None,
+        all_out_start_omega_rad_s: None,
+        all_out_start_stable_step_s: None,
+        end_time_s: c.solver.end_time_s,
+        expected_steps: c.solver.end_time_s / h,
+    };
+    if matches!(c.deployment, Deployment::PopOut) {
+        let lmin = c.solver.exit_min_length_fraction * l;
+        let ke = ea / lmin;
+        let w = ((ke + k) / mb).sqrt();
+        let zeta = (damping_of(ke, lmin) + damping_of(k, l)) / (2.0 * mb * w);
+        let (_, he) = stable_step(w, zeta);
+        d.exit_min_length_m = Some(lmin);
+        d.exit_max_stiffness_n_m = Some(ke);
+        d.exit_omega_rad_s = Some(w);
+        d.exit_stable_step_s = Some(he);
+        d.expected_steps = c.solver.end_time_s / h.min(he);
+    }
+    if let Deployment::AllOut {
+        initial_line_out_m, ..
+    } = c.deployment
+    {
+        // Element lengths and bead masses scale with s / L, so k/m_b scales
+        // with (L/s)^2 and the damping ratio stays that of full deployment.
+        let s0 =
+            initial_line_out_m.max(tether_core::model::ALL_OUT_LINE_FLOOR_FRACTION * t.length_m);
+        let w = omega * t.length_m / s0;
+        let h0 = h * s0 / t.length_m;
+        d.all_out_start_omega_rad_s = Some(w);
+        d.all_out_start_stable_step_s = Some(h0);
+    }
+    d
+}
+
+/// The table of the derived quantities.
+pub fn derived_table(d: &Derived, us: bool) -> QuantityTable {
+    let mut t = QuantityTable::new(us);
+    t.row("elements", Some(d.elements as f64), Dim::Count)
+        .row("beads", Some(d.beads as f64), Dim::Count)
+        .row("bead mass", Some(d.bead_mass_kg), Dim::Mass)
+        .row(
+            "interior element length",
+            Some(d.interior_element_length_m),
+            Dim::Length,
+        )
+        .row(
+            "end element length",
+            Some(d.end_element_length_m),
+            Dim::Length,
+        )
+        .row(
+            "element stiffness EA/l",
+            Some(d.element_stiffness_n_m),
+            Dim::Stiffness,
+        )
+        .row(
+            "end element stiffness",
+            Some(d.end_element_stiffness_n_m),
+            Dim::Stiffness,
+        )
+        .row(
+            "wave speed sqrt(EA/m_l)",
+            Some(d.wave_speed_m_s),
+            Dim::Speed,
+        )
+        .row(
+            "omega_max 2 sqrt(k/m_b)",
+            Some(d.omega_max_rad_s),
+            Dim::AngularRate,
+        )
+        .row(
+            "top mode damping ratio",
+            Some(d.top_mode_damping_ratio),
+            Dim::None,
+        )
+        .row(
+            "DOPRI5 stability radius R",
+            Some(d.stability_radius),
+            Dim::None,
+        )
+        .row("stable step R/omega_max", Some(d.stable_step_s), Dim::Time);
+    if d.exit_min_length_m.is_some() {
+        t.row("exit min length", d.exit_min_length_m, Dim::Length)
+            .row(
+                "exit max stiffness EA/l_min",
+                d.exit_max_stiffness_n_m,
+                Dim::Stiffness,
+            )
+            .row("exit bead frequency", d.exit_omega_rad_s, Dim::AngularRate)
+            .row("exit stable step", d.exit_stable_step_s, Dim::Time);
+    }
+    if d.all_out_start_omega_rad_s.is_some() {
+        t.row(
+            "all-out initial omega",
+            d.all_out_start_omega_rad_s,
+            Dim::AngularRate,
+        )
+        .row(
+            "all-out initial stable step",
+            d.all_out_start_stable_step_s,
+            Dim::Time,
+        );
+    }
+    t.row("end time", Some(d.end_time_s), Dim::Time).row(
+        "expected steps (at least)",
+        Some(d.expected_steps.ceil()),
+        Dim::Count,
+    );
+    t
+}
+
+/// Runs `tether check`.
+pub fn check(args: &CheckArgs) -> Result<(), CliError> {
+    let scenario = load_scenario(&args.scenario)?;
+    simulation_of(&scenario)?;
+    let d = derive(scenario.config());
+    if args.json {
+        let mut v =
+            serde_json::to_value(&d).map_err(|e| CliError::output("standard output", e.into()))?;
+        v["scenario_name"] = scenario.name().into();
+        v["valid"] = true.into();
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+    } else {
+        println!(
+            "{}: valid ({} units)\n",
+            args.scenario.scenario.display(),
+            scenario.units().as_str()
+        );
+        print!("{}", derived_table(&d, shows_us(scenario.units())).render());
+        println!(
+            "\nR: DOPRI5 stability radius along the top mode's eigenvalue direction \
+             (3.31 on the negative real axis, about 1.0 on the imaginary axis)."
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stability_radii() {
+        // Negative real axis: the classical 3.3066 of DOPRI5.
+        assert!((dopri5_stability_radius(1.0) - 3.3066).abs() < 1e-3);
+        // Imaginary axis: just under 1.
+        let r0 = dopri5_stability_radius(0.0);
+        assert!((0.99..1.0).contains(&r0), "{r0}");
+        let r = dopri5_stability_radius(0.6);
+        assert!((3.3..3.45).contains(&r), "{r}");
+    }
+
+    #[test]
+    fn nominal_quantities() {
+        let c = SystemConfig::frost1999_nominal();
+        let d = derive(&c);
+        assert_eq!(d.elements, 101);
+        let l = c.tether.length_m / 100.0;
+        assert!((d.interior_element_length_m - l).abs() < 1e-12);
+        assert!((d.end_element_length_m - l / 2.0).abs() < 1e-12);
+        let c_wave = (c.tether.axial_stiffness_n / c.tether.linear_density_kg_m).sqrt();
+        assert!((d.wave_speed_m_s - c_wave).abs() < 1e-9);
+        // Damping ratio 0.3 per element: the top mode has 0.6.
+        assert!((d.top_mode_damping_ratio - 0.6).abs() < 1e-12);
+        assert!(d.exit_stable_step_s.unwrap() < d.stable_step_s);
+        assert!(d.expected_steps > 0.0);
+    }
+}

@@ -1,0 +1,376 @@
+//! `tether envelope SCENARIO --param NAME (--from A --to B --steps N | --values V,...)
+//! [--jobs J] [--out DIR] [--limits SET|FILE] [--law LAW] [--optimize-at V,...] [--set ...] [--quiet]`
+//!
+//! Runs the scenario once per parameter value (in parallel), streams
+//! `envelope.csv` in parameter order as the runs finish, and draws one PNG
+//! per headline metric against the parameter (the allowable as a dashed line
+//! with `--limits`).
+//!
+//! With `--optimize-at V1,V2,...` (and `--law`), the reel law is first
+//! optimised at each design value ([`crate::optimize`]), then every design
+//! is swept over the values off-design: one curve per design value in each
+//! figure (Frost 1999, figs. 38–61). `optima.csv` lists the designs, and
+//! `envelope.csv` gets a `design_value` column.
+//!
+//! `--limits maximum` depends on the law (800 lbf for line-out, 1000 lbf
+//! for line-out-rate): the law is `--law`, else the scenario's reel law,
+//! else line-out-rate.
+
+use std::io::{self, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use tether_core::SystemConfig;
+
+use super::load_scenario;
+use super::run::default_out_dir;
+use crate::cli::ScenarioArgs;
+use crate::exit::CliError;
+use crate::optimize::{limits_from_arg, optimize_config, Law, Limits, OptimizeOptions, OptimizeResult};
+use crate::output::atomic::AtomicOutputs;
+use crate::plot::{envelope_figures, Display, EnvelopeCurve};
+use crate::scenario::{Scenario, Units};
+use crate::sweep::{apply_param, linspace, run_indexed, run_point, CsvSink, SweepParam, SweepRow, ENVELOPE_FILE};
+
+/// A change to a run's engine configuration (the optimised reel law).
+type Hook = Box<dyn Fn(&mut SystemConfig) + Sync>;
+
+/// Arguments of `tether envelope`.
+#[derive(Debug, Clone, Args)]
+pub struct EnvelopeArgs {
+    /// Scenario and overrides.
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The parameter: mass-ratio (a fraction: 0.01 = 1 %), drag-ratio,
+    /// stiffness, drop-speed, beads, altitude, or a scenario key path.
+    /// Values in the scenario's units.
+    #[arg(long, value_name = "NAME")]
+    pub param: SweepParam,
+    /// First value.
+    #[arg(long, allow_negative_numbers = true, requires_all = ["to", "steps"], conflicts_with = "values")]
+    pub from: Option<f64>,
+    /// Last value.
+    #[arg(long, allow_negative_numbers = true, requires_all = ["from", "steps"])]
+    pub to: Option<f64>,
+    /// Number of values from --from to --to (inclusive).
+    #[arg(long, requires_all = ["from", "to"])]
+    pub steps: Option<usize>,
+    /// Explicit values, comma-separated.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_name = "V,...")]
+    pub values: Vec<f64>,
+    /// Worker threads (default: every core).
+    #[arg(long, short)]
+    pub jobs: Option<usize>,
+    /// Output directory (default `./<scenario name>-envelope/`).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Allowables to draw (and to optimise against): maximum, conservative
+    /// or a TOML file (see `tether optimize --help`).
+    #[arg(long, value_name = "SET|FILE")]
+    pub limits: Option<String>,
+    /// Reel law for --optimize-at (and for the maximum limit set).
+    #[arg(long, value_name = "LAW")]
+    pub law: Option<Law>,
+    /// Optimise the reel law at each of these design values, then sweep
+    /// each design off-design.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_name = "V,...")]
+    pub optimize_at: Vec<f64>,
+    /// Cost weights C1..C4 for --optimize-at.
+    #[arg(long, value_delimiter = ',', default_value = "1,1,1,1", value_name = "C1,C2,C3,C4")]
+    pub weights: Vec<f64>,
+    /// Optimiser starts per design value.
+    #[arg(long, default_value_t = 4)]
+    pub starts: usize,
+    /// Most Nelder–Mead iterations per start.
+    #[arg(long, default_value_t = 60)]
+    pub max_iters: u64,
+    /// No progress bar and no table.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// A progress bar on standard error, hidden with `quiet` or when standard
+/// error is not a terminal.
+pub fn progress_bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
+    let target = if !quiet && io::stderr().is_terminal() {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    };
+    let bar = ProgressBar::with_draw_target(Some(len), target);
+    if let Ok(style) = ProgressStyle::with_template(&format!("{{bar:40}} {{pos}}/{{len}} {what}  [{{elapsed_precise}}, eta {{eta}}]")) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Parses `--weights`.
+pub fn weights_of(w: &[f64]) -> Result<[f64; 4], CliError> {
+    match w {
+        [a, b, c, d] if w.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok([*a, *b, *c, *d]),
+        _ => Err(CliError::Usage(format!(
+            "--weights needs four finite numbers >= 0 (C1,C2,C3,C4), got {w:?}"
+        ))),
+    }
+}
+
+/// The law for limits: the given one, else the scenario's, else
+/// line-out-rate.
+pub fn law_for_limits(given: Option<Law>, config: &SystemConfig) -> Law {
+    given
+        .or_else(|| Law::of(&config.reel.resistance).map(|(l, _, _)| l))
+        .unwrap_or(Law::LineOutRate)
+}
+
+fn values_of(a: &EnvelopeArgs) -> Result<Vec<f64>, CliError> {
+    let v = match (a.from, a.to, a.steps) {
+        (Some(f), Some(t), Some(n)) => {
+            if n == 0 {
+                return Err(CliError::Usage("--steps must be at least 1".into()));
+            }
+            linspace(f, t, n)
+        }
+        _ => a.values.clone(),
+    };
+    if v.is_empty() {
+        return Err(CliError::Usage(
+            "give the values: --from A --to B --steps N, or --values V1,V2,...".into(),
+        ));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(CliError::Usage(format!("parameter values must be finite, got {x}")));
+    }
+    Ok(v)
+}
+
+fn io_err(path: &Path) -> impl Fn(io::Error) -> CliError + '_ {
+    move |e| CliError::output(path, e)
+}
+
+/// Prints a table of the headline metrics of each row.
+fn print_rows(out: &mut impl Write, p: &SweepParam, units: Units, rows: &[(Option<f64>, &SweepRow)]) -> io::Result<()> {
+    let d = Display(units);
+    let design = rows.iter().any(|(d, _)| d.is_some());
+    let mut head = String::new();
+    if design {
+        head.push_str(&format!("{:>12} ", "design"));
+    }
+    head.push_str(&format!(
+        "{:>12} {:>14} {:>10} {:>9} {:>12} {:>10}",
+        p.name(),
+        format!("Tmax ({})", d.force_unit()),
+        "accel (g)",
+        "tss (s)",
+        format!("range ({})", d.length_unit()),
+        "full out (s)"
+    ));
+    writeln!(out, "{head}")?;
+    let f = |x: Option<f64>, prec: usize| x.map_or("—".to_string(), |v| format!("{v:.prec$}"));
+    for (dv, r) in rows {
+        let mut line = String::new();
+        if design {
+            line.push_str(&format!("{:>12} ", f(*dv, 4)));
+        }
+        line.push_str(&format!("{:>12}", format!("{}", r.value)));
+        match &r.result {
+            Ok(s) => line.push_str(&format!(
+                " {:>14} {:>10} {:>9} {:>12} {:>10}",
+                f(Some(d.force(s.max_tension_n)), 1),
+                f(Some(s.max_follower_accel_g), 2),
+                f(s.time_to_steady_state_s, 2),
+                f(Some(d.length(s.lead_range_m)), 0),
+                f(s.line_fully_out_time_s, 3)
+            )),
+            Err(e) => line.push_str(&format!("  error: {e}")),
+        }
+        writeln!(out, "{line}")?;
+    }
+    Ok(())
+}
+
+/// The designs of `--optimize-at`: one optimum per design value.
+fn optimise_designs(
+    a: &EnvelopeArgs,
+    s: &Scenario,
+    law: Law,
+    limits: &Limits,
+    weights: [f64; 4],
+) -> Result<Vec<(f64, OptimizeResult)>, CliError> {
+    let opts = OptimizeOptions {
+        nelder_mead: crate::optimize::NelderMeadOptions {
+            max_iters: a.max_iters,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut out = Vec::new();
+    for &v in &a.optimize_at {
+        if !a.quiet {
+            eprintln!("optimising the {law} law at {} = {v} ...", a.param);
+        }
+        let mut sd = s.clone();
+        apply_param(&mut sd, &a.param, v)?;
+        let r = optimize_config(sd.config(), law, limits, weights, a.starts, a.jobs, &opts)
+            .map_err(|e| CliError::Usage(format!("optimisation at {} = {v}: {e}", a.param)))?;
+        out.push((v, r));
+    }
+    Ok(out)
+}
+
+/// Runs `tether envelope`.
+pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
+    let s = load_scenario(&a.scenario)?;
+    let values = values_of(a)?;
+    // A parameter the scenario does not have fails here, before any run.
+    apply_param(&mut s.clone(), &a.param, values[0])?;
+    let law = law_for_limits(a.law, s.config());
+    let optimise = !a.optimize_at.is_empty();
+    if optimise && a.law.is_none() {
+        return Err(CliError::Usage("--optimize-at needs --law line-out or --law line-out-rate".into()));
+    }
+    let limits_arg = match (&a.limits, optimise) {
+        (Some(l), _) => Some(l.as_str()),
+        (None, true) => Some("maximum"),
+        (None, false) => None,
+    };
+    let limits = limits_arg
+        .map(|l| limits_from_arg(l, law))
+        .transpose()
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+    let weights = weights_of(&a.weights)?;
+    let dir = a
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out_dir(&format!("{}-envelope", s.name())));
+    std::fs::create_dir_all(&dir).map_err(io_err(&dir))?;
+    let units = s.units();
+
+    let designs = if optimise {
+        let d = optimise_designs(a, &s, law, limits.as_ref().expect("set above"), weights)?;
+        write_optima(&dir, &a.param, units, &d)?;
+        d
+    } else {
+        Vec::new()
+    };
+    // The runs: every value, once per design (or once).
+    let n_designs = designs.len().max(1);
+    let nv = values.len();
+    let total = n_designs * nv;
+    let hooks: Vec<Hook> = if optimise {
+        designs
+            .iter()
+            .map(|(_, r)| {
+                let resistance = r.law.resistance(r.r1, r.r2);
+                Box::new(move |c: &mut SystemConfig| c.reel.resistance = resistance.clone()) as Hook
+            })
+            .collect()
+    } else {
+        vec![Box::new(|_: &mut SystemConfig| {})]
+    };
+    let csv_path = dir.join(ENVELOPE_FILE);
+    let sink = CsvSink::create(&csv_path, &a.param, optimise).map_err(io_err(&csv_path))?;
+    let bar = progress_bar(total as u64, a.quiet, "runs");
+    let write_error: Mutex<Option<io::Error>> = Mutex::new(None);
+    let rows = run_indexed(
+        total,
+        a.jobs,
+        |k| {
+            let (d, i) = (k / nv, k % nv);
+            SweepRow {
+                index: k,
+                value: values[i],
+                result: run_point(&s, &a.param, values[i], hooks[d].as_ref()),
+            }
+        },
+        |k, row| {
+            let design = designs.get(k / nv).map(|(v, _)| *v);
+            if let Err(e) = sink.push(row, design) {
+                write_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+            }
+            bar.inc(1);
+        },
+    );
+    bar.finish_and_clear();
+    if let Some(e) = write_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(CliError::output(&csv_path, e));
+    }
+    sink.finish(total).map_err(io_err(&csv_path))?;
+
+    // Figures: one curve per design.
+    let curves: Vec<EnvelopeCurve> = (0..n_designs)
+        .map(|d| EnvelopeCurve {
+            label: designs
+                .get(d)
+                .map(|(v, _)| format!("design {} = {v}", a.param))
+                .unwrap_or_default(),
+            rows: rows[d * nv..(d + 1) * nv]
+                .iter()
+                .map(|r| SweepRow {
+                    index: r.index - d * nv,
+                    ..r.clone()
+                })
+                .collect(),
+        })
+        .collect();
+    let note = if optimise { format!("({law} law)") } else { String::new() };
+    let figures = envelope_figures(&dir, &a.param, units, &curves, limits.as_ref(), &note).map_err(CliError::Usage)?;
+
+    let failed = rows.iter().filter(|r| r.result.is_err()).count();
+    if !a.quiet {
+        let stdout = io::stdout();
+        let mut out = stdout.lock();
+        let table: Vec<(Option<f64>, &SweepRow)> = rows
+            .iter()
+            .enumerate()
+            .map(|(k, r)| (designs.get(k / nv).map(|(v, _)| *v), r))
+            .collect();
+        let _ = print_rows(&mut out, &a.param, units, &table);
+        let _ = writeln!(out, "\n{total} runs, {failed} failed; wrote {}", csv_path.display());
+        for f in &figures {
+            let _ = writeln!(out, "wrote {}", f.display());
+        }
+    }
+    Ok(())
+}
+
+/// Writes `optima.csv`: each design value's R1, R2 (scenario units and SI),
+/// J and whether it is within every limit; prints them.
+fn write_optima(dir: &Path, p: &SweepParam, units: Units, designs: &[(f64, OptimizeResult)]) -> Result<(), CliError> {
+    let mut files = AtomicOutputs::new(dir)?;
+    let name = "optima.csv";
+    let path = dir.join(name);
+    let f = files.create(name)?;
+    let mut w = csv::Writer::from_writer(io::BufWriter::new(f));
+    let mut write = || -> Result<(), csv::Error> {
+        w.write_record(["design_value", "law", "r1", "r2", "r1_unit", "r2_unit", "r1_si", "r2_si", "cost", "feasible"])?;
+        for (v, r) in designs {
+            let (r1, r2) = r.law.to_units(r.r1, r.r2, units);
+            let (u1, u2) = r.law.units(units);
+            w.write_record([
+                format!("{v}"),
+                r.law.to_string(),
+                format!("{r1}"),
+                format!("{r2}"),
+                u1.to_string(),
+                u2.to_string(),
+                format!("{}", r.r1),
+                format!("{}", r.r2),
+                format!("{}", r.cost),
+                r.feasible().to_string(),
+            ])?;
+            eprintln!(
+                "  {p} = {v}: R1 = {r1:.6} {u1}, R2 = {r2:.6} {u2}, J = {:.4}{}",
+                r.cost,
+                if r.feasible() { "" } else { " (infeasible)" }
+            );
+        }
+        w.flush()?;
+        Ok(())
+    };
+    write().map_err(|e| CliError::output(&path, io::Error::other(e)))?;
+    drop(w);
+    files.commit()?;
+    Ok(())
+}

@@ -1,0 +1,63 @@
+//! `tether plot DIR/run.mcap [--out DIR] [--units si|us]`
+//!
+//! Reads a run's MCAP file and draws, into the output directory (default:
+//! the MCAP file's directory): `shape_sequence.png` (the tether in the x–z
+//! plane relative to the lead at about 12 times, the element of maximum
+//! tension marked with a diamond; thesis figs. 11 and 18),
+//! `trajectory.png` (altitude against range of both bodies),
+//! `line_out.png` (line out and line-out rate against time), `speeds.png`
+//! and `tension_ends.png` (tension of the elements at the lead and at the
+//! follower). Units: the scenario's (from the file's metadata) unless
+//! `--units` is given.
+
+use std::io::{self, Write};
+use std::path::PathBuf;
+
+use clap::Args;
+
+use crate::cli::UnitSystem;
+use crate::exit::CliError;
+use crate::plot::{plot_run, read_run};
+use crate::scenario::Units;
+
+/// Arguments of `tether plot`.
+#[derive(Debug, Clone, Args)]
+pub struct PlotArgs {
+    /// The run's MCAP file (written by `tether run`).
+    #[arg(value_name = "RUN.MCAP")]
+    pub mcap: PathBuf,
+    /// Output directory (default: the MCAP file's directory).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Units of the figures (default: the scenario's).
+    #[arg(long, value_enum)]
+    pub units: Option<UnitSystem>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Runs `tether plot`.
+pub fn plot(a: &PlotArgs) -> Result<(), CliError> {
+    let rec = read_run(&a.mcap).map_err(CliError::Usage)?;
+    let units = match a.units {
+        Some(UnitSystem::Si) => Units::Si,
+        Some(UnitSystem::Us) => Units::Us,
+        None => Units::parse(rec.units()).unwrap_or(Units::Si),
+    };
+    let dir = a.out.clone().unwrap_or_else(|| {
+        a.mcap
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .map_or_else(|| PathBuf::from("."), |p| p.to_path_buf())
+    });
+    let written = plot_run(&rec, &dir, units).map_err(|e| CliError::output(&dir, io::Error::other(e)))?;
+    if !a.quiet {
+        let stdout = io::stdout();
+        let mut out = stdout.lock();
+        for p in written {
+            let _ = writeln!(out, "wrote {}", p.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,281 @@
+//! `tether run SCENARIO [--out DIR] [--set KEY=VALUE]... [--json] [--quiet]`
+//!
+//! Loads the scenario, applies the overrides, runs it and writes
+//! `summary.json`, `timeseries.csv` and `run.mcap` into the output directory
+//! (default `./<scenario name>/` under the current directory, created if
+//! missing). The files appear only when the run has succeeded: they are
+//! written under temporary names and renamed at the end
+//! ([`crate::output::atomic`]), so a failed or interrupted run leaves no
+//! file that looks like its complete output.
+//!
+//! Standard output gets a table of the summary metrics (SI, plus US units
+//! for a US scenario), or with `--json` the `summary.json` document and
+//! nothing else. A progress bar goes to standard error when it is a
+//! terminal (not with `--quiet`).
+
+use std::io::{self, IsTerminal, Write};
+use std::path::PathBuf;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use tether_core::output::{RunInfo, Tee};
+use tether_core::{Event, EventName, Observer, RunOptions, Summary};
+
+use super::{load_scenario, shows_us, simulation_of, Dim, QuantityTable};
+use crate::cli::RunArgs;
+use crate::exit::CliError;
+use crate::output::foxglove::SceneStyle;
+use crate::output::mcap_writer::McapInfo;
+use crate::output::summary_json::summary_document;
+use crate::output::RunOutput;
+
+/// The default output directory of a scenario: `./<name>/`, with every
+/// character other than ASCII letters, digits, `-`, `_` and `.` replaced by
+/// `_` (and `run` for an empty name or one made of dots only).
+pub fn default_out_dir(scenario_name: &str) -> PathBuf {
+    let clean: String = scenario_name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if clean.chars().all(|c| c == '.') {
+        PathBuf::from("run")
+    } else {
+        PathBuf::from(clean)
+    }
+}
+
+/// Progress bar over simulated time (hidden unless stderr is a terminal).
+struct Progress {
+    bar: ProgressBar,
+    end_time_s: f64,
+    last: u64,
+}
+
+const PROGRESS_STEPS: u64 = 1000;
+
+impl Progress {
+    fn new(end_time_s: f64, enabled: bool) -> Self {
+        let target = if enabled && io::stderr().is_terminal() {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        };
+        let bar = ProgressBar::with_draw_target(Some(PROGRESS_STEPS), target);
+        if let Ok(style) = ProgressStyle::with_template(
+            "{bar:40} {percent:>3}%  t = {msg} s  [{elapsed_precise}, eta {eta}]",
+        ) {
+            bar.set_style(style);
+        }
+        Progress {
+            bar,
+            end_time_s,
+            last: 0,
+        }
+    }
+}
+
+impl Observer for Progress {
+    fn on_start(&mut self, info: &RunInfo) {
+        self.end_time_s = info.end_time_s;
+        self.bar.set_message("0");
+    }
+    fn on_step(&mut self, _t0_s: f64, t1_s: f64) {
+        let k = ((t1_s / self.end_time_s).clamp(0.0, 1.0) * PROGRESS_STEPS as f64) as u64;
+        if k != self.last {
+            self.last = k;
+            self.bar.set_position(k);
+            self.bar.set_message(format!("{t1_s:.2}"));
+        }
+    }
+}
+
+/// Runs `tether run`.
+pub fn run(args: &RunArgs) -> Result<(), CliError> {
+    let scenario = load_scenario(&args.scenario)?;
+    let config = scenario.config();
+    let sim = simulation_of(&scenario)?;
+    let opts = RunOptions::with_output_rate(scenario.output_rate_hz())
+        .map(|o| RunOptions {
+            reference_lead: true,
+            ..o
+        })
+        .map_err(|e| CliError::Scenario(scenario.config_error(&e)))?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out_dir(scenario.name()));
+    let scenario_json = scenario.to_json();
+    let info = McapInfo {
+        scenario_name: scenario.name().to_string(),
+        scenario: scenario_json.clone(),
+        style: SceneStyle::for_bodies(
+            config.lead.reference_area_m2,
+            config.follower.reference_area_m2,
+            config.tether.length_m,
+        ),
+    };
+    let mut out = RunOutput::create(&dir, &info)?;
+    let mut progress = Progress::new(config.solver.end_time_s, !args.quiet);
+    let result = sim.run(&opts, &mut Tee(&mut out, &mut progress));
+    progress.bar.finish_and_clear();
+    let summary = match result {
+        Ok(s) => s,
+        Err(e) => {
+            // `out` is dropped here: its temporary files are removed.
+            drop(out);
+            return Err(e.into());
+        }
+    };
+    let samples = out.samples();
+    let doc = summary_document(scenario.name(), scenario_json, &summary, out.events());
+    let events = out.events().to_vec();
+    let paths = out.finish(&doc)?;
+
+    let mut stdout = io::stdout().lock();
+    let print = |stdout: &mut io::StdoutLock<'_>, text: &str| {
+        stdout
+            .write_all(text.as_bytes())
+            .and_then(|_| stdout.flush())
+            .map_err(|e| CliError::output("standard output", e))
+    };
+    if args.json {
+        let mut text = serde_json::to_string_pretty(&doc)
+            .map_err(|e| CliError::output("standard output", e.into()))?;
+        text.push('\n');
+        print(&mut stdout, &text)?;
+    } else if !args.quiet {
+        let mut text = format!(
+            "scenario {} ({} units): {} samples at {} Hz, wall time {:.3} s\n\n",
+            scenario.name(),
+            scenario.units().as_str(),
+            samples,
+            scenario.output_rate_hz(),
+            summary.wall_time_s
+        );
+        text.push_str(&summary_table(&summary, shows_us(scenario.units())).render());
+        text.push('\n');
+        text.push_str(&events_line(&events));
+        text.push_str("wrote ");
+        let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+        text.push_str(&names.join(", "));
+        text.push('\n');
+        print(&mut stdout, &text)?;
+    }
+    Ok(())
+}
+
+/// The table of every summary metric.
+pub fn summary_table(s: &Summary, us: bool) -> QuantityTable {
+    let mut t = QuantityTable::new(us);
+    let count = |n: u64| Some(n as f64);
+    t.row("line fully out time", s.line_fully_out_time_s, Dim::Time)
+        .row("snatch time", s.snatch_time_s, Dim::Time)
+        .row("snatch load", s.snatch_load_n, Dim::Force)
+        .row("max tension", Some(s.max_tension_n), Dim::Force)
+        .row("max tension time", Some(s.max_tension_time_s), Dim::Time)
+        .row(
+            "max tension element",
+            count(s.max_tension_element as u64),
+            Dim::Count,
+        )
+        .row(
+            "max follower acceleration",
+            Some(s.max_follower_accel_g),
+            Dim::Gravities,
+        )
+        .row(
+            "max line-out rate",
+            Some(s.max_line_out_rate_m_s),
+            Dim::Speed,
+        )
+        .row("time to steady state", s.time_to_steady_state_s, Dim::Time)
+        .row("lead impact time", s.lead_impact_time_s, Dim::Time)
+        .row("follower impact time", s.follower_impact_time_s, Dim::Time)
+        .row("lead range", Some(s.lead_range_m), Dim::Length)
+        .row("follower range", Some(s.follower_range_m), Dim::Length)
+        .row(
+            "untethered lead range",
+            s.untethered_lead_range_m,
+            Dim::Length,
+        )
+        .row(
+            "lead impact deviation",
+            s.lead_impact_deviation_m,
+            Dim::Length,
+        )
+        .row("beads released", count(s.beads_released as u64), Dim::Count)
+        .row("end time", Some(s.end_time_s), Dim::Time)
+        .row("steps accepted", count(s.steps_accepted), Dim::Count)
+        .row("steps rejected", count(s.steps_rejected), Dim::Count)
+        .row("rhs evaluations", count(s.rhs_evals), Dim::Count)
+        .row("wall time", Some(s.wall_time_s), Dim::Time);
+    t
+}
+
+/// One line listing the events (bead releases counted, not listed).
+fn events_line(events: &[Event]) -> String {
+    let releases = events
+        .iter()
+        .filter(|e| e.kind == EventName::BeadRelease)
+        .count();
+    let mut parts: Vec<String> = events
+        .iter()
+        .filter(|e| e.kind != EventName::BeadRelease)
+        .map(|e| {
+            if e.detail.is_empty() {
+                format!(
+                    "{} at {} s",
+                    e.kind.as_str(),
+                    super::format_number(Some(e.time_s), Dim::Time)
+                )
+            } else {
+                format!(
+                    "{} ({}) at {} s",
+                    e.kind.as_str(),
+                    e.detail,
+                    super::format_number(Some(e.time_s), Dim::Time)
+                )
+            }
+        })
+        .collect();
+    if releases > 0 {
+        parts.push(format!("{releases} bead releases"));
+    }
+    if parts.is_empty() {
+        "events: none\n".to_string()
+    } else {
+        format!("events: {}\n", parts.join(", "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn out_dir_names() {
+        assert_eq!(default_out_dir("nominal"), PathBuf::from("nominal"));
+        assert_eq!(default_out_dir("a/b c"), PathBuf::from("a_b_c"));
+        assert_eq!(default_out_dir(".."), PathBuf::from("run"));
+        assert_eq!(default_out_dir(""), PathBuf::from("run"));
+    }
+
+    #[test]
+    fn table_has_every_metric() {
+        let text = summary_table(&Summary::default(), true).render();
+        for label in [
+            "snatch time",
+            "max tension",
+            "lead impact deviation",
+            "rhs evaluations",
+        ] {
+            assert!(text.contains(label), "{label}");
+        }
+        assert!(text.contains("lbf"));
+    }
+}

@@ -1,0 +1,174 @@
+//! Output files of `tether run`, written into one directory:
+//!
+//! - [`SUMMARY_FILE`] (`summary.json`): every summary metric, the resolved
+//!   scenario and the events ([`summary_json`]);
+//! - [`TIMESERIES_FILE`] (`timeseries.csv`): one row per sample
+//!   ([`timeseries_csv`]);
+//! - [`MCAP_FILE`] (`run.mcap`): every sample and event on MCAP topics, with
+//!   a Foxglove 3D scene ([`mcap_writer`], [`foxglove`]).
+//!
+//! [`RunOutput`] is the [`Observer`] that streams a run into the CSV and MCAP
+//! files as it goes (nothing is buffered but the events), under temporary
+//! names ([`atomic`]); [`RunOutput::finish`] writes the summary and renames
+//! all three only when the run has succeeded.
+
+pub mod atomic;
+pub mod foxglove;
+pub mod mcap_writer;
+pub mod summary_json;
+pub mod timeseries_csv;
+
+use std::fs::File;
+use std::io::{self, BufWriter};
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+use tether_core::output::RunInfo;
+use tether_core::{Event, Observer, Sample};
+
+use self::atomic::AtomicOutputs;
+use self::mcap_writer::{McapInfo, McapRun};
+use self::timeseries_csv::TimeseriesCsv;
+use crate::exit::CliError;
+
+/// File name of the summary.
+pub const SUMMARY_FILE: &str = "summary.json";
+/// File name of the time series.
+pub const TIMESERIES_FILE: &str = "timeseries.csv";
+/// File name of the MCAP recording.
+pub const MCAP_FILE: &str = "run.mcap";
+/// Every output file of a run.
+pub const OUTPUT_FILES: [&str; 3] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE];
+
+/// Streams a run's samples and events into the output files.
+///
+/// Observer methods cannot fail, so the first write error is kept and
+/// reported by [`finish`](Self::finish); writing stops after it.
+pub struct RunOutput {
+    // Field order matters: the writers close their files before `files`
+    // removes the temporaries of an unfinished run.
+    csv: Option<TimeseriesCsv<BufWriter<File>>>,
+    mcap: Option<McapRun<BufWriter<File>>>,
+    events: Vec<Event>,
+    error: Option<CliError>,
+    csv_path: PathBuf,
+    mcap_path: PathBuf,
+    files: AtomicOutputs,
+}
+
+impl RunOutput {
+    /// Creates `dir` if needed and opens the temporary CSV and MCAP files.
+    pub fn create(dir: &Path, info: &McapInfo) -> Result<Self, CliError> {
+        let mut files = AtomicOutputs::new(dir)?;
+        let csv_path = dir.join(TIMESERIES_FILE);
+        let mcap_path = dir.join(MCAP_FILE);
+        let csv_file = files.create(TIMESERIES_FILE)?;
+        let csv = TimeseriesCsv::new(BufWriter::new(csv_file))
+            .map_err(|e| CliError::output(&csv_path, e))?;
+        let mcap_file = files.create(MCAP_FILE)?;
+        let mcap = McapRun::new(BufWriter::new(mcap_file), info)
+            .map_err(|e| CliError::output(&mcap_path, e))?;
+        Ok(RunOutput {
+            csv: Some(csv),
+            mcap: Some(mcap),
+            events: Vec::new(),
+            error: None,
+            csv_path,
+            mcap_path,
+            files,
+        })
+    }
+
+    /// The events seen so far.
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// Number of samples written.
+    pub fn samples(&self) -> u64 {
+        self.csv.as_ref().map_or(0, |c| c.rows())
+    }
+
+    fn fail(&mut self, path: PathBuf, e: io::Error) {
+        if self.error.is_none() {
+            self.error = Some(CliError::output(path, e));
+        }
+    }
+
+    /// Completes the CSV and MCAP files, writes `summary` (the document of
+    /// [`summary_json::summary_document`]) and renames all three to their
+    /// final names. Returns the final paths.
+    pub fn finish(self, summary: &Value) -> Result<Vec<PathBuf>, CliError> {
+        let RunOutput {
+            csv,
+            mcap,
+            error,
+            csv_path,
+            mcap_path,
+            mut files,
+            ..
+        } = self;
+        if let Some(e) = error {
+            // Close the files before `files` removes them.
+            drop(csv);
+            drop(mcap);
+            return Err(e);
+        }
+        let sync = |w: BufWriter<File>| -> io::Result<()> {
+            let f = w.into_inner().map_err(|e| e.into_error())?;
+            f.sync_all()
+        };
+        if let Some(csv) = csv {
+            csv.finish()
+                .and_then(sync)
+                .map_err(|e| CliError::output(&csv_path, e))?;
+        }
+        if let Some(m) = mcap {
+            m.finish()
+                .and_then(sync)
+                .map_err(|e| CliError::output(&mcap_path, e))?;
+        }
+        let summary_path = files.dir().join(SUMMARY_FILE);
+        let mut w = BufWriter::new(files.create(SUMMARY_FILE)?);
+        summary_json::write_json(&mut w, summary)
+            .and_then(|_| sync(w))
+            .map_err(|e| CliError::output(&summary_path, e))?;
+        files.commit()
+    }
+}
+
+impl Observer for RunOutput {
+    fn on_start(&mut self, _info: &RunInfo) {}
+
+    fn on_sample(&mut self, s: &Sample) {
+        if self.error.is_some() {
+            return;
+        }
+        if let Some(c) = self.csv.as_mut() {
+            if let Err(e) = c.write_sample(s) {
+                let p = self.csv_path.clone();
+                self.fail(p, e);
+                return;
+            }
+        }
+        if let Some(m) = self.mcap.as_mut() {
+            if let Err(e) = m.write_sample(s) {
+                let p = self.mcap_path.clone();
+                self.fail(p, e);
+            }
+        }
+    }
+
+    fn on_event(&mut self, e: &Event) {
+        self.events.push(e.clone());
+        if self.error.is_some() {
+            return;
+        }
+        if let Some(m) = self.mcap.as_mut() {
+            if let Err(err) = m.write_event(e) {
+                let p = self.mcap_path.clone();
+                self.fail(p, err);
+            }
+        }
+    }
+}

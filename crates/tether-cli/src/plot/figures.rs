@@ -1,0 +1,404 @@
+//! Line charts written as PNG files with plotters: curves, markers, a
+//! diamond marker, dashed horizontal limit lines, a legend, linear or
+//! logarithmic y axis, and grids of small panels.
+//!
+//! Files are drawn under a temporary name in the target directory and
+//! renamed when complete, so a figure that exists is whole.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::font::ensure_font;
+
+/// Width and height of a single chart, pixels.
+pub const CHART_SIZE: (u32, u32) = (800, 500);
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeriesKind {
+    /// A polyline.
+    Line,
+    /// A polyline with a dot at each point.
+    LineMarkers,
+    /// Dots only.
+    Markers,
+    /// Diamonds only (the point of maximum tension).
+    Diamond,
+    /// A dashed polyline.
+    Dashed,
+}
+
+/// One series of a chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text (empty: not in the legend).
+    pub label: String,
+    /// The points; non-finite ones break the line.
+    pub points: Vec<(f64, f64)>,
+    /// How it is drawn.
+    pub kind: SeriesKind,
+    /// Palette index of its colour ([`color`]).
+    pub color: usize,
+}
+
+impl Series {
+    /// A line in palette colour `color`.
+    pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>, color: usize) -> Self {
+        Series {
+            label: label.into(),
+            points,
+            kind: SeriesKind::Line,
+            color,
+        }
+    }
+
+    /// The same series drawn another way.
+    pub fn with_kind(mut self, kind: SeriesKind) -> Self {
+        self.kind = kind;
+        self
+    }
+}
+
+/// A horizontal line across the chart (an allowable).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HLine {
+    /// Legend text.
+    pub label: String,
+    /// Its y value.
+    pub y: f64,
+}
+
+/// A chart.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Chart {
+    /// Title above the plot.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// The series.
+    pub series: Vec<Series>,
+    /// Horizontal lines.
+    pub hlines: Vec<HLine>,
+    /// Logarithmic y axis (non-positive values are left out).
+    pub log_y: bool,
+    /// Force the y range to include 0 (linear axes).
+    pub y_from_zero: bool,
+    /// Same scale on both axes (shape plots).
+    pub equal_aspect: bool,
+    /// Fixed axis ranges (`None`: from the data).
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range.
+    pub y_range: Option<(f64, f64)>,
+    /// Whether to draw the legend (when any series has a label).
+    pub legend: bool,
+}
+
+/// The palette (colour-blind-safe Okabe–Ito order, then greys).
+pub fn color(i: usize) -> RGBColor {
+    const P: [RGBColor; 8] = [
+        RGBColor(0, 114, 178),
+        RGBColor(213, 94, 0),
+        RGBColor(0, 158, 115),
+        RGBColor(204, 121, 167),
+        RGBColor(230, 159, 0),
+        RGBColor(86, 180, 233),
+        RGBColor(0, 0, 0),
+        RGBColor(120, 120, 120),
+    ];
+    P[i % P.len()]
+}
+
+/// The range of finite values (widened when empty or flat, padded by 5 %).
+fn span(values: impl Iterator<Item = f64>, log: bool, from_zero: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return if log { (0.1, 10.0) } else { (0.0, 1.0) };
+    }
+    if log {
+        if hi <= lo * 1.0001 {
+            return (lo / 2.0, hi * 2.0);
+        }
+        let r = (hi / lo).powf(0.05);
+        return (lo / r, hi * r);
+    }
+    if from_zero {
+        lo = lo.min(0.0);
+        hi = hi.max(0.0);
+    }
+    if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
+        let d = if hi == 0.0 { 1.0 } else { hi.abs() * 0.1 };
+        return (lo - d, hi + d);
+    }
+    let pad = 0.05 * (hi - lo);
+    (if from_zero && lo == 0.0 { 0.0 } else { lo - pad }, hi + pad)
+}
+
+impl Chart {
+    fn ranges(&self) -> ((f64, f64), (f64, f64)) {
+        let x = self
+            .x_range
+            .unwrap_or_else(|| span(self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), false, false));
+        let ys = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .chain(self.hlines.iter().map(|h| h.y));
+        let y = self.y_range.unwrap_or_else(|| span(ys, self.log_y, self.y_from_zero && !self.log_y));
+        (x, y)
+    }
+}
+
+/// Splits a series into runs of finite (and, on a log axis, positive)
+/// points.
+fn segments(points: &[(f64, f64)], log_y: bool) -> Vec<Vec<(f64, f64)>> {
+    let mut out = vec![Vec::new()];
+    for &(x, y) in points {
+        if x.is_finite() && y.is_finite() && (!log_y || y > 0.0) {
+            out.last_mut().expect("never empty").push((x, y));
+        } else if !out.last().expect("never empty").is_empty() {
+            out.push(Vec::new());
+        }
+    }
+    out.retain(|s| !s.is_empty());
+    out
+}
+
+fn draw_in<DB, XR, YR>(area: &DrawingArea<DB, Shift>, c: &Chart, x: XR, y: YR, small: bool) -> Result<(), String>
+where
+    DB: DrawingBackend,
+    XR: AsRangedCoord<Value = f64>,
+    YR: AsRangedCoord<Value = f64>,
+    XR::CoordDescType: ValueFormatter<f64>,
+    YR::CoordDescType: ValueFormatter<f64>,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let (title_size, label_size, margin) = if small { (14, 11, 6) } else { (20, 15, 12) };
+    let mut chart = ChartBuilder::on(area)
+        .caption(&c.title, ("sans-serif", title_size))
+        .margin(margin)
+        .x_label_area_size(if small { 28 } else { 42 })
+        .y_label_area_size(if small { 48 } else { 70 })
+        .build_cartesian_2d(x, y)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(c.x_label.as_str())
+        .y_desc(c.y_label.as_str())
+        .label_style(("sans-serif", label_size))
+        .axis_desc_style(("sans-serif", label_size))
+        .x_labels(if small { 4 } else { 8 })
+        .y_labels(if small { 4 } else { 8 })
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    let (xr, _) = c.ranges();
+    for s in &c.series {
+        let col = color(s.color);
+        let style = ShapeStyle::from(&col).stroke_width(2);
+        let segs = segments(&s.points, c.log_y);
+        let mut first = true;
+        for seg in &segs {
+            if s.kind == SeriesKind::LineMarkers {
+                chart
+                    .draw_series(seg.iter().map(|p| Circle::new(*p, 3, col.filled())))
+                    .map_err(err)?;
+            }
+            let anno = match s.kind {
+                SeriesKind::Line | SeriesKind::LineMarkers => Some(chart.draw_series(LineSeries::new(seg.clone(), style)).map_err(err)?),
+                SeriesKind::Dashed => Some(
+                    chart
+                        .draw_series(DashedLineSeries::new(seg.clone(), 8, 5, style))
+                        .map_err(err)?,
+                ),
+                SeriesKind::Markers => Some(
+                    chart
+                        .draw_series(seg.iter().map(|p| Circle::new(*p, 3, col.filled())))
+                        .map_err(err)?,
+                ),
+                SeriesKind::Diamond => Some(
+                    chart
+                        .draw_series(seg.iter().map(|p| {
+                            EmptyElement::at(*p)
+                                + Polygon::new(vec![(0, -6), (5, 0), (0, 6), (-5, 0)], RGBColor(200, 0, 0).filled())
+                        }))
+                        .map_err(err)?,
+                ),
+            };
+            if first && !s.label.is_empty() && c.legend {
+                if let Some(a) = anno {
+                    let kind = s.kind;
+                    a.label(s.label.as_str()).legend(move |(x, y)| match kind {
+                        SeriesKind::Markers | SeriesKind::Diamond => {
+                            PathElement::new(vec![(x + 6, y), (x + 8, y)], col.stroke_width(6))
+                        }
+                        _ => PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2)),
+                    });
+                }
+                first = false;
+            }
+        }
+    }
+    for (i, h) in c.hlines.iter().enumerate() {
+        let col = if i == 0 { RGBColor(200, 0, 0) } else { color(6 + i) };
+        let style = ShapeStyle::from(&col).stroke_width(2);
+        let a = chart
+            .draw_series(DashedLineSeries::new(vec![(xr.0, h.y), (xr.1, h.y)], 10, 6, style))
+            .map_err(err)?;
+        if c.legend && !h.label.is_empty() {
+            a.label(h.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2)));
+        }
+    }
+    let labelled = c.legend && (c.series.iter().any(|s| !s.label.is_empty()) || c.hlines.iter().any(|h| !h.label.is_empty()));
+    if labelled {
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", label_size))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Draws one chart into a drawing area.
+pub fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart, small: bool) -> Result<(), String> {
+    let ((x0, x1), (mut y0, mut y1)) = c.ranges();
+    let (mut x0, mut x1) = (x0, x1);
+    if c.equal_aspect && !c.log_y {
+        // Widen one range so that a metre is as long on both axes.
+        let (w, h) = area.dim_in_pixel();
+        let (w, h) = ((w as f64 - 60.0).max(10.0), (h as f64 - 40.0).max(10.0));
+        let (dx, dy) = (x1 - x0, y1 - y0);
+        if dx / w > dy / h {
+            let extra = dx / w * h - dy;
+            y0 -= extra / 2.0;
+            y1 += extra / 2.0;
+        } else {
+            let extra = dy / h * w - dx;
+            x0 -= extra / 2.0;
+            x1 += extra / 2.0;
+        }
+    }
+    if c.log_y {
+        draw_in(area, c, x0..x1, (y0..y1).log_scale(), small)
+    } else {
+        draw_in(area, c, x0..x1, y0..y1, small)
+    }
+}
+
+/// The temporary path a figure is drawn to before it is renamed to
+/// `path` (same directory; still ending in `.png`, which the encoder needs).
+fn temp_path(path: &Path) -> PathBuf {
+    let name = path.file_name().map_or_else(|| "figure.png".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".tmp-{}-{name}", std::process::id()))
+}
+
+fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>) -> Result<(), String> {
+    ensure_font()?;
+    let tmp = temp_path(path);
+    let result = (|| {
+        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        draw(&root)?;
+        root.present().map_err(|e| e.to_string())
+    })();
+    match result {
+        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display())),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(format!("cannot draw {}: {e}", path.display()))
+        }
+    }
+}
+
+/// Writes one chart to a PNG file of [`CHART_SIZE`].
+pub fn write_chart(path: &Path, c: &Chart) -> Result<(), String> {
+    render(path, CHART_SIZE, |root| draw_chart(root, c, false))
+}
+
+/// Writes several charts stacked vertically into one PNG.
+pub fn write_stacked(path: &Path, charts: &[Chart]) -> Result<(), String> {
+    let h = 360 * charts.len().max(1) as u32;
+    render(path, (CHART_SIZE.0, h), |root| {
+        let areas = root.split_evenly((charts.len().max(1), 1));
+        for (a, c) in areas.iter().zip(charts) {
+            draw_chart(a, c, false)?;
+        }
+        Ok(())
+    })
+}
+
+/// Writes a grid of small panels (`rows` × `cols`) under a title.
+pub fn write_panels(path: &Path, title: &str, panels: &[Chart], rows: usize, cols: usize) -> Result<(), String> {
+    let size = (300 * cols as u32, 230 * rows as u32 + 40);
+    render(path, size, |root| {
+        let root = root
+            .titled(title, ("sans-serif", 22))
+            .map_err(|e| e.to_string())?;
+        let areas = root.split_evenly((rows, cols));
+        for (a, c) in areas.iter().zip(panels) {
+            draw_chart(a, c, true)?;
+        }
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spans() {
+        assert_eq!(span([1.0, 1.0].into_iter(), false, false), (0.9, 1.1));
+        assert_eq!(span(std::iter::empty(), false, false), (0.0, 1.0));
+        let (lo, hi) = span([0.0, 10.0].into_iter(), false, true);
+        assert_eq!(lo, 0.0);
+        assert!(hi > 10.0);
+        let (lo, hi) = span([-1.0, 10.0, 100.0].into_iter(), true, false);
+        assert!(lo < 10.0 && lo > 0.0 && hi > 100.0);
+    }
+
+    #[test]
+    fn segments_break_on_nan() {
+        let s = segments(&[(0.0, 1.0), (1.0, f64::NAN), (2.0, 2.0), (3.0, 3.0)], false);
+        assert_eq!(s.len(), 2);
+        assert_eq!(s[1].len(), 2);
+        assert_eq!(segments(&[(0.0, 0.0), (1.0, 1.0)], true).len(), 1);
+    }
+
+    #[test]
+    fn writes_png() {
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("a.png");
+        let c = Chart {
+            title: "test".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            series: vec![
+                Series::line("one", vec![(0.0, 1.0), (1.0, 2.0), (2.0, f64::NAN), (3.0, 1.5)], 0),
+                Series::line("two", vec![(0.5, 1.2)], 1).with_kind(SeriesKind::Diamond),
+            ],
+            hlines: vec![HLine { label: "limit".into(), y: 1.8 }],
+            legend: true,
+            ..Default::default()
+        };
+        write_chart(&p, &c).unwrap();
+        let bytes = std::fs::read(&p).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG");
+        let log = Chart { log_y: true, ..c.clone() };
+        write_panels(&d.path().join("b.png"), "panels", &[c, log], 1, 2).unwrap();
+        assert_eq!(std::fs::read_dir(d.path()).unwrap().count(), 2);
+    }
+}

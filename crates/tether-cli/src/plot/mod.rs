@@ -1,0 +1,538 @@
+//! Figures: PNG line charts drawn with plotters and an embedded font
+//! ([`font`]), generic chart types ([`figures`]), a run read back from its
+//! MCAP file ([`mcap_read`]), and the figure sets of `tether plot`,
+//! `tether envelope` and `tether converge`.
+//!
+//! Figures use the scenario's units (US customary for a `units = "us"`
+//! scenario: ft, ft/s, lbf), as the thesis' figures do.
+
+pub mod figures;
+pub mod font;
+pub mod mcap_read;
+
+use std::path::{Path, PathBuf};
+
+pub use figures::{write_chart, write_panels, write_stacked, Chart, HLine, Series, SeriesKind};
+pub use mcap_read::{read_run, RunRecord};
+
+use tether_core::units::{FOOT_M, POUND_FORCE_N};
+
+use crate::converge::ConvergeStudy;
+use crate::optimize::Limits;
+use crate::scenario::Units;
+use crate::sweep::{metric, SweepParam, SweepRow};
+
+/// Conversions from SI to the display units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Display(pub Units);
+
+impl Display {
+    fn us(self) -> bool {
+        self.0 == Units::Us
+    }
+    /// A length in display units.
+    pub fn length(self, m: f64) -> f64 {
+        if self.us() {
+            m / FOOT_M
+        } else {
+            m
+        }
+    }
+    /// A force in display units.
+    pub fn force(self, n: f64) -> f64 {
+        if self.us() {
+            n / POUND_FORCE_N
+        } else {
+            n
+        }
+    }
+    /// Length unit symbol.
+    pub fn length_unit(self) -> &'static str {
+        if self.us() {
+            "ft"
+        } else {
+            "m"
+        }
+    }
+    /// Speed unit symbol.
+    pub fn speed_unit(self) -> &'static str {
+        if self.us() {
+            "ft/s"
+        } else {
+            "m/s"
+        }
+    }
+    /// Force unit symbol.
+    pub fn force_unit(self) -> &'static str {
+        if self.us() {
+            "lbf"
+        } else {
+            "N"
+        }
+    }
+}
+
+/// The file names `tether plot` writes.
+pub const RUN_FIGURES: [&str; 5] = [
+    "shape_sequence.png",
+    "trajectory.png",
+    "line_out.png",
+    "speeds.png",
+    "tension_ends.png",
+];
+
+/// The sample indices of the shape-sequence frames (about 12): two during
+/// pay-out, the snatch, seven every 0.5 s after it, one midway and the
+/// last sample; 12 evenly spaced samples when there is no snatch.
+pub fn frame_indices(times: &[f64], full_out_s: Option<f64>, snatch_s: Option<f64>) -> Vec<usize> {
+    let Some(&t_end) = times.last() else {
+        return Vec::new();
+    };
+    let wanted: Vec<f64> = match snatch_s {
+        Some(ts) => {
+            let full = full_out_s.unwrap_or(ts);
+            let mut w = vec![0.4 * full, 0.97 * full, ts];
+            w.extend((1..=7).map(|k| ts + 0.5 * k as f64));
+            let after = ts + 3.5;
+            w.push(after + 0.5 * (t_end - after));
+            w.push(t_end);
+            w
+        }
+        None => (0..12).map(|k| t_end * k as f64 / 11.0).collect(),
+    };
+    let mut out: Vec<usize> = Vec::new();
+    for t in wanted {
+        let t = t.clamp(times[0], t_end);
+        let i = nearest(times, t);
+        if !out.contains(&i) {
+            out.push(i);
+        }
+    }
+    out.sort_unstable();
+    out
+}
+
+/// The index of the sample nearest to `t` (`times` sorted, not empty).
+fn nearest(times: &[f64], t: f64) -> usize {
+    match times.binary_search_by(|x| x.total_cmp(&t)) {
+        Ok(i) => i,
+        Err(0) => 0,
+        Err(i) if i >= times.len() => times.len() - 1,
+        Err(i) => {
+            if (times[i] - t).abs() < (t - times[i - 1]).abs() {
+                i
+            } else {
+                i - 1
+            }
+        }
+    }
+}
+
+/// Node positions of a sample: lead, beads (one on the reel sits at the
+/// lead), follower.
+fn nodes(lead: [f64; 3], beads: &[Option<[f64; 3]>], follower: [f64; 3]) -> Vec<[f64; 3]> {
+    let mut v = vec![lead];
+    v.extend(beads.iter().map(|b| b.unwrap_or(lead)));
+    v.push(follower);
+    v
+}
+
+/// Writes the figures of a run into `dir`; returns their paths.
+pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let d = Display(units);
+    let n = rec.samples();
+    let (lu, su, fu) = (d.length_unit(), d.speed_unit(), d.force_unit());
+    let times: Vec<f64> = rec.lead.time_s[..n].to_vec();
+    let mut written = Vec::new();
+    let mut put = |name: &str, r: Result<(), String>| -> Result<(), String> {
+        r?;
+        written.push(dir.join(name));
+        Ok(())
+    };
+
+    // Tether shape sequence, relative to the lead.
+    let snatch = rec.event("snatch");
+    let full = rec.event("line-fully-out");
+    let frames = frame_indices(&times, full, snatch);
+    let mut panels = Vec::new();
+    let (mut xs, mut zs) = (Vec::new(), Vec::new());
+    let mut shapes = Vec::new();
+    for &i in &frames {
+        let lead = rec.lead.position_m[i];
+        let nd = nodes(lead, &rec.beads[i].1, rec.follower.position_m[i]);
+        let rel: Vec<(f64, f64)> = nd
+            .iter()
+            .map(|p| (d.length(p[0] - lead[0]), d.length(p[2] - lead[2])))
+            .collect();
+        xs.extend(rel.iter().map(|p| p.0));
+        zs.extend(rel.iter().map(|p| p.1));
+        let e = rec.tension[i].max_tension_element.min(rel.len().saturating_sub(2));
+        let diamond = if rec.tension[i].max_tension_n > 0.0 && rel.len() >= 2 {
+            vec![((rel[e].0 + rel[e + 1].0) / 2.0, (rel[e].1 + rel[e + 1].1) / 2.0)]
+        } else {
+            Vec::new()
+        };
+        shapes.push((i, rel, diamond));
+    }
+    let range = |v: &[f64]| {
+        let lo = v.iter().copied().filter(|x| x.is_finite()).fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().filter(|x| x.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+        let pad = 0.06 * (hi - lo).max(1.0);
+        (lo - pad, hi + pad)
+    };
+    let (xr, zr) = (range(&xs), range(&zs));
+    for (k, (i, rel, diamond)) in shapes.into_iter().enumerate() {
+        let t = times[i];
+        let mark = if snatch.map(|ts| nearest(&times, ts)) == Some(i) { " - snatch" } else { "" };
+        let ends = vec![rel[0], *rel.last().expect("two nodes at least")];
+        panels.push(Chart {
+            title: format!("frame {}: t = {t:.2} s{mark}", k + 1),
+            x_label: format!("x - x_lead ({lu})"),
+            y_label: format!("z - z_lead ({lu})"),
+            series: vec![
+                Series::line("", rel, 0),
+                Series::line("", ends, 6).with_kind(SeriesKind::Markers),
+                Series::line("", diamond, 1).with_kind(SeriesKind::Diamond),
+            ],
+            x_range: Some(xr),
+            y_range: Some(zr),
+            ..Default::default()
+        });
+    }
+    let cols = 4;
+    let rows = panels.len().div_ceil(cols).max(1);
+    put(
+        RUN_FIGURES[0],
+        write_panels(
+            &dir.join(RUN_FIGURES[0]),
+            "Tether shape sequence (lead at the origin; diamond: maximum tension)",
+            &panels,
+            rows,
+            cols,
+        ),
+    )?;
+
+    // Altitude against range.
+    let track = |b: &mcap_read::BodyTrack| -> Vec<(f64, f64)> {
+        let p0 = rec.lead.position_m[0];
+        b.position_m[..n]
+            .iter()
+            .map(|p| (d.length(((p[0] - p0[0]).powi(2) + (p[1] - p0[1]).powi(2)).sqrt()), d.length(p[2])))
+            .collect()
+    };
+    put(
+        RUN_FIGURES[1],
+        write_chart(
+            &dir.join(RUN_FIGURES[1]),
+            &Chart {
+                title: "Altitude against range".into(),
+                x_label: format!("range ({lu})"),
+                y_label: format!("altitude ({lu})"),
+                series: vec![
+                    Series::line("lead", track(&rec.lead), 0),
+                    Series::line("follower", track(&rec.follower), 1).with_kind(SeriesKind::Dashed),
+                ],
+                y_from_zero: true,
+                legend: true,
+                ..Default::default()
+            },
+        ),
+    )?;
+
+    // Line out and line-out rate.
+    let lo: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.1))).collect();
+    let rate: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.2))).collect();
+    put(
+        RUN_FIGURES[2],
+        write_stacked(
+            &dir.join(RUN_FIGURES[2]),
+            &[
+                Chart {
+                    title: "Line out".into(),
+                    x_label: "time (s)".into(),
+                    y_label: format!("line out ({lu})"),
+                    series: vec![Series::line("", lo, 0)],
+                    y_from_zero: true,
+                    ..Default::default()
+                },
+                Chart {
+                    title: "Line-out rate".into(),
+                    x_label: "time (s)".into(),
+                    y_label: format!("line-out rate ({su})"),
+                    series: vec![Series::line("", rate, 1)],
+                    y_from_zero: true,
+                    ..Default::default()
+                },
+            ],
+        ),
+    )?;
+
+    // Speeds.
+    let speed = |b: &mcap_read::BodyTrack| -> Vec<(f64, f64)> {
+        (0..n).map(|i| (b.time_s[i], d.length(b.speed_m_s[i]))).collect()
+    };
+    put(
+        RUN_FIGURES[3],
+        write_chart(
+            &dir.join(RUN_FIGURES[3]),
+            &Chart {
+                title: "Speed of the lead and the follower".into(),
+                x_label: "time (s)".into(),
+                y_label: format!("speed ({su})"),
+                series: vec![
+                    Series::line("lead", speed(&rec.lead), 0),
+                    Series::line("follower", speed(&rec.follower), 1),
+                ],
+                y_from_zero: true,
+                legend: true,
+                ..Default::default()
+            },
+        ),
+    )?;
+
+    // Tension at both ends.
+    let ends = |f: fn(&mcap_read::TensionSample) -> f64| -> Vec<(f64, f64)> {
+        rec.tension[..n].iter().map(|t| (t.time_s, d.force(f(t)))).collect()
+    };
+    put(
+        RUN_FIGURES[4],
+        write_chart(
+            &dir.join(RUN_FIGURES[4]),
+            &Chart {
+                title: "Tension at both ends of the line".into(),
+                x_label: "time (s)".into(),
+                y_label: format!("tension ({fu})"),
+                series: vec![
+                    Series::line("element at the lead", ends(|t| t.lead_end_n), 0),
+                    Series::line("element at the follower", ends(|t| t.follower_end_n), 1),
+                ],
+                y_from_zero: true,
+                legend: true,
+                ..Default::default()
+            },
+        ),
+    )?;
+    Ok(written)
+}
+
+/// The metrics `tether envelope` draws, one figure each.
+pub const HEADLINE_METRICS: [&str; 5] = [
+    "max_tension_n",
+    "max_follower_accel_g",
+    "time_to_steady_state_s",
+    "lead_range_m",
+    "line_fully_out_time_s",
+];
+
+/// Title, axis label, SI-to-display conversion and limit (SI).
+type MetricAxis = (String, String, Box<dyn Fn(f64) -> f64>, Option<f64>);
+
+/// Title, axis label, SI-to-display conversion and limit (SI) of a
+/// headline metric.
+fn metric_axis(name: &str, d: Display, limits: Option<&Limits>) -> MetricAxis {
+    match name {
+        "max_tension_n" => (
+            "Maximum line load".into(),
+            format!("maximum tension ({})", d.force_unit()),
+            Box::new(move |x| d.force(x)),
+            limits.map(|l| l.max_tension_n),
+        ),
+        "max_follower_accel_g" => (
+            "Maximum acceleration of the follower".into(),
+            "maximum follower acceleration (g)".into(),
+            Box::new(|x| x),
+            limits.map(|l| l.max_accel_g),
+        ),
+        "time_to_steady_state_s" => (
+            "Time to reach steady state".into(),
+            "time to steady state (s)".into(),
+            Box::new(|x| x),
+            limits.map(|l| l.max_tss_s),
+        ),
+        "lead_range_m" => (
+            "Range of the lead".into(),
+            format!("lead range ({})", d.length_unit()),
+            Box::new(move |x| d.length(x)),
+            None,
+        ),
+        "line_fully_out_time_s" => (
+            "Time the line is fully out".into(),
+            "full-out time (s)".into(),
+            Box::new(|x| x),
+            None,
+        ),
+        other => (other.to_string(), other.to_string(), Box::new(|x| x), None),
+    }
+}
+
+/// One curve of an envelope figure: a label and the sweep's rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvelopeCurve {
+    /// Legend text (empty for a single sweep).
+    pub label: String,
+    /// The rows (failed rows and missing metrics leave gaps).
+    pub rows: Vec<SweepRow>,
+}
+
+/// Writes `<metric>.png` for each of [`HEADLINE_METRICS`] against the
+/// parameter, one curve per entry of `curves`, the limit as a dashed line
+/// when `limits` is given. `title_note` is added to each title.
+pub fn envelope_figures(
+    dir: &Path,
+    param: &SweepParam,
+    units: Units,
+    curves: &[EnvelopeCurve],
+    limits: Option<&Limits>,
+    title_note: &str,
+) -> Result<Vec<PathBuf>, String> {
+    let d = Display(units);
+    let mut out = Vec::new();
+    for name in HEADLINE_METRICS {
+        let (title, y_label, conv, limit) = metric_axis(name, d, limits);
+        let series = curves
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let pts = c
+                    .rows
+                    .iter()
+                    .map(|r| {
+                        let y = r.result.as_ref().ok().and_then(|s| metric(s, name)).map_or(f64::NAN, &conv);
+                        (r.value, y)
+                    })
+                    .collect();
+                Series::line(c.label.clone(), pts, k).with_kind(SeriesKind::LineMarkers)
+            })
+            .collect();
+        let hlines = limit
+            .map(|l| vec![HLine { label: "maximum allowable".into(), y: conv(l) }])
+            .unwrap_or_default();
+        let chart = Chart {
+            title: if title_note.is_empty() { title } else { format!("{title} {title_note}") },
+            x_label: param.label(units),
+            y_label,
+            series,
+            hlines,
+            y_from_zero: true,
+            legend: curves.len() > 1 || limit.is_some(),
+            ..Default::default()
+        };
+        let path = dir.join(format!("{name}.png"));
+        write_chart(&path, &chart)?;
+        out.push(path);
+    }
+    Ok(out)
+}
+
+/// The file names `tether converge` writes besides `converge.csv` (plus
+/// `step_density_<method>.png` for each method).
+pub const CONVERGE_FIGURES: [&str; 3] = ["converge_position_error.png", "converge_max_load.png", "converge_steps.png"];
+
+/// Writes the convergence figures (thesis figs. 4–8) into `dir`.
+pub fn converge_figures(dir: &Path, study: &ConvergeStudy, units: Units) -> Result<Vec<PathBuf>, String> {
+    let d = Display(units);
+    let mut out = Vec::new();
+    let methods = &study.options.methods;
+    let per_method = |f: &dyn Fn(&crate::converge::ConvergeRow) -> Option<f64>| -> Vec<Series> {
+        methods
+            .iter()
+            .enumerate()
+            .map(|(k, m)| {
+                let pts = study
+                    .runs
+                    .iter()
+                    .filter(|r| r.row.deployment == m.name())
+                    .map(|r| (r.row.beads as f64, f(&r.row).unwrap_or(f64::NAN)))
+                    .collect();
+                Series::line(m.name(), pts, k).with_kind(SeriesKind::LineMarkers)
+            })
+            .collect()
+    };
+    let charts = [
+        Chart {
+            title: "Maximum position error of the follower (against the finest run)".into(),
+            x_label: "number of beads".into(),
+            y_label: format!("maximum position error ({})", d.length_unit()),
+            series: per_method(&|r| r.max_follower_position_error_m.map(|x| d.length(x))),
+            y_from_zero: true,
+            legend: true,
+            ..Default::default()
+        },
+        Chart {
+            title: "Maximum line load".into(),
+            x_label: "number of beads".into(),
+            y_label: format!("maximum tension ({})", d.force_unit()),
+            series: per_method(&|r| r.max_tension_n.map(|x| d.force(x))),
+            legend: true,
+            ..Default::default()
+        },
+        Chart {
+            title: "Total number of time steps".into(),
+            x_label: "number of beads".into(),
+            y_label: "steps (accepted + rejected)".into(),
+            series: per_method(&|r| Some((r.steps_accepted? + r.steps_rejected?) as f64)),
+            y_from_zero: true,
+            legend: true,
+            ..Default::default()
+        },
+    ];
+    for (name, c) in CONVERGE_FIGURES.iter().zip(&charts) {
+        let p = dir.join(name);
+        write_chart(&p, c)?;
+        out.push(p);
+    }
+    let bin = study.options.bin_s;
+    for m in methods {
+        let series = study
+            .runs
+            .iter()
+            .filter(|r| r.row.deployment == m.name() && r.row.error.is_none())
+            .enumerate()
+            .map(|(k, r)| {
+                // A step curve: each bin's count held over the bin.
+                let mut pts = Vec::new();
+                for (b, &c) in r.step_bins.iter().enumerate() {
+                    let y = if c > 0 { c as f64 } else { f64::NAN };
+                    pts.push((b as f64 * bin, y));
+                    pts.push(((b + 1) as f64 * bin, y));
+                }
+                Series::line(format!("{} beads", r.row.beads), pts, k)
+            })
+            .collect();
+        let p = dir.join(format!("step_density_{}.png", m.name()));
+        write_chart(
+            &p,
+            &Chart {
+                title: format!("Number of steps against time, {} method", m.name()),
+                x_label: "time (s)".into(),
+                y_label: format!("accepted steps per {bin} s"),
+                series,
+                log_y: true,
+                legend: true,
+                ..Default::default()
+            },
+        )?;
+        out.push(p);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frames() {
+        let times: Vec<f64> = (0..=450).map(|k| k as f64 * 0.1).collect();
+        let f = frame_indices(&times, Some(5.5), Some(5.7));
+        assert_eq!(f.len(), 12, "{f:?}");
+        assert!(f.contains(&57));
+        assert_eq!(*f.last().unwrap(), 450);
+        let g = frame_indices(&times, None, None);
+        assert_eq!(g.len(), 12);
+        assert_eq!(g[0], 0);
+        assert!(frame_indices(&[], None, None).is_empty());
+        assert_eq!(frame_indices(&[0.0], None, None), vec![0]);
+    }
+}

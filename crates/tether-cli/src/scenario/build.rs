@@ -1,0 +1,640 @@
+//! Conversion of a scenario document to the engine's [`SystemConfig`]
+//! (values in the scenario's units to SI), and the mapping of the engine's
+//! [`ConfigError`]s back to scenario keys.
+
+use std::path::Path;
+
+use toml_edit::{Item, Table};
+
+use tether_core::atmosphere::Atmosphere;
+use tether_core::config::{
+    BodyConfig, Damping, Deployment, EndMotion, Environment, InitialConditions, ReelConfig,
+    SolverConfig, SteadyStateConfig, TetherConfig, Vec3,
+};
+use tether_core::drag_table::DragTable;
+use tether_core::reel::ResistanceLaw;
+use tether_core::units::STANDARD_GRAVITY_M_S2;
+use tether_core::{ConfigError, Simulation, SystemConfig};
+
+use super::errors::{At, ErrorKind, Problem};
+use super::read::{raw_text, Tab};
+use super::schema;
+use super::spans::{segs, Seg};
+use super::tables::{self, config_problem, split_index, CsvTable};
+use super::units::{mass_from_weight_n, Quantity as Q, Units};
+
+/// Default of `simulation.output_rate`, Hz.
+pub(crate) const DEFAULT_OUTPUT_RATE_HZ: f64 = 100.0;
+
+/// Placeholder spool radius, m, for `fully-deployed` scenarios without a
+/// reel (the engine requires a radius but does not use the reel then).
+const NO_REEL_RADIUS_M: f64 = 0.1;
+
+/// What reading a document learnt besides the configuration: needed to
+/// map later engine errors back to the document.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Info {
+    /// Engine key → scenario key (`lead.mass` → `lead.weight`, …).
+    pub aliases: Vec<(String, String)>,
+    /// Scenario key → unit symbol in the scenario's units.
+    pub labels: Vec<(String, &'static str)>,
+    /// Tables read from CSV files.
+    pub csv: Vec<CsvTable>,
+    /// Keys that were given but have no effect.
+    pub warnings: Vec<String>,
+}
+
+/// A read and validated scenario document.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Built {
+    /// The engine configuration, SI, validated.
+    pub config: SystemConfig,
+    /// `name` or the default.
+    pub name: String,
+    /// `description`, if any.
+    pub description: Option<String>,
+    /// `units`.
+    pub units: Units,
+    /// `simulation.output_rate`, Hz.
+    pub output_rate_hz: f64,
+    /// For error mapping.
+    pub info: Info,
+}
+
+struct Reader<'b> {
+    units: Units,
+    base_dir: &'b Path,
+    info: Info,
+}
+
+fn table<'a>(root: &Tab<'a>, name: &str) -> Result<Tab<'a>, Problem> {
+    let t = root.child(name)?;
+    let keys: Vec<&str> = schema::table_keys(name)
+        .unwrap_or_default()
+        .iter()
+        .map(|k| k.name)
+        .collect();
+    t.check_keys(&keys)?;
+    Ok(t)
+}
+
+fn vec3(v: Vec<f64>) -> Vec3 {
+    [v[0], v[1], v[2]]
+}
+
+impl Reader<'_> {
+    /// A number in quantity `q` at `key`, converted to SI.
+    fn qty(&mut self, tab: &Tab, key: &str, q: Q) -> Result<Option<f64>, Problem> {
+        let v = tab.number(key)?;
+        if v.is_some() {
+            self.info.labels.push((tab.key(key), q.unit(self.units)));
+        }
+        Ok(v.map(|x| x * q.to_si(self.units)))
+    }
+
+    fn required(&mut self, tab: &Tab, key: &str, q: Q) -> Result<f64, Problem> {
+        self.qty(tab, key, q)?.ok_or_else(|| tab.missing(key, ""))
+    }
+
+    /// An array of `n` numbers in quantity `q`, converted to SI.
+    fn vector(
+        &mut self,
+        tab: &Tab,
+        key: &str,
+        n: usize,
+        q: Q,
+    ) -> Result<Option<Vec<f64>>, Problem> {
+        let v = tab.numbers(key, n)?;
+        if v.is_some() {
+            self.info.labels.push((tab.key(key), q.unit(self.units)));
+        }
+        let f = q.to_si(self.units);
+        Ok(v.map(|v| v.into_iter().map(|x| x * f).collect()))
+    }
+
+    /// At most one of two keys; `Some((true, v))` for the first.
+    fn either(
+        &mut self,
+        tab: &Tab,
+        a: (&str, Q),
+        b: (&str, Q),
+    ) -> Result<Option<(bool, f64)>, Problem> {
+        match (tab.has(a.0), tab.has(b.0)) {
+            (true, true) => Err(Problem::named(
+                ErrorKind::Conflict,
+                &tab.key(b.0),
+                format!(
+                    "give either `{}` or `{}` in [{}], not both",
+                    a.0, b.0, tab.path
+                ),
+                At::Key(tab.key(b.0)),
+            )),
+            (true, false) => Ok(self.qty(tab, a.0, a.1)?.map(|v| (true, v))),
+            (false, true) => Ok(self.qty(tab, b.0, b.1)?.map(|v| (false, v))),
+            (false, false) => Ok(None),
+        }
+    }
+
+    fn neither(tab: &Tab, a: &str, b: &str) -> Problem {
+        let mut p = tab.missing(a, "");
+        p.message = format!(
+            "missing: give exactly one of `{a}` or `{b}` {}",
+            if tab.table.is_some() {
+                format!("in [{}]", tab.path)
+            } else {
+                format!("(the scenario has no [{}] table)", tab.path)
+            }
+        );
+        p
+    }
+
+    fn alias(&mut self, engine: &str, scenario: String) {
+        self.info.aliases.push((engine.to_string(), scenario));
+    }
+
+    fn warn_unused(&mut self, tab: &Tab, key: &str, why: &str) {
+        if tab.has(key) {
+            self.info
+                .warnings
+                .push(format!("{} is ignored: {why}", tab.key(key)));
+        }
+    }
+
+    /// A mass given as `mass` or `weight` (standard gravity).
+    fn mass(&mut self, tab: &Tab) -> Result<Option<f64>, Problem> {
+        Ok(
+            match self.either(tab, ("mass", Q::Mass), ("weight", Q::Force))? {
+                None => None,
+                Some((true, m)) => Some(m),
+                Some((false, w)) => {
+                    self.alias(&tab.key("mass"), tab.key("weight"));
+                    Some(mass_from_weight_n(w))
+                }
+            },
+        )
+    }
+
+    fn body(
+        &mut self,
+        root: &Tab,
+        name: &str,
+        default_drag: Option<&DragTable>,
+    ) -> Result<Body, Problem> {
+        let t = table(root, name)?;
+        let mass_kg = self
+            .mass(&t)?
+            .ok_or_else(|| Self::neither(&t, "mass", "weight"))?;
+        let reference_area_m2 = self.required(&t, "area", Q::Area)?;
+        let drag_ratio = t.number("drag_ratio")?.unwrap_or(1.0);
+        let drag = tables::drag(&t, &t.key("drag"), self.base_dir, &mut self.info.csv)?;
+        let drag = match (drag, default_drag) {
+            (Some(d), _) => d,
+            (None, Some(d)) => d.clone(),
+            (None, None) => DragTable::generic_low_drag_bomb(),
+        };
+        let motion_name = t.choice("motion", &["free", "fixed", "prescribed"], "free")?;
+        let velocity = self.vector(&t, "velocity", 3, Q::Speed)?.map(vec3);
+        let motion = match motion_name {
+            "prescribed" => EndMotion::PrescribedVelocity {
+                velocity_m_s: velocity.ok_or_else(|| {
+                    t.missing("velocity", " (required when motion = \"prescribed\")")
+                })?,
+            },
+            "fixed" => EndMotion::Fixed,
+            _ => EndMotion::Free,
+        };
+        Ok(Body {
+            config: BodyConfig {
+                mass_kg,
+                reference_area_m2,
+                drag,
+                drag_ratio,
+                motion,
+            },
+            velocity,
+            tab_has_velocity: t.has("velocity"),
+            motion: motion_name,
+        })
+    }
+}
+
+struct Body {
+    config: BodyConfig,
+    velocity: Option<Vec3>,
+    tab_has_velocity: bool,
+    motion: &'static str,
+}
+
+/// The `units` of a document (SI when absent or invalid).
+pub(crate) fn units_of(doc: &Table) -> Units {
+    doc.get("units")
+        .and_then(Item::as_str)
+        .and_then(Units::parse)
+        .unwrap_or(Units::Si)
+}
+
+/// Reads and validates a scenario document. `default_name` is the name
+/// when the document has no `name`; CSV tables are read relative to
+/// `base_dir`.
+pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<Built, Problem> {
+    let root = Tab {
+        path: String::new(),
+        table: Some(doc),
+    };
+    let root_keys: Vec<&str> = schema::ROOT.iter().map(|k| k.name).collect();
+    root.check_keys(&root_keys)?;
+    let units = Units::parse(root.choice("units", &["si", "us"], "si")?).unwrap_or(Units::Si);
+    let name = root.string("name")?.unwrap_or(default_name).to_string();
+    let description = root.string("description")?.map(str::to_string);
+    let mut r = Reader {
+        units,
+        base_dir,
+        info: Info::default(),
+    };
+
+    // [simulation]
+    let sim = table(&root, "simulation")?;
+    let defaults = SolverConfig::default();
+    let end_time_s = r
+        .qty(&sim, "end_time", Q::Time)?
+        .unwrap_or(defaults.end_time_s);
+    let output_rate_hz = r
+        .qty(&sim, "output_rate", Q::Frequency)?
+        .unwrap_or(DEFAULT_OUTPUT_RATE_HZ);
+    if output_rate_hz <= 0.0 {
+        let e = ConfigError::new(
+            "simulation.output_rate",
+            format!("{output_rate_hz} Hz"),
+            "a sample rate > 0",
+        );
+        return Err(engine_problem(&e, doc, &r.info));
+    }
+    let solver = SolverConfig {
+        end_time_s,
+        rtol: sim.number("rtol")?.unwrap_or(defaults.rtol),
+        atol: sim.number("atol")?.unwrap_or(defaults.atol),
+        max_step_s: r.qty(&sim, "max_step", Q::Time)?,
+        exit_min_length_fraction: sim
+            .number("exit_min_length_fraction")?
+            .unwrap_or(defaults.exit_min_length_fraction),
+        max_steps: sim.whole("max_steps")?.unwrap_or(defaults.max_steps),
+    };
+
+    // [environment]
+    let env = table(&root, "environment")?;
+    let gravity_m_s2 = r
+        .qty(&env, "gravity", Q::Acceleration)?
+        .unwrap_or(STANDARD_GRAVITY_M_S2);
+    let model = env.choice("atmosphere", &["us1976", "constant", "vacuum"], "us1976")?;
+    let density = r.qty(&env, "density", Q::Density)?;
+    let speed_of_sound = r.qty(&env, "speed_of_sound", Q::Speed)?;
+    let atmosphere = match model {
+        "constant" => {
+            let why = " (required when atmosphere = \"constant\")";
+            Atmosphere::Constant {
+                density_kg_m3: density.ok_or_else(|| env.missing("density", why))?,
+                speed_of_sound_m_s: speed_of_sound
+                    .ok_or_else(|| env.missing("speed_of_sound", why))?,
+            }
+        }
+        other => {
+            let why = "only used when atmosphere = \"constant\"";
+            r.warn_unused(&env, "density", why);
+            r.warn_unused(&env, "speed_of_sound", why);
+            if other == "vacuum" {
+                Atmosphere::Vacuum
+            } else {
+                Atmosphere::Us1976
+            }
+        }
+    };
+    let environment = Environment {
+        gravity_m_s2,
+        atmosphere,
+        wind_m_s: r.vector(&env, "wind", 3, Q::Speed)?.map_or([0.0; 3], vec3),
+        ground: env.boolean("ground")?.unwrap_or(true),
+    };
+
+    // [release]
+    let rel = table(&root, "release")?;
+    let altitude = r.required(&rel, "altitude", Q::Length)?;
+    let position = r
+        .vector(&rel, "position", 2, Q::Length)?
+        .unwrap_or(vec![0.0, 0.0]);
+    let release_velocity = r.vector(&rel, "velocity", 3, Q::Speed)?.map(vec3);
+    let separation_time_s = r.qty(&rel, "separation_time", Q::Time)?.unwrap_or(0.0);
+
+    // [lead], [follower]
+    let lead = r.body(&root, "lead", None)?;
+    let follower = r.body(&root, "follower", Some(&lead.config.drag))?;
+    let lead_velocity = match lead.motion {
+        "prescribed" => {
+            let v = lead.velocity.unwrap_or([0.0; 3]);
+            match release_velocity {
+                Some(rv) if rv != v => {
+                    return Err(Problem::value(
+                        ErrorKind::Conflict,
+                        "release.velocity",
+                        "differs from lead.velocity: a prescribed lead starts at its prescribed \
+                         velocity (give only lead.velocity)",
+                    ))
+                }
+                Some(_) => {}
+                None => r.alias("release.velocity", "lead.velocity".to_string()),
+            }
+            v
+        }
+        motion => {
+            if lead.tab_has_velocity {
+                r.info.warnings.push(format!(
+                    "lead.velocity is ignored: a {motion} lead starts with release.velocity \
+                     (lead.velocity is the prescribed velocity of motion = \"prescribed\")"
+                ));
+            }
+            let v = release_velocity.unwrap_or([0.0; 3]);
+            if motion == "fixed" && v != [0.0; 3] {
+                return Err(Problem::value(
+                    ErrorKind::Conflict,
+                    "release.velocity",
+                    "a fixed lead stays where it is: release.velocity must be [0, 0, 0] (or absent)",
+                ));
+            }
+            v
+        }
+    };
+    let follower_velocity = match follower.motion {
+        "fixed" => {
+            if follower.tab_has_velocity {
+                r.info.warnings.push(
+                    "follower.velocity is ignored: a fixed follower stays at rest".to_string(),
+                );
+            }
+            Some([0.0; 3])
+        }
+        _ => follower.velocity,
+    };
+
+    // [tether]
+    let t = table(&root, "tether")?;
+    let length_m = r.required(&t, "length", Q::Length)?;
+    let linear_density_kg_m = match r.either(
+        &t,
+        ("linear_density", Q::LinearDensity),
+        ("linear_weight", Q::ForcePerLength),
+    )? {
+        Some((true, m)) => m,
+        Some((false, w)) => {
+            r.alias("tether.linear_density", "tether.linear_weight".to_string());
+            mass_from_weight_n(w)
+        }
+        None => return Err(Reader::neither(&t, "linear_density", "linear_weight")),
+    };
+    let diameter_m = r.required(&t, "diameter", Q::Length)?;
+    let axial_stiffness_n = r.required(&t, "stiffness", Q::Force)?;
+    let damping = match r.either(
+        &t,
+        ("damping_ratio", Q::Dimensionless),
+        ("damping_coefficient", Q::ForceTime),
+    )? {
+        None => Damping::Ratio { ratio: 0.30 },
+        Some((true, ratio)) => Damping::Ratio { ratio },
+        Some((false, coefficient_n_s)) => Damping::Viscous { coefficient_n_s },
+    };
+    let beads = t.whole("beads")?.unwrap_or(100);
+    let tether = TetherConfig {
+        length_m,
+        linear_density_kg_m,
+        diameter_m,
+        axial_stiffness_n,
+        damping,
+        skin_friction_cd: t.number("skin_friction_coefficient")?.unwrap_or(0.007),
+        flat_plate_cd: t.number("flat_plate_coefficient")?.unwrap_or(1.1),
+        beads: usize::try_from(beads).unwrap_or(usize::MAX),
+    };
+
+    // [deployment]
+    let d = table(&root, "deployment")?;
+    let method = d.choice(
+        "method",
+        &["pop-out", "all-out", "fully-deployed"],
+        "pop-out",
+    )?;
+    let initial_line_out = r.qty(&d, "initial_line_out", Q::Length)?;
+    let direction = r.vector(&d, "direction", 3, Q::Dimensionless)?.map(vec3);
+    let deployment = match method {
+        "all-out" => Deployment::AllOut {
+            initial_line_out_m: initial_line_out.unwrap_or(0.0),
+            direction,
+        },
+        "fully-deployed" => {
+            r.warn_unused(
+                &d,
+                "initial_line_out",
+                "only used with method = \"all-out\"",
+            );
+            Deployment::FullyDeployed { direction }
+        }
+        _ => {
+            let why = "not used with method = \"pop-out\"";
+            r.warn_unused(&d, "initial_line_out", why);
+            r.warn_unused(&d, "direction", why);
+            Deployment::PopOut
+        }
+    };
+
+    // [reel]
+    let reel = read_reel(&mut r, &root, method == "fully-deployed")?;
+
+    // [steady_state]
+    let ss = table(&root, "steady_state")?;
+    let steady_state = SteadyStateConfig {
+        relative_speed_band_m_s: r
+            .qty(&ss, "band", Q::Speed)?
+            .unwrap_or(SteadyStateConfig::default().relative_speed_band_m_s),
+    };
+
+    let config = SystemConfig {
+        lead: lead.config,
+        follower: follower.config,
+        tether,
+        reel,
+        deployment,
+        initial: InitialConditions {
+            lead_position_m: [position[0], position[1], altitude],
+            lead_velocity_m_s: lead_velocity,
+            follower_velocity_m_s: follower_velocity,
+            separation_time_s,
+        },
+        environment,
+        solver,
+        steady_state,
+    };
+    config
+        .validate()
+        .map_err(|e| engine_problem(&e, doc, &r.info))?;
+    Simulation::new(&config).map_err(|e| engine_problem(&e, doc, &r.info))?;
+    Ok(Built {
+        config,
+        name,
+        description,
+        units,
+        output_rate_hz,
+        info: r.info,
+    })
+}
+
+fn read_reel(r: &mut Reader, root: &Tab, fully_deployed: bool) -> Result<ReelConfig, Problem> {
+    let t = table(root, "reel")?;
+    let radius_m = match r.qty(&t, "radius", Q::Length)? {
+        Some(v) => v,
+        None if fully_deployed => NO_REEL_RADIUS_M,
+        None => {
+            return Err(t.missing(
+                "radius",
+                " (the reel's radius is required unless method = \"fully-deployed\")",
+            ))
+        }
+    };
+    let mass_kg = r.mass(&t)?.unwrap_or(0.0);
+    let law = t.choice(
+        "law",
+        &["none", "line-out", "line-out-rate", "table"],
+        "none",
+    )?;
+    let gains = match law {
+        "line-out" => Some((Q::ForcePerLength, Q::Length)),
+        "line-out-rate" => Some((Q::ForcePerSpeedSquared, Q::Speed)),
+        _ => None,
+    };
+    let resistance = match gains {
+        Some((q1, q2)) => {
+            let why = format!(" (required when law = \"{law}\")");
+            let r1 = r.qty(&t, "r1", q1)?.ok_or_else(|| t.missing("r1", &why))?;
+            let r2 = r.qty(&t, "r2", q2)?.ok_or_else(|| t.missing("r2", &why))?;
+            if law == "line-out" {
+                ResistanceLaw::LineOut {
+                    gain_n_per_m: r1,
+                    threshold_m: r2,
+                }
+            } else {
+                ResistanceLaw::LineOutRate {
+                    gain_n_s2_per_m2: r1,
+                    threshold_m_s: r2,
+                }
+            }
+        }
+        None => {
+            let why =
+                format!("only used with law = \"line-out\" or \"line-out-rate\" (law = \"{law}\")");
+            // Still type-checked, so that a typo'd value is not silently kept.
+            t.number("r1")?;
+            t.number("r2")?;
+            r.warn_unused(&t, "r1", &why);
+            r.warn_unused(&t, "r2", &why);
+            if law == "table" {
+                tables::reel_table(&t, r.units, r.base_dir, &mut r.info.csv, &mut r.info.labels)?
+                    .ok_or_else(|| t.missing("table", " (required when law = \"table\")"))?
+            } else {
+                r.warn_unused(&t, "table", "only used with law = \"table\"");
+                r.warn_unused(&t, "table_against", "only used with law = \"table\"");
+                ResistanceLaw::None
+            }
+        }
+    };
+    if law != "table" && law != "none" {
+        r.warn_unused(&t, "table", "only used with law = \"table\"");
+        r.warn_unused(&t, "table_against", "only used with law = \"table\"");
+    }
+    Ok(ReelConfig {
+        radius_m,
+        mass_kg,
+        resistance,
+        friction_n: r.qty(&t, "friction", Q::Force)?.unwrap_or(0.0),
+    })
+}
+
+/// The scenario key an engine key refers to.
+fn scenario_key(engine_key: &str, info: &Info) -> String {
+    let (base, index) = split_index(engine_key);
+    let with_index = |k: &str| match index {
+        Some(i) => format!("{k}[{i}]"),
+        None => k.to_string(),
+    };
+    match base {
+        "release.position" if index == Some(2) => return "release.altitude".to_string(),
+        "follower.initial_velocity" => return with_index("follower.velocity"),
+        "atmosphere.density" => return "environment.density".to_string(),
+        "atmosphere.speed_of_sound" => return "environment.speed_of_sound".to_string(),
+        _ => {}
+    }
+    match info.aliases.iter().rev().find(|(e, _)| e == base) {
+        Some((_, s)) => with_index(s),
+        None => engine_key.to_string(),
+    }
+}
+
+/// The item at a key path of a document.
+fn item_at<'a>(doc: &'a Table, key: &str) -> Option<&'a Item> {
+    let mut item: Option<&Item> = None;
+    for seg in segs(key) {
+        item = match (item, seg) {
+            (None, Seg::Key(k)) => doc.get(&k),
+            (Some(i), Seg::Key(k)) => i.get(k.as_str()),
+            (Some(i), Seg::Index(n)) => i.get(n),
+            (None, Seg::Index(_)) => None,
+        };
+        item?;
+    }
+    item
+}
+
+/// Maps an engine [`ConfigError`] to a problem at the scenario key it
+/// concerns, with the user's text beside the SI value.
+pub(crate) fn engine_problem(e: &ConfigError, doc: &Table, info: &Info) -> Problem {
+    let key = scenario_key(&e.key, info);
+    let (base, index) = split_index(&key);
+    let unit = info
+        .labels
+        .iter()
+        .rev()
+        .find(|(k, _)| k == base)
+        .map_or("", |(_, u)| *u);
+    for csv in &info.csv {
+        if let Some(column) = base.strip_prefix(&format!("{}.", csv.key)) {
+            let (at, user) = csv.at(column, index);
+            return config_problem(e, &key, user.as_deref(), unit, at);
+        }
+    }
+    let user = item_at(doc, &key).and_then(Item::as_value).map(raw_text);
+    config_problem(e, &key, user.as_deref(), unit, At::Value(key.clone()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn engine_keys_map_to_scenario_keys() {
+        let mut info = Info::default();
+        info.aliases
+            .push(("lead.mass".to_string(), "lead.weight".to_string()));
+        assert_eq!(scenario_key("lead.mass", &info), "lead.weight");
+        assert_eq!(
+            scenario_key("release.position[2]", &info),
+            "release.altitude"
+        );
+        assert_eq!(
+            scenario_key("release.position[1]", &info),
+            "release.position[1]"
+        );
+        assert_eq!(
+            scenario_key("follower.initial_velocity[0]", &info),
+            "follower.velocity[0]"
+        );
+        assert_eq!(
+            scenario_key("atmosphere.density", &info),
+            "environment.density"
+        );
+        assert_eq!(scenario_key("tether.beads", &info), "tether.beads");
+    }
+}

@@ -1,0 +1,341 @@
+//! The keys a scenario file may hold: their tables, value kinds,
+//! quantities and defaults. Used to reject unknown keys (with a
+//! suggestion), to check `--set` key paths, and for the defaults
+//! [`Scenario::get_f64`](super::Scenario::get_f64) reports.
+//! `docs/scenario.md` documents every key listed here.
+
+use super::units::Quantity;
+use tether_core::config::{SolverConfig, SteadyStateConfig};
+use tether_core::units::STANDARD_GRAVITY_M_S2;
+
+/// The kind of value a key holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
+    /// A table of the schema (by its name in [`TABLES`]).
+    Table,
+    /// A number in the key's quantity.
+    Num,
+    /// A non-negative whole number.
+    Int,
+    /// true / false.
+    Bool,
+    /// A string (free text or one of a set of choices).
+    Str,
+    /// An array of this many numbers in the key's quantity.
+    Vec(usize),
+    /// A drag table `{ mach = [...], cd = [...] }` or a CSV file name.
+    DragTable,
+    /// A reel resistance table `{ against, x, resistance }` or a CSV file name.
+    ReelTable,
+}
+
+/// One key of a table.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct KeySpec {
+    /// The key.
+    pub name: &'static str,
+    /// Its kind.
+    pub kind: Kind,
+    /// Its quantity (for `Num` and `Vec`; `None` when it depends on another
+    /// key, as R1 and R2 of the reel do).
+    pub quantity: Option<Quantity>,
+    /// Its default in SI (each element, for vectors), when it has one that
+    /// is a plain number and is not the engine's (see [`default_si`]).
+    pub default_si: Option<f64>,
+    /// The key that excludes this one (mass / weight and the like).
+    pub partner: Option<&'static str>,
+}
+
+const fn key(name: &'static str, kind: Kind, q: Option<Quantity>, d: Option<f64>) -> KeySpec {
+    KeySpec {
+        name,
+        kind,
+        quantity: q,
+        default_si: d,
+        partner: None,
+    }
+}
+
+const fn num(name: &'static str, q: Quantity, d: Option<f64>) -> KeySpec {
+    key(name, Kind::Num, Some(q), d)
+}
+
+const fn pair(name: &'static str, q: Quantity, partner: &'static str) -> KeySpec {
+    KeySpec {
+        name,
+        kind: Kind::Num,
+        quantity: Some(q),
+        default_si: None,
+        partner: Some(partner),
+    }
+}
+
+const fn text(name: &'static str) -> KeySpec {
+    key(name, Kind::Str, None, None)
+}
+
+const fn table(name: &'static str) -> KeySpec {
+    key(name, Kind::Table, None, None)
+}
+
+use Quantity as Q;
+
+/// Top-level keys.
+pub(crate) const ROOT: &[KeySpec] = &[
+    text("name"),
+    text("description"),
+    text("units"),
+    table("simulation"),
+    table("environment"),
+    table("release"),
+    table("lead"),
+    table("follower"),
+    table("tether"),
+    table("reel"),
+    table("deployment"),
+    table("steady_state"),
+];
+
+// The solver and steady-state defaults are the engine's
+// (`SolverConfig::default()`, `SteadyStateConfig::default()`): see
+// [`default_si`].
+const SIMULATION: &[KeySpec] = &[
+    num("end_time", Q::Time, None),
+    num(
+        "output_rate",
+        Q::Frequency,
+        Some(super::build::DEFAULT_OUTPUT_RATE_HZ),
+    ),
+    num("rtol", Q::Dimensionless, None),
+    num("atol", Q::Dimensionless, None),
+    num("max_step", Q::Time, None),
+    num("exit_min_length_fraction", Q::Dimensionless, None),
+    key("max_steps", Kind::Int, None, None),
+];
+
+const ENVIRONMENT: &[KeySpec] = &[
+    num("gravity", Q::Acceleration, Some(STANDARD_GRAVITY_M_S2)),
+    text("atmosphere"),
+    num("density", Q::Density, None),
+    num("speed_of_sound", Q::Speed, None),
+    key("wind", Kind::Vec(3), Some(Q::Speed), Some(0.0)),
+    key("ground", Kind::Bool, None, None),
+];
+
+const RELEASE: &[KeySpec] = &[
+    num("altitude", Q::Length, None),
+    key("position", Kind::Vec(2), Some(Q::Length), Some(0.0)),
+    key("velocity", Kind::Vec(3), Some(Q::Speed), Some(0.0)),
+    num("separation_time", Q::Time, Some(0.0)),
+];
+
+const BODY: &[KeySpec] = &[
+    pair("mass", Q::Mass, "weight"),
+    pair("weight", Q::Force, "mass"),
+    num("area", Q::Area, None),
+    num("drag_ratio", Q::Dimensionless, Some(1.0)),
+    key("drag", Kind::DragTable, None, None),
+    text("motion"),
+    key("velocity", Kind::Vec(3), Some(Q::Speed), None),
+];
+
+const TETHER: &[KeySpec] = &[
+    num("length", Q::Length, None),
+    pair("linear_density", Q::LinearDensity, "linear_weight"),
+    pair("linear_weight", Q::ForcePerLength, "linear_density"),
+    num("diameter", Q::Length, None),
+    num("stiffness", Q::Force, None),
+    KeySpec {
+        default_si: Some(0.30),
+        ..pair("damping_ratio", Q::Dimensionless, "damping_coefficient")
+    },
+    pair("damping_coefficient", Q::ForceTime, "damping_ratio"),
+    num("skin_friction_coefficient", Q::Dimensionless, Some(0.007)),
+    num("flat_plate_coefficient", Q::Dimensionless, Some(1.1)),
+    key("beads", Kind::Int, None, Some(100.0)),
+];
+
+const REEL: &[KeySpec] = &[
+    num("radius", Q::Length, None),
+    pair("mass", Q::Mass, "weight"),
+    pair("weight", Q::Force, "mass"),
+    text("law"),
+    key("r1", Kind::Num, None, None),
+    key("r2", Kind::Num, None, None),
+    num("friction", Q::Force, Some(0.0)),
+    key("table", Kind::ReelTable, None, None),
+    text("table_against"),
+];
+
+const DEPLOYMENT: &[KeySpec] = &[
+    text("method"),
+    num("initial_line_out", Q::Length, Some(0.0)),
+    key("direction", Kind::Vec(3), Some(Q::Dimensionless), None),
+];
+
+const STEADY_STATE: &[KeySpec] = &[num("band", Q::Speed, None)];
+
+/// Keys of an inline drag table.
+pub(crate) const DRAG_TABLE: &[&str] = &["mach", "cd"];
+/// Keys of an inline reel table.
+pub(crate) const REEL_TABLE: &[&str] = &["against", "x", "resistance"];
+
+/// Every table of the schema, by name.
+pub(crate) const TABLES: &[(&str, &[KeySpec])] = &[
+    ("simulation", SIMULATION),
+    ("environment", ENVIRONMENT),
+    ("release", RELEASE),
+    ("lead", BODY),
+    ("follower", BODY),
+    ("tether", TETHER),
+    ("reel", REEL),
+    ("deployment", DEPLOYMENT),
+    ("steady_state", STEADY_STATE),
+];
+
+/// The keys of the table called `name` (`""` for the top level).
+pub(crate) fn table_keys(name: &str) -> Option<&'static [KeySpec]> {
+    if name.is_empty() {
+        return Some(ROOT);
+    }
+    TABLES.iter().find(|(n, _)| *n == name).map(|(_, k)| *k)
+}
+
+/// The spec of `key` in `table` (`""` for the top level).
+pub(crate) fn spec(table: &str, key: &str) -> Option<&'static KeySpec> {
+    table_keys(table)?.iter().find(|k| k.name == key)
+}
+
+/// The default of `key` in `table`, SI (each element, for vectors), when
+/// it is a plain number.
+pub(crate) fn default_si(table: &str, key: &str) -> Option<f64> {
+    let solver = SolverConfig::default();
+    match (table, key) {
+        ("simulation", "end_time") => Some(solver.end_time_s),
+        ("simulation", "rtol") => Some(solver.rtol),
+        ("simulation", "atol") => Some(solver.atol),
+        ("simulation", "exit_min_length_fraction") => Some(solver.exit_min_length_fraction),
+        ("simulation", "max_steps") => Some(solver.max_steps as f64),
+        ("steady_state", "band") => Some(SteadyStateConfig::default().relative_speed_band_m_s),
+        _ => spec(table, key)?.default_si,
+    }
+}
+
+/// Levenshtein distance between two keys.
+pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = if ca == *cb {
+                prev
+            } else {
+                1 + prev.min(cur).min(row[j])
+            };
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+fn common_prefix(a: &str, b: &str) -> usize {
+    a.chars().zip(b.chars()).take_while(|(x, y)| x == y).count()
+}
+
+/// The allowed key closest to `key`, if it is close enough to be a typo.
+pub(crate) fn suggest<'a>(
+    key: &str,
+    allowed: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
+    let limit = (key.chars().count() / 3).max(2);
+    allowed
+        .into_iter()
+        .map(|a| (edit_distance(key, a), a))
+        .filter(|(d, _)| *d <= limit)
+        // Ties: prefer the key sharing the longest prefix.
+        .min_by_key(|(d, a)| (*d, usize::MAX - common_prefix(key, a)))
+        .map(|(_, a)| a)
+}
+
+/// The message for an unknown key: names it and its table, suggests the
+/// closest allowed key and lists them all.
+pub(crate) fn unknown_key_message(key: &str, table: &str, allowed: &[&str]) -> String {
+    let place = if table.is_empty() {
+        "at the top level".to_string()
+    } else {
+        format!("in [{table}]")
+    };
+    let hint = suggest(key, allowed.iter().copied())
+        .map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default();
+    format!(
+        "unknown key `{key}` {place}{hint}; allowed keys: {}",
+        allowed.join(", ")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distances_and_suggestions() {
+        assert_eq!(edit_distance("stiffnes", "stiffness"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(
+            suggest("stifness", ["length", "stiffness"]),
+            Some("stiffness")
+        );
+        assert_eq!(suggest("zzzzzz", ["length", "stiffness"]), None);
+        assert_eq!(suggest("lenght", ["length", "beads"]), Some("length"));
+    }
+
+    #[test]
+    fn every_key_is_documented() {
+        let docs = include_str!("../../../../docs/scenario.md");
+        let section = |title: &str| {
+            let start = docs
+                .find(&format!("\n## {title}"))
+                .unwrap_or_else(|| panic!("docs/scenario.md has no section {title}"));
+            let rest = &docs[start + 4..];
+            let end = rest.find("\n## ").unwrap_or(rest.len());
+            &rest[..end]
+        };
+        let root = section("Top level");
+        for k in ROOT.iter().filter(|k| k.kind != Kind::Table) {
+            assert!(root.contains(&format!("| `{}` |", k.name)), "{}", k.name);
+        }
+        for (table, keys) in TABLES {
+            let title = match *table {
+                "lead" | "follower" => "[lead] and [follower]".to_string(),
+                t => format!("[{t}]"),
+            };
+            let text = section(&title);
+            for k in keys.iter() {
+                assert!(
+                    text.contains(&format!("| `{}` |", k.name)),
+                    "docs/scenario.md: [{table}] {} is not documented",
+                    k.name
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_table_key_is_a_table_of_the_schema() {
+        for k in ROOT.iter().filter(|k| k.kind == Kind::Table) {
+            assert!(table_keys(k.name).is_some(), "{}", k.name);
+        }
+        for (_, keys) in TABLES {
+            for k in keys.iter() {
+                if let Some(p) = k.partner {
+                    assert!(keys.iter().any(|o| o.name == p), "{}", k.name);
+                }
+            }
+        }
+    }
+}

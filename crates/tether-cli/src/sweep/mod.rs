@@ -1,0 +1,422 @@
+//! Parameter sweeps: one scenario run for each value of one parameter, in
+//! parallel, keeping only each run's [`Summary`] (no time series, so memory
+//! does not grow with the length of the runs), with the rows streamed to
+//! `envelope.csv` in parameter order as the runs finish.
+//!
+//! ```no_run
+//! # use std::path::Path;
+//! use tether_cli::scenario::Scenario;
+//! use tether_cli::sweep::{run_sweep, SweepParam};
+//! let base = Scenario::from_path(Path::new("scenarios/frost1999/stiffness.toml"))?;
+//! let rows = run_sweep(&base, &SweepParam::Stiffness, &[1e4, 5e4, 7.5e4], Some(2), &|row| {
+//!     eprintln!("run {} done", row.index);
+//! });
+//! for r in &rows {
+//!     println!("{} -> {:?}", r.value, r.result.as_ref().map(|s| s.max_tension_n));
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod params;
+pub mod runner;
+
+use std::collections::BTreeMap;
+use std::fs::{self, File};
+use std::io::{self, BufWriter};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use tether_core::{Simulation, Summary, SystemConfig};
+
+pub use params::{apply_param, ParamError, SweepParam};
+pub use runner::{run_indexed, thread_count};
+
+use crate::output::atomic::temp_name;
+use crate::scenario::Scenario;
+
+/// The file name of a sweep's table.
+pub const ENVELOPE_FILE: &str = "envelope.csv";
+
+/// One run of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRow {
+    /// Position of the value in the sweep (0-based).
+    pub index: usize,
+    /// The parameter value, in the scenario's units.
+    pub value: f64,
+    /// The run's summary, or why the run (or the parameter value) failed.
+    pub result: Result<Summary, String>,
+}
+
+/// Every [`Summary`] metric, by its `summary.json` name, in a fixed order
+/// (the order of the struct's fields).
+pub const METRIC_COLUMNS: &[&str] = &[
+    "line_fully_out_time_s",
+    "snatch_time_s",
+    "snatch_load_n",
+    "max_tension_n",
+    "max_tension_time_s",
+    "max_tension_element",
+    "max_follower_accel_g",
+    "max_line_out_rate_m_s",
+    "time_to_steady_state_s",
+    "lead_impact_time_s",
+    "follower_impact_time_s",
+    "lead_range_m",
+    "follower_range_m",
+    "untethered_lead_range_m",
+    "lead_impact_deviation_m",
+    "beads_released",
+    "end_time_s",
+    "steps_accepted",
+    "steps_rejected",
+    "rhs_evals",
+    "wall_time_s",
+];
+
+/// The metrics of `s` aligned with [`METRIC_COLUMNS`] (`None` where the
+/// metric did not occur).
+pub fn metric_values(s: &Summary) -> Vec<Option<f64>> {
+    let v = serde_json::to_value(s).unwrap_or(serde_json::Value::Null);
+    METRIC_COLUMNS.iter().map(|k| v.get(*k).and_then(|x| x.as_f64())).collect()
+}
+
+/// The value of one metric of `s` by its column name.
+pub fn metric(s: &Summary, name: &str) -> Option<f64> {
+    let i = METRIC_COLUMNS.iter().position(|c| *c == name)?;
+    metric_values(s)[i]
+}
+
+fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".to_string()
+    }
+}
+
+/// Runs one configuration to its summary; every failure (invalid
+/// configuration, failed integration, even a panic) becomes a message.
+pub fn run_config(config: &SystemConfig) -> Result<Summary, String> {
+    let run = || -> Result<Summary, String> {
+        let sim = Simulation::new(config).map_err(|e| format!("invalid scenario: {e}"))?;
+        sim.run_summary().map_err(|e| format!("simulation failed: {e}"))
+    };
+    catch_unwind(AssertUnwindSafe(run)).unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
+}
+
+/// One sweep point: `base` with `p = value`, then `hook` on its engine
+/// configuration, run to its summary.
+pub fn run_point(
+    base: &Scenario,
+    p: &SweepParam,
+    value: f64,
+    hook: &(dyn Fn(&mut SystemConfig) + Sync),
+) -> Result<Summary, String> {
+    let mut s = base.clone();
+    apply_param(&mut s, p, value).map_err(|e| format!("{p} = {value}: {e}"))?;
+    let mut config = s.config().clone();
+    hook(&mut config);
+    run_config(&config)
+}
+
+/// Runs `base` once for each of `values` of `p` (scenario units) on a rayon
+/// pool of `jobs` threads (`None`: every core). `on_row` is called with each
+/// row as its run finishes (from a worker thread, in completion order); the
+/// returned rows are in parameter order. A value that cannot be applied or a
+/// run that fails is a row holding its error. The results are the same
+/// whatever `jobs` is (each run is deterministic; only `wall_time_s`
+/// differs).
+pub fn run_sweep(
+    base: &Scenario,
+    p: &SweepParam,
+    values: &[f64],
+    jobs: Option<usize>,
+    on_row: &(dyn Fn(&SweepRow) + Sync),
+) -> Vec<SweepRow> {
+    run_sweep_with(base, p, values, jobs, &|_| {}, on_row)
+}
+
+/// As [`run_sweep`], with `hook` applied to every run's engine
+/// configuration after the parameter (the envelope uses it to put an
+/// optimised reel law in).
+pub fn run_sweep_with(
+    base: &Scenario,
+    p: &SweepParam,
+    values: &[f64],
+    jobs: Option<usize>,
+    hook: &(dyn Fn(&mut SystemConfig) + Sync),
+    on_row: &(dyn Fn(&SweepRow) + Sync),
+) -> Vec<SweepRow> {
+    run_indexed(
+        values.len(),
+        jobs,
+        |i| SweepRow {
+            index: i,
+            value: values[i],
+            result: run_point(base, p, values[i], hook),
+        },
+        |_, row| on_row(row),
+    )
+}
+
+/// `steps` values from `from` to `to` inclusive, evenly spaced (one value
+/// when `steps` is 1).
+pub fn linspace(from: f64, to: f64, steps: usize) -> Vec<f64> {
+    match steps {
+        0 => Vec::new(),
+        1 => vec![from],
+        n => (0..n)
+            .map(|i| {
+                if i == n - 1 {
+                    to
+                } else {
+                    from + (to - from) * i as f64 / (n - 1) as f64
+                }
+            })
+            .collect(),
+    }
+}
+
+/// A number as written in the CSV files: the shortest text that reads back
+/// to the same `f64`; empty for a missing value.
+pub fn csv_number(x: Option<f64>) -> String {
+    match x {
+        Some(v) if v.is_finite() => format!("{v}"),
+        Some(v) => format!("{v}"),
+        None => String::new(),
+    }
+}
+
+/// The header of `envelope.csv`: `index`, optionally `design_value`, the
+/// parameter's name, every metric, `error`.
+pub fn envelope_header(p: &SweepParam, with_design: bool) -> Vec<String> {
+    let mut h = vec!["index".to_string()];
+    if with_design {
+        h.push("design_value".to_string());
+    }
+    h.push(p.name().to_string());
+    h.extend(METRIC_COLUMNS.iter().map(|c| c.to_string()));
+    h.push("error".to_string());
+    h
+}
+
+/// One record of `envelope.csv` (see [`envelope_header`]).
+pub fn envelope_record(row: &SweepRow, design: Option<f64>) -> Vec<String> {
+    let mut r = vec![row.index.to_string()];
+    if let Some(d) = design {
+        r.push(csv_number(Some(d)));
+    }
+    r.push(csv_number(Some(row.value)));
+    match &row.result {
+        Ok(s) => {
+            r.extend(metric_values(s).into_iter().map(csv_number));
+            r.push(String::new());
+        }
+        Err(e) => {
+            r.extend(METRIC_COLUMNS.iter().map(|_| String::new()));
+            r.push(e.clone());
+        }
+    }
+    r
+}
+
+/// Writes a whole sweep to `path` (see [`CsvSink`] for the format), through
+/// a temporary file renamed at the end.
+pub fn write_envelope_csv(path: &Path, p: &SweepParam, rows: &[SweepRow]) -> io::Result<()> {
+    let sink = CsvSink::create(path, p, false)?;
+    for r in rows {
+        sink.push(r, None)?;
+    }
+    sink.finish(rows.len()).map(|_| ())
+}
+
+struct SinkState {
+    w: Option<csv::Writer<BufWriter<File>>>,
+    next: usize,
+    pending: BTreeMap<usize, Vec<String>>,
+    error: Option<io::Error>,
+}
+
+/// Writes sweep rows to a CSV file as runs finish, in index order: a row
+/// that arrives before its predecessors is held back only until they have
+/// been written. The file is written under a temporary name
+/// (`.envelope.csv.tmp-<pid>`) and renamed by [`finish`](Self::finish);
+/// dropping an unfinished sink removes the temporary.
+///
+/// Columns: `index`, `design_value` (with `--optimize-at`), the parameter
+/// (named as on the command line, in the scenario's units), every metric of
+/// [`METRIC_COLUMNS`] (SI, empty when it did not occur) and `error` (empty
+/// for a successful run).
+pub struct CsvSink {
+    state: Mutex<SinkState>,
+    tmp: PathBuf,
+    path: PathBuf,
+    finished: bool,
+}
+
+impl CsvSink {
+    /// Creates the temporary file and writes the header.
+    pub fn create(path: &Path, p: &SweepParam, with_design: bool) -> io::Result<Self> {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| ENVELOPE_FILE.to_string());
+        let tmp = path.with_file_name(temp_name(&name));
+        let file = File::create(&tmp)?;
+        let mut w = csv::Writer::from_writer(BufWriter::new(file));
+        w.write_record(envelope_header(p, with_design)).map_err(io::Error::other)?;
+        Ok(CsvSink {
+            state: Mutex::new(SinkState {
+                w: Some(w),
+                next: 0,
+                pending: BTreeMap::new(),
+                error: None,
+            }),
+            tmp,
+            path: path.to_path_buf(),
+            finished: false,
+        })
+    }
+
+    /// Adds a finished row; writes it (and any held-back successors) when
+    /// every earlier index has been written. `row.index` counts from 0 over
+    /// the whole file.
+    pub fn push(&self, row: &SweepRow, design: Option<f64>) -> io::Result<()> {
+        let mut st = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(e) = &st.error {
+            return Err(io::Error::new(e.kind(), e.to_string()));
+        }
+        st.pending.insert(row.index, envelope_record(row, design));
+        while let Some(rec) = {
+            let next = st.next;
+            st.pending.remove(&next)
+        } {
+            let Some(w) = st.w.as_mut() else {
+                return Err(io::Error::other("the sink is finished"));
+            };
+            if let Err(e) = w.write_record(&rec) {
+                let e = io::Error::other(e);
+                st.error = Some(io::Error::new(e.kind(), e.to_string()));
+                return Err(e);
+            }
+            st.next += 1;
+        }
+        Ok(())
+    }
+
+    /// Rows held back now (waiting for an earlier index).
+    pub fn held_back(&self) -> usize {
+        self.state.lock().map(|s| s.pending.len()).unwrap_or(0)
+    }
+
+    /// Checks that `rows` rows were written, flushes, syncs and renames the
+    /// file to its final name; returns it.
+    pub fn finish(mut self, rows: usize) -> io::Result<PathBuf> {
+        let st = self.state.get_mut().unwrap_or_else(|e| e.into_inner());
+        if let Some(e) = st.error.take() {
+            return Err(e);
+        }
+        if st.next != rows || !st.pending.is_empty() {
+            return Err(io::Error::other(format!(
+                "{} of {rows} rows written ({} waiting)",
+                st.next,
+                st.pending.len()
+            )));
+        }
+        let Some(mut w) = st.w.take() else {
+            return Err(io::Error::other("the sink is finished"));
+        };
+        w.flush()?;
+        let inner = w.into_inner().map_err(|e| io::Error::other(e.to_string()))?;
+        let f = inner.into_inner().map_err(|e| e.into_error())?;
+        f.sync_all()?;
+        drop(f);
+        fs::rename(&self.tmp, &self.path)?;
+        self.finished = true;
+        Ok(self.path.clone())
+    }
+}
+
+impl Drop for CsvSink {
+    fn drop(&mut self) {
+        if !self.finished {
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metric_columns_are_the_summary_fields() {
+        let v = serde_json::to_value(Summary::default()).unwrap();
+        let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
+        assert_eq!(keys.len(), METRIC_COLUMNS.len());
+        for c in METRIC_COLUMNS {
+            assert!(v.get(*c).is_some(), "{c}");
+        }
+        let s = Summary {
+            max_tension_n: 3.5,
+            steps_accepted: 7,
+            ..Default::default()
+        };
+        let m = metric_values(&s);
+        assert_eq!(m[3], Some(3.5));
+        assert_eq!(m[0], None);
+        assert_eq!(metric(&s, "steps_accepted"), Some(7.0));
+    }
+
+    #[test]
+    fn linspace_ends() {
+        assert_eq!(linspace(1.0, 2.0, 3), vec![1.0, 1.5, 2.0]);
+        assert_eq!(linspace(1.0, 2.0, 1), vec![1.0]);
+        assert!(linspace(1.0, 2.0, 0).is_empty());
+        assert_eq!(*linspace(0.1, 0.7, 7).last().unwrap(), 0.7);
+    }
+
+    #[test]
+    fn sink_orders_rows() {
+        let d = tempfile::tempdir().unwrap();
+        let path = d.path().join(ENVELOPE_FILE);
+        let sink = CsvSink::create(&path, &SweepParam::Stiffness, false).unwrap();
+        let row = |i: usize| SweepRow {
+            index: i,
+            value: i as f64,
+            result: if i == 1 { Err("bad, \"quoted\"".into()) } else { Ok(Summary::default()) },
+        };
+        sink.push(&row(2), None).unwrap();
+        sink.push(&row(1), None).unwrap();
+        assert_eq!(sink.held_back(), 2);
+        assert!(!path.exists());
+        sink.push(&row(0), None).unwrap();
+        assert_eq!(sink.held_back(), 0);
+        sink.finish(3).unwrap();
+        let mut r = csv::Reader::from_path(&path).unwrap();
+        let h = r.headers().unwrap().clone();
+        assert_eq!(&h[1], "stiffness");
+        assert_eq!(&h[h.len() - 1], "error");
+        let recs: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+        assert_eq!(recs.len(), 3);
+        assert_eq!(&recs[0][0], "0");
+        assert_eq!(&recs[1][h.len() - 1], "bad, \"quoted\"");
+        assert_eq!(fs::read_dir(d.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn unfinished_sink_leaves_nothing() {
+        let d = tempfile::tempdir().unwrap();
+        let path = d.path().join(ENVELOPE_FILE);
+        {
+            let sink = CsvSink::create(&path, &SweepParam::Beads, true).unwrap();
+            sink.push(&SweepRow { index: 1, value: 1.0, result: Err("x".into()) }, Some(2.0)).unwrap();
+            assert!(sink.finish(2).is_err());
+        }
+        assert_eq!(fs::read_dir(d.path()).unwrap().count(), 0);
+    }
+}

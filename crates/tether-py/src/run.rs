@@ -1,0 +1,266 @@
+//! `tether.run` and its result: the summary (the `summary.json` document),
+//! and every recorded sample as numpy arrays.
+
+use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+use tether_cli::output::summary_json::summary_document;
+use tether_cli::output::timeseries_csv::COLUMNS;
+use tether_core::output::BodyState;
+use tether_core::{Recorder, RunOptions, Simulation, Summary};
+
+use crate::convert::json_to_py;
+use crate::errors;
+use crate::scenario::PyScenario;
+
+/// Position, velocity and acceleration of an end body at every sample.
+#[pyclass(name = "Body", module = "tether", frozen)]
+pub struct PyBody {
+    /// Position, m, world frame (x forward, y to the side, z up), shape (T, 3).
+    #[pyo3(get)]
+    position: Py<PyArray2<f64>>,
+    /// Velocity, m/s, shape (T, 3).
+    #[pyo3(get)]
+    velocity: Py<PyArray2<f64>>,
+    /// Acceleration, m/s², shape (T, 3).
+    #[pyo3(get)]
+    acceleration: Py<PyArray2<f64>>,
+}
+
+#[pymethods]
+impl PyBody {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("<tether.Body: {} samples>", self.position.bind(py).len().unwrap_or(0))
+    }
+}
+
+/// The reel at every sample.
+#[pyclass(name = "Reel", module = "tether", frozen)]
+pub struct PyReel {
+    /// Line out s, m, shape (T,).
+    #[pyo3(get)]
+    line_out: Py<PyArray1<f64>>,
+    /// Line-out rate s', m/s, shape (T,).
+    #[pyo3(get)]
+    rate: Py<PyArray1<f64>>,
+    /// Reel resistance acting, N, shape (T,) (0 when locked or stalled).
+    #[pyo3(get)]
+    resistance: Py<PyArray1<f64>>,
+}
+
+#[pymethods]
+impl PyReel {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("<tether.Reel: {} samples>", self.line_out.bind(py).len().unwrap_or(0))
+    }
+}
+
+/// The result of `tether.run`.
+#[pyclass(name = "Result", module = "tether", frozen)]
+pub struct PyRunResult {
+    /// The `summary.json` document: every metric (SI), program, version,
+    /// scenario name, resolved scenario and events.
+    summary: Py<PyDict>,
+    /// Sample times, s, shape (T,).
+    #[pyo3(get)]
+    time: Py<PyArray1<f64>>,
+    /// The lead body.
+    #[pyo3(get)]
+    lead: Py<PyBody>,
+    /// The follower body.
+    #[pyo3(get)]
+    follower: Py<PyBody>,
+    /// Bead positions, m, shape (T, N, 3), NaN before release.
+    #[pyo3(get)]
+    beads: Py<PyArray3<f64>>,
+    /// Element tensions, N, shape (T, E); element 0 at the lead.
+    #[pyo3(get)]
+    tension: Py<PyArray2<f64>>,
+    /// The reel.
+    #[pyo3(get)]
+    reel: Py<PyReel>,
+    /// Events: (time s, kind, detail) tuples in time order.
+    events: Py<PyList>,
+    /// The `timeseries.csv` columns, in order.
+    columns: Vec<(&'static str, Py<PyAny>)>,
+    name: String,
+}
+
+#[pymethods]
+impl PyRunResult {
+    /// The summary metrics: the same dict as `summary.json` (a fresh copy).
+    #[getter]
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let copy = py.import("copy")?.getattr("deepcopy")?;
+        Ok(copy.call1((self.summary.bind(py),))?.cast_into::<PyDict>()?)
+    }
+
+    /// Events as (time s, kind, detail) tuples (a fresh list).
+    #[getter]
+    fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        PyList::new(py, self.events.bind(py).iter())
+    }
+
+    /// A pandas DataFrame with the columns of `timeseries.csv`, in order.
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let data = PyDict::new(py);
+        for (name, col) in &self.columns {
+            let copy = col.bind(py).call_method0("copy")?;
+            data.set_item(*name, copy)?;
+        }
+        py.import("pandas")?.getattr("DataFrame")?.call1((data,))
+    }
+
+    fn __len__(&self, py: Python<'_>) -> usize {
+        self.time.bind(py).len().unwrap_or(0)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let b = self.beads.bind(py);
+        let shape = numpy::PyUntypedArrayMethods::shape(b);
+        format!(
+            "<tether.Result {:?}: {} samples, {} beads, {} events>",
+            self.name,
+            shape[0],
+            shape[1],
+            self.events.bind(py).len()
+        )
+    }
+}
+
+fn vec3(v: impl Iterator<Item = [f64; 3]>, t: usize) -> Array2<f64> {
+    let flat: Vec<f64> = v.flat_map(|x| x.into_iter()).collect();
+    Array2::from_shape_vec((t, 3), flat).expect("T x 3 values")
+}
+
+fn body(py: Python<'_>, states: &[BodyState]) -> PyResult<Py<PyBody>> {
+    let t = states.len();
+    Py::new(
+        py,
+        PyBody {
+            position: vec3(states.iter().map(|s| s.position_m), t).into_pyarray(py).unbind(),
+            velocity: vec3(states.iter().map(|s| s.velocity_m_s), t).into_pyarray(py).unbind(),
+            acceleration: vec3(states.iter().map(|s| s.acceleration_m_s2), t)
+                .into_pyarray(py)
+                .unbind(),
+        },
+    )
+}
+
+/// Speed, as `timeseries.csv` computes it.
+fn speed(v: &[f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// Builds the Python result of a finished run.
+fn build(py: Python<'_>, name: String, summary_doc: &serde_json::Value, rec: Recorder) -> PyResult<PyRunResult> {
+    let t = rec.time_s.len();
+    let e = rec.elements;
+    let n = rec.beads;
+    let summary = json_to_py(py, summary_doc)?.cast_into::<PyDict>()?.unbind();
+    let arr1 = |v: Vec<f64>| -> Py<PyArray1<f64>> { Array1::from(v).into_pyarray(py).unbind() };
+    let tension = Array2::from_shape_vec((t, e), rec.tension_n.clone())
+        .map_err(|x| errors::tether_error(format!("tension array: {x}")))?;
+    let beads_flat: Vec<f64> = rec.bead_position_m.iter().flat_map(|x| x.iter().copied()).collect();
+    let beads = Array3::from_shape_vec((t, n, 3), beads_flat)
+        .map_err(|x| errors::tether_error(format!("bead array: {x}")))?;
+    let events = PyList::empty(py);
+    for ev in &rec.events {
+        events.append(PyTuple::new(
+            py,
+            [
+                ev.time_s.into_pyobject(py)?.into_any(),
+                ev.kind.as_str().into_pyobject(py)?.into_any(),
+                ev.detail.as_str().into_pyobject(py)?.into_any(),
+            ],
+        )?)?;
+    }
+
+    // timeseries.csv columns.
+    let col = |v: Vec<f64>| -> Py<PyAny> { Array1::from(v).into_pyarray(py).into_any().unbind() };
+    let pick = |states: &[BodyState], f: &dyn Fn(&BodyState) -> f64| -> Py<PyAny> {
+        col(states.iter().map(f).collect())
+    };
+    let end = |last: bool| -> Vec<f64> {
+        (0..t)
+            .map(|i| {
+                let row = &rec.tension_n[i * e..(i + 1) * e];
+                let x = if last { row.last() } else { row.first() };
+                x.copied().unwrap_or(0.0)
+            })
+            .collect()
+    };
+    let element: Vec<u64> = rec.max_tension_element.iter().map(|&i| i as u64).collect();
+    let values: [Py<PyAny>; 16] = [
+        col(rec.time_s.clone()),
+        pick(&rec.lead, &|s| s.position_m[0]),
+        pick(&rec.lead, &|s| s.position_m[1]),
+        pick(&rec.lead, &|s| s.position_m[2]),
+        pick(&rec.lead, &|s| speed(&s.velocity_m_s)),
+        pick(&rec.follower, &|s| s.position_m[0]),
+        pick(&rec.follower, &|s| s.position_m[1]),
+        pick(&rec.follower, &|s| s.position_m[2]),
+        pick(&rec.follower, &|s| speed(&s.velocity_m_s)),
+        col(rec.line_out_m.clone()),
+        col(rec.line_out_rate_m_s.clone()),
+        col(rec.reel_resistance_n.clone()),
+        col(end(false)),
+        col(end(true)),
+        col(rec.max_tension_n.clone()),
+        Array1::from(element).into_pyarray(py).into_any().unbind(),
+    ];
+    let columns: Vec<(&'static str, Py<PyAny>)> = COLUMNS.iter().copied().zip(values).collect();
+
+    Ok(PyRunResult {
+        summary,
+        time: arr1(rec.time_s.clone()),
+        lead: body(py, &rec.lead)?,
+        follower: body(py, &rec.follower)?,
+        beads: beads.into_pyarray(py).unbind(),
+        tension: tension.into_pyarray(py).unbind(),
+        reel: Py::new(
+            py,
+            PyReel {
+                line_out: arr1(rec.line_out_m.clone()),
+                rate: arr1(rec.line_out_rate_m_s.clone()),
+                resistance: arr1(rec.reel_resistance_n.clone()),
+            },
+        )?,
+        events: events.unbind(),
+        columns,
+        name,
+    })
+}
+
+/// Runs a scenario and records it.
+///
+/// `output_rate` is the sample rate in Hz (None: the scenario's
+/// `simulation.output_rate`). The simulation runs without the GIL.
+#[pyfunction]
+#[pyo3(signature = (scenario, output_rate = None))]
+pub fn run(py: Python<'_>, scenario: &Bound<'_, PyScenario>, output_rate: Option<f64>) -> PyResult<PyRunResult> {
+    let (config, name, scenario_json, rate) = {
+        let s = scenario.borrow();
+        let s = s.inner();
+        (
+            s.config().clone(),
+            s.name().to_string(),
+            s.to_json(),
+            output_rate.unwrap_or_else(|| s.output_rate_hz()),
+        )
+    };
+    let opts = RunOptions {
+        reference_lead: true,
+        ..RunOptions::with_output_rate(rate).map_err(errors::from_config)?
+    };
+    let outcome = py.detach(move || -> Result<(Summary, Recorder), tether_core::SimError> {
+        let sim = Simulation::new(&config)?;
+        let mut rec = Recorder::default();
+        let summary = sim.run(&opts, &mut rec)?;
+        Ok((summary, rec))
+    });
+    let (summary, rec) = outcome.map_err(errors::from_sim)?;
+    let doc = summary_document(&name, scenario_json, &summary, &rec.events);
+    build(py, name, &doc, rec)
+}

@@ -1,0 +1,228 @@
+"""run.mcap read back with the independent `mcap` reader.
+
+Runs the `tether` binary (path from $TETHER_BIN, else target/release/tether
+or target/debug/tether of this repository) on a small scenario and checks
+topics, schemas, encodings, message counts against timeseries.csv and
+summary.json, log times (simulated time in ns) and the Foxglove scene.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import subprocess
+from collections import defaultdict
+from pathlib import Path
+
+import pytest
+
+mcap_reader = pytest.importorskip("mcap.reader")
+
+REPO = Path(__file__).resolve().parents[2]
+
+SCENARIO = """
+units = "si"
+
+[simulation]
+end_time = 8
+output_rate = 200
+
+[release]
+altitude = 1000
+velocity = [50, 0, 0]
+
+[lead]
+mass = 100
+area = 0.05
+
+[follower]
+mass = 5
+area = 0.05
+drag_ratio = 3
+
+[tether]
+length = 100
+linear_density = 0.01
+diameter = 0.003
+stiffness = 5e4
+beads = 10
+
+[reel]
+radius = 0.05
+mass = 1
+"""
+
+SAMPLE_TOPICS = {"/lead", "/follower", "/reel", "/tension", "/beads", "/scene"}
+TOPICS = SAMPLE_TOPICS | {"/events"}
+SCHEMAS = {
+    "/lead": "tether.Body",
+    "/follower": "tether.Body",
+    "/reel": "tether.Reel",
+    "/tension": "tether.Tension",
+    "/beads": "tether.Beads",
+    "/events": "tether.Event",
+    "/scene": "foxglove.SceneUpdate",
+}
+
+
+def tether_bin() -> Path:
+    env = os.environ.get("TETHER_BIN")
+    if env:
+        return Path(env)
+    for profile in ("release", "debug"):
+        p = REPO / "target" / profile / "tether"
+        if p.exists():
+            return p
+    pytest.skip("no tether binary: build it (cargo build -p tether-cli) or set TETHER_BIN")
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("mcap")
+    scenario = tmp / "small.toml"
+    scenario.write_text(SCENARIO)
+    out = tmp / "out"
+    proc = subprocess.run(
+        [str(tether_bin()), "run", str(scenario), "--out", str(out), "--quiet"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    with open(out / "timeseries.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    summary = json.loads((out / "summary.json").read_text())
+    with open(out / "run.mcap", "rb") as f:
+        reader = mcap_reader.make_reader(f)
+        header_summary = reader.get_summary()
+        messages = [
+            (schema, channel, message, json.loads(message.data))
+            for schema, channel, message in reader.iter_messages(log_time_order=False)
+        ]
+    return {
+        "rows": rows,
+        "summary": summary,
+        "mcap_summary": header_summary,
+        "messages": messages,
+    }
+
+
+def by_topic(run):
+    out = defaultdict(list)
+    for schema, channel, message, data in run["messages"]:
+        out[channel.topic].append((schema, channel, message, data))
+    return out
+
+
+def ns(t: float) -> int:
+    return round(t * 1e9)
+
+
+def test_topics_schemas_and_encodings(run):
+    s = run["mcap_summary"]
+    topics = {c.topic for c in s.channels.values()}
+    assert topics == TOPICS
+    for c in s.channels.values():
+        assert c.message_encoding == "json"
+        schema = s.schemas[c.schema_id]
+        assert schema.encoding == "jsonschema"
+        assert schema.name == SCHEMAS[c.topic]
+        doc = json.loads(schema.data)
+        assert doc["type"] == "object"
+    scene = next(c for c in s.channels.values() if c.topic == "/scene")
+    scene_schema = json.loads(s.schemas[scene.schema_id].data)
+    assert scene_schema["title"] == "foxglove.SceneUpdate"
+    assert set(scene_schema["properties"]) >= {"deletions", "entities"}
+
+
+def test_message_counts(run):
+    topics = by_topic(run)
+    n_rows = len(run["rows"])
+    assert n_rows == 8 * 200 + 1
+    for t in SAMPLE_TOPICS:
+        assert len(topics[t]) == n_rows, t
+    assert len(topics["/events"]) == len(run["summary"]["events"])
+    stats = run["mcap_summary"].statistics
+    assert stats.message_count == len(run["messages"])
+
+
+def test_log_times_are_simulated_ns_and_monotone(run):
+    topics = by_topic(run)
+    for topic, msgs in topics.items():
+        last = -1
+        for _, _, message, data in msgs:
+            if topic == "/scene":
+                ts = data["entities"][0]["timestamp"]
+                t_ns = ts["sec"] * 1_000_000_000 + ts["nsec"]
+            else:
+                t_ns = ns(data["time_s"])
+            assert message.log_time == t_ns, topic
+            assert message.publish_time == message.log_time
+            assert message.log_time >= last, topic
+            last = message.log_time
+    # The sample topics are at the csv's times.
+    times = [ns(float(r["time_s"])) for r in run["rows"]]
+    assert [m.log_time for _, _, m, _ in topics["/lead"]] == times
+
+
+def test_sample_values_match_the_csv(run):
+    topics = by_topic(run)
+    for row, (_, _, _, lead), (_, _, _, reel), (_, _, _, tension) in zip(
+        run["rows"], topics["/lead"], topics["/reel"], topics["/tension"]
+    ):
+        assert lead["time_s"] == float(row["time_s"])
+        assert lead["position"]["x"] == float(row["lead_x_m"])
+        assert lead["position"]["z"] == float(row["lead_z_m"])
+        assert lead["speed"] == pytest.approx(float(row["lead_speed_m_s"]), rel=1e-15)
+        assert reel["line_out_m"] == float(row["line_out_m"])
+        assert reel["resistance_n"] == float(row["reel_resistance_n"])
+        assert tension["max_tension_n"] == float(row["max_tension_n"])
+        assert tension["tension_lead_end_n"] == tension["tension_n"][0]
+        assert tension["tension_follower_end_n"] == tension["tension_n"][-1]
+        assert len(tension["tension_n"]) == 11
+        # Plottable: flat numbers, not strings.
+        for v in (lead["speed"], reel["line_out_rate_m_s"], tension["max_tension_element"]):
+            assert isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def test_events_match_the_summary(run):
+    events = [d for _, _, _, d in by_topic(run)["/events"]]
+    assert [(e["time_s"], e["kind"], e["detail"]) for e in events] == [
+        (e["time_s"], e["kind"], e["detail"]) for e in run["summary"]["events"]
+    ]
+    assert "line-fully-out" in {e["kind"] for e in events}
+
+
+def test_scene_draws_the_tether(run):
+    topics = by_topic(run)
+    lead = {m.log_time: d for _, _, m, d in topics["/lead"]}
+    follower = {m.log_time: d for _, _, m, d in topics["/follower"]}
+    beads = {m.log_time: d for _, _, m, d in topics["/beads"]}
+    for _, _, message, scene in topics["/scene"]:
+        assert scene["deletions"] == []
+        (entity,) = scene["entities"]
+        assert entity["frame_id"] == "world"
+        assert entity["id"] == "tether"
+        (line,) = entity["lines"]
+        assert line["type"] == 0  # LINE_STRIP
+        points = line["points"]
+        lp = lead[message.log_time]["position"]
+        fp = follower[message.log_time]["position"]
+        assert points[0] == lp
+        assert points[-1] == fp
+        b = beads[message.log_time]
+        released = [p for p in b["positions"] if p is not None]
+        assert b["released"] == len(released)
+        assert len(points) == 2 + len(released)
+        # The released beads in chain order, from the lead.
+        assert points[1:-1] == released
+        spheres = entity["spheres"]
+        assert len(spheres) == 2
+        assert spheres[0]["pose"]["position"] == lp
+        assert spheres[1]["pose"]["position"] == fp
+    # Beads are on the reel at first (null) and all out at the end.
+    first = beads[min(beads)]
+    last = beads[max(beads)]
+    assert all(p is None for p in first["positions"])
+    assert all(p is not None for p in last["positions"])
