@@ -865,13 +865,91 @@ fn inline_reel_table_in_us_units() {
     }
     let bad = text.replace("\"rate\"", "\"speed\"");
     let e = Scenario::from_str(&bad, "n.toml", Path::new(".")).unwrap_err();
-    assert_at(&e, "n.toml", 61, 21, "reel.table.against");
+    assert_at(&e, "n.toml", 60, 21, "reel.table.against");
     let bad = text.replace("resistance = [0, 0, 500]", "resistance = [0, -1, 500]");
     let e = Scenario::from_str(&bad, "n.toml", Path::new(".")).unwrap_err();
-    assert_at(&e, "n.toml", 61, 66, "reel.table.resistance[1]");
+    assert_at(&e, "n.toml", 60, 63, "reel.table.resistance[1]");
     assert!(e.message.starts_with("-1 lbf (= -4.44822"), "{e}");
     let bad = nominal_text().replace("law = \"none\"", "law = \"table\"");
     let e = Scenario::from_str(&bad, "n.toml", Path::new(".")).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Missing);
     assert_at(&e, "n.toml", 56, 1, "reel.table");
+}
+
+#[test]
+fn choices_defaults_and_warnings() {
+    use tether_core::config::{Deployment, EndMotion};
+    // Fully deployed needs no reel; a prescribed lead starts at its velocity.
+    let text = BASE.replace("[reel]\nradius = 0.05\n", "").replace(
+        "[lead]\n",
+        "[lead]\nmotion = \"prescribed\"\nvelocity = [50, 0, 0]\n",
+    ) + "[deployment]\nmethod = \"fully-deployed\"\n";
+    let text = text.replace("velocity = [100, 0, 0]\n", "");
+    let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+    let c = s.config();
+    assert!(matches!(
+        c.deployment,
+        Deployment::FullyDeployed { direction: None }
+    ));
+    assert_eq!(
+        c.lead.motion,
+        EndMotion::PrescribedVelocity {
+            velocity_m_s: [50.0, 0.0, 0.0]
+        }
+    );
+    assert_eq!(c.initial.lead_velocity_m_s, [50.0, 0.0, 0.0]);
+    assert!(s.warnings().is_empty(), "{:?}", s.warnings());
+    // A prescribed lead whose release velocity differs.
+    let e = err(&BASE.replace(
+        "[lead]\n",
+        "[lead]\nmotion = \"prescribed\"\nvelocity = [50, 0, 0]\n",
+    ));
+    assert_eq!(e.kind, ErrorKind::Conflict);
+    assert_at(&e, "t.toml", 4, 12, "release.velocity");
+    // A fixed follower is at rest.
+    let s = Scenario::from_str(
+        &BASE.replace("[follower]\n", "[follower]\nmotion = \"fixed\"\n"),
+        "t.toml",
+        Path::new("."),
+    )
+    .unwrap();
+    assert_eq!(s.config().follower.motion, EndMotion::Fixed);
+    assert_eq!(s.config().initial.follower_velocity_m_s, Some([0.0; 3]));
+    // Irrelevant keys are ignored with a warning.
+    let text = format!(
+        "{BASE}r1 = 3\n[environment]\natmosphere = \"vacuum\"\ndensity = 1\n[deployment]\ndirection = [0, 0, 1]\n"
+    );
+    let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+    let w = s.warnings().join("\n");
+    assert!(w.contains("reel.r1 is ignored"), "{w}");
+    assert!(w.contains("environment.density is ignored"), "{w}");
+    assert!(w.contains("deployment.direction is ignored"), "{w}");
+    // Defaults: damping ratio 0.30, standard gravity, us1976, no wind.
+    let c = Scenario::from_str(BASE, "t.toml", Path::new("."))
+        .unwrap()
+        .config()
+        .clone();
+    assert_eq!(
+        c.tether.damping,
+        tether_core::config::Damping::Ratio { ratio: 0.30 }
+    );
+    assert_eq!(c.environment.gravity_m_s2, 9.80665);
+    assert_eq!(
+        c.environment.atmosphere,
+        tether_core::atmosphere::Atmosphere::Us1976
+    );
+    assert_eq!(c.solver, tether_core::config::SolverConfig::default());
+    assert_eq!(
+        c.steady_state,
+        tether_core::config::SteadyStateConfig::default()
+    );
+    assert_eq!(c.reel.mass_kg, 0.0);
+    // The name defaults to the file stem.
+    let s = Scenario::from_str(
+        &BASE.replace("name = \"t\"\n", ""),
+        "dir/my-run.toml",
+        Path::new("."),
+    )
+    .unwrap();
+    assert_eq!(s.name(), "my-run");
 }

@@ -21,5 +21,8 @@ fn main() {
         ode.rhs(0.0, std::hint::black_box(&y), &mut dy);
     }
     let dt = t0.elapsed().as_secs_f64();
-    println!("{:.2} ns per bead per call", dt / n as f64 / beads as f64 * 1e9);
+    println!(
+        "{:.2} ns per bead per call",
+        dt / n as f64 / beads as f64 * 1e9
+    );
 }

@@ -246,11 +246,27 @@ fn finite_vec(key: &str, v: &Vec3, unit: &str) -> Result<(), ConfigError> {
     Ok(())
 }
 
+/// The unit vector along `v`, computed without overflow or underflow (the
+/// components are scaled by the largest first); `None` for a zero vector.
+pub fn unit_vector(v: &Vec3) -> Option<nalgebra::Vector3<f64>> {
+    let big = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    if !(big > 0.0 && big.is_finite()) {
+        return None;
+    }
+    let s = nalgebra::Vector3::new(v[0] / big, v[1] / big, v[2] / big);
+    Some(s / s.norm())
+}
+
 fn direction(key: &str, v: &Option<Vec3>) -> Result<(), ConfigError> {
     if let Some(d) = v {
         finite_vec(key, d, "")?;
-        let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        check(n > 0.0, key, n, "", "a non-zero direction vector")?;
+        if unit_vector(d).is_none() {
+            return Err(ConfigError::new(
+                key,
+                format!("{d:?}"),
+                "a non-zero direction vector",
+            ));
+        }
     }
     Ok(())
 }

@@ -18,10 +18,12 @@
 //! The bead is placed on the straight line from the lead to node m, dividing
 //! it in the ratio of the two new unstretched lengths, so both new elements
 //! carry exactly the strain — hence the elastic force — of the old exit
-//! element. Its velocity keeps the strain *rate* of both: it is the linear
-//! interpolation of the end velocities plus the stretched pay-out speed
-//! `(1 − f)(1 + ε) s'` along the line. The lead loses the bead's mass and
-//! keeps its velocity.
+//! element. Its velocity keeps the damping force of both: it is the linear
+//! interpolation of the end velocities plus `(1 − f) s'` along the line, so
+//! each new element's elongation rate relative to its rest length,
+//! `d' − l'`, is the old one's in proportion to its length (with viscous
+//! damping `c = ηA/l` the damping force is then exactly continuous). The lead
+//! loses the bead's mass and keeps its velocity.
 
 use nalgebra::Vector3;
 
@@ -39,7 +41,7 @@ pub fn initial_direction(p: &Params) -> Vector3<f64> {
         Deployment::PopOut => None,
     };
     if let Some(d) = given {
-        return Vector3::from(d).normalize();
+        return crate::config::unit_vector(&d).unwrap_or(-Vector3::x());
     }
     let v = Vector3::from(p.config.initial.lead_velocity_m_s);
     if v.norm() > 0.0 {
@@ -132,10 +134,9 @@ pub fn release_bead(p: &Params, y: &mut [f64], j: usize) {
     }
     let f = (new_exit_rest / exit_rest).clamp(0.0, 1.0);
     let u = delta / d;
-    let strain = d / exit_rest - 1.0;
     let pb = p0 + delta * f;
     let v_lin = v0 + (vm - v0) * f;
-    let vb = v_lin + u * ((1.0 - f) * (1.0 + strain) * rate);
+    let vb = v_lin + u * ((1.0 - f) * rate);
     set_pos(y, j, &pb);
     set_vel(y, j, &vb);
 }

@@ -65,7 +65,9 @@ impl EnvironmentModel {
     #[inline]
     pub fn air(&self, p_m: &Vector3<f64>) -> Air {
         match self {
-            EnvironmentModel::FlatEarth { atmosphere, us1976, .. } => {
+            EnvironmentModel::FlatEarth {
+                atmosphere, us1976, ..
+            } => {
                 let (rho, a) = match us1976 {
                     Some(table) => table.density_and_sound_speed(p_m[2]),
                     None => atmosphere.density_and_sound_speed(p_m[2]),

@@ -183,7 +183,11 @@ impl Params {
         };
         let env = EnvironmentModel::from_config(&config.environment);
         let has_air = env.has_air();
-        let element_k: Vec<f64> = chain.rest_length_m.iter().map(|l| t.axial_stiffness_n / l).collect();
+        let element_k: Vec<f64> = chain
+            .rest_length_m
+            .iter()
+            .map(|l| t.axial_stiffness_n / l)
+            .collect();
         let element_c = element_k
             .iter()
             .zip(&chain.rest_length_m)
@@ -692,7 +696,11 @@ impl OdeSystem for TetherOde<'_> {
                 out.fill(0.0);
                 continue;
             }
-            let motion = if is_end { p.motion(i) } else { &EndMotion::Free };
+            let motion = if is_end {
+                p.motion(i)
+            } else {
+                &EndMotion::Free
+            };
             match motion {
                 EndMotion::Free => {
                     out[..3].copy_from_slice(vi.as_slice());

@@ -179,7 +179,8 @@ impl Reel {
     }
 
     /// Line-out acceleration s'', m/s², given the exit tension `tension_n`.
-    /// Zero when locked or stalled. If the effective mass is zero (massless
+    /// Zero when locked or stalled, and when at rest with the tension not
+    /// above the resistance (the brake holds). If the effective mass is zero (massless
     /// spool with all line out) the reel is treated as quasi-static with a
     /// tiny inertia floor of 1e-9 kg.
     #[inline]
@@ -193,8 +194,13 @@ impl Reel {
         match mode {
             ReelMode::Locked | ReelMode::Stalled => 0.0,
             ReelMode::Running => {
+                let resistance = self.resistance_n(s_m, rate_m_s);
+                if rate_m_s <= 0.0 && tension_n <= resistance {
+                    // At rest, a brake holds; it never winds line back in.
+                    return 0.0;
+                }
                 let m = self.effective_mass_kg(s_m).max(1e-9);
-                (tension_n - self.resistance_n(s_m, rate_m_s)) / m
+                (tension_n - resistance) / m
             }
         }
     }

@@ -131,8 +131,22 @@ impl Simulation {
             }
             None => None,
         };
+        if let Some(dt) = dt_out {
+            if t_end / dt > MAX_SAMPLES {
+                return Err(ConfigError::new(
+                    "simulation.output_rate",
+                    format!("{} Hz", 1.0 / dt),
+                    format!("at most {MAX_SAMPLES:e} samples over the run ({t_end} s)"),
+                )
+                .into());
+            }
+        }
         let mut ode = TetherOde::new(p);
         let y0 = initial_state(p)?;
+        if !ode.mode.joined && ode.mode.reel == ReelMode::Running {
+            ode.mode.reel = reel_mode_at_rest(&ode, &y0);
+            ode.rebuild_events();
+        }
         let mut stepper = Stepper::new(&self.method, &mut ode, 0.0, &y0, t_end)?;
         let mut run = RunState {
             tracker: Tracker::new(p.config.steady_state.relative_speed_band_m_s),
@@ -142,6 +156,7 @@ impl Simulation {
                 ..Default::default()
             },
             ybuf: y0.clone(),
+            sbuf: y0.clone(),
             dbuf: vec![0.0; y0.len()],
             next_sample: 0,
             dt_out,
@@ -262,11 +277,29 @@ impl Simulation {
     }
 }
 
+/// Largest number of output samples a run may produce.
+pub const MAX_SAMPLES: f64 = 1e8;
+
+/// Whether a reel at rest (s' = 0) starts turning: only if the exit tension
+/// exceeds the resistance (a brake cannot drive the reel backwards).
+fn reel_mode_at_rest(ode: &TetherOde<'_>, y: &[f64]) -> ReelMode {
+    let r = ode.p.reel_index();
+    let resist = ode.p.reel.resistance_n(y[r], 0.0);
+    if resist == 0.0 || ode.exit_tension(y) > resist {
+        ReelMode::Running
+    } else {
+        ReelMode::Stalled
+    }
+}
+
 /// Per-run bookkeeping of the driver.
 struct RunState {
     tracker: Tracker,
     sample: Sample,
+    /// The state at the current point (events are applied to it).
     ybuf: Vec<f64>,
+    /// The state at an output time (dense output), kept apart from `ybuf`.
+    sbuf: Vec<f64>,
     dbuf: Vec<f64>,
     next_sample: u64,
     dt_out: Option<f64>,
@@ -321,13 +354,13 @@ impl RunState {
                 return;
             }
             if initial {
-                self.ybuf.copy_from_slice(st.y());
+                self.sbuf.copy_from_slice(st.y());
             } else {
-                st.dense_eval(ts.max(st.t_prev()), &mut self.ybuf);
+                st.dense_eval(ts.max(st.t_prev()), &mut self.sbuf);
             }
-            let y = std::mem::take(&mut self.ybuf);
+            let y = std::mem::take(&mut self.sbuf);
             self.fill_sample(ode, ts, &y);
-            self.ybuf = y;
+            self.sbuf = y;
             obs.on_sample(&self.sample);
             self.next_sample += 1;
         }
@@ -403,13 +436,7 @@ impl RunState {
             EventKind::Separation => {
                 ode.mode.joined = false;
                 if p.method != Method::FullyDeployed {
-                    let (s, _) = (self.ybuf[r], self.ybuf[r + 1]);
-                    let resist = p.reel.resistance_n(s, 0.0);
-                    ode.mode.reel = if resist == 0.0 || ode.exit_tension(&self.ybuf) > resist {
-                        ReelMode::Running
-                    } else {
-                        ReelMode::Stalled
-                    };
+                    ode.mode.reel = reel_mode_at_rest(ode, &self.ybuf);
                 }
                 emit(EventName::Separation, String::new());
             }

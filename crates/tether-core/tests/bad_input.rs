@@ -730,8 +730,6 @@ fn val_bad_output_rate_is_a_named_error() {
 /// one must either be refused or normalised properly (follower at distance
 /// L from the lead), never silently collapse the line to a point.
 #[test]
-#[ignore = "engine bug: direction [1e200, 0, 0] passes validation (norm overflows to inf > 0) \
-            and normalises to the zero vector, so every node starts at the lead; see report"]
 fn val_huge_direction_vector_is_normalised_or_refused() {
     let mut c = SystemConfig::frost1999_nominal();
     c.tether.beads = 2;

@@ -179,9 +179,6 @@ fn val_four_threads_sharing_a_simulation_are_bit_identical() {
 /// are bit-identical. Extremes may differ (samples are extra observation
 /// points), so they are not compared.
 #[test]
-#[ignore = "engine bug: Simulation::run applies events to run.ybuf after emit_samples has \
-            overwritten it with the last sample's state (sim.rs main loop), so an event step \
-            that contains a sample restarts from the wrong state; see report"]
 fn val_output_rate_does_not_change_the_trajectory() {
     let c = config();
     let sim = Simulation::new(&c).unwrap();

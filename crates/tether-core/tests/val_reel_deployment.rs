@@ -211,8 +211,6 @@ fn val_pop_out_release_keeps_elastic_force_and_mass() {
 /// the strain rate, so keeping the strain rate (the module's claim for the
 /// released bead's velocity) keeps the *total* Voigt tension continuous too.
 #[test]
-#[ignore = "engine bug: the release keeps the true strain rate (d' - (1+e) s')/l but the Voigt \
-            law damps d' - s', so the viscous tension jumps by c e s' at each release; see report"]
 fn val_pop_out_release_keeps_viscous_tension() {
     let mut c = nominal(10, 8.0);
     c.tether.damping = Damping::Viscous {
@@ -378,9 +376,6 @@ fn val_friction_above_pull_stalls_reel_after_separation() {
 /// reel starts in its running mode with s' = 0 and the resistance exceeding
 /// the tension from the first instant.
 #[test]
-#[ignore = "engine bug: with separation at t = 0 a reel whose resistance exceeds the pull \
-            starts running and turns backwards (line out -766 m after 3 s) instead of stalling; \
-            see report"]
 fn val_friction_above_pull_stalls_reel_from_start() {
     let mut c = nominal(5, 3.0);
     c.reel.friction_n = 20_000.0;
@@ -434,9 +429,6 @@ fn check_stalled(c: &SystemConfig) {
 /// (I/r²) s'' = T − F_r for s' > 0, and s' = 0 while T <= F_r — friction
 /// opposes motion, it does not cause it). Checked on the dense samples.
 #[test]
-#[ignore = "engine bug: Simulation::run restarts events from run.ybuf after emit_samples \
-            overwrote it with the last sample's state; at a reel restart that state has T < F \
-            and s' = 0, and the reel then runs backwards (winds line in); see report"]
 fn val_reel_never_winds_in_with_friction() {
     for friction in [150.0, 300.0, 600.0] {
         let mut c = nominal(5, 6.0);

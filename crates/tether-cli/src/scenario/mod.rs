@@ -27,6 +27,7 @@
 //! ```
 
 mod build;
+mod engine_errors;
 mod errors;
 mod overrides;
 mod read;
@@ -272,7 +273,7 @@ impl Scenario {
     /// modified copy of [`config`](Self::config)) at the key of this
     /// scenario it concerns.
     pub fn config_error(&self, error: &ConfigError) -> ScenarioError {
-        let p = build::engine_problem(error, self.doc.as_table(), &self.built.info);
+        let p = engine_errors::engine_problem(error, self.doc.as_table(), &self.built.info);
         locate(&self.origin, &self.source, &self.overrides, p)
     }
 }
