@@ -44,6 +44,11 @@ pub struct Sample {
     pub max_tension_n: f64,
     /// Index of the element carrying it.
     pub max_tension_element: usize,
+    /// Tension of the element attached to the lead (the exit element), N.
+    pub tension_lead_end_n: f64,
+    /// Tension of the element attached to the follower, N (the exit element
+    /// while no bead is released).
+    pub tension_follower_end_n: f64,
 }
 
 /// Kinds of reported event.
@@ -146,6 +151,10 @@ pub struct Recorder {
     pub max_tension_n: Vec<f64>,
     /// Element carrying it.
     pub max_tension_element: Vec<usize>,
+    /// Tension at the lead end, N.
+    pub tension_lead_end_n: Vec<f64>,
+    /// Tension at the follower end, N.
+    pub tension_follower_end_n: Vec<f64>,
     /// Events in time order.
     pub events: Vec<Event>,
     /// Accepted step end times, s.
@@ -172,6 +181,8 @@ impl Observer for Recorder {
         self.bead_position_m.extend_from_slice(&s.bead_position_m);
         self.max_tension_n.push(s.max_tension_n);
         self.max_tension_element.push(s.max_tension_element);
+        self.tension_lead_end_n.push(s.tension_lead_end_n);
+        self.tension_follower_end_n.push(s.tension_follower_end_n);
     }
     fn on_event(&mut self, e: &Event) {
         self.events.push(e.clone());

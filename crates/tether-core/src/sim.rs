@@ -411,6 +411,12 @@ impl RunState {
         }
         s.max_tension_n = tmax;
         s.max_tension_element = imax;
+        s.tension_lead_end_n = s.tension_n[0];
+        s.tension_follower_end_n = if ode.first_airborne() == n {
+            s.tension_n[0]
+        } else {
+            s.tension_n[n - 1]
+        };
     }
 
     /// Applies an event to the state in `ybuf` and the mode; returns true if

@@ -166,7 +166,7 @@ pub fn topic_schemas() -> [(&'static str, Value); 7] {
                     "max_tension_n": num("Largest element tension, N"),
                     "max_tension_element": {"type": "integer", "minimum": 0, "description": "Element carrying it"},
                     "tension_lead_end_n": num("Tension of element 0 (at the lead), N"),
-                    "tension_follower_end_n": num("Tension of the last element (at the follower), N"),
+                    "tension_follower_end_n": num("Tension of the element attached to the follower, N"),
                 }),
             ),
         ),
@@ -338,7 +338,7 @@ impl<W: Write + Seek> McapRun<W> {
                 max_tension_n: s.max_tension_n,
                 max_tension_element: s.max_tension_element,
                 tension_lead_end_n: s.tension_n.first().copied().unwrap_or(0.0),
-                tension_follower_end_n: s.tension_n.last().copied().unwrap_or(0.0),
+                tension_follower_end_n: s.tension_follower_end_n,
             },
         )?;
         let released = |p: &[f64; 3]| p.iter().all(|c| c.is_finite());

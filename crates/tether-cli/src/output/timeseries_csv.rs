@@ -74,7 +74,7 @@ impl Row {
             line_out_rate_m_s: s.line_out_rate_m_s,
             reel_resistance_n: s.reel_resistance_n,
             tension_lead_end_n: s.tension_n.first().copied().unwrap_or(0.0),
-            tension_follower_end_n: s.tension_n.last().copied().unwrap_or(0.0),
+            tension_follower_end_n: s.tension_follower_end_n,
             max_tension_n: s.max_tension_n,
             max_tension_element: s.max_tension_element,
         }
