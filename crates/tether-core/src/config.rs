@@ -140,9 +140,33 @@ pub struct InitialConditions {
     pub separation_time_s: f64,
 }
 
-/// Gravity, air and wind. The environment is flat Earth: z up, ground at z = 0.
+/// The reference frame the system moves in.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Frame {
+    /// Flat, non-rotating Earth: x forward, y to the side, z up, uniform
+    /// gravity −g ẑ, the atmosphere by altitude z (default).
+    #[default]
+    FlatEarth,
+    /// A frame moving with a station on a circular orbit (Hill /
+    /// Clohessy–Wiltshire): origin at the station, x along-track (direction
+    /// of motion), y cross-track (along the orbit normal × …, completing a
+    /// right-handed set), z radial (away from the Earth). Every mass feels
+    /// the gravity gradient and Coriolis terms
+    /// `a = (−2n ż, −n² y, 3n² z + 2n ẋ)`. `gravity_m_s2` is not used.
+    Orbital {
+        /// Orbit mean motion n, rad/s (> 0; ≈ 1.13e-3 for a 400 km orbit).
+        mean_motion_rad_s: f64,
+    },
+}
+
+/// Gravity, air and wind: flat Earth (z up, ground at z = 0) or an orbital
+/// frame ([`Frame`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Environment {
+    /// Reference frame (default flat Earth).
+    #[serde(default)]
+    pub frame: Frame,
     /// Gravitational acceleration, m/s² (>= 0; default 9.80665).
     pub gravity_m_s2: f64,
     /// Atmosphere model (default US 1976).
@@ -350,6 +374,23 @@ impl SystemConfig {
         }
         let e = &self.environment;
         non_negative("environment.gravity", e.gravity_m_s2, "m/s^2")?;
+        if let Frame::Orbital { mean_motion_rad_s } = e.frame {
+            positive("environment.mean_motion", mean_motion_rad_s, "rad/s")?;
+            if matches!(e.atmosphere, Atmosphere::Us1976) {
+                return Err(ConfigError::new(
+                    "environment.atmosphere",
+                    "us1976",
+                    "\"vacuum\" or \"constant\" (a residual atmosphere) in the orbital frame, where z is not an altitude",
+                ));
+            }
+            if e.ground {
+                return Err(ConfigError::new(
+                    "environment.ground",
+                    "true",
+                    "false in the orbital frame (there is no ground plane)",
+                ));
+            }
+        }
         e.atmosphere.validate()?;
         finite_vec("environment.wind", &e.wind_m_s, "m/s")?;
         let s = &self.solver;
@@ -443,6 +484,7 @@ impl SystemConfig {
                 separation_time_s: 0.0,
             },
             environment: Environment {
+                frame: Frame::FlatEarth,
                 gravity_m_s2: STANDARD_GRAVITY_M_S2,
                 atmosphere: Atmosphere::Us1976,
                 wind_m_s: [0.0; 3],

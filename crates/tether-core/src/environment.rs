@@ -1,16 +1,16 @@
 //! The environment the system flies in: the field acceleration acting on every
 //! mass (gravity, and in a rotating frame its fictitious terms) and the air.
 //!
-//! Only the flat-Earth frame exists today (z up, ground at z = 0, non-rotating,
-//! inertial). The model reads the environment only through
-//! [`EnvironmentModel::field_acceleration`] and [`EnvironmentModel::air`], so an
-//! orbital (Hill) frame can be added as another variant without touching the
-//! force models.
+//! Two frames: flat Earth (z up, ground at z = 0, non-rotating, inertial) and
+//! an orbital Hill / Clohessy–Wiltshire frame moving with a station on a
+//! circular orbit. The model reads the environment only through
+//! [`EnvironmentModel::field_acceleration`] and [`EnvironmentModel::air`], so
+//! the force models do not know which frame they are in.
 
 use nalgebra::Vector3;
 
 use crate::atmosphere::{us1976_table, Atmosphere, Us1976Table};
-use crate::config::Environment;
+use crate::config::{Environment, Frame};
 
 /// Air at a point: density, speed of sound and wind.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,11 +37,30 @@ pub enum EnvironmentModel {
         /// once here rather than at every evaluation).
         us1976: Option<&'static Us1976Table>,
     },
+    /// Hill / Clohessy–Wiltshire frame of a circular orbit with mean motion
+    /// n: x along-track, y cross-track, z radial; field acceleration
+    /// `(−2n ż, −n² y, 3n² z + 2n ẋ)` (gravity gradient, centrifugal and
+    /// Coriolis terms, linearised about the station).
+    Hill {
+        /// Mean motion n, rad/s.
+        mean_motion_rad_s: f64,
+        /// Residual atmosphere (vacuum or constant density).
+        atmosphere: Atmosphere,
+        /// Air velocity relative to the frame, m/s.
+        wind_m_s: Vector3<f64>,
+    },
 }
 
 impl EnvironmentModel {
     /// The model for a configuration's environment section.
     pub fn from_config(e: &Environment) -> Self {
+        if let Frame::Orbital { mean_motion_rad_s } = e.frame {
+            return EnvironmentModel::Hill {
+                mean_motion_rad_s,
+                atmosphere: e.atmosphere.clone(),
+                wind_m_s: Vector3::from(e.wind_m_s),
+            };
+        }
         EnvironmentModel::FlatEarth {
             gravity_m_s2: e.gravity_m_s2,
             atmosphere: e.atmosphere.clone(),
@@ -50,33 +69,41 @@ impl EnvironmentModel {
         }
     }
 
-    /// Acceleration of the field on any mass at position `_p_m` moving at
-    /// `_v_m_s`, m/s² (gravity; in a rotating frame also the fictitious terms).
+    /// Acceleration of the field on any mass at position `p_m` moving at
+    /// `v_m_s`, m/s²: gravity, and in the orbital frame the gravity-gradient,
+    /// centrifugal and Coriolis terms.
     #[inline]
-    pub fn field_acceleration(&self, _p_m: &Vector3<f64>, _v_m_s: &Vector3<f64>) -> Vector3<f64> {
+    pub fn field_acceleration(&self, p_m: &Vector3<f64>, v_m_s: &Vector3<f64>) -> Vector3<f64> {
         match self {
             EnvironmentModel::FlatEarth { gravity_m_s2, .. } => {
                 Vector3::new(0.0, 0.0, -gravity_m_s2)
             }
+            EnvironmentModel::Hill {
+                mean_motion_rad_s: n,
+                ..
+            } => Vector3::new(
+                -2.0 * n * v_m_s.z,
+                -n * n * p_m.y,
+                3.0 * n * n * p_m.z + 2.0 * n * v_m_s.x,
+            ),
         }
     }
 
     /// Air at position `p_m`.
     #[inline]
     pub fn air(&self, p_m: &Vector3<f64>) -> Air {
-        match self {
+        let (rho, a) = match self {
             EnvironmentModel::FlatEarth {
                 atmosphere, us1976, ..
-            } => {
-                let (rho, a) = match us1976 {
-                    Some(table) => table.density_and_sound_speed(p_m[2]),
-                    None => atmosphere.density_and_sound_speed(p_m[2]),
-                };
-                Air {
-                    density_kg_m3: rho,
-                    speed_of_sound_m_s: a,
-                }
-            }
+            } => match us1976 {
+                Some(table) => table.density_and_sound_speed(p_m[2]),
+                None => atmosphere.density_and_sound_speed(p_m[2]),
+            },
+            EnvironmentModel::Hill { atmosphere, .. } => atmosphere.density_and_sound_speed(0.0),
+        };
+        Air {
+            density_kg_m3: rho,
+            speed_of_sound_m_s: a,
         }
     }
 
@@ -90,14 +117,16 @@ impl EnvironmentModel {
     #[inline]
     pub fn wind(&self, _p_m: &Vector3<f64>) -> Vector3<f64> {
         match self {
-            EnvironmentModel::FlatEarth { wind_m_s, .. } => *wind_m_s,
+            EnvironmentModel::FlatEarth { wind_m_s, .. }
+            | EnvironmentModel::Hill { wind_m_s, .. } => *wind_m_s,
         }
     }
 
     /// Whether there is any air at all (false skips every drag computation).
     pub fn has_air(&self) -> bool {
         match self {
-            EnvironmentModel::FlatEarth { atmosphere, .. } => {
+            EnvironmentModel::FlatEarth { atmosphere, .. }
+            | EnvironmentModel::Hill { atmosphere, .. } => {
                 !matches!(atmosphere, Atmosphere::Vacuum)
                     && !matches!(atmosphere, Atmosphere::Constant { density_kg_m3, .. } if *density_kg_m3 == 0.0)
             }

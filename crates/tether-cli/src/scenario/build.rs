@@ -309,6 +309,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         }
     };
     let environment = Environment {
+        frame: tether_core::config::Frame::FlatEarth,
         gravity_m_s2,
         atmosphere,
         wind_m_s: r.vector(&env, "wind", 3, Q::Speed)?.map_or([0.0; 3], vec3),
