@@ -168,8 +168,8 @@ def test_log_times_are_simulated_ns_and_monotone(run):
 
 def test_sample_values_match_the_csv(run):
     topics = by_topic(run)
-    for row, (_, _, _, lead), (_, _, _, reel), (_, _, _, tension) in zip(
-        run["rows"], topics["/lead"], topics["/reel"], topics["/tension"]
+    for row, (_, _, _, lead), (_, _, _, reel), (_, _, _, tension), (_, _, _, beads) in zip(
+        run["rows"], topics["/lead"], topics["/reel"], topics["/tension"], topics["/beads"]
     ):
         assert lead["time_s"] == float(row["time_s"])
         assert lead["position"]["x"] == float(row["lead_x_m"])
@@ -179,7 +179,12 @@ def test_sample_values_match_the_csv(run):
         assert reel["resistance_n"] == float(row["reel_resistance_n"])
         assert tension["max_tension_n"] == float(row["max_tension_n"])
         assert tension["tension_lead_end_n"] == tension["tension_n"][0]
-        assert tension["tension_follower_end_n"] == tension["tension_n"][-1]
+        assert tension["tension_lead_end_n"] == float(row["tension_lead_end_n"])
+        assert tension["tension_follower_end_n"] == float(row["tension_follower_end_n"])
+        # The follower hangs on the exit element until a bead is released,
+        # then on the last element.
+        follower_element = -1 if beads["released"] > 0 else 0
+        assert tension["tension_follower_end_n"] == tension["tension_n"][follower_element]
         assert len(tension["tension_n"]) == 11
         # Plottable: flat numbers, not strings.
         for v in (lead["speed"], reel["line_out_rate_m_s"], tension["max_tension_element"]):

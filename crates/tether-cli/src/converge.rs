@@ -64,7 +64,9 @@ impl FromStr for Method {
         match s {
             "pop-out" => Ok(Method::PopOut),
             "all-out" => Ok(Method::AllOut),
-            other => Err(format!("unknown deployment method '{other}': expected pop-out or all-out")),
+            other => Err(format!(
+                "unknown deployment method '{other}': expected pop-out or all-out"
+            )),
         }
     }
 }
@@ -192,7 +194,8 @@ pub fn run_convergence(base: &SystemConfig, opts: &ConvergeOptions) -> ConvergeS
                         output_rate_hz: Some(opts.grid_rate_hz),
                         reference_lead: false,
                     };
-                    sim.run(&ro, &mut track).map_err(|e| format!("simulation failed: {e}"))
+                    sim.run(&ro, &mut track)
+                        .map_err(|e| format!("simulation failed: {e}"))
                 });
             let wall_time_s = wall.elapsed().as_secs_f64();
             let (s, error) = match result {

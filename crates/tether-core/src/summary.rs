@@ -2,7 +2,8 @@
 //! measured did not happen (the line never fully out, no impact, …).
 //!
 //! Extremes (maximum tension, acceleration, line-out rate) are taken at every
-//! accepted integration step and every output sample.
+//! accepted integration step (and the event points), not at output samples,
+//! so the summary does not depend on the output rate.
 //!
 //! **Time to steady state** is defined as follows. From the time the line is
 //! fully out until the first ground impact of the lead or follower (or the end

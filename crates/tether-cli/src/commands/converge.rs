@@ -30,10 +30,20 @@ pub struct ConvergeArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// Bead counts, comma-separated (the largest is the reference).
-    #[arg(long, value_delimiter = ',', default_value = "10,20,50,100,200", value_name = "N,...")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "10,20,50,100,200",
+        value_name = "N,..."
+    )]
     pub beads: Vec<usize>,
     /// Deployment methods, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "pop-out,all-out", value_name = "METHOD,...")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "pop-out,all-out",
+        value_name = "METHOD,..."
+    )]
     pub deployment: Vec<Method>,
     /// Rate of the common output grid for the position error, Hz.
     #[arg(long, default_value_t = 20.0)]
@@ -76,7 +86,10 @@ pub fn converge(a: &ConvergeArgs) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| default_out_dir(&format!("{}-converge", s.name())));
     if !a.quiet {
-        eprintln!("running {} cases ...", opts.beads.len() * opts.methods.len());
+        eprintln!(
+            "running {} cases ...",
+            opts.beads.len() * opts.methods.len()
+        );
     }
     let study = run_convergence(s.config(), &opts);
     let mut files = AtomicOutputs::new(&dir)?;

@@ -28,11 +28,15 @@ use super::load_scenario;
 use super::run::default_out_dir;
 use crate::cli::ScenarioArgs;
 use crate::exit::CliError;
-use crate::optimize::{limits_from_arg, optimize_config, Law, Limits, OptimizeOptions, OptimizeResult};
+use crate::optimize::{
+    limits_from_arg, optimize_config, Law, Limits, OptimizeOptions, OptimizeResult,
+};
 use crate::output::atomic::AtomicOutputs;
 use crate::plot::{envelope_figures, Display, EnvelopeCurve};
 use crate::scenario::{Scenario, Units};
-use crate::sweep::{apply_param, linspace, run_indexed, run_point, CsvSink, SweepParam, SweepRow, ENVELOPE_FILE};
+use crate::sweep::{
+    apply_param, linspace, run_indexed, run_point_transient, CsvSink, SweepParam, SweepRow, ENVELOPE_FILE,
+};
 
 /// A change to a run's engine configuration (the optimised reel law).
 type Hook = Box<dyn Fn(&mut SystemConfig) + Sync>;
@@ -58,7 +62,12 @@ pub struct EnvelopeArgs {
     #[arg(long, requires_all = ["from", "to"])]
     pub steps: Option<usize>,
     /// Explicit values, comma-separated.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_name = "V,...")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        value_name = "V,..."
+    )]
     pub values: Vec<f64>,
     /// Worker threads (default: every core).
     #[arg(long, short)]
@@ -75,10 +84,20 @@ pub struct EnvelopeArgs {
     pub law: Option<Law>,
     /// Optimise the reel law at each of these design values, then sweep
     /// each design off-design.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_name = "V,...")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        value_name = "V,..."
+    )]
     pub optimize_at: Vec<f64>,
     /// Cost weights C1..C4 for --optimize-at.
-    #[arg(long, value_delimiter = ',', default_value = "1,1,1,1", value_name = "C1,C2,C3,C4")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "1,1,1,1",
+        value_name = "C1,C2,C3,C4"
+    )]
     pub weights: Vec<f64>,
     /// Optimiser starts per design value.
     #[arg(long, default_value_t = 4)]
@@ -100,7 +119,9 @@ pub fn progress_bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
         ProgressDrawTarget::hidden()
     };
     let bar = ProgressBar::with_draw_target(Some(len), target);
-    if let Ok(style) = ProgressStyle::with_template(&format!("{{bar:40}} {{pos}}/{{len}} {what}  [{{elapsed_precise}}, eta {{eta}}]")) {
+    if let Ok(style) = ProgressStyle::with_template(&format!(
+        "{{bar:40}} {{pos}}/{{len}} {what}  [{{elapsed_precise}}, eta {{eta}}]"
+    )) {
         bar.set_style(style);
     }
     bar
@@ -140,7 +161,9 @@ fn values_of(a: &EnvelopeArgs) -> Result<Vec<f64>, CliError> {
         ));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(CliError::Usage(format!("parameter values must be finite, got {x}")));
+        return Err(CliError::Usage(format!(
+            "parameter values must be finite, got {x}"
+        )));
     }
     Ok(v)
 }
@@ -150,17 +173,23 @@ fn io_err(path: &Path) -> impl Fn(io::Error) -> CliError + '_ {
 }
 
 /// Prints a table of the headline metrics of each row.
-fn print_rows(out: &mut impl Write, p: &SweepParam, units: Units, rows: &[(Option<f64>, &SweepRow)]) -> io::Result<()> {
+fn print_rows(
+    out: &mut impl Write,
+    p: &SweepParam,
+    units: Units,
+    rows: &[(Option<f64>, &SweepRow, Option<f64>)],
+) -> io::Result<()> {
     let d = Display(units);
-    let design = rows.iter().any(|(d, _)| d.is_some());
+    let design = rows.iter().any(|(d, _, _)| d.is_some());
     let mut head = String::new();
     if design {
         head.push_str(&format!("{:>12} ", "design"));
     }
     head.push_str(&format!(
-        "{:>12} {:>14} {:>10} {:>9} {:>12} {:>10}",
+        "{:>12} {:>14} {:>14} {:>10} {:>9} {:>12} {:>10}",
         p.name(),
         format!("Tmax ({})", d.force_unit()),
+        format!("Ttrans ({})", d.force_unit()),
         "accel (g)",
         "tss (s)",
         format!("range ({})", d.length_unit()),
@@ -168,7 +197,7 @@ fn print_rows(out: &mut impl Write, p: &SweepParam, units: Units, rows: &[(Optio
     ));
     writeln!(out, "{head}")?;
     let f = |x: Option<f64>, prec: usize| x.map_or("—".to_string(), |v| format!("{v:.prec$}"));
-    for (dv, r) in rows {
+    for (dv, r, tr) in rows {
         let mut line = String::new();
         if design {
             line.push_str(&format!("{:>12} ", f(*dv, 4)));
@@ -176,8 +205,9 @@ fn print_rows(out: &mut impl Write, p: &SweepParam, units: Units, rows: &[(Optio
         line.push_str(&format!("{:>12}", format!("{}", r.value)));
         match &r.result {
             Ok(s) => line.push_str(&format!(
-                " {:>14} {:>10} {:>9} {:>12} {:>10}",
+                " {:>14} {:>14} {:>10} {:>9} {:>12} {:>10}",
                 f(Some(d.force(s.max_tension_n)), 1),
+                f(tr.map(|t| d.force(t)), 1),
                 f(Some(s.max_follower_accel_g), 2),
                 f(s.time_to_steady_state_s, 2),
                 f(Some(d.length(s.lead_range_m)), 0),
@@ -223,12 +253,17 @@ fn optimise_designs(
 pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
     let s = load_scenario(&a.scenario)?;
     let values = values_of(a)?;
-    // A parameter the scenario does not have fails here, before any run.
-    apply_param(&mut s.clone(), &a.param, values[0])?;
+    // A parameter the scenario does not have fails here, before any run
+    // (probing with its current value, so that a bad sweep value is only
+    // that row's error).
+    let probe = a.param.current(&s).unwrap_or(values[0]);
+    apply_param(&mut s.clone(), &a.param, probe)?;
     let law = law_for_limits(a.law, s.config());
     let optimise = !a.optimize_at.is_empty();
     if optimise && a.law.is_none() {
-        return Err(CliError::Usage("--optimize-at needs --law line-out or --law line-out-rate".into()));
+        return Err(CliError::Usage(
+            "--optimize-at needs --law line-out or --law line-out-rate".into(),
+        ));
     }
     let limits_arg = match (&a.limits, optimise) {
         (Some(l), _) => Some(l.as_str()),
@@ -249,7 +284,7 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
 
     let designs = if optimise {
         let d = optimise_designs(a, &s, law, limits.as_ref().expect("set above"), weights)?;
-        write_optima(&dir, &a.param, units, &d)?;
+        write_optima(&dir, &a.param, units, &d, a.quiet)?;
         d
     } else {
         Vec::new()
@@ -270,28 +305,35 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
         vec![Box::new(|_: &mut SystemConfig| {})]
     };
     let csv_path = dir.join(ENVELOPE_FILE);
-    let sink = CsvSink::create(&csv_path, &a.param, optimise).map_err(io_err(&csv_path))?;
+    let sink = CsvSink::create_with(&csv_path, &a.param, optimise, true).map_err(io_err(&csv_path))?;
     let bar = progress_bar(total as u64, a.quiet, "runs");
     let write_error: Mutex<Option<io::Error>> = Mutex::new(None);
-    let rows = run_indexed(
+    let results = run_indexed(
         total,
         a.jobs,
         |k| {
             let (d, i) = (k / nv, k % nv);
-            SweepRow {
+            let r = run_point_transient(&s, &a.param, values[i], hooks[d].as_ref());
+            let transient = r.as_ref().ok().map(|(_, t)| *t);
+            let row = SweepRow {
                 index: k,
                 value: values[i],
-                result: run_point(&s, &a.param, values[i], hooks[d].as_ref()),
-            }
+                result: r.map(|(s, _)| s),
+            };
+            (row, transient)
         },
-        |k, row| {
+        |k, (row, transient)| {
             let design = designs.get(k / nv).map(|(v, _)| *v);
-            if let Err(e) = sink.push(row, design) {
-                write_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+            if let Err(e) = sink.push_transient(row, design, *transient) {
+                write_error
+                    .lock()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .get_or_insert(e);
             }
             bar.inc(1);
         },
     );
+    let (rows, transients): (Vec<SweepRow>, Vec<Option<f64>>) = results.into_iter().unzip();
     bar.finish_and_clear();
     if let Some(e) = write_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(CliError::output(&csv_path, e));
@@ -312,22 +354,32 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
                     ..r.clone()
                 })
                 .collect(),
+            transient: transients[d * nv..(d + 1) * nv].to_vec(),
         })
         .collect();
-    let note = if optimise { format!("({law} law)") } else { String::new() };
-    let figures = envelope_figures(&dir, &a.param, units, &curves, limits.as_ref(), &note).map_err(CliError::Usage)?;
+    let note = if optimise {
+        format!("({law} law)")
+    } else {
+        String::new()
+    };
+    let figures = envelope_figures(&dir, &a.param, units, &curves, limits.as_ref(), &note)
+        .map_err(CliError::Usage)?;
 
     let failed = rows.iter().filter(|r| r.result.is_err()).count();
     if !a.quiet {
         let stdout = io::stdout();
         let mut out = stdout.lock();
-        let table: Vec<(Option<f64>, &SweepRow)> = rows
+        let table: Vec<(Option<f64>, &SweepRow, Option<f64>)> = rows
             .iter()
             .enumerate()
-            .map(|(k, r)| (designs.get(k / nv).map(|(v, _)| *v), r))
+            .map(|(k, r)| (designs.get(k / nv).map(|(v, _)| *v), r, transients[k]))
             .collect();
         let _ = print_rows(&mut out, &a.param, units, &table);
-        let _ = writeln!(out, "\n{total} runs, {failed} failed; wrote {}", csv_path.display());
+        let _ = writeln!(
+            out,
+            "\n{total} runs, {failed} failed; wrote {}",
+            csv_path.display()
+        );
         for f in &figures {
             let _ = writeln!(out, "wrote {}", f.display());
         }
@@ -337,14 +389,31 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
 
 /// Writes `optima.csv`: each design value's R1, R2 (scenario units and SI),
 /// J and whether it is within every limit; prints them.
-fn write_optima(dir: &Path, p: &SweepParam, units: Units, designs: &[(f64, OptimizeResult)]) -> Result<(), CliError> {
+fn write_optima(
+    dir: &Path,
+    p: &SweepParam,
+    units: Units,
+    designs: &[(f64, OptimizeResult)],
+    quiet: bool,
+) -> Result<(), CliError> {
     let mut files = AtomicOutputs::new(dir)?;
     let name = "optima.csv";
     let path = dir.join(name);
     let f = files.create(name)?;
     let mut w = csv::Writer::from_writer(io::BufWriter::new(f));
     let mut write = || -> Result<(), csv::Error> {
-        w.write_record(["design_value", "law", "r1", "r2", "r1_unit", "r2_unit", "r1_si", "r2_si", "cost", "feasible"])?;
+        w.write_record([
+            "design_value",
+            "law",
+            "r1",
+            "r2",
+            "r1_unit",
+            "r2_unit",
+            "r1_si",
+            "r2_si",
+            "cost",
+            "feasible",
+        ])?;
         for (v, r) in designs {
             let (r1, r2) = r.law.to_units(r.r1, r.r2, units);
             let (u1, u2) = r.law.units(units);
@@ -360,6 +429,9 @@ fn write_optima(dir: &Path, p: &SweepParam, units: Units, designs: &[(f64, Optim
                 format!("{}", r.cost),
                 r.feasible().to_string(),
             ])?;
+            if quiet {
+                continue;
+            }
             eprintln!(
                 "  {p} = {v}: R1 = {r1:.6} {u1}, R2 = {r2:.6} {u2}, J = {:.4}{}",
                 r.cost,

@@ -249,17 +249,9 @@ impl QuantityTable {
         let wuu = w(&|l| l.us_unit.len(), 0);
         let pad = |s: &str, n: usize| " ".repeat(n.saturating_sub(s.chars().count()));
         let mut out = String::new();
-        let si_head = "SI";
-        let _ = write!(
-            out,
-            "{}{}  {}{}",
-            "quantity",
-            pad("quantity", wl),
-            pad(si_head, wsi),
-            si_head
-        );
+        let _ = write!(out, "quantity{}  {}SI", pad("quantity", wl), pad("SI", wsi));
         if self.us {
-            let _ = write!(out, " {}  {}{}", " ".repeat(wsu), pad("US", wus), "US");
+            let _ = write!(out, " {}  {}US", " ".repeat(wsu), pad("US", wus));
         }
         out.push('\n');
         let _ = writeln!(

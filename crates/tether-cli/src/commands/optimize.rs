@@ -25,7 +25,10 @@ use super::load_scenario;
 use super::run::default_out_dir;
 use crate::cli::ScenarioArgs;
 use crate::exit::CliError;
-use crate::optimize::{limits_from_arg, optimize_config, DeviationReference, Law, NelderMeadOptions, OptimizeOptions, OptimizeResult};
+use crate::optimize::{
+    limits_from_arg, optimize_config, DeviationReference, Law, NelderMeadOptions, OptimizeOptions,
+    OptimizeResult,
+};
 use crate::output::atomic::AtomicOutputs;
 use crate::output::summary_json::write_json;
 use crate::plot::Display;
@@ -53,7 +56,12 @@ pub struct OptimizeArgs {
     #[arg(long, default_value = "maximum", value_name = "SET|FILE")]
     pub limits: String,
     /// Weights C1..C4 of Tg, tss, Tt, |d| (each term is divided by its limit).
-    #[arg(long, value_delimiter = ',', default_value = "1,1,1,1", value_name = "C1,C2,C3,C4")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "1,1,1,1",
+        value_name = "C1,C2,C3,C4"
+    )]
     pub weights: Vec<f64>,
     /// Number of starts (run in parallel).
     #[arg(long, default_value_t = 4)]
@@ -88,7 +96,11 @@ pub fn report(r: &OptimizeResult, units: Units) -> String {
     t.push_str(&format!(
         "J  = {:.6}   ({})\n\n",
         r.cost,
-        if r.feasible() { "every quantity within its limit" } else { "INFEASIBLE: a quantity is at or beyond its limit" }
+        if r.feasible() {
+            "every quantity within its limit"
+        } else {
+            "INFEASIBLE: a quantity is at or beyond its limit"
+        }
     ));
     let q = &r.quantities;
     let l = &r.limits;
@@ -107,7 +119,10 @@ pub fn report(r: &OptimizeResult, units: Units) -> String {
             d.length(l.max_abs_deviation_m),
         ),
     ];
-    t.push_str(&format!("{:<34} {:>12} {:>12}\n", "quantity", "value", "limit"));
+    t.push_str(&format!(
+        "{:<34} {:>12} {:>12}\n",
+        "quantity", "value", "limit"
+    ));
     for (name, v, lim) in rows {
         t.push_str(&format!("{name:<34} {:>12} {:>12.3}\n", f(v), lim));
     }
@@ -117,7 +132,11 @@ pub fn report(r: &OptimizeResult, units: Units) -> String {
 }
 
 /// The `optimum.json` document.
-pub fn optimum_document(r: &OptimizeResult, units: Units, scenario_name: &str) -> serde_json::Value {
+pub fn optimum_document(
+    r: &OptimizeResult,
+    units: Units,
+    scenario_name: &str,
+) -> serde_json::Value {
     let (r1, r2) = r.law.to_units(r.r1, r.r2, units);
     let (u1, u2) = r.law.units(units);
     json!({
@@ -168,7 +187,11 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), CliError> {
     let mut files = AtomicOutputs::new(&dir)?;
     let json_path = dir.join("optimum.json");
     let f = files.create("optimum.json")?;
-    write_json(io::BufWriter::new(f), &optimum_document(&r, units, s.name())).map_err(|e| CliError::output(&json_path, e))?;
+    write_json(
+        io::BufWriter::new(f),
+        &optimum_document(&r, units, s.name()),
+    )
+    .map_err(|e| CliError::output(&json_path, e))?;
     let hist_path = dir.join("history.csv");
     let f = files.create("history.csv")?;
     let mut w = csv::Writer::from_writer(io::BufWriter::new(f));

@@ -51,7 +51,8 @@ pub fn plot(a: &PlotArgs) -> Result<(), CliError> {
             .filter(|p| !p.as_os_str().is_empty())
             .map_or_else(|| PathBuf::from("."), |p| p.to_path_buf())
     });
-    let written = plot_run(&rec, &dir, units).map_err(|e| CliError::output(&dir, io::Error::other(e)))?;
+    let written =
+        plot_run(&rec, &dir, units).map_err(|e| CliError::output(&dir, io::Error::other(e)))?;
     if !a.quiet {
         let stdout = io::stdout();
         let mut out = stdout.lock();

@@ -217,34 +217,33 @@ pub fn summary_table(s: &Summary, us: bool) -> QuantityTable {
     t
 }
 
-/// One line listing the events (bead releases counted, not listed).
+/// One line listing the events: those of the bodies and the line with
+/// their times; bead releases and bead ground impacts only counted.
 fn events_line(events: &[Event]) -> String {
-    let releases = events
-        .iter()
-        .filter(|e| e.kind == EventName::BeadRelease)
-        .count();
+    let of_bead = |e: &Event| e.kind == EventName::BeadRelease || e.detail.starts_with("bead ");
     let mut parts: Vec<String> = events
         .iter()
-        .filter(|e| e.kind != EventName::BeadRelease)
+        .filter(|e| !of_bead(e))
         .map(|e| {
+            let t = super::format_number(Some(e.time_s), Dim::Time);
             if e.detail.is_empty() {
-                format!(
-                    "{} at {} s",
-                    e.kind.as_str(),
-                    super::format_number(Some(e.time_s), Dim::Time)
-                )
+                format!("{} at {t} s", e.kind.as_str())
             } else {
-                format!(
-                    "{} ({}) at {} s",
-                    e.kind.as_str(),
-                    e.detail,
-                    super::format_number(Some(e.time_s), Dim::Time)
-                )
+                format!("{} ({}) at {t} s", e.kind.as_str(), e.detail)
             }
         })
         .collect();
-    if releases > 0 {
-        parts.push(format!("{releases} bead releases"));
+    for (kind, what) in [
+        (EventName::BeadRelease, "bead releases"),
+        (EventName::GroundImpact, "bead ground impacts"),
+    ] {
+        let n = events
+            .iter()
+            .filter(|e| e.kind == kind && of_bead(e))
+            .count();
+        if n > 0 {
+            parts.push(format!("{n} {what}"));
+        }
     }
     if parts.is_empty() {
         "events: none\n".to_string()
@@ -256,6 +255,26 @@ fn events_line(events: &[Event]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bead_events_are_counted() {
+        let ev = |kind, detail: &str, t| Event {
+            time_s: t,
+            kind,
+            detail: detail.into(),
+        };
+        let line = events_line(&[
+            ev(EventName::Separation, "", 0.0),
+            ev(EventName::BeadRelease, "bead 3", 0.1),
+            ev(EventName::BeadRelease, "bead 2", 0.2),
+            ev(EventName::GroundImpact, "lead", 40.0),
+            ev(EventName::GroundImpact, "bead 1", 40.1),
+        ]);
+        assert_eq!(
+            line,
+            "events: separation at 0 s, ground-impact (lead) at 40 s, 2 bead releases, 1 bead ground impacts\n"
+        );
+    }
 
     #[test]
     fn out_dir_names() {

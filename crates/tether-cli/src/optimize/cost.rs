@@ -24,7 +24,7 @@ use argmin::core::{CostFunction, Error};
 use tether_core::{Summary, SystemConfig};
 
 use super::{Law, Limits};
-use crate::sweep::run_config;
+use crate::sweep::run_config_transient;
 
 /// μ of the log barrier.
 pub const BARRIER_MU: f64 = 0.1;
@@ -66,20 +66,22 @@ pub struct Quantities {
     pub accel_g: Option<f64>,
     /// Time to steady state, s.
     pub tss_s: Option<f64>,
-    /// Largest line tension, N.
+    /// The transient line load Tt, N: the largest tension until steady
+    /// state ([`crate::sweep::transient_max_tension`]).
     pub tension_n: Option<f64>,
     /// Lead impact-point deviation, m (signed; the cost uses |d|).
     pub deviation_m: Option<f64>,
 }
 
 impl Quantities {
-    /// The quantities of a run; `d` is measured from `deviation_offset_m`
-    /// (the deviation of the reference run, 0 for the untethered lead).
-    pub fn of(s: &Summary, deviation_offset_m: Option<f64>) -> Quantities {
+    /// The quantities of a run with transient line load `tension_n`; `d` is
+    /// measured from `deviation_offset_m` (the deviation of the reference
+    /// run, 0 for the untethered lead).
+    pub fn of(s: &Summary, tension_n: f64, deviation_offset_m: Option<f64>) -> Quantities {
         Quantities {
             accel_g: Some(s.max_follower_accel_g),
             tss_s: s.time_to_steady_state_s,
-            tension_n: Some(s.max_tension_n),
+            tension_n: Some(tension_n),
             deviation_m: match (s.lead_impact_deviation_m, deviation_offset_m) {
                 (Some(d), Some(o)) => Some(d - o),
                 _ => None,
@@ -99,7 +101,9 @@ impl Quantities {
 
     /// Whether every quantity occurred and is below its limit.
     pub fn feasible(&self, l: &Limits) -> bool {
-        self.ratios(l).iter().all(|r| matches!(r, Some(r) if *r < 1.0))
+        self.ratios(l)
+            .iter()
+            .all(|r| matches!(r, Some(r) if *r < 1.0))
     }
 }
 
@@ -109,7 +113,9 @@ pub fn cost_of(q: &Quantities, limits: &Limits, weights: &[f64; 4]) -> f64 {
         .iter()
         .zip(weights)
         .map(|(r, c)| {
-            let objective = r.filter(|r| r.is_finite()).map_or(MISSING_RATIO, |r| r.max(0.0));
+            let objective = r
+                .filter(|r| r.is_finite())
+                .map_or(MISSING_RATIO, |r| r.max(0.0));
             c * objective + barrier(*r)
         })
         .sum()
@@ -140,7 +146,10 @@ impl Transform {
 
     /// The point u of (R1, R2), SI (both ≥ 0).
     pub fn point(&self, r1: f64, r2: f64) -> Vec<f64> {
-        vec![(r1.max(0.0) / self.scale[0]).sqrt(), (r2.max(0.0) / self.scale[1]).sqrt()]
+        vec![
+            (r1.max(0.0) / self.scale[0]).sqrt(),
+            (r2.max(0.0) / self.scale[1]).sqrt(),
+        ]
     }
 }
 
@@ -155,6 +164,8 @@ pub struct Evaluation {
     pub cost: f64,
     /// The run's summary (`None` when it failed).
     pub summary: Option<Summary>,
+    /// The run's transient line load, N.
+    pub transient_tension_n: Option<f64>,
 }
 
 /// The reel design cost J(R1, R2) of a base configuration, as an argmin
@@ -183,15 +194,29 @@ impl ReelCost {
     pub fn evaluate(&self, r1: f64, r2: f64) -> Evaluation {
         let mut c = self.base.clone();
         c.reel.resistance = self.law.resistance(r1, r2);
-        let (cost, summary) = match run_config(&c) {
-            Ok(s) => (
-                cost_of(&Quantities::of(&s, self.deviation_offset_m), &self.limits, &self.weights),
+        let (cost, summary, transient) = match run_config_transient(&c) {
+            Ok((s, t)) => (
+                cost_of(
+                    &Quantities::of(&s, t, self.deviation_offset_m),
+                    &self.limits,
+                    &self.weights,
+                ),
                 Some(s),
+                Some(t),
             ),
-            Err(_) => (FAILED_COST, None),
+            Err(_) => (FAILED_COST, None, None),
         };
-        let e = Evaluation { r1, r2, cost, summary };
-        self.log.lock().unwrap_or_else(|p| p.into_inner()).push(e.clone());
+        let e = Evaluation {
+            r1,
+            r2,
+            cost,
+            summary,
+            transient_tension_n: transient,
+        };
+        self.log
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .push(e.clone());
         e
     }
 }
@@ -233,7 +258,10 @@ mod tests {
         };
         assert!(q.feasible(&l));
         let j = cost_of(&q, &l, &[1.0; 4]);
-        assert!((j - (2.0 + 4.0 * (-BARRIER_MU * 0.5f64.ln()))).abs() < 1e-12, "{j}");
+        assert!(
+            (j - (2.0 + 4.0 * (-BARRIER_MU * 0.5f64.ln()))).abs() < 1e-12,
+            "{j}"
+        );
         let never = Quantities { tss_s: None, ..q };
         assert!(!never.feasible(&l));
         assert!(cost_of(&never, &l, &[1.0; 4]) > OUTSIDE_PENALTY);

@@ -104,12 +104,17 @@ pub fn limits_from_file(path: &Path) -> Result<Limits, LimitsError> {
         path: shown.clone(),
         message: e.to_string(),
     })?;
-    limits_from_toml(&text).map_err(|message| LimitsError::Invalid { path: shown, message })
+    limits_from_toml(&text).map_err(|message| LimitsError::Invalid {
+        path: shown,
+        message,
+    })
 }
 
 /// Parses the text of a limits file (see [`limits_from_file`]).
 pub fn limits_from_toml(text: &str) -> Result<Limits, String> {
-    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.message().to_string())?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| e.message().to_string())?;
     const KEYS: [(&str, f64); 6] = [
         ("max_accel_g", 1.0),
         ("max_tss_s", 1.0),
@@ -121,7 +126,10 @@ pub fn limits_from_toml(text: &str) -> Result<Limits, String> {
     for k in table.keys() {
         if !KEYS.iter().any(|(n, _)| n == k) {
             let names: Vec<&str> = KEYS.iter().map(|(n, _)| *n).collect();
-            return Err(format!("unknown key `{k}`; allowed keys: {}", names.join(", ")));
+            return Err(format!(
+                "unknown key `{k}`; allowed keys: {}",
+                names.join(", ")
+            ));
         }
     }
     let get = |names: &[&str]| -> Result<f64, String> {
@@ -137,7 +145,10 @@ pub fn limits_from_toml(text: &str) -> Result<Limits, String> {
                 if !(x.is_finite() && x > 0.0) {
                     return Err(format!("`{one}`: expected a finite number > 0, found {x}"));
                 }
-                let f = KEYS.iter().find(|(n, _)| n == *one).map_or(1.0, |(_, f)| *f);
+                let f = KEYS
+                    .iter()
+                    .find(|(n, _)| n == *one)
+                    .map_or(1.0, |(_, f)| *f);
                 Ok(x * f)
             }
             _ => Err(format!("give only one of `{}`", names.join("` and `"))),
@@ -182,16 +193,25 @@ mod tests {
 
     #[test]
     fn files() {
-        let l = limits_from_toml("max_accel_g = 50\nmax_tss_s = 20\nmax_tension_n = 4000\nmax_abs_deviation_ft = 500\n").unwrap();
+        let l = limits_from_toml(
+            "max_accel_g = 50\nmax_tss_s = 20\nmax_tension_n = 4000\nmax_abs_deviation_ft = 500\n",
+        )
+        .unwrap();
         assert_eq!(l.max_tension_n, 4000.0);
         assert!((l.max_abs_deviation_m - 152.4).abs() < 1e-9);
         assert!(limits_from_toml("max_accel_g = 50\nmax_tss_s = 20\nmax_tension_n = 1\nmax_tension_lbf = 1\nmax_abs_deviation_m = 1\n")
             .unwrap_err()
             .contains("only one"));
-        assert!(limits_from_toml("max_accel = 50").unwrap_err().contains("unknown key"));
-        assert!(limits_from_toml("max_accel_g = -5\nmax_tss_s = 20\nmax_tension_n = 1\nmax_abs_deviation_m = 1\n")
+        assert!(limits_from_toml("max_accel = 50")
             .unwrap_err()
-            .contains("> 0"));
-        assert!(limits_from_toml("max_accel_g = 5\n").unwrap_err().contains("missing key `max_tss_s`"));
+            .contains("unknown key"));
+        assert!(limits_from_toml(
+            "max_accel_g = -5\nmax_tss_s = 20\nmax_tension_n = 1\nmax_abs_deviation_m = 1\n"
+        )
+        .unwrap_err()
+        .contains("> 0"));
+        assert!(limits_from_toml("max_accel_g = 5\n")
+            .unwrap_err()
+            .contains("missing key `max_tss_s`"));
     }
 }

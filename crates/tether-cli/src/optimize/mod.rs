@@ -8,6 +8,13 @@
 //! so u = (1, 1) is the thesis' design and the first start. Further starts
 //! are the Halton points (bases 2, 3) mapped to u ∈ [0.3, 1.8]².
 //!
+//! **The line load Tt** is the transient load: the largest tension until
+//! steady state ([`crate::sweep::transient_max_tension`]), i.e. the
+//! deployment and snatch loads the reel is meant to limit. The steady tow
+//! that follows grows as the pair falls into denser air (to about 1270 lbf
+//! near the ground at the nominal point with this project's drag curve) and
+//! no reel law changes it.
+//!
 //! **The deviation d** is, by default, the shift of the lead's impact point
 //! caused by the reel design: the deviation from the untethered lead minus
 //! that of the same system without reel resistance
@@ -36,7 +43,9 @@ use tether_core::units::{FOOT_M, POUND_FORCE_N};
 use tether_core::{Summary, SystemConfig};
 
 pub use cost::{Quantities, ReelCost, Transform};
-pub use limits::{limits_from_arg, limits_from_file, limits_named, Limits, LimitsError, LIMIT_SETS};
+pub use limits::{
+    limits_from_arg, limits_from_file, limits_named, Limits, LimitsError, LIMIT_SETS,
+};
 
 use crate::scenario::{Scenario, Units};
 use crate::sweep::{run_config, run_indexed};
@@ -143,7 +152,9 @@ impl FromStr for Law {
         match s {
             "line-out" => Ok(Law::LineOut),
             "line-out-rate" => Ok(Law::LineOutRate),
-            other => Err(format!("unknown law '{other}': expected line-out or line-out-rate")),
+            other => Err(format!(
+                "unknown law '{other}': expected line-out or line-out-rate"
+            )),
         }
     }
 }
@@ -235,7 +246,10 @@ impl<C: CostFunction<Param = Vec<f64>, Output = f64>> CostFunction for Logged<'_
         let c = self.inner.cost(p)?;
         // NaN would break the simplex ordering: treat it as very bad.
         let c = if c.is_nan() { f64::MAX } else { c };
-        self.log.lock().unwrap_or_else(|e| e.into_inner()).push((p.clone(), c));
+        self.log
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push((p.clone(), c));
         Ok(c)
     }
 }
@@ -276,7 +290,11 @@ pub fn initial_simplex(x0: &[f64], step: f64) -> Vec<Vec<f64>> {
 /// assert!((r.param[0] - 1.0).abs() < 1e-4 && (r.param[1] + 0.5).abs() < 1e-4);
 /// assert_eq!(r.evaluations[0].iteration, 0);
 /// ```
-pub fn nelder_mead<C>(cost: &C, simplex: Vec<Vec<f64>>, opts: &NelderMeadOptions) -> Result<NmOutcome, OptimizeError>
+pub fn nelder_mead<C>(
+    cost: &C,
+    simplex: Vec<Vec<f64>>,
+    opts: &NelderMeadOptions,
+) -> Result<NmOutcome, OptimizeError>
 where
     C: CostFunction<Param = Vec<f64>, Output = f64>,
 {
@@ -474,7 +492,15 @@ pub fn optimize(
     starts: usize,
     jobs: Option<usize>,
 ) -> Result<OptimizeResult, OptimizeError> {
-    optimize_config(base.config(), law, limits, weights, starts, jobs, &OptimizeOptions::default())
+    optimize_config(
+        base.config(),
+        law,
+        limits,
+        weights,
+        starts,
+        jobs,
+        &OptimizeOptions::default(),
+    )
 }
 
 /// As [`optimize`], on an engine configuration, with options.
@@ -488,10 +514,14 @@ pub fn optimize_config(
     opts: &OptimizeOptions,
 ) -> Result<OptimizeResult, OptimizeError> {
     if starts == 0 {
-        return Err(OptimizeError::Settings("at least one start is needed".into()));
+        return Err(OptimizeError::Settings(
+            "at least one start is needed".into(),
+        ));
     }
     if weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
-        return Err(OptimizeError::Settings(format!("weights must be finite and >= 0, got {weights:?}")));
+        return Err(OptimizeError::Settings(format!(
+            "weights must be finite and >= 0, got {weights:?}"
+        )));
     }
     let offset = match opts.deviation {
         DeviationReference::Untethered => Some(0.0),
@@ -562,14 +592,16 @@ pub fn optimize_config(
             }
         }
     }
-    let (_, b) = best.ok_or_else(|| OptimizeError::Solver("every run of every start failed".into()))?;
+    let (_, b) =
+        best.ok_or_else(|| OptimizeError::Solver("every run of every start failed".into()))?;
     let summary = b.summary.clone().expect("filtered on a summary");
+    let transient = b.transient_tension_n.unwrap_or(summary.max_tension_n);
     Ok(OptimizeResult {
         law,
         r1: b.r1,
         r2: b.r2,
         cost: b.cost,
-        quantities: Quantities::of(&summary, offset),
+        quantities: Quantities::of(&summary, transient, offset),
         summary,
         limits: *limits,
         weights,
@@ -590,7 +622,10 @@ mod tests {
         let [r1, r2] = Law::LineOutRate.thesis_optimum_si();
         let (a, b) = Law::LineOutRate.to_units(r1, r2, Units::Us);
         assert!((a - 1697.26).abs() < 1e-9 && (b - 42.62).abs() < 1e-12);
-        assert_eq!(Law::of(&Law::LineOut.resistance(1.0, 2.0)), Some((Law::LineOut, 1.0, 2.0)));
+        assert_eq!(
+            Law::of(&Law::LineOut.resistance(1.0, 2.0)),
+            Some((Law::LineOut, 1.0, 2.0))
+        );
     }
 
     #[test]
@@ -620,7 +655,10 @@ mod tests {
         assert!((r.param[0] - 1.5).abs() < 2e-3, "{:?}", r.param);
         assert!((r.param[1] - 1.0).abs() < 1e-3, "{:?}", r.param);
         // The history's best cost never goes up.
-        assert!(r.evaluations.windows(2).all(|w| w[1].best_cost <= w[0].best_cost));
+        assert!(r
+            .evaluations
+            .windows(2)
+            .all(|w| w[1].best_cost <= w[0].best_cost));
         assert!(r.evaluations.last().unwrap().iteration >= 1);
     }
 }

@@ -337,7 +337,7 @@ impl<W: Write + Seek> McapRun<W> {
                 tension_n: &s.tension_n,
                 max_tension_n: s.max_tension_n,
                 max_tension_element: s.max_tension_element,
-                tension_lead_end_n: s.tension_n.first().copied().unwrap_or(0.0),
+                tension_lead_end_n: s.tension_lead_end_n,
                 tension_follower_end_n: s.tension_follower_end_n,
             },
         )?;

@@ -3,8 +3,9 @@
 //!
 //! Columns, in order: see [`COLUMNS`]. Positions are in the world frame
 //! (x forward, y to the side, z up, ground at z = 0); tensions are of the
-//! element at the lead end (element 0, the line leaving the reel) and at
-//! the follower end (the last element).
+//! element attached to the lead (element 0, the line leaving the reel) and
+//! of the element attached to the follower (the last element, or the exit
+//! element while no bead has been released).
 
 use std::io::{self, Write};
 
@@ -73,7 +74,7 @@ impl Row {
             line_out_m: s.line_out_m,
             line_out_rate_m_s: s.line_out_rate_m_s,
             reel_resistance_n: s.reel_resistance_n,
-            tension_lead_end_n: s.tension_n.first().copied().unwrap_or(0.0),
+            tension_lead_end_n: s.tension_lead_end_n,
             tension_follower_end_n: s.tension_follower_end_n,
             max_tension_n: s.max_tension_n,
             max_tension_element: s.max_tension_element,
@@ -140,6 +141,8 @@ mod tests {
                 acceleration_m_s2: [0.0; 3],
             },
             tension_n: vec![10.0, 20.0, 1e-300],
+            tension_lead_end_n: 10.0,
+            tension_follower_end_n: 1e-300,
             max_tension_n: 20.0,
             max_tension_element: 1,
             ..Default::default()

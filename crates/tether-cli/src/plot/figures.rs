@@ -113,6 +113,27 @@ pub fn color(i: usize) -> RGBColor {
     P[i % P.len()]
 }
 
+/// A tick label: the value rounded to 6 decimals, written without
+/// trailing zeros (`10000`, `0.25`), in exponent form when very large or
+/// small.
+pub fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e7).contains(&a) {
+        let t = format!("{v:.2e}");
+        // 1.50e5 -> 1.5e5
+        return match t.split_once('e') {
+            Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            None => t,
+        };
+    }
+    let r = (v * 1e6).round() / 1e6;
+    if r == 0.0 {
+        "0".to_string()
+    } else {
+        format!("{r}")
+    }
+}
+
 /// The range of finite values (widened when empty or flat, padded by 5 %).
 fn span(values: impl Iterator<Item = f64>, log: bool, from_zero: bool) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -139,20 +160,35 @@ fn span(values: impl Iterator<Item = f64>, log: bool, from_zero: bool) -> (f64, 
         return (lo - d, hi + d);
     }
     let pad = 0.05 * (hi - lo);
-    (if from_zero && lo == 0.0 { 0.0 } else { lo - pad }, hi + pad)
+    (
+        if from_zero && lo == 0.0 {
+            0.0
+        } else {
+            lo - pad
+        },
+        hi + pad,
+    )
 }
 
 impl Chart {
     fn ranges(&self) -> ((f64, f64), (f64, f64)) {
-        let x = self
-            .x_range
-            .unwrap_or_else(|| span(self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), false, false));
+        let x = self.x_range.unwrap_or_else(|| {
+            span(
+                self.series
+                    .iter()
+                    .flat_map(|s| s.points.iter().map(|p| p.0)),
+                false,
+                false,
+            )
+        });
         let ys = self
             .series
             .iter()
             .flat_map(|s| s.points.iter().map(|p| p.1))
             .chain(self.hlines.iter().map(|h| h.y));
-        let y = self.y_range.unwrap_or_else(|| span(ys, self.log_y, self.y_from_zero && !self.log_y));
+        let y = self
+            .y_range
+            .unwrap_or_else(|| span(ys, self.log_y, self.y_from_zero && !self.log_y));
         (x, y)
     }
 }
@@ -172,7 +208,13 @@ fn segments(points: &[(f64, f64)], log_y: bool) -> Vec<Vec<(f64, f64)>> {
     out
 }
 
-fn draw_in<DB, XR, YR>(area: &DrawingArea<DB, Shift>, c: &Chart, x: XR, y: YR, small: bool) -> Result<(), String>
+fn draw_in<DB, XR, YR>(
+    area: &DrawingArea<DB, Shift>,
+    c: &Chart,
+    x: XR,
+    y: YR,
+    small: bool,
+) -> Result<(), String>
 where
     DB: DrawingBackend,
     XR: AsRangedCoord<Value = f64>,
@@ -197,7 +239,10 @@ where
         .axis_desc_style(("sans-serif", label_size))
         .x_labels(if small { 4 } else { 8 })
         .y_labels(if small { 4 } else { 8 })
-        .light_line_style(RGBColor(235, 235, 235))
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(RGBColor(225, 225, 225))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
         .draw()
         .map_err(err)?;
     let (xr, _) = c.ranges();
@@ -213,7 +258,11 @@ where
                     .map_err(err)?;
             }
             let anno = match s.kind {
-                SeriesKind::Line | SeriesKind::LineMarkers => Some(chart.draw_series(LineSeries::new(seg.clone(), style)).map_err(err)?),
+                SeriesKind::Line | SeriesKind::LineMarkers => Some(
+                    chart
+                        .draw_series(LineSeries::new(seg.clone(), style))
+                        .map_err(err)?,
+                ),
                 SeriesKind::Dashed => Some(
                     chart
                         .draw_series(DashedLineSeries::new(seg.clone(), 8, 5, style))
@@ -228,7 +277,10 @@ where
                     chart
                         .draw_series(seg.iter().map(|p| {
                             EmptyElement::at(*p)
-                                + Polygon::new(vec![(0, -6), (5, 0), (0, 6), (-5, 0)], RGBColor(200, 0, 0).filled())
+                                + Polygon::new(
+                                    vec![(0, -6), (5, 0), (0, 6), (-5, 0)],
+                                    RGBColor(200, 0, 0).filled(),
+                                )
                         }))
                         .map_err(err)?,
                 ),
@@ -248,17 +300,29 @@ where
         }
     }
     for (i, h) in c.hlines.iter().enumerate() {
-        let col = if i == 0 { RGBColor(200, 0, 0) } else { color(6 + i) };
+        let col = if i == 0 {
+            RGBColor(200, 0, 0)
+        } else {
+            color(6 + i)
+        };
         let style = ShapeStyle::from(&col).stroke_width(2);
         let a = chart
-            .draw_series(DashedLineSeries::new(vec![(xr.0, h.y), (xr.1, h.y)], 10, 6, style))
+            .draw_series(DashedLineSeries::new(
+                vec![(xr.0, h.y), (xr.1, h.y)],
+                10,
+                6,
+                style,
+            ))
             .map_err(err)?;
         if c.legend && !h.label.is_empty() {
-            a.label(h.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2)));
+            a.label(h.label.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2))
+            });
         }
     }
-    let labelled = c.legend && (c.series.iter().any(|s| !s.label.is_empty()) || c.hlines.iter().any(|h| !h.label.is_empty()));
+    let labelled = c.legend
+        && (c.series.iter().any(|s| !s.label.is_empty())
+            || c.hlines.iter().any(|h| !h.label.is_empty()));
     if labelled {
         chart
             .configure_series_labels()
@@ -273,7 +337,11 @@ where
 }
 
 /// Draws one chart into a drawing area.
-pub fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart, small: bool) -> Result<(), String> {
+pub fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    c: &Chart,
+    small: bool,
+) -> Result<(), String> {
     let ((x0, x1), (mut y0, mut y1)) = c.ranges();
     let (mut x0, mut x1) = (x0, x1);
     if c.equal_aspect && !c.log_y {
@@ -301,11 +369,17 @@ pub fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart, 
 /// The temporary path a figure is drawn to before it is renamed to
 /// `path` (same directory; still ending in `.png`, which the encoder needs).
 fn temp_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map_or_else(|| "figure.png".into(), |n| n.to_string_lossy().into_owned());
+    let name = path
+        .file_name()
+        .map_or_else(|| "figure.png".into(), |n| n.to_string_lossy().into_owned());
     path.with_file_name(format!(".tmp-{}-{name}", std::process::id()))
 }
 
-fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>) -> Result<(), String> {
+fn render(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
+) -> Result<(), String> {
     ensure_font()?;
     let tmp = temp_path(path);
     let result = (|| {
@@ -315,7 +389,9 @@ fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&DrawingArea<BitMapBa
         root.present().map_err(|e| e.to_string())
     })();
     match result {
-        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display())),
+        Ok(()) => {
+            std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
+        }
         Err(e) => {
             let _ = std::fs::remove_file(&tmp);
             Err(format!("cannot draw {}: {e}", path.display()))
@@ -341,7 +417,13 @@ pub fn write_stacked(path: &Path, charts: &[Chart]) -> Result<(), String> {
 }
 
 /// Writes a grid of small panels (`rows` × `cols`) under a title.
-pub fn write_panels(path: &Path, title: &str, panels: &[Chart], rows: usize, cols: usize) -> Result<(), String> {
+pub fn write_panels(
+    path: &Path,
+    title: &str,
+    panels: &[Chart],
+    rows: usize,
+    cols: usize,
+) -> Result<(), String> {
     let size = (300 * cols as u32, 230 * rows as u32 + 40);
     render(path, size, |root| {
         let root = root
@@ -360,6 +442,16 @@ mod tests {
     use super::*;
 
     #[test]
+    fn ticks() {
+        assert_eq!(tick(10000.0), "10000");
+        assert_eq!(tick(0.25), "0.25");
+        assert_eq!(tick(0.1 + 0.2), "0.3");
+        assert_eq!(tick(-0.0), "0");
+        assert_eq!(tick(1.5e8), "1.5e8");
+        assert_eq!(tick(2e-5), "2e-5");
+    }
+
+    #[test]
     fn spans() {
         assert_eq!(span([1.0, 1.0].into_iter(), false, false), (0.9, 1.1));
         assert_eq!(span(std::iter::empty(), false, false), (0.0, 1.0));
@@ -372,7 +464,10 @@ mod tests {
 
     #[test]
     fn segments_break_on_nan() {
-        let s = segments(&[(0.0, 1.0), (1.0, f64::NAN), (2.0, 2.0), (3.0, 3.0)], false);
+        let s = segments(
+            &[(0.0, 1.0), (1.0, f64::NAN), (2.0, 2.0), (3.0, 3.0)],
+            false,
+        );
         assert_eq!(s.len(), 2);
         assert_eq!(s[1].len(), 2);
         assert_eq!(segments(&[(0.0, 0.0), (1.0, 1.0)], true).len(), 1);
@@ -387,17 +482,27 @@ mod tests {
             x_label: "x".into(),
             y_label: "y".into(),
             series: vec![
-                Series::line("one", vec![(0.0, 1.0), (1.0, 2.0), (2.0, f64::NAN), (3.0, 1.5)], 0),
+                Series::line(
+                    "one",
+                    vec![(0.0, 1.0), (1.0, 2.0), (2.0, f64::NAN), (3.0, 1.5)],
+                    0,
+                ),
                 Series::line("two", vec![(0.5, 1.2)], 1).with_kind(SeriesKind::Diamond),
             ],
-            hlines: vec![HLine { label: "limit".into(), y: 1.8 }],
+            hlines: vec![HLine {
+                label: "limit".into(),
+                y: 1.8,
+            }],
             legend: true,
             ..Default::default()
         };
         write_chart(&p, &c).unwrap();
         let bytes = std::fs::read(&p).unwrap();
         assert_eq!(&bytes[1..4], b"PNG");
-        let log = Chart { log_y: true, ..c.clone() };
+        let log = Chart {
+            log_y: true,
+            ..c.clone()
+        };
         write_panels(&d.path().join("b.png"), "panels", &[c, log], 1, 2).unwrap();
         assert_eq!(std::fs::read_dir(d.path()).unwrap().count(), 2);
     }

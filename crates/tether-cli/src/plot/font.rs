@@ -17,7 +17,12 @@ pub const FAMILY: &str = "sans-serif";
 pub fn ensure_font() -> Result<(), String> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
-        for style in [FontStyle::Normal, FontStyle::Bold, FontStyle::Italic, FontStyle::Oblique] {
+        for style in [
+            FontStyle::Normal,
+            FontStyle::Bold,
+            FontStyle::Italic,
+            FontStyle::Oblique,
+        ] {
             plotters::style::register_font(FAMILY, style, DEJAVU_SANS)
                 .map_err(|_| "the embedded font could not be loaded".to_string())?;
         }

@@ -122,7 +122,10 @@ pub struct RunRecord {
 impl RunRecord {
     /// The first event of a kind.
     pub fn event(&self, kind: &str) -> Option<f64> {
-        self.events.iter().find(|e| e.kind == kind).map(|e| e.time_s)
+        self.events
+            .iter()
+            .find(|e| e.kind == kind)
+            .map(|e| e.time_s)
     }
 
     /// The scenario's `units` ("us" or "si", default "si").
@@ -167,7 +170,11 @@ pub fn read_run_bytes(bytes: &[u8]) -> Result<RunRecord, String> {
         match topic {
             "/lead" | "/follower" => {
                 let b: BodyMsg = parse(topic, data)?;
-                let t = if topic == "/lead" { &mut r.lead } else { &mut r.follower };
+                let t = if topic == "/lead" {
+                    &mut r.lead
+                } else {
+                    &mut r.follower
+                };
                 t.time_s.push(b.time_s);
                 t.position_m.push(b.position.into());
                 t.speed_m_s.push(b.speed);
@@ -189,7 +196,10 @@ pub fn read_run_bytes(bytes: &[u8]) -> Result<RunRecord, String> {
             }
             "/beads" => {
                 let x: BeadsMsg = parse(topic, data)?;
-                r.beads.push((x.time_s, x.positions.into_iter().map(|p| p.map(Into::into)).collect()));
+                r.beads.push((
+                    x.time_s,
+                    x.positions.into_iter().map(|p| p.map(Into::into)).collect(),
+                ));
             }
             "/events" => {
                 let x: EventMsg = parse(topic, data)?;
@@ -207,7 +217,10 @@ pub fn read_run_bytes(bytes: &[u8]) -> Result<RunRecord, String> {
             if let mcap::records::Record::Metadata(md) = rec {
                 if md.name == "scenario" {
                     r.scenario_name = md.metadata.get("name").cloned();
-                    r.scenario = md.metadata.get("json").and_then(|j| serde_json::from_str(j).ok());
+                    r.scenario = md
+                        .metadata
+                        .get("json")
+                        .and_then(|j| serde_json::from_str(j).ok());
                 }
             }
         }

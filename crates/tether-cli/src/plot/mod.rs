@@ -20,7 +20,7 @@ use tether_core::units::{FOOT_M, POUND_FORCE_N};
 use crate::converge::ConvergeStudy;
 use crate::optimize::Limits;
 use crate::scenario::Units;
-use crate::sweep::{metric, SweepParam, SweepRow};
+use crate::sweep::{metric, SweepParam, SweepRow, TRANSIENT_COLUMN};
 
 /// Conversions from SI to the display units.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -167,24 +167,41 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
             .collect();
         xs.extend(rel.iter().map(|p| p.0));
         zs.extend(rel.iter().map(|p| p.1));
-        let e = rec.tension[i].max_tension_element.min(rel.len().saturating_sub(2));
+        let e = rec.tension[i]
+            .max_tension_element
+            .min(rel.len().saturating_sub(2));
         let diamond = if rec.tension[i].max_tension_n > 0.0 && rel.len() >= 2 {
-            vec![((rel[e].0 + rel[e + 1].0) / 2.0, (rel[e].1 + rel[e + 1].1) / 2.0)]
+            vec![(
+                (rel[e].0 + rel[e + 1].0) / 2.0,
+                (rel[e].1 + rel[e + 1].1) / 2.0,
+            )]
         } else {
             Vec::new()
         };
         shapes.push((i, rel, diamond));
     }
     let range = |v: &[f64]| {
-        let lo = v.iter().copied().filter(|x| x.is_finite()).fold(f64::INFINITY, f64::min);
-        let hi = v.iter().copied().filter(|x| x.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+        let lo = v
+            .iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        let hi = v
+            .iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
         let pad = 0.06 * (hi - lo).max(1.0);
         (lo - pad, hi + pad)
     };
     let (xr, zr) = (range(&xs), range(&zs));
     for (k, (i, rel, diamond)) in shapes.into_iter().enumerate() {
         let t = times[i];
-        let mark = if snatch.map(|ts| nearest(&times, ts)) == Some(i) { " - snatch" } else { "" };
+        let mark = if snatch.map(|ts| nearest(&times, ts)) == Some(i) {
+            " - snatch"
+        } else {
+            ""
+        };
         let ends = vec![rel[0], *rel.last().expect("two nodes at least")];
         panels.push(Chart {
             title: format!("frame {}: t = {t:.2} s{mark}", k + 1),
@@ -218,7 +235,12 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
         let p0 = rec.lead.position_m[0];
         b.position_m[..n]
             .iter()
-            .map(|p| (d.length(((p[0] - p0[0]).powi(2) + (p[1] - p0[1]).powi(2)).sqrt()), d.length(p[2])))
+            .map(|p| {
+                (
+                    d.length(((p[0] - p0[0]).powi(2) + (p[1] - p0[1]).powi(2)).sqrt()),
+                    d.length(p[2]),
+                )
+            })
             .collect()
     };
     put(
@@ -270,7 +292,9 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
 
     // Speeds.
     let speed = |b: &mcap_read::BodyTrack| -> Vec<(f64, f64)> {
-        (0..n).map(|i| (b.time_s[i], d.length(b.speed_m_s[i]))).collect()
+        (0..n)
+            .map(|i| (b.time_s[i], d.length(b.speed_m_s[i])))
+            .collect()
     };
     put(
         RUN_FIGURES[3],
@@ -293,7 +317,10 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
 
     // Tension at both ends.
     let ends = |f: fn(&mcap_read::TensionSample) -> f64| -> Vec<(f64, f64)> {
-        rec.tension[..n].iter().map(|t| (t.time_s, d.force(f(t)))).collect()
+        rec.tension[..n]
+            .iter()
+            .map(|t| (t.time_s, d.force(f(t))))
+            .collect()
     };
     put(
         RUN_FIGURES[4],
@@ -350,6 +377,12 @@ fn metric_axis(name: &str, d: Display, limits: Option<&Limits>) -> MetricAxis {
             Box::new(|x| x),
             limits.map(|l| l.max_tss_s),
         ),
+        TRANSIENT_COLUMN => (
+            "Transient line load (largest tension until steady state)".into(),
+            format!("maximum snatch load ({})", d.force_unit()),
+            Box::new(move |x| d.force(x)),
+            limits.map(|l| l.max_tension_n),
+        ),
         "lead_range_m" => (
             "Range of the lead".into(),
             format!("lead range ({})", d.length_unit()),
@@ -373,9 +406,12 @@ pub struct EnvelopeCurve {
     pub label: String,
     /// The rows (failed rows and missing metrics leave gaps).
     pub rows: Vec<SweepRow>,
+    /// The transient line load of each row, N (empty: no such figure).
+    pub transient: Vec<Option<f64>>,
 }
 
-/// Writes `<metric>.png` for each of [`HEADLINE_METRICS`] against the
+/// Writes `<metric>.png` for each of [`HEADLINE_METRICS`] (and
+/// `transient_max_tension_n.png` when the curves have it) against the
 /// parameter, one curve per entry of `curves`, the limit as a dashed line
 /// when `limits` is given. `title_note` is added to each title.
 pub fn envelope_figures(
@@ -388,7 +424,12 @@ pub fn envelope_figures(
 ) -> Result<Vec<PathBuf>, String> {
     let d = Display(units);
     let mut out = Vec::new();
-    for name in HEADLINE_METRICS {
+    let with_transient = curves.iter().any(|c| c.transient.iter().any(|t| t.is_some()));
+    let names = HEADLINE_METRICS
+        .iter()
+        .copied()
+        .chain(with_transient.then_some(TRANSIENT_COLUMN));
+    for name in names {
         let (title, y_label, conv, limit) = metric_axis(name, d, limits);
         let series = curves
             .iter()
@@ -397,19 +438,33 @@ pub fn envelope_figures(
                 let pts = c
                     .rows
                     .iter()
-                    .map(|r| {
-                        let y = r.result.as_ref().ok().and_then(|s| metric(s, name)).map_or(f64::NAN, &conv);
-                        (r.value, y)
+                    .enumerate()
+                    .map(|(i, r)| {
+                        let v = if name == TRANSIENT_COLUMN {
+                            c.transient.get(i).copied().flatten()
+                        } else {
+                            r.result.as_ref().ok().and_then(|s| metric(s, name))
+                        };
+                        (r.value, v.map_or(f64::NAN, &conv))
                     })
                     .collect();
                 Series::line(c.label.clone(), pts, k).with_kind(SeriesKind::LineMarkers)
             })
             .collect();
         let hlines = limit
-            .map(|l| vec![HLine { label: "maximum allowable".into(), y: conv(l) }])
+            .map(|l| {
+                vec![HLine {
+                    label: "maximum allowable".into(),
+                    y: conv(l),
+                }]
+            })
             .unwrap_or_default();
         let chart = Chart {
-            title: if title_note.is_empty() { title } else { format!("{title} {title_note}") },
+            title: if title_note.is_empty() {
+                title
+            } else {
+                format!("{title} {title_note}")
+            },
             x_label: param.label(units),
             y_label,
             series,
@@ -427,10 +482,18 @@ pub fn envelope_figures(
 
 /// The file names `tether converge` writes besides `converge.csv` (plus
 /// `step_density_<method>.png` for each method).
-pub const CONVERGE_FIGURES: [&str; 3] = ["converge_position_error.png", "converge_max_load.png", "converge_steps.png"];
+pub const CONVERGE_FIGURES: [&str; 3] = [
+    "converge_position_error.png",
+    "converge_max_load.png",
+    "converge_steps.png",
+];
 
 /// Writes the convergence figures (thesis figs. 4–8) into `dir`.
-pub fn converge_figures(dir: &Path, study: &ConvergeStudy, units: Units) -> Result<Vec<PathBuf>, String> {
+pub fn converge_figures(
+    dir: &Path,
+    study: &ConvergeStudy,
+    units: Units,
+) -> Result<Vec<PathBuf>, String> {
     let d = Display(units);
     let mut out = Vec::new();
     let methods = &study.options.methods;

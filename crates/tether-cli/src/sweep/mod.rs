@@ -79,7 +79,10 @@ pub const METRIC_COLUMNS: &[&str] = &[
 /// metric did not occur).
 pub fn metric_values(s: &Summary) -> Vec<Option<f64>> {
     let v = serde_json::to_value(s).unwrap_or(serde_json::Value::Null);
-    METRIC_COLUMNS.iter().map(|k| v.get(*k).and_then(|x| x.as_f64())).collect()
+    METRIC_COLUMNS
+        .iter()
+        .map(|k| v.get(*k).and_then(|x| x.as_f64()))
+        .collect()
 }
 
 /// The value of one metric of `s` by its column name.
@@ -103,9 +106,79 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
 pub fn run_config(config: &SystemConfig) -> Result<Summary, String> {
     let run = || -> Result<Summary, String> {
         let sim = Simulation::new(config).map_err(|e| format!("invalid scenario: {e}"))?;
-        sim.run_summary().map_err(|e| format!("simulation failed: {e}"))
+        sim.run_summary()
+            .map_err(|e| format!("simulation failed: {e}"))
+    };
+    catch_unwind(AssertUnwindSafe(run))
+        .unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
+}
+
+/// Rate of the samples from which [`transient_max_tension`] is taken, Hz.
+pub const TRANSIENT_SAMPLE_HZ: f64 = 500.0;
+
+/// The CSV column of the transient line load.
+pub const TRANSIENT_COLUMN: &str = "transient_max_tension_n";
+
+/// Keeps the largest tension of each output sample.
+struct SampleMax(Vec<(f64, f64)>);
+
+impl tether_core::Observer for SampleMax {
+    fn on_sample(&mut self, s: &tether_core::Sample) {
+        self.0.push((s.time_s, s.max_tension_n));
+    }
+}
+
+/// The **transient line load**: the largest element tension from the
+/// start until steady state (the deployment and snatch loads, without the
+/// steady tow that follows, which grows as the pair falls into denser air,
+/// nor the jerk of the lead's ground impact). When the run's overall
+/// maximum happened before steady state it is that (exact) maximum;
+/// otherwise the largest tension of the [`TRANSIENT_SAMPLE_HZ`] samples up
+/// to steady state. A run that never reaches steady state gives its overall
+/// maximum.
+pub fn transient_max_tension(s: &Summary, samples: &[(f64, f64)]) -> f64 {
+    let Some(tss) = s.time_to_steady_state_s else {
+        return s.max_tension_n;
+    };
+    if s.max_tension_time_s <= tss {
+        return s.max_tension_n;
+    }
+    samples
+        .iter()
+        .filter(|(t, _)| *t <= tss)
+        .map(|(_, m)| *m)
+        .fold(0.0, f64::max)
+}
+
+/// Runs one configuration to its summary and its transient line load
+/// ([`transient_max_tension`]).
+pub fn run_config_transient(config: &SystemConfig) -> Result<(Summary, f64), String> {
+    let run = || -> Result<(Summary, f64), String> {
+        let sim = Simulation::new(config).map_err(|e| format!("invalid scenario: {e}"))?;
+        let opts = tether_core::RunOptions {
+            output_rate_hz: Some(TRANSIENT_SAMPLE_HZ),
+            reference_lead: true,
+        };
+        let mut obs = SampleMax(Vec::new());
+        let s = sim.run(&opts, &mut obs).map_err(|e| format!("simulation failed: {e}"))?;
+        let t = transient_max_tension(&s, &obs.0);
+        Ok((s, t))
     };
     catch_unwind(AssertUnwindSafe(run)).unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
+}
+
+/// As [`run_point`], also giving the transient line load.
+pub fn run_point_transient(
+    base: &Scenario,
+    p: &SweepParam,
+    value: f64,
+    hook: &(dyn Fn(&mut SystemConfig) + Sync),
+) -> Result<(Summary, f64), String> {
+    let mut s = base.clone();
+    apply_param(&mut s, p, value).map_err(|e| format!("{p} = {value}: {e}"))?;
+    let mut config = s.config().clone();
+    hook(&mut config);
+    run_config_transient(&config)
 }
 
 /// One sweep point: `base` with `p = value`, then `hook` on its engine
@@ -204,6 +277,14 @@ pub fn envelope_header(p: &SweepParam, with_design: bool) -> Vec<String> {
     h
 }
 
+/// [`envelope_header`] with the [`TRANSIENT_COLUMN`] before `error` (as
+/// `tether envelope` writes it).
+pub fn envelope_header_transient(p: &SweepParam, with_design: bool) -> Vec<String> {
+    let mut h = envelope_header(p, with_design);
+    h.insert(h.len() - 1, TRANSIENT_COLUMN.to_string());
+    h
+}
+
 /// One record of `envelope.csv` (see [`envelope_header`]).
 pub fn envelope_record(row: &SweepRow, design: Option<f64>) -> Vec<String> {
     let mut r = vec![row.index.to_string()];
@@ -256,11 +337,19 @@ pub struct CsvSink {
     tmp: PathBuf,
     path: PathBuf,
     finished: bool,
+    transient: bool,
 }
 
 impl CsvSink {
     /// Creates the temporary file and writes the header.
     pub fn create(path: &Path, p: &SweepParam, with_design: bool) -> io::Result<Self> {
+        Self::create_with(path, p, with_design, false)
+    }
+
+    /// As [`create`](Self::create); with `transient`, the file has the
+    /// [`TRANSIENT_COLUMN`] before `error` (give it to
+    /// [`push_transient`](Self::push_transient)).
+    pub fn create_with(path: &Path, p: &SweepParam, with_design: bool, transient: bool) -> io::Result<Self> {
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -268,7 +357,13 @@ impl CsvSink {
         let tmp = path.with_file_name(temp_name(&name));
         let file = File::create(&tmp)?;
         let mut w = csv::Writer::from_writer(BufWriter::new(file));
-        w.write_record(envelope_header(p, with_design)).map_err(io::Error::other)?;
+        let header = if transient {
+            envelope_header_transient(p, with_design)
+        } else {
+            envelope_header(p, with_design)
+        };
+        w.write_record(header)
+            .map_err(io::Error::other)?;
         Ok(CsvSink {
             state: Mutex::new(SinkState {
                 w: Some(w),
@@ -279,6 +374,7 @@ impl CsvSink {
             tmp,
             path: path.to_path_buf(),
             finished: false,
+            transient,
         })
     }
 
@@ -286,11 +382,22 @@ impl CsvSink {
     /// every earlier index has been written. `row.index` counts from 0 over
     /// the whole file.
     pub fn push(&self, row: &SweepRow, design: Option<f64>) -> io::Result<()> {
+        self.push_transient(row, design, None)
+    }
+
+    /// As [`push`](Self::push), with the transient line load of the run
+    /// (written only by a sink made with `transient`).
+    pub fn push_transient(&self, row: &SweepRow, design: Option<f64>, transient: Option<f64>) -> io::Result<()> {
         let mut st = self.state.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(e) = &st.error {
             return Err(io::Error::new(e.kind(), e.to_string()));
         }
-        st.pending.insert(row.index, envelope_record(row, design));
+        let mut rec = envelope_record(row, design);
+        if self.transient {
+            let at = rec.len() - 1;
+            rec.insert(at, csv_number(transient));
+        }
+        st.pending.insert(row.index, rec);
         while let Some(rec) = {
             let next = st.next;
             st.pending.remove(&next)
@@ -331,7 +438,9 @@ impl CsvSink {
             return Err(io::Error::other("the sink is finished"));
         };
         w.flush()?;
-        let inner = w.into_inner().map_err(|e| io::Error::other(e.to_string()))?;
+        let inner = w
+            .into_inner()
+            .map_err(|e| io::Error::other(e.to_string()))?;
         let f = inner.into_inner().map_err(|e| e.into_error())?;
         f.sync_all()?;
         drop(f);
@@ -388,7 +497,11 @@ mod tests {
         let row = |i: usize| SweepRow {
             index: i,
             value: i as f64,
-            result: if i == 1 { Err("bad, \"quoted\"".into()) } else { Ok(Summary::default()) },
+            result: if i == 1 {
+                Err("bad, \"quoted\"".into())
+            } else {
+                Ok(Summary::default())
+            },
         };
         sink.push(&row(2), None).unwrap();
         sink.push(&row(1), None).unwrap();
@@ -414,7 +527,15 @@ mod tests {
         let path = d.path().join(ENVELOPE_FILE);
         {
             let sink = CsvSink::create(&path, &SweepParam::Beads, true).unwrap();
-            sink.push(&SweepRow { index: 1, value: 1.0, result: Err("x".into()) }, Some(2.0)).unwrap();
+            sink.push(
+                &SweepRow {
+                    index: 1,
+                    value: 1.0,
+                    result: Err("x".into()),
+                },
+                Some(2.0),
+            )
+            .unwrap();
             assert!(sink.finish(2).is_err());
         }
         assert_eq!(fs::read_dir(d.path()).unwrap().count(), 0);

@@ -84,8 +84,12 @@ impl SweepParam {
         match self {
             SweepParam::MassRatio => "follower/lead mass ratio".into(),
             SweepParam::DragRatio => "follower/lead drag-coefficient ratio".into(),
-            SweepParam::Stiffness => format!("tether stiffness EA ({})", if us { "lbf" } else { "N" }),
-            SweepParam::DropSpeed => format!("forward drop speed ({})", if us { "ft/s" } else { "m/s" }),
+            SweepParam::Stiffness => {
+                format!("tether stiffness EA ({})", if us { "lbf" } else { "N" })
+            }
+            SweepParam::DropSpeed => {
+                format!("forward drop speed ({})", if us { "ft/s" } else { "m/s" })
+            }
             SweepParam::Beads => "number of beads".into(),
             SweepParam::Altitude => format!("release altitude ({})", if us { "ft" } else { "m" }),
             SweepParam::Key(k) => k.clone(),
@@ -265,7 +269,14 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for name in ["mass-ratio", "drag-ratio", "stiffness", "drop-speed", "beads", "altitude"] {
+        for name in [
+            "mass-ratio",
+            "drag-ratio",
+            "stiffness",
+            "drop-speed",
+            "beads",
+            "altitude",
+        ] {
             let p: SweepParam = name.parse().unwrap();
             assert_eq!(p.name(), name);
             assert_eq!(p.to_string(), name);

@@ -76,7 +76,12 @@ mod tests {
         let seen = Mutex::new(Vec::new());
         for jobs in [Some(1), Some(3), None] {
             seen.lock().unwrap().clear();
-            let out = run_indexed(20, jobs, |i| i * i, |i, r| seen.lock().unwrap().push((i, *r)));
+            let out = run_indexed(
+                20,
+                jobs,
+                |i| i * i,
+                |i, r| seen.lock().unwrap().push((i, *r)),
+            );
             assert_eq!(out, (0..20).map(|i| i * i).collect::<Vec<_>>());
             let mut s = seen.lock().unwrap().clone();
             s.sort();
