@@ -29,5 +29,7 @@ echo "== pytest"
 TETHER_BIN="$PWD/target/release/tether" "$PY" -m pytest -q tests/python
 
 echo "== stubtest"
-"$PY" -m mypy.stubtest tether --allowlist crates/tether-py/stubtest-allowlist.txt
+allow=()
+[ -f crates/tether-py/stubtest-allowlist.txt ] && allow=(--allowlist crates/tether-py/stubtest-allowlist.txt)
+"$PY" -m mypy.stubtest tether "${allow[@]}"
 echo "== all tests passed"
