@@ -53,7 +53,11 @@ fn child(path: &str, key: &str) -> String {
 /// keys (nested). Numpy scalars convert like the Python numbers.
 pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
     let type_error = |what: &str| {
-        let at = if path.is_empty() { "the scenario".to_string() } else { format!("'{path}'") };
+        let at = if path.is_empty() {
+            "the scenario".to_string()
+        } else {
+            format!("'{path}'")
+        };
         PyTypeError::new_err(format!("{at}: cannot put {what} into a TOML document"))
     };
     if obj.is_none() {

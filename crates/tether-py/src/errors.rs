@@ -24,7 +24,9 @@ static SIMULATION_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 
 const TETHER_DOC: &str = "Base class of every error raised by tether.";
 const SCENARIO_DOC: &str = "An invalid scenario: unreadable or malformed file, unknown key, value \
-out of range, bad ``set`` assignment or input out of range. Also a ValueError.";
+out of range, bad ``set`` assignment or input out of range. Also a ValueError.\n\n\
+Attributes ``file``, ``line``, ``column`` (1-based) and ``key`` locate the mistake when known \
+(else None); ``file`` is ``--set`` for a ``set`` assignment.";
 const SIMULATION_DOC: &str =
     "The simulation failed (integrator step-size underflow, too many steps, ...). Also a RuntimeError.";
 
@@ -43,7 +45,10 @@ fn new_class<'py>(
     Ok(ty.cast_into::<PyType>()?.unbind())
 }
 
-fn get<'py>(py: Python<'py>, cell: &'static PyOnceLock<Py<PyType>>) -> PyResult<Bound<'py, PyType>> {
+fn get<'py>(
+    py: Python<'py>,
+    cell: &'static PyOnceLock<Py<PyType>>,
+) -> PyResult<Bound<'py, PyType>> {
     init(py)?;
     Ok(cell
         .get(py)
@@ -55,16 +60,25 @@ fn get<'py>(py: Python<'py>, cell: &'static PyOnceLock<Py<PyType>>) -> PyResult<
 /// Creates the three classes (once).
 pub fn init(py: Python<'_>) -> PyResult<()> {
     let base = TETHER_ERROR.get_or_try_init(py, || {
-        new_class(py, "TetherError", TETHER_DOC, &[py.get_type::<PyException>().into_any()])
+        new_class(
+            py,
+            "TetherError",
+            TETHER_DOC,
+            &[py.get_type::<PyException>().into_any()],
+        )
     })?;
     let base = base.bind(py).clone().into_any();
     SCENARIO_ERROR.get_or_try_init(py, || {
-        new_class(
+        let ty = new_class(
             py,
             "ScenarioError",
             SCENARIO_DOC,
             &[base.clone(), py.get_type::<PyValueError>().into_any()],
-        )
+        )?;
+        for attr in ["file", "line", "column", "key"] {
+            ty.bind(py).setattr(attr, py.None())?;
+        }
+        Ok::<_, PyErr>(ty)
     })?;
     SIMULATION_ERROR.get_or_try_init(py, || {
         new_class(
@@ -108,11 +122,33 @@ pub fn tether_error(message: impl Into<String>) -> PyErr {
     raise(&TETHER_ERROR, message.into())
 }
 
+/// Where a scenario mistake is: file, line, column (1-based) and key.
+type Location = (Option<String>, Option<usize>, Option<usize>, Option<String>);
+
+/// A `ScenarioError` with `message` and its location attributes.
+fn located(message: String, (file, line, column, key): Location) -> PyErr {
+    let err = scenario_error(message);
+    Python::attach(|py| {
+        let v = err.value(py);
+        // Setting attributes on a fresh exception instance cannot fail in
+        // practice; the message is what matters if it did.
+        let _ = v.setattr("file", file);
+        let _ = v.setattr("line", line);
+        let _ = v.setattr("column", column);
+        let _ = v.setattr("key", key);
+    });
+    err
+}
+
 /// The Python exception of a command-line error, with the same message.
+/// A `ScenarioError` also carries `file`, `line`, `column` and `key` (None
+/// where unknown).
 pub fn from_cli(e: CliError) -> PyErr {
     let message = e.to_string();
     match e {
-        CliError::Scenario(_) | CliError::Config(_) | CliError::Usage(_) => scenario_error(message),
+        CliError::Scenario(s) => located(message, (Some(s.file), s.line, s.column, s.key)),
+        CliError::Config(c) => located(message, (None, None, None, Some(c.key))),
+        CliError::Usage(_) => scenario_error(message),
         CliError::Simulation(_) => simulation_error(message),
         CliError::Output { .. } => tether_error(message),
     }

@@ -33,7 +33,10 @@ fn _tether(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::_sweep_point, m)?)?;
     m.add_function(wrap_pyfunction!(optimize::_optimize, m)?)?;
     m.add("METRIC_COLUMNS", tether_cli::sweep::METRIC_COLUMNS.to_vec())?;
-    m.add("TIMESERIES_COLUMNS", tether_cli::output::timeseries_csv::COLUMNS.to_vec())?;
+    m.add(
+        "TIMESERIES_COLUMNS",
+        tether_cli::output::timeseries_csv::COLUMNS.to_vec(),
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

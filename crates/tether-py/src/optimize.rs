@@ -1,11 +1,17 @@
-//! The reel optimisation: the command line's [`optimize`], GIL released,
-//! returned as plain Python data (`tether.optimize` wraps it).
+//! The reel optimisation as `tether optimize` runs it (GIL released): the
+//! `optimum.json` document and the `history.csv` rows, as plain Python data
+//! (`tether.optimize` wraps them).
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
+use tether_cli::commands::envelope::weights_of;
+use tether_cli::commands::optimize::optimum_document;
 use tether_cli::exit::CliError;
 use tether_cli::optimize::limits::limits_from_toml;
-use tether_cli::optimize::{limits_from_arg, optimize, Law, Limits, OptimizeError};
+use tether_cli::optimize::{
+    limits_from_arg, optimize_config, DeviationReference, Law, Limits, NelderMeadOptions,
+    OptimizeOptions,
+};
 
 use crate::convert::{json_to_py, py_to_toml};
 use crate::errors;
@@ -28,58 +34,88 @@ fn limits_of(limits: &Bound<'_, PyAny>, law: Law) -> PyResult<Limits> {
     }
     let text = match py_to_toml(limits, "limits")? {
         toml::Value::Table(t) => toml::to_string(&t).map_err(|e| usage(format!("limits: {e}")))?,
-        _ => return Err(usage("limits: expected a set name, a file or a mapping".into())),
+        _ => {
+            return Err(usage(
+                "limits: expected a set name, a file or a mapping".into(),
+            ))
+        }
     };
     limits_from_toml(&text).map_err(|m| usage(format!("limits: {m}")))
 }
 
-fn to_py<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
-    let v = serde_json::to_value(v).map_err(|e| errors::tether_error(e.to_string()))?;
-    json_to_py(py, &v)
-}
-
-/// Optimises R1, R2 of `law` for the scenario; returns a dict of plain
-/// data (R1, R2 in SI).
+/// Optimises R1, R2 of `law` for the scenario. Returns a dict with the
+/// keys of `optimum.json` (R1, R2 in the scenario's units, plus `r1_si`,
+/// `r2_si`) and `history`: the rows of `history.csv` (R1, R2 in the
+/// scenario's units).
 #[pyfunction]
-#[pyo3(signature = (scenario, law, limits, weights = None, starts = 1, jobs = None))]
+#[pyo3(signature = (scenario, law, limits = None, weights = None, starts = 1, jobs = None, max_iters = 60, deviation_from = "no-resistance"))]
+#[allow(clippy::too_many_arguments)]
 pub fn _optimize<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyScenario>,
     law: &str,
-    limits: &Bound<'py, PyAny>,
-    weights: Option<[f64; 4]>,
+    limits: Option<&Bound<'py, PyAny>>,
+    weights: Option<Vec<f64>>,
     starts: usize,
     jobs: Option<usize>,
+    max_iters: u64,
+    deviation_from: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let law: Law = law.parse().map_err(usage)?;
-    let limits = limits_of(limits, law)?;
-    let weights = weights.unwrap_or([1.0; 4]);
-    let base = scenario.borrow().inner().clone();
-    let units = base.units();
-    let outcome = py.detach(move || optimize(&base, law, &limits, weights, starts, jobs));
+    let limits = match limits {
+        Some(l) => limits_of(l, law)?,
+        None => limits_from_arg("maximum", law).map_err(|e| usage(e.to_string()))?,
+    };
+    let weights = weights_of(&weights.unwrap_or_else(|| vec![1.0; 4])).map_err(errors::from_cli)?;
+    if starts == 0 {
+        return Err(usage("--starts must be at least 1".into()));
+    }
+    let deviation = match deviation_from {
+        "no-resistance" => DeviationReference::NoResistance,
+        "untethered" => DeviationReference::Untethered,
+        other => {
+            return Err(usage(format!(
+            "invalid value '{other}' for '--deviation-from': expected no-resistance or untethered"
+        )))
+        }
+    };
+    let opts = OptimizeOptions {
+        nelder_mead: NelderMeadOptions {
+            max_iters,
+            ..Default::default()
+        },
+        deviation,
+    };
+    let (config, units, name) = {
+        let s = scenario.borrow();
+        let s = s.inner();
+        (s.config().clone(), s.units(), s.name().to_string())
+    };
+    let outcome =
+        py.detach(move || optimize_config(&config, law, &limits, weights, starts, jobs, &opts));
+    // The command line reports every optimisation error as a usage error;
+    // here a failed reference run or solver is a SimulationError (same text).
     let r = outcome.map_err(|e| match e {
-        OptimizeError::Settings(m) => usage(m),
-        other => errors::simulation_error(format!("optimisation failed: {other}")),
+        tether_cli::optimize::OptimizeError::Settings(m) => usage(m),
+        other => errors::simulation_error(other.to_string()),
     })?;
-    let d = PyDict::new(py);
-    d.set_item("law", law.name())?;
-    d.set_item("r1", r.r1)?;
-    d.set_item("r2", r.r2)?;
-    let (r1u, r2u) = law.to_units(r.r1, r.r2, units);
-    d.set_item("r1_scenario_units", r1u)?;
-    d.set_item("r2_scenario_units", r2u)?;
-    let (u1, u2) = law.units(units);
-    let (s1, s2) = law.units(tether_cli::scenario::Units::Si);
-    d.set_item("units", (s1, s2))?;
-    d.set_item("scenario_units", (u1, u2))?;
-    d.set_item("cost", r.cost)?;
-    d.set_item("feasible", r.feasible())?;
-    d.set_item("summary", to_py(py, &r.summary)?)?;
-    d.set_item("quantities", to_py(py, &r.quantities)?)?;
-    d.set_item("limits", to_py(py, &r.limits)?)?;
-    d.set_item("weights", r.weights.to_vec())?;
-    d.set_item("history", to_py(py, &r.history)?)?;
-    d.set_item("starts", to_py(py, &r.starts)?)?;
-    d.set_item("deviation_offset_m", r.deviation_offset_m)?;
+    let doc = optimum_document(&r, units, &name);
+    let d = json_to_py(py, &doc)?.cast_into::<PyDict>()?;
+    let history: Vec<Bound<'py, PyDict>> = r
+        .history
+        .iter()
+        .map(|h| {
+            let (r1, r2) = r.law.to_units(h.r1, h.r2, units);
+            let row = PyDict::new(py);
+            row.set_item("start", h.start)?;
+            row.set_item("iteration", h.iteration)?;
+            row.set_item("r1", r1)?;
+            row.set_item("r2", r2)?;
+            row.set_item("cost", h.cost)?;
+            row.set_item("best_cost", h.best_cost)?;
+            Ok(row)
+        })
+        .collect::<PyResult<_>>()?;
+    d.set_item("history", history)?;
     Ok(d)
 }

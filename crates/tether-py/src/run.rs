@@ -31,7 +31,10 @@ pub struct PyBody {
 #[pymethods]
 impl PyBody {
     fn __repr__(&self, py: Python<'_>) -> String {
-        format!("<tether.Body: {} samples>", self.position.bind(py).len().unwrap_or(0))
+        format!(
+            "<tether.Body: {} samples>",
+            self.position.bind(py).len().unwrap_or(0)
+        )
     }
 }
 
@@ -52,7 +55,10 @@ pub struct PyReel {
 #[pymethods]
 impl PyReel {
     fn __repr__(&self, py: Python<'_>) -> String {
-        format!("<tether.Reel: {} samples>", self.line_out.bind(py).len().unwrap_or(0))
+        format!(
+            "<tether.Reel: {} samples>",
+            self.line_out.bind(py).len().unwrap_or(0)
+        )
     }
 }
 
@@ -80,6 +86,20 @@ pub struct PyRunResult {
     /// The reel.
     #[pyo3(get)]
     reel: Py<PyReel>,
+    /// Tension of the element attached to the lead (the exit element), N,
+    /// shape (T,).
+    #[pyo3(get)]
+    tension_lead_end: Py<PyArray1<f64>>,
+    /// Tension of the element attached to the follower, N, shape (T,) (the
+    /// exit element while no bead is released).
+    #[pyo3(get)]
+    tension_follower_end: Py<PyArray1<f64>>,
+    /// Largest element tension, N, shape (T,).
+    #[pyo3(get)]
+    max_tension: Py<PyArray1<f64>>,
+    /// Index of the element carrying it, shape (T,), int64.
+    #[pyo3(get)]
+    max_tension_element: Py<PyArray1<i64>>,
     /// Events: (time s, kind, detail) tuples in time order.
     events: Py<PyList>,
     /// The `timeseries.csv` columns, in order.
@@ -93,7 +113,9 @@ impl PyRunResult {
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let copy = py.import("copy")?.getattr("deepcopy")?;
-        Ok(copy.call1((self.summary.bind(py),))?.cast_into::<PyDict>()?)
+        Ok(copy
+            .call1((self.summary.bind(py),))?
+            .cast_into::<PyDict>()?)
     }
 
     /// Events as (time s, kind, detail) tuples (a fresh list).
@@ -139,8 +161,12 @@ fn body(py: Python<'_>, states: &[BodyState]) -> PyResult<Py<PyBody>> {
     Py::new(
         py,
         PyBody {
-            position: vec3(states.iter().map(|s| s.position_m), t).into_pyarray(py).unbind(),
-            velocity: vec3(states.iter().map(|s| s.velocity_m_s), t).into_pyarray(py).unbind(),
+            position: vec3(states.iter().map(|s| s.position_m), t)
+                .into_pyarray(py)
+                .unbind(),
+            velocity: vec3(states.iter().map(|s| s.velocity_m_s), t)
+                .into_pyarray(py)
+                .unbind(),
             acceleration: vec3(states.iter().map(|s| s.acceleration_m_s2), t)
                 .into_pyarray(py)
                 .unbind(),
@@ -154,7 +180,12 @@ fn speed(v: &[f64; 3]) -> f64 {
 }
 
 /// Builds the Python result of a finished run.
-fn build(py: Python<'_>, name: String, summary_doc: &serde_json::Value, rec: Recorder) -> PyResult<PyRunResult> {
+fn build(
+    py: Python<'_>,
+    name: String,
+    summary_doc: &serde_json::Value,
+    rec: Recorder,
+) -> PyResult<PyRunResult> {
     let t = rec.time_s.len();
     let e = rec.elements;
     let n = rec.beads;
@@ -162,7 +193,11 @@ fn build(py: Python<'_>, name: String, summary_doc: &serde_json::Value, rec: Rec
     let arr1 = |v: Vec<f64>| -> Py<PyArray1<f64>> { Array1::from(v).into_pyarray(py).unbind() };
     let tension = Array2::from_shape_vec((t, e), rec.tension_n.clone())
         .map_err(|x| errors::tether_error(format!("tension array: {x}")))?;
-    let beads_flat: Vec<f64> = rec.bead_position_m.iter().flat_map(|x| x.iter().copied()).collect();
+    let beads_flat: Vec<f64> = rec
+        .bead_position_m
+        .iter()
+        .flat_map(|x| x.iter().copied())
+        .collect();
     let beads = Array3::from_shape_vec((t, n, 3), beads_flat)
         .map_err(|x| errors::tether_error(format!("bead array: {x}")))?;
     let events = PyList::empty(py);
@@ -182,16 +217,11 @@ fn build(py: Python<'_>, name: String, summary_doc: &serde_json::Value, rec: Rec
     let pick = |states: &[BodyState], f: &dyn Fn(&BodyState) -> f64| -> Py<PyAny> {
         col(states.iter().map(f).collect())
     };
-    let end = |last: bool| -> Vec<f64> {
-        (0..t)
-            .map(|i| {
-                let row = &rec.tension_n[i * e..(i + 1) * e];
-                let x = if last { row.last() } else { row.first() };
-                x.copied().unwrap_or(0.0)
-            })
-            .collect()
-    };
-    let element: Vec<u64> = rec.max_tension_element.iter().map(|&i| i as u64).collect();
+    let element: Vec<i64> = rec.max_tension_element.iter().map(|&i| i as i64).collect();
+    let element = Array1::from(element).into_pyarray(py).unbind();
+    let lead_end = arr1(rec.tension_lead_end_n.clone());
+    let follower_end = arr1(rec.tension_follower_end_n.clone());
+    let max_tension = arr1(rec.max_tension_n.clone());
     let values: [Py<PyAny>; 16] = [
         col(rec.time_s.clone()),
         pick(&rec.lead, &|s| s.position_m[0]),
@@ -205,10 +235,10 @@ fn build(py: Python<'_>, name: String, summary_doc: &serde_json::Value, rec: Rec
         col(rec.line_out_m.clone()),
         col(rec.line_out_rate_m_s.clone()),
         col(rec.reel_resistance_n.clone()),
-        col(end(false)),
-        col(end(true)),
-        col(rec.max_tension_n.clone()),
-        Array1::from(element).into_pyarray(py).into_any().unbind(),
+        lead_end.clone_ref(py).into_any(),
+        follower_end.clone_ref(py).into_any(),
+        max_tension.clone_ref(py).into_any(),
+        element.clone_ref(py).into_any(),
     ];
     let columns: Vec<(&'static str, Py<PyAny>)> = COLUMNS.iter().copied().zip(values).collect();
 
@@ -227,6 +257,10 @@ fn build(py: Python<'_>, name: String, summary_doc: &serde_json::Value, rec: Rec
                 resistance: arr1(rec.reel_resistance_n.clone()),
             },
         )?,
+        tension_lead_end: lead_end,
+        tension_follower_end: follower_end,
+        max_tension,
+        max_tension_element: element,
         events: events.unbind(),
         columns,
         name,
@@ -239,7 +273,11 @@ fn build(py: Python<'_>, name: String, summary_doc: &serde_json::Value, rec: Rec
 /// `simulation.output_rate`). The simulation runs without the GIL.
 #[pyfunction]
 #[pyo3(signature = (scenario, output_rate = None))]
-pub fn run(py: Python<'_>, scenario: &Bound<'_, PyScenario>, output_rate: Option<f64>) -> PyResult<PyRunResult> {
+pub fn run(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyScenario>,
+    output_rate: Option<f64>,
+) -> PyResult<PyRunResult> {
     let (config, name, scenario_json, rate) = {
         let s = scenario.borrow();
         let s = s.inner();
@@ -254,12 +292,14 @@ pub fn run(py: Python<'_>, scenario: &Bound<'_, PyScenario>, output_rate: Option
         reference_lead: true,
         ..RunOptions::with_output_rate(rate).map_err(errors::from_config)?
     };
-    let outcome = py.detach(move || -> Result<(Summary, Recorder), tether_core::SimError> {
-        let sim = Simulation::new(&config)?;
-        let mut rec = Recorder::default();
-        let summary = sim.run(&opts, &mut rec)?;
-        Ok((summary, rec))
-    });
+    let outcome = py.detach(
+        move || -> Result<(Summary, Recorder), tether_core::SimError> {
+            let sim = Simulation::new(&config)?;
+            let mut rec = Recorder::default();
+            let summary = sim.run(&opts, &mut rec)?;
+            Ok((summary, rec))
+        },
+    );
     let (summary, rec) = outcome.map_err(errors::from_sim)?;
     let doc = summary_document(&name, scenario_json, &summary, &rec.events);
     build(py, name, &doc, rec)

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use tether_cli::scenario::Scenario;
+use tether_cli::scenario::{apply_sets, Scenario};
 
 use crate::convert::{json_to_py, py_to_toml};
 use crate::errors;
@@ -64,18 +64,18 @@ impl PyScenario {
     /// stem is the default name); CSV tables are read relative to
     /// ``base_dir`` (default: the current directory).
     #[staticmethod]
-    #[pyo3(signature = (text, origin = "<string>".to_string(), base_dir = None))]
-    fn from_str(text: &str, origin: String, base_dir: Option<PathBuf>) -> PyResult<Self> {
-        Self::from_text(text, &origin, default_base_dir(base_dir))
+    #[pyo3(signature = (text, origin = "<string>", base_dir = None))]
+    fn from_str(text: &str, origin: &str, base_dir: Option<PathBuf>) -> PyResult<Self> {
+        Self::from_text(text, origin, default_base_dir(base_dir))
     }
 
     /// Reads a scenario from a dict shaped like the TOML document (nested
     /// dicts for tables, lists for arrays).
     #[staticmethod]
-    #[pyo3(signature = (d, origin = "<dict>".to_string(), base_dir = None))]
-    fn from_dict(d: &Bound<'_, PyDict>, origin: String, base_dir: Option<PathBuf>) -> PyResult<Self> {
+    #[pyo3(signature = (d, origin = "<dict>", base_dir = None))]
+    fn from_dict(d: &Bound<'_, PyDict>, origin: &str, base_dir: Option<PathBuf>) -> PyResult<Self> {
         let text = dict_to_toml(d)?;
-        Self::from_text(&text, &origin, default_base_dir(base_dir))
+        Self::from_text(&text, origin, default_base_dir(base_dir))
     }
 
     /// Sets the value at a key path, in the scenario's units (the same keys
@@ -83,12 +83,27 @@ impl PyScenario {
     /// 1.0e4)`` or ``set("deployment.method", "all-out")``. The scenario is
     /// re-validated; on error it is unchanged.
     fn set(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let v = py_to_toml(value, key)?;
-        let text = v.to_string();
-        let value: toml_edit::Value = text
-            .parse()
-            .map_err(|e| errors::scenario_error(format!("--set: {key}: cannot use {text}: {e}")))?;
-        self.inner.set_value(key, value).map_err(errors::from_scenario)
+        let a = assignment(key, value)?;
+        apply_sets(&mut self.inner, &[a]).map_err(errors::from_scenario)
+    }
+
+    /// Sets several values at once, in order, then validates once (as
+    /// several ``--set`` do), so that keys that need each other can be
+    /// given together: ``update({"reel.law": "line-out", "reel.r1": 20,
+    /// "reel.r2": 50})``. Takes a mapping or an iterable of (key, value)
+    /// pairs. On error the scenario is unchanged.
+    fn update(&mut self, values: &Bound<'_, PyAny>) -> PyResult<()> {
+        let items = if values.hasattr("items")? {
+            values.call_method0("items")?
+        } else {
+            values.clone()
+        };
+        let mut sets = Vec::new();
+        for kv in items.try_iter()? {
+            let (k, v): (String, Bound<'_, PyAny>) = kv?.extract()?;
+            sets.push(assignment(&k, &v)?);
+        }
+        apply_sets(&mut self.inner, &sets).map_err(errors::from_scenario)
     }
 
     /// The number at a key path in the scenario's units (the document's
@@ -121,7 +136,9 @@ impl PyScenario {
     }
 
     /// Pickles as its resolved TOML text, origin and base directory.
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let py = slf.py();
         let s = slf.borrow();
         let ctor = py.get_type::<PyScenario>().getattr("from_str")?;
@@ -192,6 +209,12 @@ impl PyScenario {
             self.origin
         )
     }
+}
+
+/// The `--set` assignment `key=value` of a Python value (TOML syntax).
+fn assignment(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
+    let v = py_to_toml(value, key)?;
+    Ok(format!("{key}={v}"))
 }
 
 /// A dict shaped like a scenario document as TOML text.

@@ -1,16 +1,27 @@
-//! Sweeps: the command line's [`run_sweep`] (rayon, GIL released) and one
-//! sweep point at a time for the Dask path (`tether._dask`). Both give rows
-//! built by [`row_dict`], so the two paths give identical tables.
+//! Sweeps as `tether envelope` runs them: each point is the command line's
+//! [`run_point_transient`] (the run's summary and its transient line load),
+//! in-process on a rayon pool ([`run_indexed`], GIL released) or one point
+//! at a time for the Dask path (`tether._dask`). Both give rows built by
+//! [`row_dict`], so the two paths give identical tables, with the columns
+//! of `envelope.csv` ([`envelope_header_transient`]).
 
 use std::path::PathBuf;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tether_cli::exit::CliError;
-use tether_cli::sweep::{envelope_header, metric_values, run_point, run_sweep, SweepParam, SweepRow, METRIC_COLUMNS};
+use tether_cli::sweep::{
+    envelope_header_transient, metric_values, run_indexed, run_point_transient, SweepParam,
+    METRIC_COLUMNS, TRANSIENT_COLUMN,
+};
+use tether_core::Summary;
 
 use crate::errors;
 use crate::scenario::PyScenario;
+
+/// The outcome of one sweep point: the summary and the transient line load,
+/// or why the value or the run failed.
+type Point = Result<(Summary, f64), String>;
 
 fn parse_param(param: &str) -> PyResult<SweepParam> {
     param
@@ -18,24 +29,31 @@ fn parse_param(param: &str) -> PyResult<SweepParam> {
         .map_err(|e| errors::from_cli(CliError::Usage(e.to_string())))
 }
 
-/// One row as a dict: the parameter (by its name), every metric of
-/// `METRIC_COLUMNS` (NaN when it did not occur or the run failed) and
-/// `error` (None for a successful run). The `index` column is added by the
-/// caller.
-fn row_dict<'py>(py: Python<'py>, p: &SweepParam, row: &SweepRow) -> PyResult<Bound<'py, PyDict>> {
+/// One row as a dict: the parameter (by its name) = `value`, every metric
+/// of `METRIC_COLUMNS` and the transient line load (NaN when it did not
+/// occur or the run failed) and `error` (None for a successful run). The
+/// `index` column is added by the caller.
+fn row_dict<'py>(
+    py: Python<'py>,
+    p: &SweepParam,
+    value: f64,
+    point: &Point,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item(p.name(), row.value)?;
-    match &row.result {
-        Ok(s) => {
+    d.set_item(p.name(), value)?;
+    match point {
+        Ok((s, transient)) => {
             for (k, v) in METRIC_COLUMNS.iter().zip(metric_values(s)) {
                 d.set_item(*k, v.unwrap_or(f64::NAN))?;
             }
+            d.set_item(TRANSIENT_COLUMN, *transient)?;
             d.set_item("error", py.None())?;
         }
         Err(e) => {
             for k in METRIC_COLUMNS {
                 d.set_item(*k, f64::NAN)?;
             }
+            d.set_item(TRANSIENT_COLUMN, f64::NAN)?;
             d.set_item("error", e)?;
         }
     }
@@ -43,10 +61,10 @@ fn row_dict<'py>(py: Python<'py>, p: &SweepParam, row: &SweepRow) -> PyResult<Bo
 }
 
 /// The columns of `envelope.csv` for a sweep of `param`: `index`, the
-/// parameter, every metric, `error`.
+/// parameter, every metric, the transient line load, `error`.
 #[pyfunction]
 pub fn _sweep_columns(param: &str) -> PyResult<Vec<String>> {
-    Ok(envelope_header(&parse_param(param)?, false))
+    Ok(envelope_header_transient(&parse_param(param)?, false))
 }
 
 /// Runs the sweep in-process on `jobs` threads (None: every core) without
@@ -62,35 +80,42 @@ pub fn _sweep<'py>(
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let p = parse_param(param)?;
     let base = scenario.borrow().inner().clone();
-    let rows = {
-        let p = p.clone();
-        py.detach(move || run_sweep(&base, &p, &values, jobs, &|_| {}))
+    let points = {
+        let (p, values) = (p.clone(), values.clone());
+        py.detach(move || {
+            run_indexed(
+                values.len(),
+                jobs,
+                |i| run_point_transient(&base, &p, values[i], &|_| {}),
+                |_, _| {},
+            )
+        })
     };
-    rows.iter().map(|r| row_dict(py, &p, r)).collect()
+    values
+        .iter()
+        .zip(&points)
+        .map(|(v, r)| row_dict(py, &p, *v, r))
+        .collect()
 }
 
 /// One sweep point: the scenario text (read relative to `base_dir`) with
 /// `param = value`, run to its row (without the GIL).
 #[pyfunction]
-#[pyo3(signature = (scenario_toml_text, base_dir, param, value, origin = "<scenario>".to_string()))]
+#[pyo3(signature = (scenario_toml_text, base_dir, param, value, origin = "<scenario>"))]
 pub fn _sweep_point<'py>(
     py: Python<'py>,
     scenario_toml_text: &str,
     base_dir: PathBuf,
     param: &str,
     value: f64,
-    origin: String,
+    origin: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = parse_param(param)?;
-    let base = PyScenario::from_text(scenario_toml_text, &origin, base_dir)?;
+    let base = PyScenario::from_text(scenario_toml_text, origin, base_dir)?;
     let base = base.inner().clone();
-    let row = {
+    let point = {
         let p = p.clone();
-        py.detach(move || SweepRow {
-            index: 0,
-            value,
-            result: run_point(&base, &p, value, &|_| {}),
-        })
+        py.detach(move || run_point_transient(&base, &p, value, &|_| {}))
     };
-    row_dict(py, &p, &row)
+    row_dict(py, &p, value, &point)
 }

@@ -60,7 +60,8 @@ from tether._tether import (
 )
 
 if TYPE_CHECKING:
-    import pandas
+    # pandas is imported when first needed (it is slow to import).
+    import pandas as _pd  # type: ignore[import-untyped, unused-ignore]
 
 __all__ = [
     "METRIC_COLUMNS",
@@ -146,7 +147,7 @@ def atmosphere(altitude_m: Any) -> Any:
 def _values_list(values: npt.ArrayLike) -> List[float]:
     arr = np.asarray(values, dtype=np.float64)
     if arr.ndim > 1:
-        raise ValueError(f"sweep values must be one-dimensional, got shape {arr.shape}")
+        raise ScenarioError(f"sweep values must be one-dimensional, got shape {arr.shape}")
     return [float(v) for v in arr.reshape(-1)]
 
 
@@ -156,10 +157,10 @@ def sweep(
     values: npt.ArrayLike,
     jobs: Optional[int] = None,
     client: Any = None,
-) -> pandas.DataFrame:
+) -> _pd.DataFrame:
     """Run ``scenario`` once for each value of ``param``; one row per run.
 
-    ``param`` is a sweep parameter as for ``tether sweep``: ``mass-ratio``
+    ``param`` is a sweep parameter as for ``tether envelope --param``: ``mass-ratio``
     (a fraction), ``drag-ratio``, ``stiffness``, ``drop-speed``, ``beads``,
     ``altitude``, or any numeric key path such as ``tether.damping_ratio``;
     ``values`` are in the scenario's units.
@@ -170,10 +171,12 @@ def sweep(
     workers must have ``tether`` installed and see the scenario's
     ``base_dir``; ``jobs`` is then unused. Both give the same table.
 
-    Returns a DataFrame with the columns of ``envelope.csv``: ``index``, the
-    parameter (named ``param``), every metric of :data:`METRIC_COLUMNS` (SI;
-    NaN when it did not occur) and ``error`` (None for a successful run, else
-    why the run failed), in parameter order.
+    Returns a DataFrame with the columns of ``tether envelope``'s
+    ``envelope.csv``: ``index``, the parameter (named ``param``), every metric
+    of :data:`METRIC_COLUMNS` (SI; NaN when it did not occur), the transient
+    line load ``transient_max_tension_n`` (N: the largest tension before
+    steady state) and ``error`` (None for a successful run, else why the run
+    failed), in parameter order.
     """
     import pandas as pd
 
@@ -187,7 +190,8 @@ def sweep(
 
         n = len(vals)
         text = scenario.to_toml()
-        base_dir = os.fspath(scenario.base_dir)
+        # Absolute, so that a worker with another working directory finds it.
+        base_dir = os.path.abspath(os.fspath(scenario.base_dir))
         tag = uuid.uuid4().hex[:8]
         futures = client.map(
             run_sweep_point,
@@ -210,53 +214,65 @@ def sweep(
 
 @dataclass(frozen=True)
 class OptimizeResult:
-    """The outcome of :func:`optimize`.
+    """The outcome of :func:`optimize`: the fields of ``optimum.json`` and
+    the ``history.csv`` table of ``tether optimize``.
 
-    R1 and R2 are in SI (:attr:`units`), and also in the scenario's units
-    (:attr:`r1_scenario_units`, :attr:`r2_scenario_units`,
-    :attr:`scenario_units`).
+    :attr:`r1`, :attr:`r2` are in the scenario's units (:attr:`r1_unit`,
+    :attr:`r2_unit`), :attr:`r1_si`, :attr:`r2_si` in SI.
     """
 
+    #: The scenario's name.
+    scenario_name: str
     #: ``line-out`` or ``line-out-rate``.
     law: str
-    #: Optimal R1, SI.
+    #: The scenario's unit system, ``si`` or ``us``.
+    units: str
+    #: Optimal R1 in the scenario's units.
     r1: float
-    #: Optimal R2, SI.
+    #: Unit of :attr:`r1`.
+    r1_unit: str
+    #: Optimal R2 in the scenario's units.
     r2: float
+    #: Unit of :attr:`r2`.
+    r2_unit: str
+    #: Optimal R1, SI.
+    r1_si: float
+    #: Optimal R2, SI.
+    r2_si: float
     #: The cost J at the optimum.
     cost: float
-    #: Every summary metric of the run at the optimum (SI).
-    summary: Dict[str, Any]
-    #: Every evaluation: start, iteration, r1, r2 (SI), cost, best_cost.
-    history: pandas.DataFrame
-    #: Whether every constrained quantity is within its limit.
+    #: Whether every constrained quantity is within its limit there.
     feasible: bool
-    #: The four constrained quantities at the optimum (SI).
-    quantities: Dict[str, Optional[float]]
-    #: The limits used (SI).
-    limits: Dict[str, float]
     #: The weights C1..C4 used.
     weights: List[float]
-    #: Each start's outcome, in start order.
-    starts: List[Dict[str, Any]]
-    #: The SI unit symbols of R1 and R2.
-    units: Tuple[str, str]
-    #: Optimal R1 in the scenario's units.
-    r1_scenario_units: float
-    #: Optimal R2 in the scenario's units.
-    r2_scenario_units: float
-    #: The unit symbols of R1 and R2 in the scenario's units.
-    scenario_units: Tuple[str, str]
+    #: The limits used, SI.
+    limits_si: Dict[str, float]
+    #: The four constrained quantities at the optimum, SI.
+    quantities_si: Dict[str, Optional[float]]
     #: The reference deviation subtracted from the lead's deviation d, m.
     deviation_offset_m: Optional[float]
+    #: Each start's outcome, in start order.
+    starts: List[Dict[str, Any]]
+    #: Every summary metric of the run at the optimum, SI.
+    summary: Dict[str, Any]
+    #: One row per cost evaluation: start, iteration, r1, r2 (scenario
+    #: units), cost, best_cost (the columns of ``history.csv``).
+    history: _pd.DataFrame
 
     def __getitem__(self, name: str) -> Any:
         if name not in self.__dataclass_fields__:
             raise KeyError(name)
         return getattr(self, name)
 
+    def to_dict(self) -> Dict[str, Any]:
+        """The ``optimum.json`` document."""
+        return {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "history"}
+
 
 LimitsArg = Union[str, "os.PathLike[str]", Mapping[str, float]]
+
+#: The columns of ``history.csv``.
+HISTORY_COLUMNS = ["start", "iteration", "r1", "r2", "cost", "best_cost"]
 
 
 def optimize(
@@ -266,6 +282,8 @@ def optimize(
     weights: Optional[Sequence[float]] = None,
     starts: int = 1,
     jobs: Optional[int] = None,
+    max_iters: int = 60,
+    deviation_from: str = "no-resistance",
 ) -> OptimizeResult:
     """Choose R1, R2 of a reel resistance law as ``tether optimize`` does.
 
@@ -273,36 +291,20 @@ def optimize(
     (``maximum``, ``conservative``), a limits TOML file, or a mapping with
     its keys (``max_accel_g``, ``max_tss_s``, ``max_tension_n`` or
     ``max_tension_lbf``, ``max_abs_deviation_m`` or ``max_abs_deviation_ft``);
-    ``weights`` the four weights C1..C4 (default 1 each); ``starts`` the
-    number of Nelder-Mead starts, run in parallel on ``jobs`` threads
-    without the GIL.
+    ``weights`` the four weights C1..C4 of Tg, tss, Tt, |d| (default 1
+    each); ``starts`` the number of Nelder-Mead starts, run in parallel on
+    ``jobs`` threads (None: every core) without the GIL; ``max_iters`` the
+    most iterations per start; ``deviation_from`` where the lead's impact
+    deviation is measured from (``no-resistance`` or ``untethered``).
+    Bad settings raise :class:`ScenarioError`; a failed reference run
+    :class:`SimulationError`.
     """
     import pandas as pd
 
-    w: Optional[List[float]] = None
-    if weights is not None:
-        w = [float(x) for x in weights]
-        if len(w) != 4:
-            raise ScenarioError(f"weights: expected 4 numbers, got {len(w)}")
-    d = _tether._optimize(scenario, law, limits, w, starts, jobs)
-    history = pd.DataFrame.from_records(
-        d["history"], columns=["start", "iteration", "r1", "r2", "cost", "best_cost"]
+    w = None if weights is None else [float(x) for x in weights]
+    d = _tether._optimize(
+        scenario, law, limits, w, starts, jobs, max_iters, deviation_from
     )
-    return OptimizeResult(
-        law=d["law"],
-        r1=d["r1"],
-        r2=d["r2"],
-        cost=d["cost"],
-        summary=d["summary"],
-        history=history,
-        feasible=d["feasible"],
-        quantities=d["quantities"],
-        limits=d["limits"],
-        weights=d["weights"],
-        starts=d["starts"],
-        units=tuple(d["units"]),
-        r1_scenario_units=d["r1_scenario_units"],
-        r2_scenario_units=d["r2_scenario_units"],
-        scenario_units=tuple(d["scenario_units"]),
-        deviation_offset_m=d["deviation_offset_m"],
-    )
+    history = pd.DataFrame.from_records(d.pop("history"), columns=HISTORY_COLUMNS)
+    fields = {k: d[k] for k in OptimizeResult.__dataclass_fields__ if k != "history"}
+    return OptimizeResult(history=history, **fields)

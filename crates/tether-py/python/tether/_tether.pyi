@@ -1,11 +1,31 @@
 """Type stubs of the native module ``tether._tether`` (written in Rust)."""
 
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
+import pathlib
+from typing import Any, Iterable, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
-import pandas
+import pandas  # type: ignore[import-untyped, unused-ignore]
+
+__all__ = [
+    "TetherError",
+    "ScenarioError",
+    "SimulationError",
+    "Scenario",
+    "Result",
+    "Body",
+    "Reel",
+    "run",
+    "_atmosphere",
+    "_sweep_columns",
+    "_sweep",
+    "_sweep_point",
+    "_optimize",
+    "METRIC_COLUMNS",
+    "TIMESERIES_COLUMNS",
+    "__version__",
+]
 
 __version__: str
 #: Every summary metric of a sweep row, by its summary.json name.
@@ -21,6 +41,15 @@ class TetherError(Exception):
 
 class ScenarioError(TetherError, ValueError):
     """An invalid scenario, assignment, parameter or input."""
+
+    #: The scenario file (``--set`` for an assignment), when known.
+    file: Optional[str]
+    #: 1-based line, when known.
+    line: Optional[int]
+    #: 1-based column, when known.
+    column: Optional[int]
+    #: The key path concerned, when known.
+    key: Optional[str]
 
 class SimulationError(TetherError, RuntimeError):
     """The simulation failed."""
@@ -40,13 +69,16 @@ class Scenario:
         d: Mapping[str, Any], origin: str = "<dict>", base_dir: Optional[_Path] = None
     ) -> Scenario: ...
     def set(self, key: str, value: Any) -> None: ...
+    def update(
+        self, values: Union[Mapping[str, Any], Iterable[Tuple[str, Any]]]
+    ) -> None: ...
     def get(self, key: str) -> Optional[float]: ...
     def to_toml(self) -> str: ...
     def to_dict(self) -> Dict[str, Any]: ...
     def copy(self) -> Scenario: ...
     def __copy__(self) -> Scenario: ...
     def __deepcopy__(self, _memo: Any) -> Scenario: ...
-    def __reduce__(self) -> Tuple[Any, Tuple[str, str, str]]: ...
+    def __reduce__(self) -> Tuple[Any, Tuple[str, str, pathlib.Path]]: ...
     @property
     def name(self) -> str: ...
     @property
@@ -56,9 +88,9 @@ class Scenario:
     @property
     def output_rate(self) -> float: ...
     @property
-    def path(self) -> Optional[str]: ...
+    def path(self) -> Optional[pathlib.Path]: ...
     @property
-    def base_dir(self) -> str: ...
+    def base_dir(self) -> pathlib.Path: ...
     @property
     def origin(self) -> str: ...
     @property
@@ -105,6 +137,14 @@ class Result:
     @property
     def reel(self) -> Reel: ...
     @property
+    def tension_lead_end(self) -> npt.NDArray[_F64]: ...
+    @property
+    def tension_follower_end(self) -> npt.NDArray[_F64]: ...
+    @property
+    def max_tension(self) -> npt.NDArray[_F64]: ...
+    @property
+    def max_tension_element(self) -> npt.NDArray[np.int64]: ...
+    @property
     def events(self) -> List[Tuple[float, str, str]]: ...
     def to_pandas(self) -> pandas.DataFrame: ...
     def __len__(self) -> int: ...
@@ -127,8 +167,10 @@ def _sweep_point(
 def _optimize(
     scenario: Scenario,
     law: str,
-    limits: Any,
+    limits: Any = None,
     weights: Optional[Sequence[float]] = None,
     starts: int = 1,
     jobs: Optional[int] = None,
+    max_iters: int = 60,
+    deviation_from: str = "no-resistance",
 ) -> Dict[str, Any]: ...
