@@ -36,18 +36,25 @@ impl Method {
         }
     }
 
-    /// The engine's deployment for this method, keeping the base's initial
-    /// line out for all-out.
-    pub fn deployment(self, base: &Deployment) -> Deployment {
+    /// The engine's deployment for this method. All-out starts with
+    /// `initial_line_out_m` of line out when given, else the base's (when
+    /// the base is all-out), else none.
+    pub fn deployment(self, base: &Deployment, initial_line_out_m: Option<f64>) -> Deployment {
         match self {
             Method::PopOut => Deployment::PopOut,
-            Method::AllOut => match base {
-                Deployment::AllOut { .. } => base.clone(),
-                _ => Deployment::AllOut {
-                    initial_line_out_m: 0.0,
-                    direction: None,
-                },
-            },
+            Method::AllOut => {
+                let (s0, direction) = match base {
+                    Deployment::AllOut {
+                        initial_line_out_m,
+                        direction,
+                    } => (*initial_line_out_m, *direction),
+                    _ => (0.0, None),
+                };
+                Deployment::AllOut {
+                    initial_line_out_m: initial_line_out_m.unwrap_or(s0),
+                    direction,
+                }
+            }
         }
     }
 }
@@ -82,6 +89,11 @@ pub struct ConvergeOptions {
     pub grid_rate_hz: f64,
     /// Width of a step-density bin, s (default 0.5).
     pub bin_s: f64,
+    /// Line out at the start of the all-out runs, m (`None`: the base
+    /// scenario's when it is all-out, else 0). All-out from zero line out
+    /// is very stiff (tiny bead masses); the thesis suggests starting with
+    /// some line out.
+    pub all_out_initial_line_out_m: Option<f64>,
     /// Worker threads (`None`: every core). Runs sharing the machine make
     /// each other's wall times longer.
     pub jobs: Option<usize>,
@@ -94,6 +106,7 @@ impl Default for ConvergeOptions {
             methods: vec![Method::PopOut, Method::AllOut],
             grid_rate_hz: 20.0,
             bin_s: 0.5,
+            all_out_initial_line_out_m: None,
             jobs: None,
         }
     }
@@ -180,7 +193,7 @@ pub fn run_convergence(base: &SystemConfig, opts: &ConvergeOptions) -> ConvergeS
             let (method, beads) = cases[i];
             let mut c = base.clone();
             c.tether.beads = beads;
-            c.deployment = method.deployment(&base.deployment);
+            c.deployment = method.deployment(&base.deployment, opts.all_out_initial_line_out_m);
             let mut track = Track {
                 follower: Vec::new(),
                 bins: Vec::new(),

@@ -260,6 +260,25 @@ fn envelope_command_streams_csv_and_figures() {
         let png = std::fs::read(out("j1").join(format!("{m}.png"))).unwrap();
         assert_eq!(&png[1..4], b"PNG", "{m}");
     }
+    // The figures can be redrawn from the CSV.
+    let replot = out("replot");
+    let o = tether(&[
+        "plot",
+        out("j1").join("envelope.csv").to_str().unwrap(),
+        "--limits",
+        "conservative",
+        "--out",
+        replot.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(replot.join("transient_max_tension_n.png").exists());
+    let t = tether_cli::plot::read_envelope_csv(&out("j1").join("envelope.csv")).unwrap();
+    assert_eq!(t.param, SweepParam::Stiffness);
+    assert_eq!(t.curves.len(), 1);
+    assert_eq!(t.curves[0].rows.len(), 3);
+    assert!(t.curves[0].rows[1].result.is_err());
+    assert_eq!(t.curves[0].transient.len(), 3);
     // An unknown key is refused before any run.
     let o = tether(&[
         "envelope",

@@ -1,5 +1,5 @@
 //! `tether converge SCENARIO [--beads 10,20,50,100,200] [--deployment pop-out,all-out]
-//! [--jobs J] [--grid-rate HZ] [--out DIR] [--quiet]`
+//! [--initial-line-out L] [--jobs J] [--grid-rate HZ] [--out DIR] [--quiet]`
 //!
 //! The bead-count convergence study (Frost 1999, §3.1): writes
 //! `converge.csv` (one row per bead count and method: beads, deployment,
@@ -22,6 +22,7 @@ use crate::converge::{run_convergence, ConvergeOptions, Method, CONVERGE_COLUMNS
 use crate::exit::CliError;
 use crate::output::atomic::AtomicOutputs;
 use crate::plot::{converge_figures, Display};
+use crate::scenario::Units;
 
 /// Arguments of `tether converge`.
 #[derive(Debug, Clone, Args)]
@@ -45,6 +46,10 @@ pub struct ConvergeArgs {
         value_name = "METHOD,..."
     )]
     pub deployment: Vec<Method>,
+    /// Line out at the start of the all-out runs, in the scenario's length
+    /// unit (default: the scenario's own when it is all-out, else 0).
+    #[arg(long, value_name = "LENGTH")]
+    pub initial_line_out: Option<f64>,
     /// Rate of the common output grid for the position error, Hz.
     #[arg(long, default_value_t = 20.0)]
     pub grid_rate: f64,
@@ -78,6 +83,10 @@ pub fn converge(a: &ConvergeArgs) -> Result<(), CliError> {
         beads,
         methods,
         grid_rate_hz: a.grid_rate,
+        all_out_initial_line_out_m: a.initial_line_out.map(|l| match s.units() {
+            Units::Us => l * tether_core::units::FOOT_M,
+            Units::Si => l,
+        }),
         jobs: a.jobs,
         ..Default::default()
     };

@@ -35,7 +35,8 @@ use crate::output::atomic::AtomicOutputs;
 use crate::plot::{envelope_figures, Display, EnvelopeCurve};
 use crate::scenario::{Scenario, Units};
 use crate::sweep::{
-    apply_param, linspace, run_indexed, run_point_transient, CsvSink, SweepParam, SweepRow, ENVELOPE_FILE,
+    apply_param, linspace, run_indexed, run_point_transient, CsvSink, SweepParam, SweepRow,
+    ENVELOPE_FILE,
 };
 
 /// A change to a run's engine configuration (the optimised reel law).
@@ -305,7 +306,8 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
         vec![Box::new(|_: &mut SystemConfig| {})]
     };
     let csv_path = dir.join(ENVELOPE_FILE);
-    let sink = CsvSink::create_with(&csv_path, &a.param, optimise, true).map_err(io_err(&csv_path))?;
+    let sink =
+        CsvSink::create_with(&csv_path, &a.param, optimise, true).map_err(io_err(&csv_path))?;
     let bar = progress_bar(total as u64, a.quiet, "runs");
     let write_error: Mutex<Option<io::Error>> = Mutex::new(None);
     let results = run_indexed(

@@ -52,7 +52,9 @@ pub struct OptimizeArgs {
     /// The resistance law whose R1, R2 are optimised.
     #[arg(long, value_name = "LAW")]
     pub law: Law,
-    /// Allowables: maximum, conservative (Frost 1999, Table 1) or a TOML file.
+    /// Allowables: maximum, conservative (Frost 1999, Table 1) or a TOML file
+    /// with max_accel_g, max_tss_s, max_tension_n (or max_tension_lbf) and
+    /// max_abs_deviation_m (or max_abs_deviation_ft).
     #[arg(long, default_value = "maximum", value_name = "SET|FILE")]
     pub limits: String,
     /// Weights C1..C4 of Tg, tss, Tt, |d| (each term is divided by its limit).

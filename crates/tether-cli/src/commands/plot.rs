@@ -1,4 +1,9 @@
-//! `tether plot DIR/run.mcap [--out DIR] [--units si|us]`
+//! `tether plot DIR/run.mcap [--out DIR] [--units si|us]`, or
+//! `tether plot DIR/envelope.csv [--limits SET|FILE] [--law LAW] [--units si|us] [--out DIR]`
+//!
+//! Given an `envelope.csv` (from `tether envelope`), redraws its figures
+//! (the parameter values are in the scenario's units: give `--units us` for
+//! a US scenario so the metrics are drawn in the same system).
 //!
 //! Reads a run's MCAP file and draws, into the output directory (default:
 //! the MCAP file's directory): `shape_sequence.png` (the tether in the x–z
@@ -23,9 +28,17 @@ use crate::scenario::Units;
 /// Arguments of `tether plot`.
 #[derive(Debug, Clone, Args)]
 pub struct PlotArgs {
-    /// The run's MCAP file (written by `tether run`).
-    #[arg(value_name = "RUN.MCAP")]
+    /// The run's MCAP file (written by `tether run`), or an envelope.csv.
+    #[arg(value_name = "RUN.MCAP|ENVELOPE.CSV")]
     pub mcap: PathBuf,
+    /// For an envelope.csv: the allowables to draw (maximum, conservative
+    /// or a TOML file).
+    #[arg(long, value_name = "SET|FILE")]
+    pub limits: Option<String>,
+    /// For an envelope.csv: the law of the limit set (default
+    /// line-out-rate) and of the title.
+    #[arg(long, value_name = "LAW")]
+    pub law: Option<crate::optimize::Law>,
     /// Output directory (default: the MCAP file's directory).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -39,6 +52,9 @@ pub struct PlotArgs {
 
 /// Runs `tether plot`.
 pub fn plot(a: &PlotArgs) -> Result<(), CliError> {
+    if a.mcap.extension().is_some_and(|e| e == "csv") {
+        return plot_envelope(a);
+    }
     let rec = read_run(&a.mcap).map_err(CliError::Usage)?;
     let units = match a.units {
         Some(UnitSystem::Si) => Units::Si,
@@ -53,6 +69,43 @@ pub fn plot(a: &PlotArgs) -> Result<(), CliError> {
     });
     let written =
         plot_run(&rec, &dir, units).map_err(|e| CliError::output(&dir, io::Error::other(e)))?;
+    if !a.quiet {
+        let stdout = io::stdout();
+        let mut out = stdout.lock();
+        for p in written {
+            let _ = writeln!(out, "wrote {}", p.display());
+        }
+    }
+    Ok(())
+}
+
+fn plot_envelope(a: &PlotArgs) -> Result<(), CliError> {
+    let t = crate::plot::read_envelope_csv(&a.mcap).map_err(CliError::Usage)?;
+    let units = match a.units {
+        Some(UnitSystem::Us) => Units::Us,
+        _ => Units::Si,
+    };
+    let law = a.law.unwrap_or(crate::optimize::Law::LineOutRate);
+    let limits = a
+        .limits
+        .as_deref()
+        .map(|l| crate::optimize::limits_from_arg(l, law))
+        .transpose()
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+    let dir = a.out.clone().unwrap_or_else(|| {
+        a.mcap
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .map_or_else(|| PathBuf::from("."), |p| p.to_path_buf())
+    });
+    std::fs::create_dir_all(&dir).map_err(|e| CliError::output(&dir, e))?;
+    let note = match (a.law, t.curves.len() > 1) {
+        (Some(l), true) => format!("({l} law)"),
+        _ => String::new(),
+    };
+    let written =
+        crate::plot::envelope_figures(&dir, &t.param, units, &t.curves, limits.as_ref(), &note)
+            .map_err(|e| CliError::output(&dir, io::Error::other(e)))?;
     if !a.quiet {
         let stdout = io::stdout();
         let mut out = stdout.lock();

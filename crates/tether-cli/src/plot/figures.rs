@@ -329,11 +329,77 @@ where
             .label_font(("sans-serif", label_size))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend_corner(c))
             .draw()
             .map_err(err)?;
     }
     Ok(())
+}
+
+/// The corner of the plot with the fewest data points near it, for the
+/// legend.
+fn legend_corner(c: &Chart) -> SeriesLabelPosition {
+    let ((x0, x1), (y0, y1)) = c.ranges();
+    let (w, h) = (
+        (x1 - x0).max(f64::MIN_POSITIVE),
+        (y1 - y0).max(f64::MIN_POSITIVE),
+    );
+    let (ly0, ly1) = if c.log_y {
+        (
+            y0.max(f64::MIN_POSITIVE).ln(),
+            y1.max(f64::MIN_POSITIVE).ln(),
+        )
+    } else {
+        (y0, y1)
+    };
+    let mut counts = [0usize; 4]; // upper right, upper left, lower right, lower left
+    let pts = c
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .copied()
+        .chain(c.hlines.iter().flat_map(|l| {
+            [
+                (x0 + 0.1 * w, l.y),
+                (x0 + 0.5 * w, l.y),
+                (x0 + 0.9 * w, l.y),
+            ]
+        }));
+    for (x, y) in pts {
+        if !(x.is_finite() && y.is_finite()) || (c.log_y && y <= 0.0) {
+            continue;
+        }
+        let u = (x - x0) / w;
+        let v = if c.log_y {
+            (y.ln() - ly0) / (ly1 - ly0).max(f64::MIN_POSITIVE)
+        } else {
+            (y - y0) / h
+        };
+        let right = u > 0.55;
+        let left = u < 0.45;
+        let top = v > 0.6;
+        let bottom = v < 0.4;
+        if top && right {
+            counts[0] += 1;
+        }
+        if top && left {
+            counts[1] += 1;
+        }
+        if bottom && right {
+            counts[2] += 1;
+        }
+        if bottom && left {
+            counts[3] += 1;
+        }
+    }
+    let best = (0..4).min_by_key(|&i| (counts[i], i)).unwrap_or(0);
+    [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ][best]
+        .clone()
 }
 
 /// Draws one chart into a drawing area.

@@ -424,7 +424,9 @@ pub fn envelope_figures(
 ) -> Result<Vec<PathBuf>, String> {
     let d = Display(units);
     let mut out = Vec::new();
-    let with_transient = curves.iter().any(|c| c.transient.iter().any(|t| t.is_some()));
+    let with_transient = curves
+        .iter()
+        .any(|c| c.transient.iter().any(|t| t.is_some()));
     let names = HEADLINE_METRICS
         .iter()
         .copied()
@@ -478,6 +480,80 @@ pub fn envelope_figures(
         out.push(path);
     }
     Ok(out)
+}
+
+/// An `envelope.csv` read back: the parameter and one curve per design
+/// value (one curve without `design_value`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvelopeTable {
+    /// The parameter (the third or second column's name).
+    pub param: SweepParam,
+    /// The curves, in file order.
+    pub curves: Vec<EnvelopeCurve>,
+}
+
+/// Reads an `envelope.csv` written by `tether envelope`.
+pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
+    let shown = path.display().to_string();
+    let mut r = csv::Reader::from_path(path).map_err(|e| format!("cannot read {shown}: {e}"))?;
+    let h = r.headers().map_err(|e| format!("{shown}: {e}"))?.clone();
+    let col = |name: &str| h.iter().position(|c| c == name);
+    let design = col("design_value");
+    let p_col = if design.is_some() { 2 } else { 1 };
+    let param: SweepParam = h
+        .get(p_col)
+        .ok_or_else(|| format!("{shown}: not an envelope.csv (too few columns)"))?
+        .parse()
+        .map_err(|e| format!("{shown}: {e}"))?;
+    let metric_cols: Vec<Option<usize>> = crate::sweep::METRIC_COLUMNS
+        .iter()
+        .map(|m| col(m))
+        .collect();
+    if metric_cols.iter().any(|c| c.is_none()) || col("error").is_none() {
+        return Err(format!(
+            "{shown}: not an envelope.csv (metric columns missing)"
+        ));
+    }
+    let transient = col(TRANSIENT_COLUMN);
+    let error = col("error").expect("checked");
+    let mut curves: Vec<(Option<f64>, EnvelopeCurve)> = Vec::new();
+    for rec in r.records() {
+        let rec = rec.map_err(|e| format!("{shown}: {e}"))?;
+        let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok());
+        let dv = design.and_then(num);
+        let value =
+            num(p_col).ok_or_else(|| format!("{shown}: a row without a parameter value"))?;
+        let err = rec.get(error).unwrap_or("");
+        let result = if err.is_empty() {
+            let v: Vec<Option<f64>> = metric_cols.iter().map(|c| c.and_then(num)).collect();
+            Ok(crate::sweep::summary_from_metrics(&v))
+        } else {
+            Err(err.to_string())
+        };
+        if curves.last().is_none_or(|(d, _)| *d != dv) {
+            curves.push((
+                dv,
+                EnvelopeCurve {
+                    label: dv
+                        .map(|d| format!("design {param} = {d}"))
+                        .unwrap_or_default(),
+                    rows: Vec::new(),
+                    transient: Vec::new(),
+                },
+            ));
+        }
+        let c = &mut curves.last_mut().expect("pushed").1;
+        c.rows.push(SweepRow {
+            index: c.rows.len(),
+            value,
+            result,
+        });
+        c.transient.push(transient.and_then(num));
+    }
+    Ok(EnvelopeTable {
+        param,
+        curves: curves.into_iter().map(|(_, c)| c).collect(),
+    })
 }
 
 /// The file names `tether converge` writes besides `converge.csv` (plus

@@ -85,6 +85,37 @@ pub fn metric_values(s: &Summary) -> Vec<Option<f64>> {
         .collect()
 }
 
+/// A summary from metric values aligned with [`METRIC_COLUMNS`] (as read
+/// back from `envelope.csv`; a missing count or extreme is 0).
+pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
+    let g = |i: usize| v.get(i).copied().flatten();
+    let f = |i: usize| g(i).unwrap_or(0.0);
+    let u = |i: usize| g(i).unwrap_or(0.0).max(0.0) as u64;
+    Summary {
+        line_fully_out_time_s: g(0),
+        snatch_time_s: g(1),
+        snatch_load_n: g(2),
+        max_tension_n: f(3),
+        max_tension_time_s: f(4),
+        max_tension_element: u(5) as usize,
+        max_follower_accel_g: f(6),
+        max_line_out_rate_m_s: f(7),
+        time_to_steady_state_s: g(8),
+        lead_impact_time_s: g(9),
+        follower_impact_time_s: g(10),
+        lead_range_m: f(11),
+        follower_range_m: f(12),
+        untethered_lead_range_m: g(13),
+        lead_impact_deviation_m: g(14),
+        beads_released: u(15) as usize,
+        end_time_s: f(16),
+        steps_accepted: u(17),
+        steps_rejected: u(18),
+        rhs_evals: u(19),
+        wall_time_s: f(20),
+    }
+}
+
 /// The value of one metric of `s` by its column name.
 pub fn metric(s: &Summary, name: &str) -> Option<f64> {
     let i = METRIC_COLUMNS.iter().position(|c| *c == name)?;
@@ -160,11 +191,14 @@ pub fn run_config_transient(config: &SystemConfig) -> Result<(Summary, f64), Str
             reference_lead: true,
         };
         let mut obs = SampleMax(Vec::new());
-        let s = sim.run(&opts, &mut obs).map_err(|e| format!("simulation failed: {e}"))?;
+        let s = sim
+            .run(&opts, &mut obs)
+            .map_err(|e| format!("simulation failed: {e}"))?;
         let t = transient_max_tension(&s, &obs.0);
         Ok((s, t))
     };
-    catch_unwind(AssertUnwindSafe(run)).unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
+    catch_unwind(AssertUnwindSafe(run))
+        .unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
 }
 
 /// As [`run_point`], also giving the transient line load.
@@ -349,7 +383,12 @@ impl CsvSink {
     /// As [`create`](Self::create); with `transient`, the file has the
     /// [`TRANSIENT_COLUMN`] before `error` (give it to
     /// [`push_transient`](Self::push_transient)).
-    pub fn create_with(path: &Path, p: &SweepParam, with_design: bool, transient: bool) -> io::Result<Self> {
+    pub fn create_with(
+        path: &Path,
+        p: &SweepParam,
+        with_design: bool,
+        transient: bool,
+    ) -> io::Result<Self> {
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -362,8 +401,7 @@ impl CsvSink {
         } else {
             envelope_header(p, with_design)
         };
-        w.write_record(header)
-            .map_err(io::Error::other)?;
+        w.write_record(header).map_err(io::Error::other)?;
         Ok(CsvSink {
             state: Mutex::new(SinkState {
                 w: Some(w),
@@ -387,7 +425,12 @@ impl CsvSink {
 
     /// As [`push`](Self::push), with the transient line load of the run
     /// (written only by a sink made with `transient`).
-    pub fn push_transient(&self, row: &SweepRow, design: Option<f64>, transient: Option<f64>) -> io::Result<()> {
+    pub fn push_transient(
+        &self,
+        row: &SweepRow,
+        design: Option<f64>,
+        transient: Option<f64>,
+    ) -> io::Result<()> {
         let mut st = self.state.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(e) = &st.error {
             return Err(io::Error::new(e.kind(), e.to_string()));
@@ -479,6 +522,20 @@ mod tests {
         assert_eq!(m[3], Some(3.5));
         assert_eq!(m[0], None);
         assert_eq!(metric(&s, "steps_accepted"), Some(7.0));
+    }
+
+    #[test]
+    fn summaries_read_back() {
+        let s = Summary {
+            line_fully_out_time_s: Some(5.5),
+            max_tension_n: 9000.0,
+            max_tension_element: 3,
+            steps_accepted: 12,
+            lead_impact_deviation_m: Some(-3.0),
+            wall_time_s: 0.5,
+            ..Default::default()
+        };
+        assert_eq!(summary_from_metrics(&metric_values(&s)), s);
     }
 
     #[test]
