@@ -602,18 +602,35 @@ impl OdeSystem for TetherOde<'_> {
         }
 
         // The environment, resolved once per evaluation. The sweep assumes a
-        // uniform field and wind (flat Earth); a model whose field or wind
-        // varies in space needs its own sweep (this destructuring then stops
-        // compiling).
-        let EnvironmentModel::FlatEarth {
-            gravity_m_s2,
-            wind_m_s,
-            atmosphere,
-            us1976,
-        } = &p.env;
+        // uniform field and wind (flat Earth); in a frame whose field varies
+        // in space (the orbital frame) the beads take the general pass below,
+        // which asks the environment at each node.
+        let (field, wind_m_s, atmosphere, us1976, uniform_field) = match &p.env {
+            EnvironmentModel::FlatEarth {
+                gravity_m_s2,
+                wind_m_s,
+                atmosphere,
+                us1976,
+            } => (
+                [0.0, 0.0, -gravity_m_s2],
+                wind_m_s,
+                atmosphere,
+                *us1976,
+                true,
+            ),
+            EnvironmentModel::Hill {
+                wind_m_s,
+                atmosphere,
+                ..
+            } => ([0.0; 3], wind_m_s, atmosphere, None, false),
+        };
+        let fast_beads = fast_beads && uniform_field;
+        if !fast_beads && !mode.joined {
+            dydt[6 * m..6 * n].fill(0.0);
+        }
         let sweep = Sweep {
             wind: [wind_m_s.x, wind_m_s.y, wind_m_s.z],
-            field: [0.0, 0.0, -gravity_m_s2],
+            field,
             drag: LineDragCoefficients::new(&p.line_drag),
             k_scale,
             c_scale,
@@ -1090,5 +1107,270 @@ pub fn node_name(i: usize, n: usize) -> String {
         "follower".into()
     } else {
         format!("bead {i}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The fused right-hand side against a plain composition of the force
+    //! models (element by element with [`ElementGeometry::between`],
+    //! [`voigt_tension`] and [`LineDrag::on_node`], node by node with the
+    //! field and [`projectile_drag`]): the equations the optimised sweep must
+    //! reproduce up to floating-point reassociation.
+    use super::*;
+    use crate::config::{Damping, Deployment, EndMotion};
+    use crate::deployment::initial_state;
+
+    /// The right-hand side as the straightforward composition.
+    fn reference_rhs(ode: &TetherOde<'_>, y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let p = ode.p;
+        let n = p.chain.elements;
+        let m = ode.first_airborne();
+        let (s, rate) = ode.line_out(y);
+        let bead_mass = ode.bead_mass(s);
+        let nodes = p.nodes();
+        let mut force = vec![Vector3::zeros(); nodes];
+        let mut tension = vec![0.0; n];
+        let air = |i: usize| p.env.air(&pos(y, i));
+        let v_air = |i: usize| vel(y, i) - p.env.wind(&pos(y, i));
+        let mut exit_tension = 0.0;
+        for k in 0..ode.elements_in_air() {
+            let spec = ode.element(k, s, rate).unwrap();
+            let (t, g) = ode.element_tension(y, &spec, bead_mass);
+            let idx = ode.element_index(k);
+            tension[idx] = t;
+            if k == 0 {
+                exit_tension = t;
+            }
+            force[spec.a] += g.unit * t;
+            force[spec.b] -= g.unit * t;
+            if p.has_air {
+                for node in [spec.a, spec.b] {
+                    force[node] += p.line_drag.on_node(
+                        air(node).density_kg_m3,
+                        spec.rest_m,
+                        &g.unit,
+                        &v_air(node),
+                    );
+                }
+            }
+        }
+        let mut dydt = vec![0.0; y.len()];
+        let mut total_force = Vector3::zeros();
+        let mut total_mass = 0.0;
+        let airborne: Vec<usize> = std::iter::once(0).chain(m..=n).collect();
+        for &i in &airborne {
+            let mass = ode.node_mass(i, s);
+            let mut f = force[i] + p.env.field_acceleration(&pos(y, i), &vel(y, i)) * mass;
+            if p.has_air && (i == 0 || i == n) {
+                let (table, body) = if i == 0 {
+                    (&p.lead_drag, &p.config.lead)
+                } else {
+                    (&p.follower_drag, &p.config.follower)
+                };
+                let a = air(i);
+                f += projectile_drag(
+                    table,
+                    1.0,
+                    body.reference_area_m2,
+                    a.density_kg_m3,
+                    a.speed_of_sound_m_s,
+                    &v_air(i),
+                );
+            }
+            if ode.mode.joined {
+                total_force += f;
+                total_mass += mass;
+                continue;
+            }
+            if ode.mode.down[i] {
+                continue;
+            }
+            match p.motion(i) {
+                EndMotion::Free => {
+                    set_pos(&mut dydt, i, &vel(y, i));
+                    set_vel(&mut dydt, i, &(f / mass));
+                }
+                EndMotion::Fixed => {}
+                EndMotion::PrescribedVelocity { .. } => set_pos(&mut dydt, i, &vel(y, i)),
+            }
+        }
+        if ode.mode.joined {
+            for &i in &airborne {
+                if !ode.mode.down[i] && matches!(p.motion(i), EndMotion::Free) {
+                    set_pos(&mut dydt, i, &vel(y, i));
+                    set_vel(&mut dydt, i, &(total_force / total_mass));
+                }
+            }
+        }
+        let r = p.reel_index();
+        if p.method != Method::FullyDeployed {
+            let running = ode.mode.reel == ReelMode::Running;
+            dydt[r] = if running { rate } else { 0.0 };
+            dydt[r + 1] = p
+                .reel
+                .acceleration_m_s2(ode.mode.reel, s, rate, exit_tension);
+        }
+        (dydt, tension)
+    }
+
+    /// A small deterministic generator (xorshift), values in [-1, 1).
+    struct Noise(u64);
+    impl Noise {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// Perturbs positions by up to `dp` m and velocities by up to `dv` m/s
+    /// so that elements are stretched, slack and skewed.
+    fn perturb(y: &mut [f64], nodes: usize, dp: f64, dv: f64, noise: &mut Noise) {
+        for i in 0..nodes {
+            for j in 0..3 {
+                y[6 * i + j] += dp * noise.next();
+                y[6 * i + 3 + j] += dv * noise.next();
+            }
+        }
+    }
+
+    fn assert_close(what: &str, got: &[f64], want: &[f64]) {
+        assert_eq!(got.len(), want.len());
+        let scale = want.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-300);
+        for (i, (g, w)) in got.iter().zip(want).enumerate() {
+            let tol = 1e-12 * scale.max(1.0) + 1e-12 * w.abs();
+            assert!(
+                (g - w).abs() <= tol,
+                "{what}: component {i}: got {g}, reference {w} (diff {:e})",
+                g - w
+            );
+        }
+    }
+
+    fn check(
+        config: &SystemConfig,
+        setup: impl Fn(&mut TetherOde<'_>, &mut Vec<f64>),
+        label: &str,
+    ) {
+        check_then(config, setup, |_| {}, label)
+    }
+
+    /// As `check`, with `after` applied to the state after the perturbation.
+    fn check_then(
+        config: &SystemConfig,
+        setup: impl Fn(&mut TetherOde<'_>, &mut Vec<f64>),
+        after: impl Fn(&mut Vec<f64>),
+        label: &str,
+    ) {
+        let params = Params::new(config).unwrap();
+        let mut noise = Noise(0x9E37_79B9_7F4A_7C15);
+        for trial in 0..4 {
+            let mut ode = TetherOde::new(&params);
+            let mut y = initial_state(&params).unwrap();
+            setup(&mut ode, &mut y);
+            perturb(&mut y, params.nodes(), 0.5, 20.0, &mut noise);
+            after(&mut y);
+            let (want, want_t) = reference_rhs(&ode, &y);
+            let mut got = vec![f64::NAN; y.len()];
+            ode.rhs(0.5, &y, &mut got);
+            assert_close(&format!("{label} trial {trial} dydt"), &got, &want);
+            let released: Vec<usize> = (0..ode.elements_in_air())
+                .map(|k| ode.element_index(k))
+                .collect();
+            let got_t: Vec<f64> = released.iter().map(|&e| ode.tensions()[e]).collect();
+            let want_t: Vec<f64> = released.iter().map(|&e| want_t[e]).collect();
+            assert_close(&format!("{label} trial {trial} tension"), &got_t, &want_t);
+        }
+    }
+
+    fn nominal(beads: usize, deployment: Deployment) -> SystemConfig {
+        let mut c = SystemConfig::frost1999_nominal();
+        c.tether.beads = beads;
+        c.deployment = deployment;
+        c
+    }
+
+    /// Pop-out with some beads released: lays the released part out behind
+    /// the lead and pays out enough line.
+    fn mid_pop_out(ode: &mut TetherOde<'_>, y: &mut Vec<f64>, released: usize) {
+        let p = ode.p;
+        let n = p.chain.elements;
+        ode.mode.released = released;
+        let m = ode.first_airborne();
+        let s = p.chain.suffix_length_m[m] + 0.6 * p.chain.interior_length_m;
+        let p0 = pos(y, 0);
+        for i in m..=n {
+            let back = s - p.chain.suffix_length_m[i];
+            set_pos(y, i, &(p0 - Vector3::x() * back));
+        }
+        y[p.reel_index()] = s;
+        y[p.reel_index() + 1] = 25.0;
+    }
+
+    #[test]
+    fn sweep_matches_the_plain_composition() {
+        let all_out = Deployment::AllOut {
+            initial_line_out_m: 40.0,
+            direction: None,
+        };
+        let deployed = Deployment::FullyDeployed { direction: None };
+        // Pop-out before any release, mid-way and fully out.
+        check(&nominal(12, Deployment::PopOut), |_, _| {}, "pop-out start");
+        check(
+            &nominal(12, Deployment::PopOut),
+            |o, y| mid_pop_out(o, y, 5),
+            "pop-out mid",
+        );
+        check(
+            &nominal(12, Deployment::PopOut),
+            |o, y| mid_pop_out(o, y, 11),
+            "pop-out all released",
+        );
+        check(&nominal(9, all_out.clone()), |_, _| {}, "all-out");
+        check(&nominal(9, deployed.clone()), |_, _| {}, "fully deployed");
+        // Joined before separation (rigid motion of everything).
+        let mut joined = nominal(7, all_out.clone());
+        joined.initial.separation_time_s = 1.0;
+        check(&joined, |_, _| {}, "joined");
+        // Other atmospheres, wind, viscous damping.
+        let mut c = nominal(8, deployed.clone());
+        c.environment.atmosphere = Atmosphere::Constant {
+            density_kg_m3: 1.1,
+            speed_of_sound_m_s: 330.0,
+        };
+        c.environment.wind_m_s = [5.0, -3.0, 1.0];
+        c.tether.damping = Damping::Viscous {
+            coefficient_n_s: 2.0e3,
+        };
+        check(&c, |_, _| {}, "constant air, wind, viscous");
+        let mut c = nominal(8, all_out.clone());
+        c.environment.atmosphere = Atmosphere::Vacuum;
+        check(&c, |_, _| {}, "vacuum all-out");
+        // Nodes on the ground, a fixed lead, a prescribed follower.
+        let mut c = nominal(8, deployed);
+        c.lead.motion = EndMotion::Fixed;
+        c.follower.motion = EndMotion::PrescribedVelocity {
+            velocity_m_s: [1.0, 0.0, 0.0],
+        };
+        check(
+            &c,
+            |o, _| {
+                o.mode.down[3] = true;
+                o.mode.down[4] = true;
+            },
+            "fixed, prescribed, down",
+        );
+        // Coincident nodes (zero-length element): a zero unit vector.
+        check_then(
+            &nominal(6, Deployment::FullyDeployed { direction: None }),
+            |_, _| {},
+            |y| {
+                let q = pos(y, 2);
+                set_pos(y, 3, &q);
+            },
+            "coincident",
+        );
     }
 }
