@@ -65,7 +65,16 @@ impl fmt::Display for CliError {
         match self {
             CliError::Scenario(e) => write!(f, "{e}"),
             CliError::Config(e) => write!(f, "invalid scenario: {e}"),
-            CliError::Simulation(e) => write!(f, "simulation failed: {e}"),
+            CliError::Simulation(e) => {
+                write!(f, "simulation failed: {e}")?;
+                if let tether_core::SimError::Integration(
+                    tether_core::integrator::IntegrationError::MaxSteps { .. },
+                ) = e
+                {
+                    write!(f, " (raise simulation.max_steps, or loosen simulation.rtol)")?;
+                }
+                Ok(())
+            }
             CliError::Usage(m) => write!(f, "{m}"),
             CliError::Output { path, source } => {
                 write!(f, "cannot write {}: {source}", path.display())

@@ -207,3 +207,40 @@ fn usage_errors_exit_2() {
         );
     }
 }
+
+/// SIGINT during a run removes the run's temporary files: nothing partial
+/// is left in the output directory.
+#[cfg(unix)]
+#[test]
+fn interrupted_run_leaves_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/frost1999/nominal.toml");
+    let mut child = Command::new(BIN)
+        .args(["run", scenario.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the run has started writing (its temporaries exist), then interrupt.
+    let started = std::time::Instant::now();
+    while started.elapsed().as_secs_f64() < 20.0 {
+        let n = fs::read_dir(&out).map(|d| d.count()).unwrap_or(0);
+        if n > 0 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let status = child.wait().unwrap();
+    if status.success() {
+        // The run finished before the signal arrived: then all files are whole.
+        assert!(out.join("summary.json").exists());
+        return;
+    }
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    let left: Vec<_> = fs::read_dir(&out)
+        .map(|d| d.map(|e| e.unwrap().file_name()).collect())
+        .unwrap_or_default();
+    assert!(left.is_empty(), "files left after the interrupt: {left:?}");
+}

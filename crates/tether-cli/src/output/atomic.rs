@@ -6,10 +6,11 @@
 //! of a complete output). Dropping an [`AtomicOutputs`] without
 //! [`commit`](AtomicOutputs::commit)ting removes its temporaries, and the
 //! output directory (and its parents) too if this run created them and
-//! they are empty again. A
-//! process killed outright (SIGKILL, or SIGINT, which Rust does not unwind)
-//! may leave temporaries behind, but never a file with a final name that was
-//! written by the interrupted run.
+//! they are empty again. Every live temporary is also recorded in a
+//! process-wide list, and [`install_interrupt_handler`] makes SIGINT and
+//! SIGTERM remove them before the process exits (status 130). Only a
+//! process killed outright (SIGKILL) may leave temporaries behind — and never
+//! a file with a final name written by the interrupted run.
 //!
 //! Files of a previous run in the same directory are left alone by a failed
 //! run and replaced, each by one rename, by a successful one.
@@ -17,8 +18,43 @@
 use std::fs::{self, File, OpenOptions};
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use crate::exit::CliError;
+
+/// Temporaries that exist now, removed on an interrupt.
+static LIVE_TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Records a temporary file so that an interrupt removes it.
+pub fn track(path: &Path) {
+    let mut live = LIVE_TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
+    live.push(path.to_path_buf());
+}
+
+/// Forgets a temporary file (renamed or removed).
+pub fn untrack(path: &Path) {
+    let mut live = LIVE_TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
+    live.retain(|p| p != path);
+}
+
+/// Removes every tracked temporary file; returns how many were removed.
+pub fn remove_tracked() -> usize {
+    let mut live = LIVE_TEMPORARIES.lock().unwrap_or_else(|e| e.into_inner());
+    let n = live.iter().filter(|p| fs::remove_file(p).is_ok()).count();
+    live.clear();
+    n
+}
+
+/// Installs a SIGINT/SIGTERM handler that removes the tracked temporaries
+/// and exits with status 130. Call once, at start-up of the command.
+pub fn install_interrupt_handler() {
+    // Failing to install (a handler already set) is not fatal.
+    let _ = ctrlc::set_handler(|| {
+        remove_tracked();
+        eprintln!("interrupted: no output was written");
+        std::process::exit(130);
+    });
+}
 
 /// One file being written: its temporary and final paths.
 #[derive(Debug, Clone)]
@@ -83,6 +119,7 @@ impl AtomicOutputs {
             .truncate(true)
             .open(&tmp)
             .map_err(|e| CliError::output(&tmp, e))?;
+        track(&tmp);
         self.files.push(Pending { tmp, fin });
         Ok(file)
     }
@@ -99,6 +136,7 @@ impl AtomicOutputs {
                 }
                 return Err(CliError::output(&f.fin, e));
             }
+            untrack(&f.tmp);
             done.push(f.fin.clone());
         }
         self.committed = true;
@@ -113,6 +151,7 @@ impl Drop for AtomicOutputs {
         }
         for f in &self.files {
             let _ = fs::remove_file(&f.tmp);
+            untrack(&f.tmp);
         }
         for d in &self.created_dirs {
             // Only succeeds if the directory is empty.

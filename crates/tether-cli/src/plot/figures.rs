@@ -448,13 +448,14 @@ fn render(
 ) -> Result<(), String> {
     ensure_font()?;
     let tmp = temp_path(path);
+    crate::output::atomic::track(&tmp);
     let result = (|| {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         draw(&root)?;
         root.present().map_err(|e| e.to_string())
     })();
-    match result {
+    let outcome = match result {
         Ok(()) => {
             std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
         }
@@ -462,7 +463,9 @@ fn render(
             let _ = std::fs::remove_file(&tmp);
             Err(format!("cannot draw {}: {e}", path.display()))
         }
-    }
+    };
+    crate::output::atomic::untrack(&tmp);
+    outcome
 }
 
 /// Writes one chart to a PNG file of [`CHART_SIZE`].

@@ -395,6 +395,7 @@ impl CsvSink {
             .unwrap_or_else(|| ENVELOPE_FILE.to_string());
         let tmp = path.with_file_name(temp_name(&name));
         let file = File::create(&tmp)?;
+        crate::output::atomic::track(&tmp);
         let mut w = csv::Writer::from_writer(BufWriter::new(file));
         let header = if transient {
             envelope_header_transient(p, with_design)
@@ -488,6 +489,7 @@ impl CsvSink {
         f.sync_all()?;
         drop(f);
         fs::rename(&self.tmp, &self.path)?;
+        crate::output::atomic::untrack(&self.tmp);
         self.finished = true;
         Ok(self.path.clone())
     }
@@ -497,6 +499,7 @@ impl Drop for CsvSink {
     fn drop(&mut self) {
         if !self.finished {
             let _ = fs::remove_file(&self.tmp);
+            crate::output::atomic::untrack(&self.tmp);
         }
     }
 }
