@@ -49,7 +49,9 @@ fn bench_group(c: &mut Criterion, name: &str, state: fn(&Params) -> Vec<f64>) {
 }
 
 fn rhs_per_bead(c: &mut Criterion) {
-    bench_group(c, "rhs", |p| tether_core::deployment::initial_state(p).unwrap());
+    bench_group(c, "rhs", |p| {
+        tether_core::deployment::initial_state(p).unwrap()
+    });
     bench_group(c, "rhs_taut", towed_state);
 }
 

@@ -1249,19 +1249,15 @@ mod tests {
         }
     }
 
-    fn check(
-        config: &SystemConfig,
-        setup: impl Fn(&mut TetherOde<'_>, &mut Vec<f64>),
-        label: &str,
-    ) {
+    fn check(config: &SystemConfig, setup: impl Fn(&mut TetherOde<'_>, &mut [f64]), label: &str) {
         check_then(config, setup, |_| {}, label)
     }
 
     /// As `check`, with `after` applied to the state after the perturbation.
     fn check_then(
         config: &SystemConfig,
-        setup: impl Fn(&mut TetherOde<'_>, &mut Vec<f64>),
-        after: impl Fn(&mut Vec<f64>),
+        setup: impl Fn(&mut TetherOde<'_>, &mut [f64]),
+        after: impl Fn(&mut [f64]),
         label: &str,
     ) {
         let params = Params::new(config).unwrap();
@@ -1294,7 +1290,7 @@ mod tests {
 
     /// Pop-out with some beads released: lays the released part out behind
     /// the lead and pays out enough line.
-    fn mid_pop_out(ode: &mut TetherOde<'_>, y: &mut Vec<f64>, released: usize) {
+    fn mid_pop_out(ode: &mut TetherOde<'_>, y: &mut [f64], released: usize) {
         let p = ode.p;
         let n = p.chain.elements;
         ode.mode.released = released;
