@@ -4,7 +4,7 @@
 //! split into the part along the element and the part normal to it. Skin
 //! friction acts along the line on the wetted area π d l, flat-plate drag
 //! normal to it on the projected area d l; each end node takes half of the
-//! element's area (the **[choice]** of the notes: half of each adjacent
+//! element's area (the **choice** of the notes: half of each adjacent
 //! element). The drag acts whether the element is taut or slack.
 //!
 //! ```text
