@@ -23,7 +23,8 @@
 //! `support/stability.rs` for the stability polynomial and the eigenvalue
 //! solver. For a constant chain the bound is simply `t_end |λ| / r(θ)`.
 //!
-//! Writes `target/step_counts.csv` and `target/step_counts.md`.
+//! Writes `target/step_counts.csv` and `target/step_counts.md`
+//! (`step_counts_quick.*` with `--quick`).
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -567,6 +568,12 @@ fn main() {
         f.write_all(text.as_bytes()).expect("write output");
         println!("wrote {}", path.display());
     };
-    write("step_counts.csv", &csv);
-    write("step_counts.md", &format!("{checks}\n{md}"));
+    // The quick run must not overwrite the full table.
+    let stem = if quick {
+        "step_counts_quick"
+    } else {
+        "step_counts"
+    };
+    write(&format!("{stem}.csv"), &csv);
+    write(&format!("{stem}.md"), &format!("{checks}\n{md}"));
 }

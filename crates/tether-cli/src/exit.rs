@@ -71,7 +71,10 @@ impl fmt::Display for CliError {
                     tether_core::integrator::IntegrationError::MaxSteps { .. },
                 ) = e
                 {
-                    write!(f, " (raise simulation.max_steps, or loosen simulation.rtol)")?;
+                    write!(
+                        f,
+                        " (raise simulation.max_steps, or loosen simulation.rtol)"
+                    )?;
                 }
                 Ok(())
             }

@@ -215,9 +215,16 @@ fn usage_errors_exit_2() {
 fn interrupted_run_leaves_no_file() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/frost1999/nominal.toml");
+    let scenario =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/frost1999/nominal.toml");
     let mut child = Command::new(BIN)
-        .args(["run", scenario.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
@@ -230,7 +237,10 @@ fn interrupted_run_leaves_no_file() {
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
     assert!(status.success());
     let status = child.wait().unwrap();
     if status.success() {

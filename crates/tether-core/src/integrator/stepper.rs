@@ -330,29 +330,66 @@ impl Stepper {
         let ys = &mut self.y_stage[..n];
         let yn = &mut self.y_new[..n];
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-        for i in 0..n {
-            ys[i] = y[i] + h * (A21 * k1[i]);
+        let (k1, k2, k3, k4, k5, k6, k7) = (
+            &mut k1[..n],
+            &mut k2[..n],
+            &mut k3[..n],
+            &mut k4[..n],
+            &mut k5[..n],
+            &mut k6[..n],
+            &mut k7[..n],
+        );
+        for ((s, &y), &a) in ys.iter_mut().zip(y).zip(k1.iter()) {
+            *s = y + h * (A21 * a);
         }
         sys.rhs(t + C2 * h, ys, k2);
-        for i in 0..n {
-            ys[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        for (((s, &y), &a), &b) in ys.iter_mut().zip(y).zip(k1.iter()).zip(k2.iter()) {
+            *s = y + h * (A31 * a + A32 * b);
         }
         sys.rhs(t + C3 * h, ys, k3);
-        for i in 0..n {
-            ys[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        for ((((s, &y), &a), &b), &c) in ys
+            .iter_mut()
+            .zip(y)
+            .zip(k1.iter())
+            .zip(k2.iter())
+            .zip(k3.iter())
+        {
+            *s = y + h * (A41 * a + A42 * b + A43 * c);
         }
         sys.rhs(t + C4 * h, ys, k4);
-        for i in 0..n {
-            ys[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        for (((((s, &y), &a), &b), &c), &d) in ys
+            .iter_mut()
+            .zip(y)
+            .zip(k1.iter())
+            .zip(k2.iter())
+            .zip(k3.iter())
+            .zip(k4.iter())
+        {
+            *s = y + h * (A51 * a + A52 * b + A53 * c + A54 * d);
         }
         sys.rhs(t + C5 * h, ys, k5);
-        for i in 0..n {
-            ys[i] =
-                y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        for ((((((s, &y), &a), &b), &c), &d), &e) in ys
+            .iter_mut()
+            .zip(y)
+            .zip(k1.iter())
+            .zip(k2.iter())
+            .zip(k3.iter())
+            .zip(k4.iter())
+            .zip(k5.iter())
+        {
+            *s = y + h * (A61 * a + A62 * b + A63 * c + A64 * d + A65 * e);
         }
         sys.rhs(t_new, ys, k6);
-        for i in 0..n {
-            yn[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+        for ((((((s, &y), &a), &c), &d), &e), &f) in yn
+            .iter_mut()
+            .zip(y)
+            .zip(k1.iter())
+            .zip(k3.iter())
+            .zip(k4.iter())
+            .zip(k5.iter())
+            .zip(k6.iter())
+        {
+            *s = y + h * (B1 * a + B3 * c + B4 * d + B5 * e + B6 * f);
         }
         sys.rhs(t_new, yn, k7);
         self.stats.rhs_evals += 6;
