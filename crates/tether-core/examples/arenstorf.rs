@@ -13,36 +13,11 @@
 
 use std::process::ExitCode;
 
-use tether_core::integrator::{Dopri5, IntegrationError, OdeSystem, StepOutcome, Stepper};
+use tether_core::integrator::problems::Arenstorf;
+use tether_core::integrator::{Dopri5, IntegrationError, StepOutcome, Stepper};
 
-/// Mass ratio moon / (earth + moon).
-const MU: f64 = 0.012277471;
-/// Initial state `[x, y, x', y']`.
-#[allow(clippy::excessive_precision)] // digits as published by HNW
-const Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.00158510637908252240537862224];
-/// Period of the orbit.
-#[allow(clippy::excessive_precision)] // digits as published by HNW
-const PERIOD: f64 = 17.0652165601579625588917206249;
-
-/// Restricted three-body problem in the rotating frame.
-struct Arenstorf;
-
-impl OdeSystem for Arenstorf {
-    fn dim(&self) -> usize {
-        4
-    }
-
-    fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) {
-        let mu1 = 1.0 - MU;
-        let (x, z, vx, vz) = (y[0], y[1], y[2], y[3]);
-        let d1 = ((x + MU).powi(2) + z * z).powf(1.5);
-        let d2 = ((x - mu1).powi(2) + z * z).powf(1.5);
-        dydt[0] = vx;
-        dydt[1] = vz;
-        dydt[2] = x + 2.0 * vz - mu1 * (x + MU) / d1 - MU * (x - mu1) / d2;
-        dydt[3] = z - 2.0 * vx - mu1 * z / d1 - MU * z / d2;
-    }
-}
+const Y0: [f64; 4] = Arenstorf::Y0;
+const PERIOD: f64 = Arenstorf::PERIOD;
 
 fn run(tol: f64) -> Result<String, IntegrationError> {
     let method = Dopri5::new(tol, tol)?;

@@ -25,30 +25,9 @@ fn run_to_end<S: OdeSystem>(
 
 // ---------------------------------------------------------------- Arenstorf
 
-const MU: f64 = 0.012277471;
-#[allow(clippy::excessive_precision)] // digits as published by HNW
-const AREN_Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.00158510637908252240537862224];
-#[allow(clippy::excessive_precision)] // digits as published by HNW
-const AREN_PERIOD: f64 = 17.0652165601579625588917206249;
-
-/// HNW's AREN problem (restricted three-body problem, rotating frame).
-struct Arenstorf;
-
-impl OdeSystem for Arenstorf {
-    fn dim(&self) -> usize {
-        4
-    }
-    fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) {
-        let mu1 = 1.0 - MU;
-        let (x, z, vx, vz) = (y[0], y[1], y[2], y[3]);
-        let d1 = ((x + MU).powi(2) + z * z).powf(1.5);
-        let d2 = ((x - mu1).powi(2) + z * z).powf(1.5);
-        dydt[0] = vx;
-        dydt[1] = vz;
-        dydt[2] = x + 2.0 * vz - mu1 * (x + MU) / d1 - MU * (x - mu1) / d2;
-        dydt[3] = z - 2.0 * vx - mu1 * z / d1 - MU * z / d2;
-    }
-}
+use tether_core::integrator::problems::Arenstorf;
+const AREN_Y0: [f64; 4] = Arenstorf::Y0;
+const AREN_PERIOD: f64 = Arenstorf::PERIOD;
 
 /// One period; returns (stepper, return error, largest distance from start).
 fn arenstorf(method: &Dopri5) -> (Stepper, f64, f64) {

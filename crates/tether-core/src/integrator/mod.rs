@@ -20,6 +20,7 @@ mod dense;
 mod error;
 mod events;
 mod options;
+pub mod problems;
 mod stats;
 mod stepper;
 mod tableau;
