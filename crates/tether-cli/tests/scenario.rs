@@ -953,3 +953,63 @@ fn choices_defaults_and_warnings() {
     .unwrap();
     assert_eq!(s.name(), "my-run");
 }
+
+const ORBITAL: &str = r#"
+[simulation]
+end_time = 600
+[environment]
+frame = "orbital"
+mean_motion = 1.1e-3
+atmosphere = "vacuum"
+[release]
+altitude = -20
+[lead]
+mass = 400000
+area = 0
+motion = "fixed"
+velocity = [0, 0, 0]
+[follower]
+mass = 50
+area = 0
+[tether]
+length = 100
+linear_density = 0.01
+diameter = 0.002
+stiffness = 1e4
+beads = 5
+[deployment]
+method = "fully-deployed"
+direction = [0, 0, -1]
+"#;
+
+#[test]
+fn orbital_frame_loads_without_ground_and_runs() {
+    let s = Scenario::from_str(ORBITAL, "orbit.toml", Path::new(".")).unwrap();
+    let env = &s.config().environment;
+    assert_eq!(
+        env.frame,
+        tether_core::config::Frame::Orbital {
+            mean_motion_rad_s: 1.1e-3
+        }
+    );
+    assert!(!env.ground, "the orbital frame has no ground by default");
+    // A sub-satellite hanging 100 m below a station is pulled down by the
+    // gravity gradient 3n²z: the line stays taut and carries about
+    // m·3n²·|z| (z ≈ −120 m).
+    let sim = tether_core::Simulation::new(s.config()).unwrap();
+    let summary = sim.run_summary().unwrap();
+    let expected = 50.0 * 3.0 * 1.1e-3f64.powi(2) * 120.0;
+    assert!(
+        summary.max_tension_n > 0.5 * expected && summary.max_tension_n < 3.0 * expected,
+        "max tension {} N, gravity-gradient estimate {expected} N",
+        summary.max_tension_n
+    );
+}
+
+#[test]
+fn orbital_frame_needs_mean_motion_and_no_us1976() {
+    let e = err(&ORBITAL.replace("mean_motion = 1.1e-3\n", ""));
+    assert!(e.to_string().contains("mean_motion"), "{e}");
+    let e = err(&ORBITAL.replace("atmosphere = \"vacuum\"\n", ""));
+    assert!(e.to_string().contains("environment.atmosphere"), "{e}");
+}

@@ -282,6 +282,18 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
 
     // [environment]
     let env = table(&root, "environment")?;
+    let frame = match env.choice("frame", &["flat-earth", "orbital"], "flat-earth")? {
+        "orbital" => tether_core::config::Frame::Orbital {
+            mean_motion_rad_s: env.number("mean_motion")?.ok_or_else(|| {
+                env.missing("mean_motion", " (required when frame = \"orbital\")")
+            })?,
+        },
+        _ => {
+            r.warn_unused(&env, "mean_motion", "only used when frame = \"orbital\"");
+            tether_core::config::Frame::FlatEarth
+        }
+    };
+    let flat = frame == tether_core::config::Frame::FlatEarth;
     let gravity_m_s2 = r
         .qty(&env, "gravity", Q::Acceleration)?
         .unwrap_or(STANDARD_GRAVITY_M_S2);
@@ -309,11 +321,12 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         }
     };
     let environment = Environment {
-        frame: tether_core::config::Frame::FlatEarth,
+        frame,
         gravity_m_s2,
         atmosphere,
         wind_m_s: r.vector(&env, "wind", 3, Q::Speed)?.map_or([0.0; 3], vec3),
-        ground: env.boolean("ground")?.unwrap_or(true),
+        // The orbital frame has no ground plane.
+        ground: env.boolean("ground")?.unwrap_or(flat),
     };
 
     // [release]

@@ -114,6 +114,8 @@ const SIMULATION: &[KeySpec] = &[
 ];
 
 const ENVIRONMENT: &[KeySpec] = &[
+    text("frame"),
+    num("mean_motion", Q::Dimensionless, None),
     num("gravity", Q::Acceleration, Some(STANDARD_GRAVITY_M_S2)),
     text("atmosphere"),
     num("density", Q::Density, None),
