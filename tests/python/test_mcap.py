@@ -16,10 +16,10 @@ from collections import defaultdict
 from pathlib import Path
 
 import pytest
+from _helpers import REPO, tether_bin
 
 mcap_reader = pytest.importorskip("mcap.reader")
 
-REPO = Path(__file__).resolve().parents[2]
 
 SCENARIO = """
 units = "si"
@@ -64,17 +64,6 @@ SCHEMAS = {
     "/events": "tether.Event",
     "/scene": "foxglove.SceneUpdate",
 }
-
-
-def tether_bin() -> Path:
-    env = os.environ.get("TETHER_BIN")
-    if env:
-        return Path(env)
-    for profile in ("release", "debug"):
-        p = REPO / "target" / profile / "tether"
-        if p.exists():
-            return p
-    pytest.skip("no tether binary: build it (cargo build -p tether-cli) or set TETHER_BIN")
 
 
 @pytest.fixture(scope="module")

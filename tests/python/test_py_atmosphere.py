@@ -12,20 +12,9 @@ import numpy as np
 import pytest
 
 import tether
+from _helpers import REPO, tether_bin
 
-REPO = Path(__file__).resolve().parents[2]
 FIELDS = ["density_kg_m3", "pressure_pa", "temperature_k", "speed_of_sound_m_s"]
-
-
-def tether_bin() -> Path:
-    env = os.environ.get("TETHER_BIN")
-    if env:
-        return Path(env)
-    for profile in ("release", "debug"):
-        p = REPO / "target" / profile / "tether"
-        if p.exists():
-            return p
-    pytest.skip("no tether binary: build it (cargo build -p tether-cli) or set TETHER_BIN")
 
 
 def test_sea_level() -> None:

@@ -21,20 +21,9 @@ import pandas as pd
 import pytest
 
 import tether
+from _helpers import REPO, tether_bin
 
-REPO = Path(__file__).resolve().parents[2]
 QUICKSTART = REPO / "scenarios" / "quickstart.toml"
-
-
-def tether_bin() -> Path:
-    env = os.environ.get("TETHER_BIN")
-    if env:
-        return Path(env)
-    for profile in ("release", "debug"):
-        p = REPO / "target" / profile / "tether"
-        if p.exists():
-            return p
-    pytest.skip("no tether binary: build it (cargo build -p tether-cli) or set TETHER_BIN")
 
 
 def cli_run(scenario: Path, out: Path, sets: Sequence[str] = ()) -> Dict[str, Any]:

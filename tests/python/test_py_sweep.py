@@ -15,22 +15,11 @@ import pytest
 
 import tether
 from tether._dask import run_sweep_point
+from _helpers import REPO, tether_bin
 
-REPO = Path(__file__).resolve().parents[2]
 QUICKSTART = REPO / "scenarios" / "quickstart.toml"
 # One value is bad: the scenario rejects a negative stiffness (an error row).
 VALUES = [2.0e4, 5.0e4, -1.0, 1.0e5]
-
-
-def tether_bin() -> Path:
-    env = os.environ.get("TETHER_BIN")
-    if env:
-        return Path(env)
-    for profile in ("release", "debug"):
-        p = REPO / "target" / profile / "tether"
-        if p.exists():
-            return p
-    pytest.skip("no tether binary: build it (cargo build -p tether-cli) or set TETHER_BIN")
 
 
 def scenario() -> tether.Scenario:

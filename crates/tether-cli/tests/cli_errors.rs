@@ -2,41 +2,15 @@
 //! `error: ` message on stderr naming the culprit key (and file:line:column
 //! for mistakes in a file), and no output file.
 
+mod common;
+
 use std::fs;
 use std::path::Path;
 use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_tether");
 
-const GOOD: &str = r#"units = "si"
-
-[simulation]
-end_time = 1
-
-[release]
-altitude = 1000
-velocity = [50, 0, 0]
-
-[lead]
-mass = 100
-area = 0.05
-
-[follower]
-mass = 5
-area = 0.05
-drag_ratio = 3
-
-[tether]
-length = 100
-linear_density = 0.01
-diameter = 0.003
-stiffness = 5e4
-beads = 10
-
-[reel]
-radius = 0.05
-mass = 1
-"#;
+const GOOD: &str = common::SMALL_SCENARIO;
 
 /// Line of `needle` in `GOOD` (1-based).
 fn line_of(needle: &str) -> usize {

@@ -2,6 +2,8 @@
 //! the binary is run on a small scenario and its outputs are checked against
 //! each other.
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -13,37 +15,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_tether");
 /// A small SI scenario: 100 m of line with 10 beads, pop-out, released at
 /// 1000 m and 50 m/s. The line is fully out after about 5.5 s and snatches
 /// before 10 s; nothing reaches the ground.
-const SMALL: &str = r#"
-units = "si"
-
-[simulation]
-end_time = 10
-output_rate = 1000
-
-[release]
-altitude = 1000
-velocity = [50, 0, 0]
-
-[lead]
-mass = 100
-area = 0.05
-
-[follower]
-mass = 5
-area = 0.05
-drag_ratio = 3
-
-[tether]
-length = 100
-linear_density = 0.01
-diameter = 0.003
-stiffness = 5e4
-beads = 10
-
-[reel]
-radius = 0.05
-mass = 1
-"#;
+const SMALL: &str = common::SMALL_SCENARIO;
 
 const TETHER_LENGTH_M: f64 = 100.0;
 const END_TIME_S: f64 = 10.0;
