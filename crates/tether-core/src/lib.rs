@@ -29,6 +29,7 @@
 pub mod atmosphere;
 pub mod chain;
 pub mod config;
+pub mod contact;
 pub mod deployment;
 pub mod drag_table;
 pub mod environment;

@@ -49,6 +49,31 @@ pub struct Sample {
     /// Tension of the element attached to the follower, N (the exit element
     /// while no bead is released).
     pub tension_follower_end_n: f64,
+    /// Contacts of the tether with the structure's edges at this time (empty
+    /// without a structure).
+    pub contacts: Vec<ContactSample>,
+    /// Sum of the magnitudes of the contact forces, N (0 without contact).
+    pub contact_force_n: f64,
+}
+
+/// One active edge contact in a [`Sample`].
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct ContactSample {
+    /// Contact number (1, 2, … in the order they were made; a contact that
+    /// slides past a bead keeps its number).
+    pub id: usize,
+    /// Quad index (0-based, scenario order).
+    pub quad: usize,
+    /// Edge of the quad, 0..4 (edge i runs from corner i to corner i + 1).
+    pub edge: usize,
+    /// Element carrying it, 1-based from the lead.
+    pub element: usize,
+    /// Contact point, m.
+    pub point_m: [f64; 3],
+    /// Force of the tether on the structure there, N (eq. 16).
+    pub force_n: [f64; 3],
+    /// Whether it is sliding along the edge (side force at the friction limit).
+    pub sliding: bool,
 }
 
 /// Kinds of reported event.
@@ -69,6 +94,22 @@ pub enum EventName {
     Snatch,
     /// A body or bead reaches the ground.
     GroundImpact,
+    /// The tether came into contact with a quad edge.
+    ContactMade,
+    /// A contact slid past a bead onto the neighbouring element.
+    ContactSlidPastBead,
+    /// A contact was released (the tether swung back or slid off the edge).
+    ContactReleased,
+    /// A node hit a quad's face and rebounded.
+    FaceImpact,
+    /// The tether was cut.
+    Severance,
+    /// Retrieval started.
+    RetrievalStart,
+    /// Retrieval stopped (line in to its stop length).
+    RetrievalStop,
+    /// A bead reached the reel and was absorbed (retrieval).
+    BeadAbsorbed,
 }
 
 impl EventName {
@@ -82,6 +123,14 @@ impl EventName {
             EventName::ReelRestart => "reel-restart",
             EventName::Snatch => "snatch",
             EventName::GroundImpact => "ground-impact",
+            EventName::ContactMade => "contact-made",
+            EventName::ContactSlidPastBead => "contact-slid-past-bead",
+            EventName::ContactReleased => "contact-released",
+            EventName::FaceImpact => "face-impact",
+            EventName::Severance => "severance",
+            EventName::RetrievalStart => "retrieval-start",
+            EventName::RetrievalStop => "retrieval-stop",
+            EventName::BeadAbsorbed => "bead-absorbed",
         }
     }
 }
@@ -155,6 +204,10 @@ pub struct Recorder {
     pub tension_lead_end_n: Vec<f64>,
     /// Tension at the follower end, N.
     pub tension_follower_end_n: Vec<f64>,
+    /// Sum of contact-force magnitudes per sample, N.
+    pub contact_force_n: Vec<f64>,
+    /// Every active contact of every sample, with the sample's index.
+    pub contacts: Vec<(usize, ContactSample)>,
     /// Events in time order.
     pub events: Vec<Event>,
     /// Accepted step end times, s.
@@ -183,6 +236,9 @@ impl Observer for Recorder {
         self.max_tension_element.push(s.max_tension_element);
         self.tension_lead_end_n.push(s.tension_lead_end_n);
         self.tension_follower_end_n.push(s.tension_follower_end_n);
+        let index = self.contact_force_n.len();
+        self.contact_force_n.push(s.contact_force_n);
+        self.contacts.extend(s.contacts.iter().map(|c| (index, *c)));
     }
     fn on_event(&mut self, e: &Event) {
         self.events.push(e.clone());

@@ -61,6 +61,22 @@ pub struct Summary {
     pub lead_impact_deviation_m: Option<f64>,
     /// Number of beads released (pop-out) or in the air.
     pub beads_released: usize,
+    /// Number of distinct edge contacts made (a contact sliding past a bead
+    /// counts once).
+    pub contacts: usize,
+    /// Time of the first edge contact, s.
+    pub first_contact_time_s: Option<f64>,
+    /// Largest contact force (magnitude of one contact's load on its edge),
+    /// N, at accepted steps; `None` without contact.
+    pub max_contact_force_n: Option<f64>,
+    /// Total time with at least one edge contact, s.
+    pub time_in_contact_s: f64,
+    /// Number of face impacts.
+    pub face_impacts: usize,
+    /// Time the tether was cut, s.
+    pub severance_time_s: Option<f64>,
+    /// Beads absorbed by the reel during retrieval.
+    pub beads_absorbed: usize,
     /// Simulated end time, s.
     pub end_time_s: f64,
     /// Accepted integration steps.

@@ -482,6 +482,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         environment,
         solver,
         steady_state,
+        space: Default::default(),
     };
     config
         .validate()

@@ -113,6 +113,7 @@ pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
         steps_rejected: u(18),
         rhs_evals: u(19),
         wall_time_s: f(20),
+        ..Summary::default()
     }
 }
 

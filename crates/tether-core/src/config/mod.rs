@@ -12,6 +12,12 @@ use crate::error::ConfigError;
 use crate::reel::ResistanceLaw;
 use crate::units::{mass_from_weight_lbf, FOOT_M, POUND_FORCE_N, STANDARD_GRAVITY_M_S2};
 
+pub mod space;
+pub use space::{
+    AppliedForceConfig, ElectrodynamicConfig, ForceTarget, QuadConfig, RetrievalConfig,
+    RetrievalLaw, SeveranceConfig, SkipRopeConfig, SpaceConfig,
+};
+
 /// A 3-vector in SI units (x forward, y to the side, z up).
 pub type Vec3 = [f64; 3];
 
@@ -228,9 +234,19 @@ pub struct SystemConfig {
     pub solver: SolverConfig,
     /// Steady-state definition.
     pub steady_state: SteadyStateConfig,
+    /// Space-tether features: structure quads and contact, extra forces,
+    /// severance, retrieval (default none; see [`space`]).
+    #[serde(default)]
+    pub space: SpaceConfig,
 }
 
-fn check(ok: bool, key: &str, value: f64, unit: &str, expected: &str) -> Result<(), ConfigError> {
+pub(crate) fn check(
+    ok: bool,
+    key: &str,
+    value: f64,
+    unit: &str,
+    expected: &str,
+) -> Result<(), ConfigError> {
     if ok {
         Ok(())
     } else {
@@ -243,11 +259,11 @@ fn check(ok: bool, key: &str, value: f64, unit: &str, expected: &str) -> Result<
     }
 }
 
-fn positive(key: &str, v: f64, unit: &str) -> Result<(), ConfigError> {
+pub(crate) fn positive(key: &str, v: f64, unit: &str) -> Result<(), ConfigError> {
     check(v.is_finite() && v > 0.0, key, v, unit, "a finite value > 0")
 }
 
-fn non_negative(key: &str, v: f64, unit: &str) -> Result<(), ConfigError> {
+pub(crate) fn non_negative(key: &str, v: f64, unit: &str) -> Result<(), ConfigError> {
     check(
         v.is_finite() && v >= 0.0,
         key,
@@ -257,7 +273,7 @@ fn non_negative(key: &str, v: f64, unit: &str) -> Result<(), ConfigError> {
     )
 }
 
-fn finite_vec(key: &str, v: &Vec3, unit: &str) -> Result<(), ConfigError> {
+pub(crate) fn finite_vec(key: &str, v: &Vec3, unit: &str) -> Result<(), ConfigError> {
     for (i, c) in v.iter().enumerate() {
         check(
             c.is_finite(),
@@ -427,6 +443,14 @@ impl SystemConfig {
             self.steady_state.relative_speed_band_m_s,
             "m/s",
         )?;
+        self.space.validate(t.beads + 1, t.length_m)?;
+        if self.space.retrieval.is_some() && matches!(self.deployment, Deployment::AllOut { .. }) {
+            return Err(ConfigError::new(
+                "retrieval",
+                "with all-out deployment",
+                "pop-out or fully-deployed deployment (beads are absorbed one by one as line comes in)",
+            ));
+        }
         Ok(())
     }
 
@@ -492,6 +516,7 @@ impl SystemConfig {
             },
             solver: SolverConfig::default(),
             steady_state: SteadyStateConfig::default(),
+            space: SpaceConfig::default(),
         }
     }
 }

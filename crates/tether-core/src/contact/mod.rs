@@ -1,0 +1,21 @@
+//! Contact of the tether with a structure (the collision Note): flat quads,
+//! the edge-crossing test and contact point (eqs. 1–9), the capstan share of
+//! tension over an edge (eqs. 10–15), sliding along the edge (eqs. 16–19) and
+//! the face impact of a node (eqs. 20–22).
+//!
+//! These are pure geometry and force functions; the state of the contacts
+//! and when they are made and released live in the model (`model::space`).
+
+pub mod capstan;
+pub mod edge;
+pub mod impact;
+pub mod quad;
+pub mod slide;
+pub mod wrap;
+
+pub use capstan::{capstan_split, piece_tension, wrap_tensions};
+pub use edge::{closest, side, within_bounds, Closest};
+pub use impact::rebound_velocity;
+pub use quad::{Edge, Quad};
+pub use slide::{edge_load, slides, EdgeLoad};
+pub use wrap::{solve_wrap, WrapContact, WrapResult};

@@ -1,0 +1,135 @@
+//! A flat quad of the structure: its corners, edges, normal and the tests
+//! the contact model asks of it (Note, Fig. 1 and eqs. 20–21).
+
+use nalgebra::Vector3;
+
+use crate::config::QuadConfig;
+
+/// One edge `Edge(p) = E0 + Ê p`, `0 <= p <= L_E` (Note eq. 1, with the
+/// direction normalised so that p is a distance in metres).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Edge {
+    /// Start corner E0, m.
+    pub start_m: Vector3<f64>,
+    /// Unit direction Ê from the start corner to the end corner.
+    pub unit: Vector3<f64>,
+    /// Length L_E, m.
+    pub length_m: f64,
+}
+
+impl Edge {
+    /// The point at distance `p_m` along the edge from its start, m.
+    #[inline]
+    pub fn point(&self, p_m: f64) -> Vector3<f64> {
+        self.start_m + self.unit * p_m
+    }
+
+    /// The end corner `Edge(L_E)`, m.
+    #[inline]
+    pub fn end_m(&self) -> Vector3<f64> {
+        self.point(self.length_m)
+    }
+}
+
+/// A validated quad: four coplanar corners of a convex quadrilateral.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quad {
+    /// Corners, m, in order around the quad.
+    pub corners_m: [Vector3<f64>; 4],
+    /// The four edges, edge i from corner i to corner i + 1 (mod 4).
+    pub edges: [Edge; 4],
+    /// Unit normal M̂, with the corners counter-clockwise about it.
+    pub normal: Vector3<f64>,
+    /// Plane offset d with `M̂ · Q = d` for every point Q of the quad, m.
+    pub offset_m: f64,
+    /// Thickness, m.
+    pub thickness_m: f64,
+    /// Friction coefficient μ of its edges.
+    pub friction: f64,
+    /// Coefficient of restitution RC of its face.
+    pub restitution: f64,
+}
+
+impl Quad {
+    /// Builds and checks a quad; the error says what is wrong with the
+    /// corners (degenerate, not coplanar, not convex).
+    ///
+    /// ```
+    /// use tether_core::config::QuadConfig;
+    /// use tether_core::contact::Quad;
+    /// let q = Quad::new(&QuadConfig {
+    ///     name: "panel".into(),
+    ///     corners_m: [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ///     thickness_m: 0.05, friction: 0.3, restitution: 0.5,
+    /// }).unwrap();
+    /// assert_eq!(q.normal.z, 1.0);
+    /// assert!(q.contains_projection(&nalgebra::Vector3::new(1.0, 0.5, 3.0)));
+    /// ```
+    pub fn new(c: &QuadConfig) -> Result<Quad, String> {
+        let corners_m = c.corners_m.map(Vector3::from);
+        let edges: [Edge; 4] = std::array::from_fn(|i| {
+            let a = corners_m[i];
+            let b = corners_m[(i + 1) % 4];
+            let d = b - a;
+            let l = d.norm();
+            Edge {
+                start_m: a,
+                unit: if l > 0.0 { d / l } else { Vector3::zeros() },
+                length_m: l,
+            }
+        });
+        let longest = edges.iter().map(|e| e.length_m).fold(0.0, f64::max);
+        if edges
+            .iter()
+            .any(|e| !(e.length_m > 1e-9 * longest.max(1e-300)))
+        {
+            return Err("four distinct corners (two corners coincide)".into());
+        }
+        let n = (corners_m[2] - corners_m[0]).cross(&(corners_m[3] - corners_m[1]));
+        if !(n.norm() > 1e-12 * longest * longest) {
+            return Err("corners spanning a non-zero area".into());
+        }
+        let normal = n.normalize();
+        for (i, c) in corners_m.iter().enumerate() {
+            let off = normal.dot(&(c - corners_m[0]));
+            if off.abs() > 1e-6 * longest {
+                return Err(format!(
+                    "four coplanar corners (corner {i} is {off:e} m off the plane of the others)"
+                ));
+            }
+        }
+        for i in 0..4 {
+            let turn = edges[i].unit.cross(&edges[(i + 1) % 4].unit).dot(&normal);
+            if turn <= 0.0 {
+                return Err(format!(
+                    "a convex quadrilateral with its corners in order around it (the turn at corner {} goes the wrong way)",
+                    (i + 1) % 4
+                ));
+            }
+        }
+        Ok(Quad {
+            offset_m: normal.dot(&corners_m[0]),
+            corners_m,
+            edges,
+            normal,
+            thickness_m: c.thickness_m,
+            friction: c.friction,
+            restitution: c.restitution,
+        })
+    }
+
+    /// Signed distance of a point from the quad's plane along M̂, m
+    /// (`M̂ · x − d`; eqs. 20–21 with the foot point P = x − M̂ D).
+    #[inline]
+    pub fn signed_distance_m(&self, x: &Vector3<f64>) -> f64 {
+        self.normal.dot(x) - self.offset_m
+    }
+
+    /// Whether the point's projection on the plane lies on the quad (its
+    /// edges included).
+    pub fn contains_projection(&self, x: &Vector3<f64>) -> bool {
+        self.edges
+            .iter()
+            .all(|e| e.unit.cross(&(x - e.start_m)).dot(&self.normal) >= 0.0)
+    }
+}
