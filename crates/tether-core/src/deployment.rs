@@ -102,6 +102,12 @@ pub fn initial_state(p: &Params) -> Result<Vec<f64>, ConfigError> {
                 ),
             ));
         }
+        let vi = match p.space.skip_rope {
+            Some((speed, d)) if !matches!(p.config.deployment, Deployment::PopOut) => {
+                vi + d * (speed * (std::f64::consts::PI * frac).sin())
+            }
+            _ => vi,
+        };
         set_pos(&mut y, i, &pi);
         set_vel(&mut y, i, &vi);
     }

@@ -40,6 +40,8 @@ pub struct Sample {
     /// Position of every bead 1..n−1, m (`bead_position_m[j-1]` is bead j);
     /// NaN for a bead not yet released.
     pub bead_position_m: Vec<[f64; 3]>,
+    /// Velocity of every bead, m/s, laid out like `bead_position_m`.
+    pub bead_velocity_m_s: Vec<[f64; 3]>,
     /// Largest element tension, N.
     pub max_tension_n: f64,
     /// Index of the element carrying it.
@@ -196,6 +198,8 @@ pub struct Recorder {
     /// Bead positions, m: `beads` triples per output time, row-major (NaN
     /// before release).
     pub bead_position_m: Vec<[f64; 3]>,
+    /// Velocity of every bead, m/s, laid out like `bead_position_m`.
+    pub bead_velocity_m_s: Vec<[f64; 3]>,
     /// Largest tension at each output time, N.
     pub max_tension_n: Vec<f64>,
     /// Element carrying it.
@@ -232,6 +236,8 @@ impl Observer for Recorder {
         self.reel_resistance_n.push(s.reel_resistance_n);
         self.tension_n.extend_from_slice(&s.tension_n);
         self.bead_position_m.extend_from_slice(&s.bead_position_m);
+        self.bead_velocity_m_s
+            .extend_from_slice(&s.bead_velocity_m_s);
         self.max_tension_n.push(s.max_tension_n);
         self.max_tension_element.push(s.max_tension_element);
         self.tension_lead_end_n.push(s.tension_lead_end_n);

@@ -142,6 +142,10 @@ impl ResistanceLaw {
 pub struct Reel {
     /// Resistance law.
     pub law: ResistanceLaw,
+    /// Haul-in law during retrieval (`None`: no retrieval).
+    pub retrieval: Option<crate::config::RetrievalLaw>,
+    /// Spool radius r, m.
+    pub radius_m: f64,
     /// Constant friction while turning, N.
     pub friction_n: f64,
     /// Spool mass without line, kg.
@@ -160,8 +164,11 @@ pub enum ReelMode {
     Running,
     /// Stopped because the tension does not overcome the resistance.
     Stalled,
-    /// Locked: all line out (or before separation).
+    /// Locked: all line out (or before separation, or before retrieval).
     Locked,
+    /// Hauling line in (retrieval): at a prescribed rate (s'' = 0) or
+    /// driven by a torque, `(I_r/r²) s'' = T_exit − torque/r − friction·sgn(s')`.
+    Retrieving,
 }
 
 impl Reel {
@@ -193,6 +200,15 @@ impl Reel {
     ) -> f64 {
         match mode {
             ReelMode::Locked | ReelMode::Stalled => 0.0,
+            ReelMode::Retrieving => match self.retrieval {
+                Some(crate::config::RetrievalLaw::Torque { torque_n_m }) => {
+                    let m = self.effective_mass_kg(s_m).max(1e-9);
+                    let friction =
+                        self.friction_n * rate_m_s.signum() * (rate_m_s != 0.0) as u8 as f64;
+                    (tension_n - torque_n_m / self.radius_m - friction) / m
+                }
+                _ => 0.0,
+            },
             ReelMode::Running => {
                 let resistance = self.resistance_n(s_m, rate_m_s);
                 if rate_m_s <= 0.0 && tension_n <= resistance {

@@ -15,10 +15,11 @@ use super::quad::Edge;
 /// use nalgebra::Vector3;
 /// use tether_core::contact::{side, Edge};
 /// let e = Edge { start_m: Vector3::zeros(), unit: Vector3::x(), length_m: 2.0 };
-/// let s0 = Vector3::new(1.0, 1.0, -1.0);
-/// let up = Vector3::new(1.0, 1.0, 1.0);
-/// let down = Vector3::new(1.0, -1.0, 1.0);
-/// assert!(side(&e, &s0, &up) * side(&e, &s0, &down) < 0.0);
+/// // A vertical segment on either side of the edge (the x axis).
+/// let seg = |y: f64| (Vector3::new(1.0, y, -1.0), Vector3::new(1.0, y, 1.0));
+/// let (a0, a1) = seg(0.5);
+/// let (b0, b1) = seg(-0.5);
+/// assert!(side(&e, &a0, &a1) * side(&e, &b0, &b1) < 0.0);
 /// ```
 #[inline]
 pub fn side(edge: &Edge, s0: &Vector3<f64>, s1: &Vector3<f64>) -> f64 {

@@ -2,6 +2,8 @@
 //! run (validated parameters); [`Simulation::run`] creates the per-run state,
 //! advances it event by event and reports to an [`Observer`].
 
+mod space;
+
 use std::time::Instant;
 
 use nalgebra::Vector3;
@@ -143,6 +145,10 @@ impl Simulation {
         }
         let mut ode = TetherOde::new(p);
         let y0 = initial_state(p)?;
+        if p.space.active {
+            ode.mode.space = crate::model::space::SpaceMode::new(p, Some(&y0));
+            ode.rebuild_events();
+        }
         if !ode.mode.joined && ode.mode.reel == ReelMode::Running {
             ode.mode.reel = reel_mode_at_rest(&ode, &y0);
             ode.rebuild_events();
@@ -153,6 +159,7 @@ impl Simulation {
             sample: Sample {
                 tension_n: vec![0.0; n],
                 bead_position_m: vec![[f64::NAN; 3]; n - 1],
+                bead_velocity_m_s: vec![[f64::NAN; 3]; n - 1],
                 ..Default::default()
             },
             ybuf: y0.clone(),
@@ -161,6 +168,8 @@ impl Simulation {
             next_sample: 0,
             dt_out,
             impacts: [None, None],
+            pbuf: y0.clone(),
+            last_point_s: 0.0,
         };
         observer.on_start(&RunInfo {
             beads: n - 1,
@@ -169,7 +178,10 @@ impl Simulation {
         });
         run.emit_samples(&mut ode, &stepper, observer, true);
         run.observe_point(&mut ode, 0.0, &y0, None);
-        if p.config.initial.separation_time_s == 0.0 && p.method != Method::FullyDeployed {
+        if p.config.initial.separation_time_s == 0.0
+            && p.method != Method::FullyDeployed
+            && !p.retrieve_from_full
+        {
             observer.on_event(&Event {
                 time_s: 0.0,
                 kind: EventName::Separation,
@@ -182,16 +194,39 @@ impl Simulation {
             let t = stepper.t();
             observer.on_step(stepper.t_prev(), t);
             let accepted_point = matches!(outcome, StepOutcome::Accepted | StepOutcome::Finished);
+            if !ode.mode.space.contacts.is_empty() {
+                run.tracker.s.time_in_contact_s += t - run.last_point_s;
+            }
+            run.last_point_s = t;
             run.ybuf.copy_from_slice(stepper.y());
             let y = std::mem::take(&mut run.ybuf);
             run.observe_point(&mut ode, t, &y, accepted_point.then(|| stepper.dydt()));
             run.ybuf = y;
             run.emit_samples(&mut ode, &stepper, observer, false);
+            if p.space.active && !ode.mode.space.contacts.is_empty() {
+                // Commit the contacts' solved state; those pulled off their
+                // edges are released here.
+                let y = std::mem::take(&mut run.ybuf);
+                let off = ode.commit_contacts(&y);
+                run.ybuf = y;
+                if !off.is_empty() {
+                    run.release_contacts(&mut ode, &off, t, "slid off the edge", observer);
+                    ode.rebuild_events();
+                    if !matches!(outcome, StepOutcome::Event { .. }) {
+                        if matches!(outcome, StepOutcome::Finished) {
+                            break;
+                        }
+                        stepper.restart(&mut ode, t, &run.ybuf)?;
+                        continue;
+                    }
+                }
+            }
             match outcome {
                 StepOutcome::Accepted => {}
                 StepOutcome::Finished => break,
                 StepOutcome::Event { index, t } => {
                     let kind = ode.active_events()[index];
+                    stepper.dense_eval(stepper.t_prev(), &mut run.pbuf);
                     let done = run.apply_event(&mut ode, kind, t, observer);
                     ode.rebuild_events();
                     if done {
@@ -305,6 +340,10 @@ struct RunState {
     dt_out: Option<f64>,
     /// Impact time and point of the lead and the follower.
     impacts: [Option<(f64, Vector3<f64>)>; 2],
+    /// The state at the start of the step that ended in an event.
+    pbuf: Vec<f64>,
+    /// Time of the last point observed, s.
+    last_point_s: f64,
 }
 
 impl RunState {
@@ -332,6 +371,13 @@ impl RunState {
         };
         let rel = (vel(y, n).norm() - vel(y, 0).norm()).abs();
         self.tracker.observe(t, ode.tensions(), af, rate, rel);
+        for (_, tr) in ode.contact_trials() {
+            let f = tr.load_n.norm();
+            let m = &mut self.tracker.s.max_contact_force_n;
+            if m.is_none_or(|x| f > x) {
+                *m = Some(f);
+            }
+        }
     }
 
     /// Emits every sample due in the last step (or the one at t = 0).
@@ -396,6 +442,11 @@ impl RunState {
             s.tension_n[e] = 0.0;
         }
         for j in 1..n {
+            s.bead_velocity_m_s[j - 1] = if ode.is_released(j) {
+                to_vec3(&vel(y, j))
+            } else {
+                [f64::NAN; 3]
+            };
             s.bead_position_m[j - 1] = if ode.is_released(j) {
                 to_vec3(&pos(y, j))
             } else {
@@ -417,6 +468,21 @@ impl RunState {
         } else {
             s.tension_n[n - 1]
         };
+        s.contacts.clear();
+        s.contact_force_n = 0.0;
+        for (c, tr) in ode.contact_trials() {
+            s.contact_force_n += tr.load_n.norm();
+            let x = p.space.quads[c.quad].edges[c.edge].point(tr.p_m);
+            s.contacts.push(crate::output::ContactSample {
+                id: c.id,
+                quad: c.quad,
+                edge: c.edge,
+                element: c.element + 1,
+                point_m: to_vec3(&x),
+                force_n: to_vec3(&tr.load_n),
+                sliding: tr.sliding,
+            });
+        }
     }
 
     /// Applies an event to the state in `ybuf` and the mode; returns true if
@@ -449,6 +515,9 @@ impl RunState {
             EventKind::Release(j) => {
                 release_bead(p, &mut self.ybuf, j);
                 ode.mode.released += 1;
+                if !ode.mode.space.contacts.is_empty() {
+                    ode.split_exit_contacts(j);
+                }
                 emit(EventName::BeadRelease, node_name(j, n));
             }
             EventKind::LineFullyOut => {
@@ -486,6 +555,10 @@ impl RunState {
                     self.tracker.close_window();
                 }
                 emit(EventName::GroundImpact, node_name(i, n));
+            }
+            _ => {
+                drop(emit);
+                self.apply_space_event(ode, kind, t, obs);
             }
         }
         // The run ends when every free end body is down.

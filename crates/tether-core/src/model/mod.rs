@@ -26,6 +26,8 @@
 
 use nalgebra::Vector3;
 
+pub mod space;
+
 use crate::atmosphere::{Atmosphere, Us1976Table};
 use crate::chain::Chain;
 use crate::config::{Damping, Deployment, EndMotion, SystemConfig};
@@ -80,6 +82,11 @@ pub struct Params {
     pub element_k: Vec<f64>,
     /// Damping coefficient of each element at full deployment, N·s/m.
     pub element_c: Vec<f64>,
+    /// Space-tether features (structure, extra forces, severance, retrieval).
+    pub space: space::SpaceModel,
+    /// Retrieval from a fully deployed line: the line is modelled as pop-out
+    /// with every bead released and all line out, so beads can be absorbed.
+    pub retrieve_from_full: bool,
 }
 
 /// Kinds of event the model monitors.
@@ -100,6 +107,48 @@ pub enum EventKind {
     Snatch,
     /// Node `i` reaches the ground.
     Ground(usize),
+    /// The next switching time of an applied force.
+    Mark,
+    /// The severance time.
+    SeverTime,
+    /// A watched element's tension reaches the breaking load.
+    SeverLoad,
+    /// Retrieval starts.
+    RetrievalStart,
+    /// Line out falls to the retrieval stop length.
+    RetrievalStop,
+    /// The exit element shrinks to half the shortest exit length: the
+    /// reel absorbs the first airborne bead.
+    Absorb,
+    /// Piece `piece` of element `element` crosses edge `edge` of quad
+    /// `quad` (the triple product changes sign).
+    EdgeCross {
+        /// Global element index.
+        element: usize,
+        /// Piece of the element (0 = from its lead-side node).
+        piece: usize,
+        /// Quad index.
+        quad: usize,
+        /// Edge index in the quad.
+        edge: usize,
+    },
+    /// The chord over active contact `i` crosses back over its edge.
+    ContactRelease(usize),
+    /// Node crosses the plane of a quad.
+    FacePlane {
+        /// Node index.
+        node: usize,
+        /// Quad index.
+        quad: usize,
+    },
+    /// Node reaches a quad's face (its distance from the plane falls to the
+    /// thickness).
+    FaceImpact {
+        /// Node index.
+        node: usize,
+        /// Quad index.
+        quad: usize,
+    },
 }
 
 /// Discrete state of a run: what changes only at events.
@@ -115,6 +164,8 @@ pub struct Mode {
     pub down: Vec<bool>,
     /// After full deployment, until the snatch is found.
     pub snatch_pending: bool,
+    /// Contacts, cuts, face sides and the rest of the space state.
+    pub space: space::SpaceMode,
 }
 
 /// Scratch memory of the right-hand side (sized once).
@@ -125,6 +176,8 @@ struct Scratch {
     force: Vec<Vector3<f64>>,
     /// Element tensions, N.
     tension: Vec<f64>,
+    /// What the last evaluation solved for each contact.
+    contacts: Vec<space::ContactTrial>,
     last_t: f64,
 }
 
@@ -179,8 +232,13 @@ impl Params {
         let method = match config.deployment {
             Deployment::PopOut => Method::PopOut,
             Deployment::AllOut { .. } => Method::AllOut,
+            Deployment::FullyDeployed { .. } if config.space.retrieval.is_some() => Method::PopOut,
             Deployment::FullyDeployed { .. } => Method::FullyDeployed,
         };
+        let retrieve_from_full = matches!(config.deployment, Deployment::FullyDeployed { .. })
+            && config.space.retrieval.is_some();
+        let exit_min_length_m = config.solver.exit_min_length_fraction * chain.interior_length_m;
+        let space = space::SpaceModel::new(&config.space, chain.elements, exit_min_length_m);
         let env = EnvironmentModel::from_config(&config.environment);
         let has_air = env.has_air();
         let element_k: Vec<f64> = chain
@@ -199,8 +257,12 @@ impl Params {
         Ok(Params {
             element_k,
             element_c,
+            space,
+            retrieve_from_full,
             reel: Reel {
                 law: config.reel.resistance.clone(),
+                retrieval: config.space.retrieval.map(|r| r.law),
+                radius_m: config.reel.radius_m,
                 friction_n: config.reel.friction_n,
                 spool_mass_kg: config.reel.mass_kg,
                 line_density_kg_m: t.linear_density_kg_m,
@@ -263,7 +325,7 @@ impl<'a> TetherOde<'a> {
         let nodes = p.nodes();
         let n = p.chain.elements;
         let joined = p.config.initial.separation_time_s > 0.0;
-        let reel = if joined || p.method == Method::FullyDeployed {
+        let reel = if joined || p.method == Method::FullyDeployed || p.retrieve_from_full {
             ReelMode::Locked
         } else {
             ReelMode::Running
@@ -272,15 +334,21 @@ impl<'a> TetherOde<'a> {
             p,
             mode: Mode {
                 joined,
-                released: if p.method == Method::PopOut { 0 } else { n - 1 },
+                released: if p.method == Method::PopOut && !p.retrieve_from_full {
+                    0
+                } else {
+                    n - 1
+                },
                 reel,
                 down: vec![false; nodes],
                 snatch_pending: false,
+                space: space::SpaceMode::new(p, None),
             },
             events: Vec::with_capacity(nodes + 8),
             scratch: Scratch {
                 force: vec![Vector3::zeros(); nodes],
                 tension: vec![0.0; n],
+                contacts: Vec::new(),
                 last_t: f64::NAN,
             },
         };
@@ -355,7 +423,7 @@ impl<'a> TetherOde<'a> {
         let p = self.p;
         let n = p.chain.elements;
         let m = self.first_airborne();
-        let rate = if self.mode.reel == ReelMode::Running {
+        let rate = if matches!(self.mode.reel, ReelMode::Running | ReelMode::Retrieving) {
             rate
         } else {
             0.0
@@ -513,7 +581,7 @@ impl<'a> TetherOde<'a> {
                     self.events.push(EventKind::ReelStall);
                 }
                 ReelMode::Stalled => self.events.push(EventKind::ReelRestart),
-                ReelMode::Locked => {}
+                ReelMode::Locked | ReelMode::Retrieving => {}
             }
             if self.mode.snatch_pending {
                 self.events.push(EventKind::Snatch);
@@ -525,6 +593,9 @@ impl<'a> TetherOde<'a> {
                     self.events.push(EventKind::Ground(i));
                 }
             }
+        }
+        if p.space.active {
+            self.push_space_events();
         }
     }
 
@@ -550,6 +621,7 @@ impl<'a> TetherOde<'a> {
                 (pos(y, n) - pos(y, 0)).dot(&(vel(y, n) - vel(y, 0)))
             }
             EventKind::Ground(i) => y[6 * i + 2],
+            _ => self.space_event_value(kind, t, y),
         }
     }
 }
@@ -570,13 +642,17 @@ impl OdeSystem for TetherOde<'_> {
             .expect("there is always an exit element");
         let (k_exit, c_exit) = self.stiffness_and_damping(&exit, bead_mass);
         let end_mass = [self.node_mass(0, s), self.node_mass(n, s)];
+        let space_exit = p
+            .space
+            .active
+            .then(|| self.general_element_forces(y, s, rate));
         let mode = &self.mode;
         let sc = &mut self.scratch;
 
         // Released elements' stiffness, damping and rest length scale with
         // line out in all-out deployment only.
         let l = p.config.tether.length_m;
-        let running = mode.reel == ReelMode::Running;
+        let running = matches!(mode.reel, ReelMode::Running | ReelMode::Retrieving);
         let (first, k_scale, rest_scale, rate_scale) = match p.method {
             Method::PopOut => (m, 1.0, 1.0, 0.0),
             Method::AllOut => (
@@ -624,7 +700,7 @@ impl OdeSystem for TetherOde<'_> {
                 ..
             } => ([0.0; 3], wind_m_s, atmosphere, None, false),
         };
-        let fast_beads = fast_beads && uniform_field;
+        let fast_beads = fast_beads && uniform_field && space_exit.is_none();
         if !fast_beads && !mode.joined {
             dydt[6 * m..6 * n].fill(0.0);
         }
@@ -640,6 +716,7 @@ impl OdeSystem for TetherOde<'_> {
         };
         let exit_spec = (k_exit, c_exit, exit.rest_m, exit.rest_rate_m_s);
         let exit_tension = match (p.has_air, us1976) {
+            _ if space_exit.is_some() => space_exit.unwrap_or(0.0),
             (false, _) => {
                 sweep.run::<NoAir>(NoAir, p, y, dydt, sc, mode, first, exit_spec, fast_beads)
             }
@@ -687,6 +764,9 @@ impl OdeSystem for TetherOde<'_> {
                 bead_mass
             };
             let mut f = sc.force[i] + p.env.field_acceleration(&pi, &vi) * mass;
+            if p.space.active {
+                f += p.space.applied_force(t, i);
+            }
             if p.has_air && is_end {
                 let (table, body) = if i == 0 {
                     (&p.lead_drag, &p.config.lead)
@@ -757,7 +837,9 @@ impl OdeSystem for TetherOde<'_> {
     }
 
     fn max_events(&self) -> usize {
-        self.p.nodes() + 8
+        let q = self.p.space.quads.len();
+        let pieces = self.p.chain.elements + space::MAX_CONTACTS;
+        self.p.nodes() + 16 + 4 * q * pieces + 2 * q * self.p.nodes() + space::MAX_CONTACTS
     }
 
     fn n_events(&self) -> usize {
@@ -772,7 +854,13 @@ impl OdeSystem for TetherOde<'_> {
 
     fn event_direction(&self, i: usize) -> Direction {
         match self.events[i] {
-            EventKind::ReelStall | EventKind::Snatch | EventKind::Ground(_) => Direction::Falling,
+            EventKind::ReelStall
+            | EventKind::Snatch
+            | EventKind::Ground(_)
+            | EventKind::RetrievalStop
+            | EventKind::Absorb
+            | EventKind::FaceImpact { .. } => Direction::Falling,
+            EventKind::EdgeCross { .. } | EventKind::FacePlane { .. } => Direction::Either,
             _ => Direction::Rising,
         }
     }

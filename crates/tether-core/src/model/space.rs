@@ -1,0 +1,850 @@
+//! The space-tether part of the model (the collision Note): edge contacts
+//! carried by elements, face impacts, electrodynamic and applied forces,
+//! severance and retrieval.
+//!
+//! # Contacts
+//! A contact lives on one element (global index, 0 = the element leaving
+//! the reel) and holds, as *committed* state changed only between accepted
+//! steps, its position `p` along its edge and `w`, the unstretched line
+//! between the contact and the element's follower-side node. An element
+//! with contacts is a chain of pieces node → contact → … → node; each
+//! right-hand-side evaluation solves it with [`solve_wrap`] (sliding and
+//! capstan slip, quasi-static as in the Note) starting from the committed
+//! state, and after each accepted step the solved state is committed. With
+//! μ = 0 the solve does not depend on the committed state at all, so the
+//! right-hand side is a function of the state alone and energy is
+//! conserved.
+//!
+//! Contacts are made and released by integrator events located on the
+//! dense output: the sign change of the Note's triple product "Dir" between
+//! every free piece and every quad edge (made, if the crossing point lies
+//! within both, eqs. 8–9), and between the chord over a contact and its edge
+//! (released: the tether has swung back). A contact that slides to the end
+//! of its edge and is still pulled off it is released at the end of that
+//! step. A bead that slides over an edge shows as the release of one
+//! element's contact and a new contact on the neighbouring element at the
+//! same edge point; the pair is reported as one contact that slid past the
+//! bead.
+
+use nalgebra::Vector3;
+
+use super::{pos, vel, EventKind, Method, Params, TetherOde};
+use crate::config::{ForceTarget, RetrievalConfig, SeveranceConfig, SpaceConfig};
+use crate::contact::wrap::MAX_CONTACTS_PER_ELEMENT;
+use crate::contact::{closest, side, solve_wrap, within_bounds, Edge, Quad, WrapContact};
+use crate::reel::ReelMode;
+
+/// Fixed space-feature parameters, derived once from the configuration.
+#[derive(Debug, Clone, Default)]
+pub struct SpaceModel {
+    /// Whether any space feature is on (the model then takes the general
+    /// right-hand side).
+    pub active: bool,
+    /// The structure's quads.
+    pub quads: Vec<Quad>,
+    /// Quad names, for events.
+    pub quad_names: Vec<String>,
+    /// Current I, A, and field B, T, of the electrodynamic force.
+    pub electrodynamic: Option<(f64, Vector3<f64>)>,
+    /// Applied forces: node index, force N, window start and end, s.
+    pub applied: Vec<(usize, Vector3<f64>, f64, f64)>,
+    /// Times at which an applied force switches, s (sorted, unique).
+    pub marks: Vec<f64>,
+    /// Severance settings.
+    pub severance: Option<SeveranceConfig>,
+    /// Retrieval settings.
+    pub retrieval: Option<RetrievalConfig>,
+    /// Line out at which retrieval stops, m.
+    pub retrieval_stop_m: f64,
+    /// Initial skip-rope motion: peak speed, m/s, and unit direction.
+    pub skip_rope: Option<(f64, Vector3<f64>)>,
+}
+
+impl SpaceModel {
+    /// Builds the model from the configuration (already validated).
+    pub fn new(c: &SpaceConfig, elements: usize, exit_min_length_m: f64) -> Self {
+        let quads: Vec<Quad> = c
+            .quads
+            .iter()
+            .map(|q| Quad::new(q).expect("validated"))
+            .collect();
+        let applied: Vec<_> = c
+            .applied_forces
+            .iter()
+            .map(|f| {
+                let node = match f.target {
+                    ForceTarget::Lead => 0,
+                    ForceTarget::Follower => elements,
+                    ForceTarget::Bead(i) => i,
+                };
+                (node, Vector3::from(f.force_n), f.start_s, f.end_s)
+            })
+            .collect();
+        let mut marks: Vec<f64> = applied.iter().flat_map(|a| [a.2, a.3]).collect();
+        marks.sort_by(f64::total_cmp);
+        marks.dedup();
+        SpaceModel {
+            active: c.is_active(),
+            quad_names: c.quads.iter().map(|q| q.name.clone()).collect(),
+            quads,
+            electrodynamic: c
+                .electrodynamic
+                .map(|e| (e.current_a, Vector3::from(e.magnetic_field_t))),
+            applied,
+            marks,
+            severance: c.severance,
+            retrieval: c.retrieval,
+            retrieval_stop_m: c
+                .retrieval
+                .map(|r| r.stop_line_out_m.max(exit_min_length_m))
+                .unwrap_or(0.0),
+            skip_rope: c
+                .skip_rope
+                .and_then(|s| crate::config::unit_vector(&s.direction).map(|d| (s.speed_m_s, d))),
+        }
+    }
+
+    /// The applied forces on node `i` at time `t`, N.
+    pub fn applied_force(&self, t: f64, i: usize) -> Vector3<f64> {
+        let mut f = Vector3::zeros();
+        for (node, force, t0, t1) in &self.applied {
+            if *node == i && t >= *t0 && t < *t1 {
+                f += force;
+            }
+        }
+        f
+    }
+
+    fn edge(&self, quad: usize, edge: usize) -> &Edge {
+        &self.quads[quad].edges[edge]
+    }
+
+    /// The name of a quad for events.
+    pub fn quad_name(&self, q: usize) -> String {
+        match self.quad_names.get(q) {
+            Some(n) if !n.is_empty() => n.clone(),
+            _ => format!("quad {q}"),
+        }
+    }
+}
+
+/// One edge contact (committed state).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActiveContact {
+    /// Contact number, 1-based (kept when sliding past a bead).
+    pub id: usize,
+    /// Quad index.
+    pub quad: usize,
+    /// Edge index in the quad.
+    pub edge: usize,
+    /// Element carrying it (global index, 0 = the element at the lead).
+    pub element: usize,
+    /// Sign of the triple product before the contact was made.
+    pub side: f64,
+    /// Position along the edge, m.
+    pub p_m: f64,
+    /// Unstretched line between the contact and the element's
+    /// follower-side node, m (for all-out deployment, in full-length units).
+    pub w_m: f64,
+    /// Time it was made, s.
+    pub made_s: f64,
+    /// A neighbour element took it over (it slid past a bead); its release
+    /// is not reported again.
+    pub superseded: bool,
+}
+
+/// What a right-hand-side evaluation solved for one contact.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactTrial {
+    /// Solved position along the edge, m.
+    pub p_m: f64,
+    /// Solved unstretched line to the follower-side node, m.
+    pub w_m: f64,
+    /// Load of the tether on the edge, N.
+    pub load_n: Vector3<f64>,
+    /// Sliding along the edge.
+    pub sliding: bool,
+    /// Pulled off the end of its edge.
+    pub off_edge: bool,
+}
+
+/// Discrete space state of a run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SpaceMode {
+    /// Active contacts, sorted by element, then from the lead side.
+    pub contacts: Vec<ActiveContact>,
+    /// Elements cut (global index).
+    pub cut: Vec<bool>,
+    /// Whether the severance has happened.
+    pub severed: bool,
+    /// Per node and quad (`node * quads + quad`): the side of the quad's
+    /// plane the node is on (+1 / −1).
+    pub face_side: Vec<f64>,
+    /// Index of the next applied-force switching time.
+    pub next_mark: usize,
+    /// Number of contacts made so far (the last id).
+    pub contacts_made: usize,
+    /// Contacts released at the last event time: (id, element, quad, edge, time).
+    pub recently_released: Vec<(usize, usize, usize, usize, f64)>,
+    /// Retrieval has started.
+    pub retrieval_started: bool,
+}
+
+impl SpaceMode {
+    /// The initial space state for the parameters and initial state `y`.
+    pub fn new(p: &Params, y: Option<&[f64]>) -> Self {
+        let nodes = p.nodes();
+        let q = p.space.quads.len();
+        let mut face_side = vec![1.0; nodes * q];
+        if let Some(y) = y {
+            for i in 0..nodes {
+                for (k, quad) in p.space.quads.iter().enumerate() {
+                    if quad.signed_distance_m(&pos(y, i)) < 0.0 {
+                        face_side[i * q + k] = -1.0;
+                    }
+                }
+            }
+        }
+        SpaceMode {
+            cut: vec![false; p.chain.elements],
+            face_side,
+            ..Default::default()
+        }
+    }
+}
+
+/// The most contacts at a time over the whole tether.
+pub const MAX_CONTACTS: usize = 64;
+
+#[inline]
+fn unit(v: Vector3<f64>) -> Vector3<f64> {
+    let n = v.norm();
+    if n > 0.0 {
+        v / n
+    } else {
+        Vector3::zeros()
+    }
+}
+
+/// The nodes (a, b) of element `e` (global index) in the current mode.
+impl TetherOde<'_> {
+    pub(crate) fn element_nodes(&self, e: usize) -> (usize, usize) {
+        if e == 0 {
+            (0, self.first_airborne())
+        } else {
+            (e, e + 1)
+        }
+    }
+
+    /// Whether global element `e` is in the air.
+    pub(crate) fn element_in_air(&self, e: usize) -> bool {
+        e == 0 || e >= self.first_airborne()
+    }
+
+    fn w_scale(&self, s: f64) -> f64 {
+        match self.p.method {
+            Method::AllOut => {
+                let l = self.p.config.tether.length_m;
+                s.max(super::ALL_OUT_LINE_FLOOR_FRACTION * l) / l
+            }
+            _ => 1.0,
+        }
+    }
+
+    /// The spec (rest length, stiffness, damping) of global element `e`.
+    fn global_spec(&self, e: usize, s: f64, rate: f64) -> Option<super::ElementSpec> {
+        let k = match self.p.method {
+            Method::PopOut => {
+                if e == 0 {
+                    0
+                } else {
+                    e + 1 - self.first_airborne()
+                }
+            }
+            _ => e,
+        };
+        self.element(k, s, rate)
+    }
+
+    /// Solves one element with contacts `range` of the committed list at
+    /// state `y`: returns piece tensions (elastic + damping) into `t_out`,
+    /// the path points into `pts`, and the trials into `trials`.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_element_contacts(
+        &self,
+        y: &[f64],
+        spec: &super::ElementSpec,
+        k: f64,
+        c: f64,
+        range: std::ops::Range<usize>,
+        t_out: &mut [f64; MAX_CONTACTS_PER_ELEMENT + 1],
+        pts: &mut [Vector3<f64>; MAX_CONTACTS_PER_ELEMENT + 2],
+        trials: &mut [ContactTrial],
+        w_scale: f64,
+    ) -> usize {
+        let p = self.p;
+        let list = &self.mode.space.contacts[range];
+        let m = list.len().min(MAX_CONTACTS_PER_ELEMENT);
+        let (pa, va, pb, vb) = (
+            pos(y, spec.a),
+            vel(y, spec.a),
+            pos(y, spec.b),
+            vel(y, spec.b),
+        );
+        let mut wc = [WrapContact {
+            edge: Edge {
+                start_m: Vector3::zeros(),
+                unit: Vector3::x(),
+                length_m: 0.0,
+            },
+            friction: 0.0,
+            p_m: 0.0,
+            off_edge: false,
+            sliding: false,
+            load_n: Vector3::zeros(),
+        }; MAX_CONTACTS_PER_ELEMENT];
+        let mut ul = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
+        let mut sl = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
+        let rest = spec.rest_m;
+        let floor = 1e-9 * rest.max(1e-9);
+        let mut prev_w = rest / w_scale;
+        for (i, ct) in list.iter().take(m).enumerate() {
+            let q = &p.space.quads[ct.quad];
+            wc[i].edge = q.edges[ct.edge];
+            wc[i].friction = q.friction;
+            wc[i].p_m = ct.p_m;
+            ul[i] = ((prev_w - ct.w_m) * w_scale).max(floor);
+            prev_w = ct.w_m;
+        }
+        ul[m] = (prev_w * w_scale).max(floor);
+        // The pieces share the element's axial stiffness: EA_eff / rest = k.
+        let ea = k * rest.max(floor);
+        solve_wrap(
+            ea,
+            &pa,
+            &pb,
+            &mut wc[..m],
+            &mut ul[..=m],
+            &mut sl[..=m],
+            &mut t_out[..=m],
+        );
+        pts[0] = pa;
+        for i in 0..m {
+            pts[i + 1] = wc[i].edge.point(wc[i].p_m);
+        }
+        pts[m + 1] = pb;
+        // Damping on the whole path's elongation rate (contacts are fixed).
+        let u0 = unit(pts[1] - pa);
+        let um = unit(pb - pts[m]);
+        let path_rate = um.dot(&vb) - u0.dot(&va);
+        let damp = c * (path_rate - spec.rest_rate_m_s);
+        for t in t_out.iter_mut().take(m + 1) {
+            *t = (*t + damp).max(0.0);
+        }
+        // Trials: positions, unstretched split, loads with the final tensions.
+        let mut w = 0.0;
+        for i in (0..m).rev() {
+            w += ul[i + 1] / w_scale;
+            let x = pts[i + 1];
+            let load = unit(pts[i] - x) * t_out[i] + unit(pts[i + 2] - x) * t_out[i + 1];
+            trials[i] = ContactTrial {
+                p_m: wc[i].p_m,
+                w_m: w,
+                load_n: load,
+                sliding: wc[i].sliding,
+                off_edge: wc[i].off_edge,
+            };
+        }
+        m
+    }
+
+    /// Element forces of the general right-hand side (space features on):
+    /// fills the scratch forces of every airborne node and the element
+    /// tensions, and returns the exit element's tension (at the reel).
+    pub(crate) fn general_element_forces(&mut self, y: &[f64], s: f64, rate: f64) -> f64 {
+        let p = self.p;
+        let n = p.chain.elements;
+        let bead_mass = self.bead_mass_at(s);
+        let w_scale = self.w_scale(s);
+        let mut force = std::mem::take(&mut self.scratch.force);
+        let mut tension = std::mem::take(&mut self.scratch.tension);
+        let mut trials = std::mem::take(&mut self.scratch.contacts);
+        force.iter_mut().for_each(|f| *f = Vector3::zeros());
+        tension.iter_mut().for_each(|t| *t = 0.0);
+        trials.clear();
+        trials.resize(self.mode.space.contacts.len(), ContactTrial::default());
+        let mut exit_tension = 0.0;
+        let ed = p.space.electrodynamic;
+        let mut cursor = 0;
+        let contacts = &self.mode.space.contacts;
+        for k in 0..self.elements_in_air() {
+            let Some(spec) = self.element(k, s, rate) else {
+                continue;
+            };
+            let e = self.element_index(k);
+            let start = cursor;
+            while cursor < contacts.len() && contacts[cursor].element == e {
+                cursor += 1;
+            }
+            if self.mode.space.cut[e] {
+                continue;
+            }
+            let (kk, cc) = self.stiffness_and_damping(&spec, bead_mass);
+            let (pa, pb) = (pos(y, spec.a), pos(y, spec.b));
+            let (u_a, u_b, t_a, t_b, t_max);
+            let mut pts = [Vector3::zeros(); MAX_CONTACTS_PER_ELEMENT + 2];
+            let mut tp = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
+            let pieces;
+            if cursor == start {
+                let (t, g) = self.element_tension(y, &spec, bead_mass);
+                (u_a, u_b, t_a, t_b, t_max) = (g.unit, -g.unit, t, t, t);
+                pts[0] = pa;
+                pts[1] = pb;
+                pieces = 1;
+            } else {
+                let m = self.solve_element_contacts(
+                    y,
+                    &spec,
+                    kk,
+                    cc,
+                    start..cursor,
+                    &mut tp,
+                    &mut pts,
+                    &mut trials[start..cursor],
+                    w_scale,
+                );
+                u_a = unit(pts[1] - pa);
+                u_b = unit(pts[m] - pb);
+                t_a = tp[0];
+                t_b = tp[m];
+                t_max = tp[..=m].iter().cloned().fold(0.0, f64::max);
+                pieces = m + 1;
+            }
+            tension[e] = t_max;
+            if k == 0 {
+                exit_tension = t_a;
+            }
+            force[spec.a] += u_a * t_a;
+            force[spec.b] += u_b * t_b;
+            if p.has_air {
+                for (node, dir) in [(spec.a, u_a), (spec.b, -u_b)] {
+                    let pn = pos(y, node);
+                    let air = p.env.air(&pn);
+                    force[node] += p.line_drag.on_node(
+                        air.density_kg_m3,
+                        spec.rest_m,
+                        &dir,
+                        &(vel(y, node) - p.env.wind(&pn)),
+                    );
+                }
+            }
+            if let Some((current, b)) = ed {
+                // I ℓ × B per piece, half to each end; halves at contact
+                // points go to the structure.
+                for i in 0..pieces {
+                    let f = (pts[i + 1] - pts[i]).cross(&b) * (0.5 * current);
+                    if i == 0 {
+                        force[spec.a] += f;
+                    }
+                    if i + 1 == pieces {
+                        force[spec.b] += f;
+                    }
+                }
+            }
+        }
+        self.scratch.force = force;
+        self.scratch.tension = tension;
+        self.scratch.contacts = trials;
+        let _ = n;
+        exit_tension
+    }
+
+    /// Appends the space events to the active list.
+    pub(crate) fn push_space_events(&mut self) {
+        let p = self.p;
+        let sp = &p.space;
+        let mode = &self.mode.space;
+        if self.mode.joined {
+            return;
+        }
+        if mode.next_mark < sp.marks.len() {
+            self.events.push(EventKind::Mark);
+        }
+        if let Some(sv) = &sp.severance {
+            if !mode.severed {
+                if sv.time_s.is_some() {
+                    self.events.push(EventKind::SeverTime);
+                }
+                if sv.breaking_load_n.is_some() {
+                    self.events.push(EventKind::SeverLoad);
+                }
+            }
+        }
+        if sp.retrieval.is_some() {
+            if !mode.retrieval_started {
+                self.events.push(EventKind::RetrievalStart);
+            } else if self.mode.reel == ReelMode::Retrieving {
+                self.events.push(EventKind::RetrievalStop);
+                if self.first_airborne() < p.chain.elements {
+                    self.events.push(EventKind::Absorb);
+                }
+            }
+        }
+        if sp.quads.is_empty() {
+            return;
+        }
+        let n = p.chain.elements;
+        // Edge crossings of every free piece of every element in the air.
+        for e in 0..n {
+            if !self.element_in_air(e) || mode.cut[e] {
+                continue;
+            }
+            let on: Vec<&ActiveContact> = mode.contacts.iter().filter(|c| c.element == e).collect();
+            for piece in 0..=on.len() {
+                for (q, quad) in sp.quads.iter().enumerate() {
+                    for edge in 0..quad.edges.len() {
+                        let touches = |c: Option<&&ActiveContact>| {
+                            c.is_some_and(|c| c.quad == q && c.edge == edge)
+                        };
+                        let before = piece.checked_sub(1).and_then(|i| on.get(i));
+                        if touches(before) || touches(on.get(piece)) {
+                            continue;
+                        }
+                        self.events.push(EventKind::EdgeCross {
+                            element: e,
+                            piece,
+                            quad: q,
+                            edge,
+                        });
+                    }
+                }
+            }
+        }
+        for c in 0..mode.contacts.len() {
+            self.events.push(EventKind::ContactRelease(c));
+        }
+        for i in 0..p.nodes() {
+            if !self.is_flying(i) || !matches!(p.motion(i), crate::config::EndMotion::Free) {
+                continue;
+            }
+            for q in 0..sp.quads.len() {
+                self.events.push(EventKind::FacePlane { node: i, quad: q });
+                self.events.push(EventKind::FaceImpact { node: i, quad: q });
+            }
+        }
+    }
+
+    /// The ends of piece `piece` of element `e` at state `y` (committed
+    /// contact positions).
+    fn piece_ends(&self, y: &[f64], e: usize, piece: usize) -> (Vector3<f64>, Vector3<f64>) {
+        let (a, b) = self.element_nodes(e);
+        let on: Vec<&ActiveContact> = self
+            .mode
+            .space
+            .contacts
+            .iter()
+            .filter(|c| c.element == e)
+            .collect();
+        let point = |i: usize| -> Vector3<f64> {
+            if i == 0 {
+                pos(y, a)
+            } else if i == on.len() + 1 {
+                pos(y, b)
+            } else {
+                let c = on[i - 1];
+                self.p.space.edge(c.quad, c.edge).point(c.p_m)
+            }
+        };
+        (point(piece), point(piece + 1))
+    }
+
+    /// The chord over contact `c` (from the point before it to the point
+    /// after it on its element).
+    fn chord(&self, y: &[f64], c: usize) -> (Vector3<f64>, Vector3<f64>) {
+        let ct = &self.mode.space.contacts[c];
+        let first = self
+            .mode
+            .space
+            .contacts
+            .iter()
+            .position(|x| x.element == ct.element)
+            .unwrap_or(c);
+        let i = c - first;
+        let (a, _) = self.piece_ends(y, ct.element, i);
+        let (_, b) = self.piece_ends(y, ct.element, i + 1);
+        (a, b)
+    }
+
+    /// The largest tension among the elements the severance watches, N.
+    fn watched_tension(&self, y: &[f64]) -> f64 {
+        let Some(sv) = &self.p.space.severance else {
+            return 0.0;
+        };
+        let (s, rate) = self.line_out_at(y);
+        let bead_mass = self.bead_mass_at(s);
+        let mut best = 0.0f64;
+        for e in 0..self.p.chain.elements {
+            if !self.element_in_air(e) || self.mode.space.cut[e] {
+                continue;
+            }
+            if sv.element.is_some_and(|x| x - 1 != e) {
+                continue;
+            }
+            let Some(spec) = self.global_spec(e, s, rate) else {
+                continue;
+            };
+            let t = if self.mode.space.contacts.iter().any(|c| c.element == e) {
+                let (kk, cc) = self.stiffness_and_damping(&spec, bead_mass);
+                let start = self
+                    .mode
+                    .space
+                    .contacts
+                    .iter()
+                    .position(|c| c.element == e)
+                    .unwrap();
+                let end = start
+                    + self.mode.space.contacts[start..]
+                        .iter()
+                        .take_while(|c| c.element == e)
+                        .count();
+                let mut tp = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
+                let mut pts = [Vector3::zeros(); MAX_CONTACTS_PER_ELEMENT + 2];
+                let mut trials = vec![ContactTrial::default(); end - start];
+                let m = self.solve_element_contacts(
+                    y,
+                    &spec,
+                    kk,
+                    cc,
+                    start..end,
+                    &mut tp,
+                    &mut pts,
+                    &mut trials,
+                    self.w_scale(s),
+                );
+                tp[..=m].iter().cloned().fold(0.0, f64::max)
+            } else {
+                self.element_tension(y, &spec, bead_mass).0
+            };
+            best = best.max(t);
+        }
+        best
+    }
+
+    /// The value of a space event function.
+    pub(crate) fn space_event_value(&self, kind: EventKind, t: f64, y: &[f64]) -> f64 {
+        let p = self.p;
+        let sp = &p.space;
+        match kind {
+            EventKind::Mark => t - sp.marks[self.mode.space.next_mark],
+            EventKind::SeverTime => {
+                t - sp.severance.and_then(|s| s.time_s).unwrap_or(f64::INFINITY)
+            }
+            EventKind::SeverLoad => {
+                self.watched_tension(y)
+                    - sp.severance
+                        .and_then(|s| s.breaking_load_n)
+                        .unwrap_or(f64::INFINITY)
+            }
+            EventKind::RetrievalStart => {
+                t - sp
+                    .retrieval
+                    .map(|r| r.start_time_s)
+                    .unwrap_or(f64::INFINITY)
+            }
+            EventKind::RetrievalStop => y[p.reel_index()] - sp.retrieval_stop_m,
+            EventKind::Absorb => {
+                let (s, _) = self.line_out_at(y);
+                let m = self.first_airborne();
+                (s - p.chain.suffix_length_m[m]) - 0.5 * p.exit_min_length_m
+            }
+            EventKind::EdgeCross {
+                element,
+                piece,
+                quad,
+                edge,
+            } => {
+                let (a, b) = self.piece_ends(y, element, piece);
+                side(sp.edge(quad, edge), &a, &b)
+            }
+            EventKind::ContactRelease(c) => {
+                let ct = &self.mode.space.contacts[c];
+                let (a, b) = self.chord(y, c);
+                ct.side * side(sp.edge(ct.quad, ct.edge), &a, &b)
+            }
+            EventKind::FacePlane { node, quad } => sp.quads[quad].signed_distance_m(&pos(y, node)),
+            EventKind::FaceImpact { node, quad } => {
+                let q = &sp.quads[quad];
+                let s = self.mode.space.face_side[node * sp.quads.len() + quad];
+                s * q.signed_distance_m(&pos(y, node)) - q.thickness_m
+            }
+            _ => unreachable!("not a space event"),
+        }
+    }
+
+    /// Commits the contact state solved at the end of an accepted step
+    /// (state `y`, whose right-hand side was the last one evaluated) and
+    /// returns the indices of contacts pulled off their edges.
+    pub(crate) fn commit_contacts(&mut self, y: &[f64]) -> Vec<usize> {
+        if self.mode.space.contacts.is_empty() {
+            return Vec::new();
+        }
+        let (s, rate) = self.line_out_at(y);
+        self.general_element_forces(y, s, rate);
+        let mut off = Vec::new();
+        for (i, (c, tr)) in self
+            .mode
+            .space
+            .contacts
+            .iter_mut()
+            .zip(&self.scratch.contacts)
+            .enumerate()
+        {
+            c.p_m = tr.p_m;
+            c.w_m = tr.w_m;
+            if tr.off_edge {
+                off.push(i);
+            }
+        }
+        off
+    }
+
+    /// The contact loads solved by the last right-hand side: (contact,
+    /// trial) pairs.
+    pub fn contact_trials(&self) -> impl Iterator<Item = (&ActiveContact, &ContactTrial)> {
+        self.mode
+            .space
+            .contacts
+            .iter()
+            .zip(self.scratch.contacts.iter())
+    }
+
+    /// Makes a contact of piece `piece` of element `e` with an edge at state
+    /// `y` if the crossing lies within both (eqs. 8–9). `before` is the sign
+    /// of the triple product before the crossing. Returns the new contact.
+    pub(crate) fn try_make_contact(
+        &mut self,
+        y: &[f64],
+        e: usize,
+        piece: usize,
+        quad: usize,
+        edge: usize,
+        before: f64,
+        t: f64,
+    ) -> Option<ActiveContact> {
+        let p = self.p;
+        let (a, b) = self.piece_ends(y, e, piece);
+        let ed = *p.space.edge(quad, edge);
+        let cl = closest(&ed, &a, &b)?;
+        if !within_bounds(&ed, &cl) {
+            return None;
+        }
+        if self.mode.space.contacts.len() >= MAX_CONTACTS
+            || self
+                .mode
+                .space
+                .contacts
+                .iter()
+                .filter(|c| c.element == e)
+                .count()
+                >= MAX_CONTACTS_PER_ELEMENT
+        {
+            return None;
+        }
+        let (s, rate) = self.line_out_at(y);
+        let spec = self.global_spec(e, s, rate)?;
+        let scale = self.w_scale(s);
+        // Unstretched line at the ends of the piece, measured from node b.
+        let on: Vec<ActiveContact> = self
+            .mode
+            .space
+            .contacts
+            .iter()
+            .filter(|c| c.element == e)
+            .copied()
+            .collect();
+        let w_start = if piece == 0 {
+            spec.rest_m / scale
+        } else {
+            on[piece - 1].w_m
+        };
+        let w_end = if piece == on.len() {
+            0.0
+        } else {
+            on[piece].w_m
+        };
+        let q = cl.q_fraction.clamp(0.0, 1.0);
+        let w = w_end + (1.0 - q) * (w_start - w_end);
+        let side0 = if before != 0.0 { before.signum() } else { 1.0 };
+        self.mode.space.contacts_made += 1;
+        let c = ActiveContact {
+            id: self.mode.space.contacts_made,
+            quad,
+            edge,
+            element: e,
+            side: side0,
+            p_m: cl.p_m.clamp(0.0, ed.length_m),
+            w_m: w,
+            made_s: t,
+            superseded: false,
+        };
+        self.insert_contact(c);
+        Some(c)
+    }
+
+    /// Inserts a contact in order (element, then from the lead side).
+    pub(crate) fn insert_contact(&mut self, c: ActiveContact) {
+        let list = &mut self.mode.space.contacts;
+        let at = list
+            .iter()
+            .position(|x| x.element > c.element || (x.element == c.element && x.w_m < c.w_m))
+            .unwrap_or(list.len());
+        list.insert(at, c);
+    }
+
+    /// Contacts on element `from` move to element `to` with `w += shift_m`
+    /// (bead absorption merges the exit element with the next one).
+    pub(crate) fn move_contacts(&mut self, from: usize, to: usize, shift_m: f64) {
+        let mut moved: Vec<ActiveContact> = Vec::new();
+        self.mode.space.contacts.retain(|c| {
+            if c.element == from {
+                moved.push(*c);
+                false
+            } else {
+                true
+            }
+        });
+        for mut c in moved {
+            c.element = to;
+            c.w_m += shift_m;
+            self.insert_contact(c);
+        }
+    }
+
+    /// Bead release (pop-out) splits the exit element at bead `j`: contacts
+    /// within the new element `j` (w < its rest length) move to it; the rest
+    /// stay on the exit element with `w` reduced by that length.
+    pub(crate) fn split_exit_contacts(&mut self, j: usize) {
+        let l = self.p.chain.rest_length_m[j];
+        let list = std::mem::take(&mut self.mode.space.contacts);
+        for mut c in list {
+            if c.element == 0 {
+                if c.w_m < l {
+                    c.element = j;
+                } else {
+                    c.w_m -= l;
+                }
+            }
+            self.insert_contact(c);
+        }
+    }
+
+    /// Line out and rate at state `y` (see `line_out`).
+    pub(crate) fn line_out_at(&self, y: &[f64]) -> (f64, f64) {
+        self.line_out(y)
+    }
+
+    /// Bead mass at line out `s`.
+    pub(crate) fn bead_mass_at(&self, s: f64) -> f64 {
+        self.bead_mass(s)
+    }
+}

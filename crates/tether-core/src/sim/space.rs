@@ -1,0 +1,311 @@
+//! Applying the space-tether events of a run: contacts made, slid past a
+//! bead and released, face impacts, severance, retrieval and bead
+//! absorption (see `model::space`).
+
+use nalgebra::Vector3;
+
+use super::RunState;
+use crate::config::{EndMotion, RetrievalLaw};
+use crate::contact::rebound_velocity;
+use crate::model::{node_name, pos, set_pos, set_vel, vel, EventKind, TetherOde};
+use crate::output::{Event, EventName, Observer};
+use crate::reel::ReelMode;
+
+/// How far from the edge point a shared bead may be for a new contact on
+/// the neighbouring element to count as the same contact sliding past it,
+/// as a fraction of the element's rest length.
+const PASS_DISTANCE_FRACTION: f64 = 0.05;
+
+fn fmt_point(x: &Vector3<f64>) -> String {
+    format!("({:.4}, {:.4}, {:.4}) m", x.x, x.y, x.z)
+}
+
+impl RunState {
+    /// Removes contacts `which` (indices into the active list) and reports
+    /// each release that is not a hand-over to a neighbour.
+    pub(super) fn release_contacts(
+        &mut self,
+        ode: &mut TetherOde<'_>,
+        which: &[usize],
+        t: f64,
+        why: &str,
+        obs: &mut dyn Observer,
+    ) {
+        let p = ode.p;
+        let mut idx = which.to_vec();
+        idx.sort_unstable();
+        for &i in idx.iter().rev() {
+            let c = ode.mode.space.contacts.remove(i);
+            ode.mode
+                .space
+                .recently_released
+                .retain(|r| t - r.4 <= 1e-6 * t.abs().max(1.0));
+            ode.mode
+                .space
+                .recently_released
+                .push((c.id, c.element, c.quad, c.edge, t));
+            if !c.superseded {
+                obs.on_event(&Event {
+                    time_s: t,
+                    kind: EventName::ContactReleased,
+                    detail: format!(
+                        "contact {} on element {} at {} edge {}: {why}",
+                        c.id,
+                        c.element + 1,
+                        p.space.quad_name(c.quad),
+                        c.edge
+                    ),
+                });
+            }
+        }
+    }
+
+    /// Applies one space event at time `t` to `self.ybuf` and the mode.
+    pub(super) fn apply_space_event(
+        &mut self,
+        ode: &mut TetherOde<'_>,
+        kind: EventKind,
+        t: f64,
+        obs: &mut dyn Observer,
+    ) {
+        let p = ode.p;
+        let n = p.chain.elements;
+        let r = p.reel_index();
+        let emit = |obs: &mut dyn Observer, kind: EventName, detail: String| {
+            obs.on_event(&Event {
+                time_s: t,
+                kind,
+                detail,
+            })
+        };
+        match kind {
+            EventKind::Mark => {
+                let sp = &mut ode.mode.space;
+                while sp.next_mark < p.space.marks.len() && p.space.marks[sp.next_mark] <= t {
+                    sp.next_mark += 1;
+                }
+            }
+            EventKind::SeverTime | EventKind::SeverLoad => {
+                let sv = p
+                    .space
+                    .severance
+                    .expect("severance event without severance");
+                let e = match sv.element {
+                    Some(e) => e - 1,
+                    None => {
+                        // The most loaded element in the air.
+                        let (mut best, mut at) = (f64::NEG_INFINITY, 0);
+                        for (i, &tt) in ode.tensions().iter().enumerate() {
+                            if ode.element_in_air(i) && tt > best {
+                                best = tt;
+                                at = i;
+                            }
+                        }
+                        at
+                    }
+                };
+                ode.mode.space.cut[e] = true;
+                ode.mode.space.severed = true;
+                self.tracker.s.severance_time_s = Some(t);
+                let on: Vec<usize> = ode
+                    .mode
+                    .space
+                    .contacts
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| c.element == e)
+                    .map(|(i, _)| i)
+                    .collect();
+                let why = if kind == EventKind::SeverTime {
+                    format!("element {} cut at the set time", e + 1)
+                } else {
+                    format!("element {} broke at the breaking load", e + 1)
+                };
+                emit(obs, EventName::Severance, why);
+                if !on.is_empty() {
+                    self.release_contacts(ode, &on, t, "its element was cut", obs);
+                }
+            }
+            EventKind::RetrievalStart => {
+                let rt = p
+                    .space
+                    .retrieval
+                    .expect("retrieval event without retrieval");
+                ode.mode.space.retrieval_started = true;
+                ode.mode.reel = ReelMode::Retrieving;
+                if let RetrievalLaw::Rate { rate_m_s } = rt.law {
+                    self.ybuf[r + 1] = -rate_m_s;
+                }
+                emit(obs, EventName::RetrievalStart, String::new());
+            }
+            EventKind::RetrievalStop => {
+                ode.mode.reel = ReelMode::Locked;
+                self.ybuf[r] = p.space.retrieval_stop_m;
+                self.ybuf[r + 1] = 0.0;
+                emit(
+                    obs,
+                    EventName::RetrievalStop,
+                    format!("line out {:.4} m", p.space.retrieval_stop_m),
+                );
+            }
+            EventKind::Absorb => {
+                let m = ode.first_airborne();
+                // The bead's momentum goes into the lead (a free lead).
+                let s = self.ybuf[r];
+                let m0 = ode.node_mass(0, s);
+                let mb = ode.node_mass(m, s);
+                let v0 = vel(&self.ybuf, 0);
+                let vb = vel(&self.ybuf, m);
+                if matches!(p.config.lead.motion, EndMotion::Free) && !ode.mode.down[0] {
+                    let v = (v0 * m0 + vb * mb) / (m0 + mb);
+                    set_vel(&mut self.ybuf, 0, &v);
+                }
+                let p0 = pos(&self.ybuf, 0);
+                let v0 = vel(&self.ybuf, 0);
+                set_pos(&mut self.ybuf, m, &p0);
+                set_vel(&mut self.ybuf, m, &v0);
+                // The exit element absorbs element m: its contacts were
+                // measured from bead m, now from bead m + 1.
+                let l = p.chain.rest_length_m[m];
+                ode.move_contacts(0, 0, l);
+                ode.move_contacts(m, 0, 0.0);
+                ode.mode.released -= 1;
+                self.tracker.s.beads_absorbed += 1;
+                emit(obs, EventName::BeadAbsorbed, node_name(m, n));
+            }
+            EventKind::EdgeCross {
+                element,
+                piece,
+                quad,
+                edge,
+            } => {
+                let before = {
+                    let y = std::mem::take(&mut self.pbuf);
+                    let g = ode.event_value(kind, t, &y);
+                    self.pbuf = y;
+                    g
+                };
+                let y = std::mem::take(&mut self.ybuf);
+                let made = ode.try_make_contact(&y, element, piece, quad, edge, before, t);
+                self.ybuf = y;
+                let Some(c) = made else { return };
+                // Sliding past a bead: the same edge holds a contact (or just
+                // released one) on a neighbouring element whose shared node
+                // is at the edge point.
+                let (a, b) = ode.element_nodes(element);
+                let x = p.space.quads[quad].edges[edge].point(c.p_m);
+                let rest = p.chain.interior_length_m;
+                let near = |node: usize, y: &[f64]| {
+                    (pos(y, node) - x).norm()
+                        <= PASS_DISTANCE_FRACTION * rest + p.space.quads[quad].thickness_m
+                };
+                let shares = |other: usize| {
+                    let (oa, ob) = ode.element_nodes(other);
+                    if oa == b || ob == b {
+                        Some(b)
+                    } else if oa == a || ob == a {
+                        Some(a)
+                    } else {
+                        None
+                    }
+                };
+                let mut passed: Option<(usize, usize)> = None;
+                for (i, o) in ode.mode.space.contacts.iter().enumerate() {
+                    if o.element != element && o.quad == quad && o.edge == edge && !o.superseded {
+                        if let Some(node) = shares(o.element) {
+                            if near(node, &self.ybuf) {
+                                passed = Some((o.id, node));
+                                let _ = i;
+                                break;
+                            }
+                        }
+                    }
+                }
+                if passed.is_none() {
+                    for rr in &ode.mode.space.recently_released {
+                        if rr.1 != element
+                            && rr.2 == quad
+                            && rr.3 == edge
+                            && t - rr.4 <= 1e-6 * t.abs().max(1.0)
+                        {
+                            if let Some(node) = shares(rr.1) {
+                                if near(node, &self.ybuf) {
+                                    passed = Some((rr.0, node));
+                                    break;
+                                }
+                            }
+                        }
+                    }
+                }
+                let name = p.space.quad_name(quad);
+                if let Some((id, node)) = passed {
+                    ode.mode.space.contacts_made -= 1;
+                    for o in ode.mode.space.contacts.iter_mut() {
+                        if o.id == id && o.element != element {
+                            o.superseded = true;
+                        }
+                        if o.id == c.id && o.element == element {
+                            o.id = id;
+                        }
+                    }
+                    emit(
+                        obs,
+                        EventName::ContactSlidPastBead,
+                        format!(
+                            "contact {id} slid past {} onto element {} at {name} edge {edge}",
+                            node_name(node, n),
+                            element + 1
+                        ),
+                    );
+                } else {
+                    if self.tracker.s.first_contact_time_s.is_none() {
+                        self.tracker.s.first_contact_time_s = Some(t);
+                    }
+                    self.tracker.s.contacts = ode.mode.space.contacts_made;
+                    emit(
+                        obs,
+                        EventName::ContactMade,
+                        format!(
+                            "contact {} on element {} at {name} edge {edge}, {}",
+                            c.id,
+                            element + 1,
+                            fmt_point(&x)
+                        ),
+                    );
+                }
+            }
+            EventKind::ContactRelease(i) => {
+                self.release_contacts(ode, &[i], t, "the tether swung back", obs);
+            }
+            EventKind::FacePlane { node, quad } => {
+                let k = node * p.space.quads.len() + quad;
+                ode.mode.space.face_side[k] = -ode.mode.space.face_side[k];
+            }
+            EventKind::FaceImpact { node, quad } => {
+                let q = &p.space.quads[quad];
+                let x = pos(&self.ybuf, node);
+                let v = vel(&self.ybuf, node);
+                let side = ode.mode.space.face_side[node * p.space.quads.len() + quad];
+                let approach = -side * v.dot(&q.normal);
+                if !q.contains_projection(&x) || approach <= 0.0 {
+                    return;
+                }
+                let vr = rebound_velocity(&v, &q.normal, q.restitution);
+                set_vel(&mut self.ybuf, node, &vr);
+                self.tracker.s.face_impacts += 1;
+                emit(
+                    obs,
+                    EventName::FaceImpact,
+                    format!(
+                        "{} on {} at {:.6} m/s normal speed, rebound {:.6} m/s",
+                        node_name(node, n),
+                        p.space.quad_name(quad),
+                        approach,
+                        side * vr.dot(&q.normal)
+                    ),
+                );
+            }
+            _ => unreachable!("not a space event: {kind:?}"),
+        }
+    }
+}
