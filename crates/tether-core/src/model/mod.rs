@@ -178,6 +178,8 @@ struct Scratch {
     tension: Vec<f64>,
     /// What the last evaluation solved for each contact.
     contacts: Vec<space::ContactTrial>,
+    /// Per node: a resting node was pushed into its face (last evaluation).
+    pushing: Vec<bool>,
     last_t: f64,
 }
 
@@ -349,6 +351,7 @@ impl<'a> TetherOde<'a> {
                 force: vec![Vector3::zeros(); nodes],
                 tension: vec![0.0; n],
                 contacts: Vec::new(),
+                pushing: vec![false; nodes],
                 last_t: f64::NAN,
             },
         };
@@ -801,7 +804,17 @@ impl OdeSystem for TetherOde<'_> {
             match motion {
                 EndMotion::Free => {
                     out[..3].copy_from_slice(vi.as_slice());
-                    let a = f / mass;
+                    let mut a = f / mass;
+                    if let Some(Some(q)) = mode.space.resting.get(i) {
+                        // Resting on a face: the face takes the push into it.
+                        let k = i * p.space.quads.len() + q;
+                        let n_out = p.space.quads[*q].normal * mode.space.face_side[k];
+                        let a_n = a.dot(&n_out);
+                        sc.pushing[i] = a_n < 0.0;
+                        if a_n < 0.0 {
+                            a -= n_out * a_n;
+                        }
+                    }
                     out[3..].copy_from_slice(a.as_slice());
                 }
                 EndMotion::Fixed => out.fill(0.0),

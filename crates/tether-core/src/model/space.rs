@@ -31,7 +31,7 @@ use nalgebra::Vector3;
 use super::{pos, vel, EventKind, Method, Params, TetherOde};
 use crate::config::{ForceTarget, RetrievalConfig, SeveranceConfig, SpaceConfig};
 use crate::contact::wrap::MAX_CONTACTS_PER_ELEMENT;
-use crate::contact::{closest, side, solve_wrap, within_bounds, Edge, Quad, WrapContact};
+use crate::contact::{closest, side, solve_wrap, within_bounds, Closest, Edge, Quad, WrapContact};
 use crate::reel::ReelMode;
 
 /// Fixed space-feature parameters, derived once from the configuration.
@@ -188,7 +188,16 @@ pub struct SpaceMode {
     pub recently_released: Vec<(usize, usize, usize, usize, f64)>,
     /// Retrieval has started.
     pub retrieval_started: bool,
+    /// Per node: the quad whose face it rests on (after an impact too slow
+    /// to rebound, see [`REST_SPEED_M_S`]).
+    pub resting: Vec<Option<usize>>,
 }
+
+/// A node whose rebound speed off a face would be below this, m/s, comes to
+/// rest on the face instead (no endless chatter of ever smaller bounces); it
+/// lifts off when the forces on it pull it away from the face or it leaves
+/// the quad.
+pub const REST_SPEED_M_S: f64 = 1e-3;
 
 impl SpaceMode {
     /// The initial space state for the parameters and initial state `y`.
@@ -207,11 +216,36 @@ impl SpaceMode {
         }
         SpaceMode {
             cut: vec![false; p.chain.elements],
+            resting: vec![None; nodes],
             face_side,
             ..Default::default()
         }
     }
 }
+
+/// Where the chord over a contact crossed its edge's line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChordCrossing {
+    /// Within the edge and the chord: the tether swung back off the edge.
+    Through,
+    /// Beyond an end of the edge: the tether slipped off its corner.
+    OffTheEnd,
+    /// Beyond the chord's ends (its extension crossed the edge's line): the
+    /// contact holds.
+    Elsewhere,
+}
+
+/// A contact next to a piece shorter than this fraction of its element's
+/// rest length slips without friction.
+pub const SHORT_PIECE_FRACTION: f64 = 0.02;
+
+/// A contact is released when the chord over it has swung back this many
+/// quad thicknesses beyond the edge (hysteresis: a tether lying on a face,
+/// one thickness above the edge's line, does not flicker on and off).
+pub const RELEASE_MARGIN_THICKNESSES: f64 = 2.0;
+
+/// Relative tolerance of the bounds test at the ends of a piece and an edge.
+pub const BOUNDS_TOLERANCE: f64 = 1e-6;
 
 /// The most contacts at a time over the whole tether.
 pub const MAX_CONTACTS: usize = 64;
@@ -319,6 +353,14 @@ impl TetherOde<'_> {
         ul[m] = (prev_w * w_scale).max(floor);
         // The pieces share the element's axial stiffness: EA_eff / rest = k.
         let ea = k * rest.max(floor);
+        // A contact next to a very short piece (a bead just past the edge)
+        // slips freely: sticking there would make that piece's stiffness
+        // EA/UL unbounded.
+        for i in 0..m {
+            if ul[i].min(ul[i + 1]) < SHORT_PIECE_FRACTION * rest {
+                wc[i].friction = 0.0;
+            }
+        }
         solve_wrap(
             ea,
             &pa,
@@ -528,6 +570,9 @@ impl TetherOde<'_> {
                 continue;
             }
             for q in 0..sp.quads.len() {
+                if mode.resting.get(i) == Some(&Some(q)) {
+                    continue;
+                }
                 self.events.push(EventKind::FacePlane { node: i, quad: q });
                 self.events.push(EventKind::FaceImpact { node: i, quad: q });
             }
@@ -667,9 +712,19 @@ impl TetherOde<'_> {
                 side(sp.edge(quad, edge), &a, &b)
             }
             EventKind::ContactRelease(c) => {
+                // The chord's signed distance from the edge's line (the
+                // triple product over |E| |chord|), released once it is
+                // RELEASE_MARGIN_THICKNESSES quad thicknesses on the free side.
                 let ct = &self.mode.space.contacts[c];
                 let (a, b) = self.chord(y, c);
-                ct.side * side(sp.edge(ct.quad, ct.edge), &a, &b)
+                let edge = sp.edge(ct.quad, ct.edge);
+                let norm = edge.length_m * (b - a).norm();
+                let d = if norm > 0.0 {
+                    ct.side * side(edge, &a, &b) / norm
+                } else {
+                    0.0
+                };
+                d - RELEASE_MARGIN_THICKNESSES * sp.quads[ct.quad].thickness_m
             }
             EventKind::FacePlane { node, quad } => sp.quads[quad].signed_distance_m(&pos(y, node)),
             EventKind::FaceImpact { node, quad } => {
@@ -708,6 +763,36 @@ impl TetherOde<'_> {
         off
     }
 
+    /// The load of contact `c` on its edge from the last evaluation, N.
+    pub(crate) fn contact_load(&self, c: usize) -> Vector3<f64> {
+        self.scratch
+            .contacts
+            .get(c)
+            .map(|t| t.load_n)
+            .unwrap_or_else(Vector3::zeros)
+    }
+
+    /// Resting nodes that lift off at state `y` (the last evaluation did
+    /// not push them into their face, or they left the quad); clears them.
+    pub(crate) fn lift_resting(&mut self, y: &[f64]) -> Vec<usize> {
+        let mut lifted = Vec::new();
+        for i in 0..self.mode.space.resting.len() {
+            if let Some(q) = self.mode.space.resting[i] {
+                let inside = self.p.space.quads[q].contains_projection(&pos(y, i));
+                if !self.scratch.pushing[i] || !inside {
+                    self.mode.space.resting[i] = None;
+                    lifted.push(i);
+                }
+            }
+        }
+        lifted
+    }
+
+    /// Whether any node rests on a face.
+    pub fn any_resting(&self) -> bool {
+        self.mode.space.resting.iter().any(|r| r.is_some())
+    }
+
     /// The contact loads solved by the last right-hand side: (contact,
     /// trial) pairs.
     pub fn contact_trials(&self) -> impl Iterator<Item = (&ActiveContact, &ContactTrial)> {
@@ -735,7 +820,16 @@ impl TetherOde<'_> {
         let (a, b) = self.piece_ends(y, e, piece);
         let ed = *p.space.edge(quad, edge);
         let cl = closest(&ed, &a, &b)?;
-        if !within_bounds(&ed, &cl) {
+        // Eqs. 8–9, with a hair of tolerance at the ends: a bead passing
+        // over the edge is exactly at the end of its piece.
+        let tol = Closest {
+            p_m: cl.p_m.clamp(0.0, ed.length_m),
+            q_fraction: cl.q_fraction.clamp(0.0, 1.0),
+            gap_m: cl.gap_m,
+        };
+        let slack = (cl.q_fraction - tol.q_fraction).abs() <= BOUNDS_TOLERANCE
+            && (cl.p_m - tol.p_m).abs() <= BOUNDS_TOLERANCE * ed.length_m;
+        if !(within_bounds(&ed, &cl) || slack) {
             return None;
         }
         if self.mode.space.contacts.len() >= MAX_CONTACTS
@@ -789,6 +883,106 @@ impl TetherOde<'_> {
         };
         self.insert_contact(c);
         Some(c)
+    }
+
+    /// Classifies the crossing of contact `c`'s chord with its edge's line
+    /// at state `y` (eqs. 8–9 on the chord).
+    pub(crate) fn chord_crossing(&self, y: &[f64], c: usize) -> ChordCrossing {
+        let ct = &self.mode.space.contacts[c];
+        let edge = self.p.space.edge(ct.quad, ct.edge);
+        let (a, b) = self.chord(y, c);
+        let Some(cl) = closest(edge, &a, &b) else {
+            return ChordCrossing::Through;
+        };
+        let q_ok = (-BOUNDS_TOLERANCE..=1.0 + BOUNDS_TOLERANCE).contains(&cl.q_fraction);
+        let p_ok = (-BOUNDS_TOLERANCE * edge.length_m..=edge.length_m * (1.0 + BOUNDS_TOLERANCE))
+            .contains(&cl.p_m);
+        match (q_ok, p_ok) {
+            (true, true) => ChordCrossing::Through,
+            (true, false) => ChordCrossing::OffTheEnd,
+            _ => ChordCrossing::Elsewhere,
+        }
+    }
+
+    /// The nodes at the ends of the chord over contact `c`: `Some(node)` where
+    /// the chord ends at a node (the first / last contact of its element).
+    pub(crate) fn chord_nodes(&self, c: usize) -> (Option<usize>, Option<usize>) {
+        let ct = &self.mode.space.contacts[c];
+        let (a, b) = self.element_nodes(ct.element);
+        let first = c == 0 || self.mode.space.contacts[c - 1].element != ct.element;
+        let last = c + 1 == self.mode.space.contacts.len()
+            || self.mode.space.contacts[c + 1].element != ct.element;
+        (first.then_some(a), last.then_some(b))
+    }
+
+    /// Continues contact `old` (just removed) on element `next`, beyond the
+    /// bead it slid past (`at_lead_end`: the bead is `next`'s lead-side
+    /// node). `y` is the state now, `y_before` at the start of the step
+    /// (for the side the element came from).
+    pub(crate) fn hand_over_contact(
+        &mut self,
+        y: &[f64],
+        y_before: &[f64],
+        old: &ActiveContact,
+        next: usize,
+        at_lead_end: bool,
+        t: f64,
+        old_load: Vector3<f64>,
+    ) -> bool {
+        let p = self.p;
+        let (s, rate) = self.line_out_at(y);
+        let Some(spec) = self.global_spec(next, s, rate) else {
+            return false;
+        };
+        let scale = self.w_scale(s);
+        let edge = *p.space.edge(old.quad, old.edge);
+        let x = edge.point(old.p_m);
+        let (na, nb) = self.element_nodes(next);
+        let (pa, pb) = (pos(y, na), pos(y, nb));
+        let len = (pb - pa).norm().max(1e-300);
+        // Equal strain on both sides of the new contact point.
+        let w = if at_lead_end {
+            spec.rest_m / scale * (1.0 - (pa - x).norm() / len).clamp(0.0, 1.0)
+        } else {
+            spec.rest_m / scale * ((pb - x).norm() / len).clamp(0.0, 1.0)
+        };
+        // The side the element came from: its whole chord (it has no contact
+        // on this edge) at the start of the step.
+        let on: Vec<ActiveContact> = self
+            .mode
+            .space
+            .contacts
+            .iter()
+            .filter(|c| c.element == next)
+            .copied()
+            .collect();
+        let piece = if at_lead_end { 0 } else { on.len() };
+        let (a0, b0) = self.piece_ends(y, next, piece);
+        // The element now passes through the contact point, so its sign is
+        // moot; the free side is the one away from the old contact's load
+        // (the load points from the edge into the wrapped tether's chord).
+        let load = old_load;
+        let eps = 1e-6 * len;
+        let shift = unit(load) * eps;
+        let free = side(&edge, &(a0 - shift), &(b0 - shift));
+        let _ = y_before;
+        let c = ActiveContact {
+            id: old.id,
+            quad: old.quad,
+            edge: old.edge,
+            element: next,
+            side: if free != 0.0 {
+                free.signum()
+            } else {
+                -old.side
+            },
+            p_m: old.p_m,
+            w_m: w,
+            made_s: t,
+            superseded: false,
+        };
+        self.insert_contact(c);
+        true
     }
 
     /// Inserts a contact in order (element, then from the lead side).

@@ -176,6 +176,32 @@ impl Simulation {
             elements: n,
             end_time_s: t_end,
         });
+        if p.space.active {
+            // Space events due at the start (a time of 0).
+            let sp = &p.space;
+            while ode.mode.space.next_mark < sp.marks.len()
+                && sp.marks[ode.mode.space.next_mark] <= 0.0
+            {
+                ode.mode.space.next_mark += 1;
+            }
+            let mut due = Vec::new();
+            if sp.retrieval.is_some_and(|r| r.start_time_s <= 0.0) {
+                due.push(EventKind::RetrievalStart);
+            }
+            if sp
+                .severance
+                .is_some_and(|s| s.time_s.is_some_and(|t| t <= 0.0))
+            {
+                due.push(EventKind::SeverTime);
+            }
+            if !due.is_empty() {
+                for kind in due {
+                    run.apply_space_event(&mut ode, kind, 0.0, observer);
+                }
+                ode.rebuild_events();
+                stepper.restart(&mut ode, 0.0, &run.ybuf)?;
+            }
+        }
         run.emit_samples(&mut ode, &stepper, observer, true);
         run.observe_point(&mut ode, 0.0, &y0, None);
         if p.config.initial.separation_time_s == 0.0
@@ -203,6 +229,16 @@ impl Simulation {
             run.observe_point(&mut ode, t, &y, accepted_point.then(|| stepper.dydt()));
             run.ybuf = y;
             run.emit_samples(&mut ode, &stepper, observer, false);
+            if p.space.active && ode.any_resting() && matches!(outcome, StepOutcome::Accepted) {
+                let y = std::mem::take(&mut run.ybuf);
+                let lifted = ode.lift_resting(&y);
+                run.ybuf = y;
+                if !lifted.is_empty() {
+                    ode.rebuild_events();
+                    stepper.restart(&mut ode, t, &run.ybuf)?;
+                    continue;
+                }
+            }
             if p.space.active && !ode.mode.space.contacts.is_empty() {
                 // Commit the contacts' solved state; those pulled off their
                 // edges are released here.
@@ -229,6 +265,9 @@ impl Simulation {
                     stepper.dense_eval(stepper.t_prev(), &mut run.pbuf);
                     let done = run.apply_event(&mut ode, kind, t, observer);
                     ode.rebuild_events();
+                    if p.space.active && !done {
+                        run.rescan_space_events(&mut ode, kind, stepper.t_prev(), t, observer);
+                    }
                     if done {
                         t_final = t;
                         break;

@@ -7,6 +7,7 @@ use nalgebra::Vector3;
 use super::RunState;
 use crate::config::{EndMotion, RetrievalLaw};
 use crate::contact::rebound_velocity;
+use crate::model::space::{ChordCrossing, REST_SPEED_M_S};
 use crate::model::{node_name, pos, set_pos, set_vel, vel, EventKind, TetherOde};
 use crate::output::{Event, EventName, Observer};
 use crate::reel::ReelMode;
@@ -20,7 +21,73 @@ fn fmt_point(x: &Vector3<f64>) -> String {
     format!("({:.4}, {:.4}, {:.4}) m", x.x, x.y, x.z)
 }
 
+/// The reason given when a contact's chord crosses back over its edge.
+pub(super) const SWUNG_BACK: &str = "the tether swung back";
+
 impl RunState {
+    /// A contact whose chord swung back because a bead at its end reached
+    /// the edge point has slid past that bead: it continues on the
+    /// neighbouring element. Returns whether it was handed over.
+    fn hand_over(
+        &mut self,
+        ode: &mut TetherOde<'_>,
+        c: &crate::model::space::ActiveContact,
+        chord_a: Option<usize>,
+        chord_b: Option<usize>,
+        t: f64,
+        load: Vector3<f64>,
+        obs: &mut dyn Observer,
+    ) -> bool {
+        let p = ode.p;
+        let n = p.chain.elements;
+        let edge = p.space.quads[c.quad].edges[c.edge];
+        let x = edge.point(c.p_m);
+        let tol = PASS_DISTANCE_FRACTION * p.chain.interior_length_m;
+        let (a, b) = ode.element_nodes(c.element);
+        // The bead at the edge, and the neighbouring element beyond it.
+        let (bead, next) = if chord_a == Some(a) && a != 0 && (pos(&self.ybuf, a) - x).norm() <= tol
+        {
+            let prev = if a == ode.first_airborne() { 0 } else { a - 1 };
+            (a, prev)
+        } else if chord_b == Some(b) && b != n && (pos(&self.ybuf, b) - x).norm() <= tol {
+            (b, b)
+        } else {
+            return false;
+        };
+        if !ode.element_in_air(next)
+            || ode.mode.space.cut[next]
+            || ode
+                .mode
+                .space
+                .contacts
+                .iter()
+                .any(|o| o.element == next && o.quad == c.quad && o.edge == c.edge)
+        {
+            return false;
+        }
+        let y = std::mem::take(&mut self.ybuf);
+        let pb = std::mem::take(&mut self.pbuf);
+        let made = ode.hand_over_contact(&y, &pb, c, next, bead == b, t, load);
+        self.ybuf = y;
+        self.pbuf = pb;
+        if !made {
+            return false;
+        }
+        obs.on_event(&Event {
+            time_s: t,
+            kind: EventName::ContactSlidPastBead,
+            detail: format!(
+                "contact {} slid past {} onto element {} at {} edge {}",
+                c.id,
+                node_name(bead, n),
+                next + 1,
+                p.space.quad_name(c.quad),
+                c.edge
+            ),
+        });
+        true
+    }
+
     /// Removes contacts `which` (indices into the active list) and reports
     /// each release that is not a hand-over to a neighbour.
     pub(super) fn release_contacts(
@@ -35,7 +102,15 @@ impl RunState {
         let mut idx = which.to_vec();
         idx.sort_unstable();
         for &i in idx.iter().rev() {
+            let (chord_a, chord_b) = ode.chord_nodes(i);
+            let load = ode.contact_load(i);
             let c = ode.mode.space.contacts.remove(i);
+            if why == SWUNG_BACK
+                && !c.superseded
+                && self.hand_over(ode, &c, chord_a, chord_b, t, load, obs)
+            {
+                continue;
+            }
             ode.mode
                 .space
                 .recently_released
@@ -57,6 +132,42 @@ impl RunState {
                     ),
                 });
             }
+        }
+    }
+
+    /// After an event at `t` (the step began at `t_prev`, state
+    /// `self.pbuf`): applies every other space event that crossed at the
+    /// same time. The integrator returns simultaneous events one by one, but
+    /// the restart after the first would forget the others (e.g. all the
+    /// collinear elements of a straight line crossing an edge's line at
+    /// once, one of them within the edge).
+    pub(super) fn rescan_space_events(
+        &mut self,
+        ode: &mut TetherOde<'_>,
+        first: EventKind,
+        t_prev: f64,
+        t: f64,
+        obs: &mut dyn Observer,
+    ) {
+        use crate::integrator::OdeSystem;
+        let mut done = vec![first];
+        for _ in 0..10_000 {
+            let mut fired = None;
+            for (i, &k) in ode.active_events().iter().enumerate() {
+                if !is_space(k) || done.contains(&k) {
+                    continue;
+                }
+                let g0 = ode.event_value(k, t_prev, &self.pbuf);
+                let g1 = ode.event_value(k, t, &self.ybuf);
+                if ode.event_direction(i).crossed(g0, g1) {
+                    fired = Some(k);
+                    break;
+                }
+            }
+            let Some(k) = fired else { return };
+            done.push(k);
+            self.apply_space_event(ode, k, t, obs);
+            ode.rebuild_events();
         }
     }
 
@@ -275,7 +386,18 @@ impl RunState {
                 }
             }
             EventKind::ContactRelease(i) => {
-                self.release_contacts(ode, &[i], t, "the tether swung back", obs);
+                let y = std::mem::take(&mut self.ybuf);
+                let verdict = ode.chord_crossing(&y, i);
+                self.ybuf = y;
+                match verdict {
+                    ChordCrossing::Through => self.release_contacts(ode, &[i], t, SWUNG_BACK, obs),
+                    ChordCrossing::OffTheEnd => {
+                        self.release_contacts(ode, &[i], t, "slid off the end of the edge", obs)
+                    }
+                    // The chord's line crossed the edge's line beyond the
+                    // chord: still wrapped, on the other sign.
+                    ChordCrossing::Elsewhere => ode.mode.space.contacts[i].side *= -1.0,
+                }
             }
             EventKind::FacePlane { node, quad } => {
                 let k = node * p.space.quads.len() + quad;
@@ -290,22 +412,49 @@ impl RunState {
                 if !q.contains_projection(&x) || approach <= 0.0 {
                     return;
                 }
-                let vr = rebound_velocity(&v, &q.normal, q.restitution);
+                let mut vr = rebound_velocity(&v, &q.normal, q.restitution);
+                let rebound = side * vr.dot(&q.normal);
+                let rests = rebound < REST_SPEED_M_S;
+                if rests {
+                    vr -= q.normal * vr.dot(&q.normal);
+                    ode.mode.space.resting[node] = Some(quad);
+                }
                 set_vel(&mut self.ybuf, node, &vr);
+                // On the face's surface exactly (a hair outside), so the next
+                // approach is seen however small the bounce.
+                let d = q.signed_distance_m(&x);
+                let target = side * (q.thickness_m * (1.0 + 1e-12) + 1e-15);
+                set_pos(&mut self.ybuf, node, &(x + q.normal * (target - d)));
                 self.tracker.s.face_impacts += 1;
                 emit(
                     obs,
                     EventName::FaceImpact,
                     format!(
-                        "{} on {} at {:.6} m/s normal speed, rebound {:.6} m/s",
+                        "{} on {} at {:.6} m/s normal speed, {}",
                         node_name(node, n),
                         p.space.quad_name(quad),
                         approach,
-                        side * vr.dot(&q.normal)
+                        if rests {
+                            "comes to rest on the face".to_string()
+                        } else {
+                            format!("rebound {rebound:.6} m/s")
+                        }
                     ),
                 );
             }
             _ => unreachable!("not a space event: {kind:?}"),
         }
     }
+}
+
+/// Whether an event kind belongs to the space features (whose crossings may
+/// coincide).
+fn is_space(k: EventKind) -> bool {
+    matches!(
+        k,
+        EventKind::EdgeCross { .. }
+            | EventKind::ContactRelease(_)
+            | EventKind::FacePlane { .. }
+            | EventKind::FaceImpact { .. }
+    )
 }
