@@ -3,20 +3,25 @@
 Runs the `tether` binary (path from $TETHER_BIN, else target/release/tether
 or target/debug/tether of this repository) on a small scenario and checks
 topics, schemas, encodings, message counts against timeseries.csv and
-summary.json, log times (simulated time in ns) and the Foxglove scene.
+summary.json, log times (simulated time in ns) and the Foxglove scene; and
+on a scenario with a structure, the `/contacts` topic against contacts.csv
+and the `structure` and `contacts` entities of the scene.
 """
 
 from __future__ import annotations
 
 import csv
 import json
-import os
-import subprocess
 from collections import defaultdict
 from pathlib import Path
 
 import pytest
-from _helpers import REPO, tether_bin
+from _helpers import (
+    SPACE_QUAD_CORNERS,
+    SPACE_QUAD_NAME,
+    SPACE_SCENARIO,
+    run_cli,
+)
 
 mcap_reader = pytest.importorskip("mcap.reader")
 
@@ -66,19 +71,7 @@ SCHEMAS = {
 }
 
 
-@pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("mcap")
-    scenario = tmp / "small.toml"
-    scenario.write_text(SCENARIO)
-    out = tmp / "out"
-    proc = subprocess.run(
-        [str(tether_bin()), "run", str(scenario), "--out", str(out), "--quiet"],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    assert proc.returncode == 0, proc.stderr
+def read_run(out: Path):
     with open(out / "timeseries.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     summary = json.loads((out / "summary.json").read_text())
@@ -89,12 +82,37 @@ def run(tmp_path_factory):
             (schema, channel, message, json.loads(message.data))
             for schema, channel, message in reader.iter_messages(log_time_order=False)
         ]
+    contacts = None
+    if (out / "contacts.csv").exists():
+        with open(out / "contacts.csv", newline="") as f:
+            contacts = list(csv.DictReader(f))
     return {
         "rows": rows,
         "summary": summary,
         "mcap_summary": header_summary,
         "messages": messages,
+        "contacts": contacts,
     }
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("mcap")
+    scenario = tmp / "small.toml"
+    scenario.write_text(SCENARIO)
+    out = tmp / "out"
+    run_cli(scenario, out)
+    return read_run(out)
+
+
+@pytest.fixture(scope="module")
+def space_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("mcap-space")
+    scenario = tmp / "edge-swing.toml"
+    scenario.write_text(SPACE_SCENARIO)
+    out = tmp / "out"
+    run_cli(scenario, out)
+    return read_run(out)
 
 
 def by_topic(run):
@@ -220,3 +238,105 @@ def test_scene_draws_the_tether(run):
     last = beads[max(beads)]
     assert all(p is None for p in first["positions"])
     assert all(p is not None for p in last["positions"])
+
+
+def test_no_structure_no_contact_topic(run):
+    assert run["contacts"] is None
+    topics = {c.topic for c in run["mcap_summary"].channels.values()}
+    assert "/contacts" not in topics
+
+
+def test_space_topics_and_schemas(space_run):
+    s = space_run["mcap_summary"]
+    topics = {c.topic: c for c in s.channels.values()}
+    assert set(topics) == TOPICS | {"/contacts"}
+    for topic, c in topics.items():
+        assert c.message_encoding == "json"
+        schema = s.schemas[c.schema_id]
+        assert schema.encoding == "jsonschema"
+        assert schema.name == {**SCHEMAS, "/contacts": "tether.Contacts"}[topic]
+    doc = json.loads(s.schemas[topics["/contacts"].schema_id].data)
+    assert set(doc["properties"]) == {"time_s", "active", "contact_force_n", "contacts"}
+    item = doc["properties"]["contacts"]["items"]
+    assert set(item["required"]) == {
+        "id", "quad", "quad_name", "edge", "element", "point", "force", "force_n", "sliding"
+    }
+    # The event schema names the contact events.
+    events = json.loads(s.schemas[topics["/events"].schema_id].data)
+    kinds = set(events["properties"]["kind"]["enum"])
+    assert {"contact-made", "contact-released", "face-impact", "severance"} <= kinds
+    # The scene schema describes the primitives the structure and contacts use.
+    scene = json.loads(s.schemas[topics["/scene"].schema_id].data)
+    entity = scene["properties"]["entities"]["items"]["properties"]
+    for kind, fields in [
+        ("triangles", {"pose", "points", "color", "colors", "indices"}),
+        ("arrows", {"pose", "shaft_length", "shaft_diameter", "head_length", "head_diameter", "color"}),
+        ("texts", {"pose", "billboard", "font_size", "scale_invariant", "color", "text"}),
+    ]:
+        assert set(entity[kind]["items"]["properties"]) == fields, kind
+
+
+def test_space_contacts_topic_matches_contacts_csv(space_run):
+    topics = by_topic(space_run)
+    rows = space_run["rows"]
+    contacts = space_run["contacts"]
+    msgs = topics["/contacts"]
+    # One message per sample, at the sample times.
+    assert len(msgs) == len(rows)
+    assert [m.log_time for _, _, m, _ in msgs] == [ns(float(r["time_s"])) for r in rows]
+    # As many contacts in all as contacts.csv rows, with the same values.
+    listed = [(d["time_s"], c) for _, _, _, d in msgs for c in d["contacts"]]
+    assert len(listed) == len(contacts) > 0
+    assert sum(int(r["active_contacts"]) for r in rows) == len(contacts)
+    for (t, c), row in zip(listed, contacts):
+        assert t == float(row["time_s"])
+        assert c["id"] == int(row["id"])
+        assert c["quad"] == int(row["quad"])
+        assert c["quad_name"] == SPACE_QUAD_NAME
+        assert c["edge"] == int(row["edge"])
+        assert c["element"] == int(row["element"])
+        assert c["point"] == {
+            "x": float(row["point_x_m"]),
+            "y": float(row["point_y_m"]),
+            "z": float(row["point_z_m"]),
+        }
+        f = (float(row["force_x_n"]), float(row["force_y_n"]), float(row["force_z_n"]))
+        assert c["force"] == dict(zip("xyz", f))
+        assert c["force_n"] == pytest.approx(sum(x * x for x in f) ** 0.5, rel=1e-15)
+        assert c["sliding"] == (row["sliding"] == "true")
+    for (_, _, _, d), row in zip(msgs, rows):
+        assert d["active"] == len(d["contacts"]) == int(row["active_contacts"])
+        assert d["contact_force_n"] == float(row["contact_force_n"])
+    # The first sample with a contact is not before the first contact-made event.
+    first = space_run["summary"]["first_contact_time_s"]
+    assert min(t for t, _ in listed) >= first
+
+
+def test_space_scene_draws_structure_and_contacts(space_run):
+    topics = by_topic(space_run)
+    contacts_at = {m.log_time: d for _, _, m, d in topics["/contacts"]}
+    corners = [dict(zip("xyz", c)) for c in SPACE_QUAD_CORNERS]
+    seen = 0
+    for _, _, message, scene in topics["/scene"]:
+        entities = {e["id"]: e for e in scene["entities"]}
+        assert [e["id"] for e in scene["entities"]] == ["tether", "structure", "contacts"]
+        for e in scene["entities"]:
+            assert e["frame_id"] == "world"
+            ts = e["timestamp"]
+            assert ts["sec"] * 1_000_000_000 + ts["nsec"] == message.log_time
+        structure = entities["structure"]
+        (outline,) = structure["lines"]
+        assert outline["type"] == 1  # LINE_LOOP
+        assert outline["points"] == corners
+        (panel,) = structure["triangles"]
+        assert len(panel["points"]) % 3 == 0
+        assert all(p in corners for p in panel["points"])
+        assert [t["text"] for t in structure["texts"]] == [SPACE_QUAD_NAME]
+        assert {"key": "quad 0", "value": SPACE_QUAD_NAME} in structure["metadata"]
+        listed = contacts_at[message.log_time]["contacts"]
+        drawn = entities["contacts"]
+        assert [s["pose"]["position"] for s in drawn["spheres"]] == [c["point"] for c in listed]
+        assert len(drawn["arrows"]) == sum(1 for c in listed if c["force_n"] > 0)
+        assert len(drawn["texts"]) == len(listed)
+        seen += len(listed)
+    assert seen == len(space_run["contacts"]) > 0

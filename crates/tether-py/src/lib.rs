@@ -37,6 +37,14 @@ fn _tether(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "TIMESERIES_COLUMNS",
         tether_cli::output::timeseries_csv::COLUMNS.to_vec(),
     )?;
+    m.add(
+        "TIMESERIES_CONTACT_COLUMNS",
+        tether_cli::output::timeseries_csv::CONTACT_COLUMNS.to_vec(),
+    )?;
+    m.add(
+        "CONTACTS_COLUMNS",
+        tether_cli::output::timeseries_csv::CONTACTS_COLUMNS.to_vec(),
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,12 +1,13 @@
 //! `tether.run` and its result: the summary (the `summary.json` document),
-//! and every recorded sample as numpy arrays.
+//! every recorded sample as numpy arrays and, for a scenario with a
+//! structure, the contact table (the `contacts.csv` of `tether run`).
 
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use tether_cli::output::summary_json::summary_document;
-use tether_cli::output::timeseries_csv::COLUMNS;
+use tether_cli::output::timeseries_csv::{columns, CONTACTS_COLUMNS};
 use tether_core::output::BodyState;
 use tether_core::{Recorder, RunOptions, Simulation, Summary};
 
@@ -100,10 +101,22 @@ pub struct PyRunResult {
     /// Index of the element carrying it, shape (T,), int64.
     #[pyo3(get)]
     max_tension_element: Py<PyArray1<i64>>,
+    /// Sum of the contact-force magnitudes, N, shape (T,) (0 without contact
+    /// or structure).
+    #[pyo3(get)]
+    contact_force: Py<PyArray1<f64>>,
+    /// Number of active edge contacts, shape (T,), int64.
+    #[pyo3(get)]
+    active_contacts: Py<PyArray1<i64>>,
+    /// Whether the scenario has a structure (quads).
+    #[pyo3(get)]
+    has_structure: bool,
     /// Events: (time s, kind, detail) tuples in time order.
     events: Py<PyList>,
     /// The `timeseries.csv` columns, in order.
     columns: Vec<(&'static str, Py<PyAny>)>,
+    /// The `contacts.csv` columns, in order.
+    contact_columns: Vec<(&'static str, Py<PyAny>)>,
     name: String,
 }
 
@@ -124,13 +137,25 @@ impl PyRunResult {
         PyList::new(py, self.events.bind(py).iter())
     }
 
-    /// A pandas DataFrame with the columns of `timeseries.csv`, in order.
+    /// The contact table: one entry per active contact per sample, a dict of
+    /// numpy arrays with the columns of `contacts.csv` (a fresh dict of
+    /// fresh arrays; every array empty without contact).
+    #[getter]
+    fn contacts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        copies(py, &self.contact_columns)
+    }
+
+    /// A pandas DataFrame with the columns of `timeseries.csv`, in order
+    /// (with `contact_force_n` and `active_contacts` for a scenario with a
+    /// structure).
     fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let data = PyDict::new(py);
-        for (name, col) in &self.columns {
-            let copy = col.bind(py).call_method0("copy")?;
-            data.set_item(*name, copy)?;
-        }
+        let data = copies(py, &self.columns)?;
+        py.import("pandas")?.getattr("DataFrame")?.call1((data,))
+    }
+
+    /// A pandas DataFrame with the columns of `contacts.csv`, in order.
+    fn contacts_to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let data = copies(py, &self.contact_columns)?;
         py.import("pandas")?.getattr("DataFrame")?.call1((data,))
     }
 
@@ -149,6 +174,18 @@ impl PyRunResult {
             self.events.bind(py).len()
         )
     }
+}
+
+/// A dict of copies of the named arrays, in order.
+fn copies<'py>(
+    py: Python<'py>,
+    cols: &[(&'static str, Py<PyAny>)],
+) -> PyResult<Bound<'py, PyDict>> {
+    let data = PyDict::new(py);
+    for (name, col) in cols {
+        data.set_item(*name, col.bind(py).call_method0("copy")?)?;
+    }
+    Ok(data)
 }
 
 fn vec3(v: impl Iterator<Item = [f64; 3]>, t: usize) -> Array2<f64> {
@@ -179,12 +216,14 @@ fn speed(v: &[f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
-/// Builds the Python result of a finished run.
+/// Builds the Python result of a finished run; `structure`: the scenario
+/// has quads.
 fn build(
     py: Python<'_>,
     name: String,
     summary_doc: &serde_json::Value,
     rec: Recorder,
+    structure: bool,
 ) -> PyResult<PyRunResult> {
     let t = rec.time_s.len();
     let e = rec.elements;
@@ -222,7 +261,15 @@ fn build(
     let lead_end = arr1(rec.tension_lead_end_n.clone());
     let follower_end = arr1(rec.tension_follower_end_n.clone());
     let max_tension = arr1(rec.max_tension_n.clone());
-    let values: [Py<PyAny>; 16] = [
+    let contact_force = arr1(rec.contact_force_n.clone());
+    let mut active = vec![0i64; t];
+    for (i, _) in &rec.contacts {
+        if let Some(n) = active.get_mut(*i) {
+            *n += 1;
+        }
+    }
+    let active_contacts = Array1::from(active).into_pyarray(py).unbind();
+    let mut values: Vec<Py<PyAny>> = vec![
         col(rec.time_s.clone()),
         pick(&rec.lead, &|s| s.position_m[0]),
         pick(&rec.lead, &|s| s.position_m[1]),
@@ -240,7 +287,44 @@ fn build(
         max_tension.clone_ref(py).into_any(),
         element.clone_ref(py).into_any(),
     ];
-    let columns: Vec<(&'static str, Py<PyAny>)> = COLUMNS.iter().copied().zip(values).collect();
+    if structure {
+        values.push(contact_force.clone_ref(py).into_any());
+        values.push(active_contacts.clone_ref(py).into_any());
+    }
+    let names = columns(structure);
+    debug_assert_eq!(names.len(), values.len());
+    let columns: Vec<(&'static str, Py<PyAny>)> = names.into_iter().zip(values).collect();
+
+    // contacts.csv columns.
+    let cs = &rec.contacts;
+    let time_of = |i: usize| rec.time_s.get(i).copied().unwrap_or(f64::NAN);
+    let int = |f: &dyn Fn(&tether_core::output::ContactSample) -> usize| -> Py<PyAny> {
+        let v: Vec<i64> = cs.iter().map(|(_, c)| f(c) as i64).collect();
+        Array1::from(v).into_pyarray(py).into_any().unbind()
+    };
+    let real = |f: &dyn Fn(&tether_core::output::ContactSample) -> f64| -> Py<PyAny> {
+        col(cs.iter().map(|(_, c)| f(c)).collect())
+    };
+    let sliding: Vec<bool> = cs.iter().map(|(_, c)| c.sliding).collect();
+    let contact_values: [Py<PyAny>; 12] = [
+        col(cs.iter().map(|(i, _)| time_of(*i)).collect()),
+        int(&|c| c.id),
+        int(&|c| c.quad),
+        int(&|c| c.edge),
+        int(&|c| c.element),
+        real(&|c| c.point_m[0]),
+        real(&|c| c.point_m[1]),
+        real(&|c| c.point_m[2]),
+        real(&|c| c.force_n[0]),
+        real(&|c| c.force_n[1]),
+        real(&|c| c.force_n[2]),
+        Array1::from(sliding).into_pyarray(py).into_any().unbind(),
+    ];
+    let contact_columns: Vec<(&'static str, Py<PyAny>)> = CONTACTS_COLUMNS
+        .iter()
+        .copied()
+        .zip(contact_values)
+        .collect();
 
     Ok(PyRunResult {
         summary,
@@ -261,8 +345,12 @@ fn build(
         tension_follower_end: follower_end,
         max_tension,
         max_tension_element: element,
+        contact_force,
+        active_contacts,
+        has_structure: structure,
         events: events.unbind(),
         columns,
+        contact_columns,
         name,
     })
 }
@@ -288,6 +376,7 @@ pub fn run(
             output_rate.unwrap_or_else(|| s.output_rate_hz()),
         )
     };
+    let structure = !config.space.quads.is_empty();
     let opts = RunOptions {
         reference_lead: true,
         ..RunOptions::with_output_rate(rate).map_err(errors::from_config)?
@@ -302,5 +391,5 @@ pub fn run(
     );
     let (summary, rec) = outcome.map_err(errors::from_sim)?;
     let doc = summary_document(&name, scenario_json, &summary, &rec.events);
-    build(py, name, &doc, rec)
+    build(py, name, &doc, rec, structure)
 }

@@ -231,12 +231,17 @@ impl QuantityTable {
         let lines: Vec<Line> = self
             .rows
             .iter()
-            .map(|(label, v, dim)| Line {
-                label: label.clone(),
-                si: format_number(*v, *dim),
-                si_unit: dim.si_unit(),
-                us: format_number(v.map(|x| dim.to_us(x)), *dim),
-                us_unit: dim.us_unit(),
+            .map(|(label, v, dim)| {
+                // A missing value is a bare `—`, without a unit.
+                let shown = v.is_some_and(f64::is_finite);
+                let unit = |u: &'static str| if shown { u } else { "" };
+                Line {
+                    label: label.clone(),
+                    si: format_number(*v, *dim),
+                    si_unit: unit(dim.si_unit()),
+                    us: format_number(v.map(|x| dim.to_us(x)), *dim),
+                    us_unit: unit(dim.us_unit()),
+                }
             })
             .collect();
         let w = |f: &dyn Fn(&Line) -> usize, min: usize| {
@@ -319,6 +324,9 @@ mod tests {
             "{text}"
         );
         assert!(lines[3].contains('—'));
+        // A missing value has no unit after it.
+        assert!(lines[3].trim_end().ends_with('—'), "{text}");
+        assert!(!lines[3].contains("— s"), "{text}");
         // The SI numbers end in the same column.
         let end = |l: &str, pat: &str| l.find(pat).unwrap() + pat.len();
         assert_eq!(end(lines[2], "1000"), end(lines[4], "12"));

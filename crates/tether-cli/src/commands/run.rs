@@ -118,6 +118,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             config.follower.reference_area_m2,
             config.tether.length_m,
         ),
+        quads: config.space.quads.clone(),
     };
     let mut out = RunOutput::create(&dir, &info)?;
     let mut progress = Progress::new(config.solver.end_time_s, !args.quiet);
@@ -157,7 +158,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             scenario.output_rate_hz(),
             summary.wall_time_s
         );
-        text.push_str(&summary_table(&summary, shows_us(scenario.units())).render());
+        let space = config.space.is_active();
+        text.push_str(&summary_table(&summary, shows_us(scenario.units()), space).render());
         text.push('\n');
         text.push_str(&events_line(&events));
         text.push_str("wrote ");
@@ -169,8 +171,11 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The table of every summary metric.
-pub fn summary_table(s: &Summary, us: bool) -> QuantityTable {
+/// The table of every summary metric. `space`: the scenario has
+/// space-tether features (a structure, severance, retrieval, …), so the
+/// contact, impact, severance and retrieval metrics are shown too; without
+/// them the table is the Frost (1999) one.
+pub fn summary_table(s: &Summary, us: bool, space: bool) -> QuantityTable {
     let mut t = QuantityTable::new(us);
     let count = |n: u64| Some(n as f64);
     t.row("line fully out time", s.line_fully_out_time_s, Dim::Time)
@@ -208,8 +213,17 @@ pub fn summary_table(s: &Summary, us: bool) -> QuantityTable {
             s.lead_impact_deviation_m,
             Dim::Length,
         )
-        .row("beads released", count(s.beads_released as u64), Dim::Count)
-        .row("end time", Some(s.end_time_s), Dim::Time)
+        .row("beads released", count(s.beads_released as u64), Dim::Count);
+    if space {
+        t.row("contacts", count(s.contacts as u64), Dim::Count)
+            .row("first contact time", s.first_contact_time_s, Dim::Time)
+            .row("max contact force", s.max_contact_force_n, Dim::Force)
+            .row("time in contact", Some(s.time_in_contact_s), Dim::Time)
+            .row("face impacts", count(s.face_impacts as u64), Dim::Count)
+            .row("severance time", s.severance_time_s, Dim::Time)
+            .row("beads absorbed", count(s.beads_absorbed as u64), Dim::Count);
+    }
+    t.row("end time", Some(s.end_time_s), Dim::Time)
         .row("steps accepted", count(s.steps_accepted), Dim::Count)
         .row("steps rejected", count(s.steps_rejected), Dim::Count)
         .row("rhs evaluations", count(s.rhs_evals), Dim::Count)
@@ -284,9 +298,19 @@ mod tests {
         assert_eq!(default_out_dir(""), PathBuf::from("run"));
     }
 
+    const SPACE_LABELS: [&str; 7] = [
+        "contacts",
+        "first contact time",
+        "max contact force",
+        "time in contact",
+        "face impacts",
+        "severance time",
+        "beads absorbed",
+    ];
+
     #[test]
     fn table_has_every_metric() {
-        let text = summary_table(&Summary::default(), true).render();
+        let text = summary_table(&Summary::default(), true, false).render();
         for label in [
             "snatch time",
             "max tension",
@@ -296,5 +320,58 @@ mod tests {
             assert!(text.contains(label), "{label}");
         }
         assert!(text.contains("lbf"));
+        // Without space features, none of their rows.
+        for label in SPACE_LABELS {
+            assert!(
+                !text.lines().any(|l| l.starts_with(label)),
+                "{label} in\n{text}"
+            );
+        }
+        // A metric that did not occur is a bare dash.
+        let line = text.lines().find(|l| l.starts_with("snatch time")).unwrap();
+        assert!(line.ends_with('—') && !line.contains("— s"), "{line}");
+    }
+
+    #[test]
+    fn space_rows() {
+        let s = Summary {
+            contacts: 2,
+            first_contact_time_s: Some(0.5),
+            max_contact_force_n: Some(12.5),
+            time_in_contact_s: 1.25,
+            face_impacts: 1,
+            beads_absorbed: 3,
+            ..Default::default()
+        };
+        let text = summary_table(&s, false, true).render();
+        let line = |label: &str| {
+            text.lines()
+                .find(|l| l.starts_with(label) && l[label.len()..].starts_with("  "))
+                .unwrap_or_else(|| panic!("{label} missing from\n{text}"))
+                .split_whitespace()
+                .skip(label.split_whitespace().count())
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        assert_eq!(line("contacts"), "2");
+        assert_eq!(line("first contact time"), "0.5 s");
+        assert_eq!(line("max contact force"), "12.5 N");
+        assert_eq!(line("time in contact"), "1.25 s");
+        assert_eq!(line("face impacts"), "1");
+        assert_eq!(line("severance time"), "—");
+        assert_eq!(line("beads absorbed"), "3");
+        // The Frost rows are all still there, in the same order.
+        let frost = summary_table(&s, false, false).render();
+        let labels = |t: &str| -> Vec<String> {
+            t.lines()
+                .skip(2)
+                .map(|l| l.split("  ").next().unwrap().to_string())
+                .collect()
+        };
+        let with: Vec<String> = labels(&text)
+            .into_iter()
+            .filter(|l| !SPACE_LABELS.contains(&l.as_str()))
+            .collect();
+        assert_eq!(with, labels(&frost));
     }
 }

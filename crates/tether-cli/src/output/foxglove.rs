@@ -7,16 +7,31 @@
 //! `metadata` and one array per primitive kind). The schema in
 //! [`scene_update_schema`] is written for this project from that
 //! definition: it describes every field of `SceneUpdate`, `SceneEntity`,
-//! `SceneEntityDeletion`, `SpherePrimitive` and `LinePrimitive` with its type,
-//! and the primitive kinds that `tether` never emits (arrows, cubes,
-//! cylinders, triangles, texts, models) as arrays of objects.
+//! `SceneEntityDeletion`, `SpherePrimitive`, `LinePrimitive`,
+//! `ArrowPrimitive`, `TriangleListPrimitive` and `TextPrimitive` with its
+//! type, and the primitive kinds that `tether` never emits (cubes,
+//! cylinders, models) as arrays of objects.
 //!
-//! One entity, `"tether"`, in frame `"world"` (the simulation frame: x
-//! forward, y to the side, z up): a `LINE_STRIP` through the lead, every
-//! released bead and the follower, and a sphere at each body.
+//! Entities, in frame `"world"` (the simulation frame: x forward, y to the
+//! side, z up; the station frame in orbit):
+//!
+//! - `"tether"` ([`scene_update`]): a `LINE_STRIP` through the lead, every
+//!   released bead and the follower, and a sphere at each body;
+//! - `"structure"` ([`structure_entity`], scenarios with quads only): each
+//!   quad as two triangles (both windings, so that it shows from either
+//!   side), its outline as a `LINE_LOOP` and its name as a text at its
+//!   centre; the metadata maps `quad <index>` to the quad's name;
+//! - `"contacts"` ([`contacts_entity`], scenarios with quads only, in every
+//!   message so that released contacts disappear): a sphere at each active
+//!   contact point (green while sticking, orange while sliding), an arrow
+//!   along the force of the tether on the structure with its head at the
+//!   point (a fixed length: the direction is drawn, the magnitude is in the
+//!   label), and a label `#<id> <force> N`.
 
 use serde::Serialize;
 use serde_json::{json, Value};
+use tether_core::config::QuadConfig;
+use tether_core::output::ContactSample;
 
 /// Schema name of the scene topic.
 pub const SCENE_UPDATE_SCHEMA_NAME: &str = "foxglove.SceneUpdate";
@@ -24,8 +39,14 @@ pub const SCENE_UPDATE_SCHEMA_NAME: &str = "foxglove.SceneUpdate";
 pub const FRAME_ID: &str = "world";
 /// Id of the tether entity.
 pub const ENTITY_ID: &str = "tether";
+/// Id of the structure entity (scenarios with quads).
+pub const STRUCTURE_ENTITY_ID: &str = "structure";
+/// Id of the contacts entity (scenarios with quads).
+pub const CONTACTS_ENTITY_ID: &str = "contacts";
 /// `foxglove.LineType` value of a line strip.
 pub const LINE_STRIP: u8 = 0;
+/// `foxglove.LineType` value of a closed polygon.
+pub const LINE_LOOP: u8 = 1;
 
 /// `time` / `duration` in JSON encoding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -102,6 +123,35 @@ impl Pose {
             },
         }
     }
+
+    /// A pose at `p` whose +x axis points along the unit vector `d` (the
+    /// shortest rotation from +x; a half turn about z for `d` = −x).
+    pub fn along(p: [f64; 3], d: [f64; 3]) -> Self {
+        // q = (1 + x·d, x × d), normalised: the rotation by the angle
+        // between x and d about their common normal.
+        let w = 1.0 + d[0];
+        let (x, y, z) = (0.0, -d[2], d[1]);
+        let n = (w * w + x * x + y * y + z * z).sqrt();
+        let orientation = if n < 1e-9 {
+            Quaternion {
+                x: 0.0,
+                y: 0.0,
+                z: 1.0,
+                w: 0.0,
+            }
+        } else {
+            Quaternion {
+                x: x / n,
+                y: y / n,
+                z: z / n,
+                w: w / n,
+            }
+        };
+        Pose {
+            position: p.into(),
+            orientation,
+        }
+    }
 }
 
 /// `foxglove.Color` (components 0..1).
@@ -150,6 +200,56 @@ pub struct LinePrimitive {
     pub indices: Vec<u32>,
 }
 
+/// `foxglove.ArrowPrimitive`: pointing along +x of `pose`, tail at its
+/// position.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ArrowPrimitive {
+    /// Tail position and orientation (identity: along +x).
+    pub pose: Pose,
+    /// Shaft length, m.
+    pub shaft_length: f64,
+    /// Shaft diameter, m.
+    pub shaft_diameter: f64,
+    /// Head length, m.
+    pub head_length: f64,
+    /// Head diameter, m.
+    pub head_diameter: f64,
+    /// Colour.
+    pub color: Color,
+}
+
+/// `foxglove.TriangleListPrimitive`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TriangleListPrimitive {
+    /// Origin of the points.
+    pub pose: Pose,
+    /// Vertices, in triples (0-1-2, 3-4-5, …).
+    pub points: Vec<Xyz>,
+    /// Colour of the whole shape, unless `colors` is non-empty.
+    pub color: Color,
+    /// Per-vertex colours (empty: use `color`).
+    pub colors: Vec<Color>,
+    /// Indices into `points` (empty: all in order).
+    pub indices: Vec<u32>,
+}
+
+/// `foxglove.TextPrimitive`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TextPrimitive {
+    /// Centre of the text box.
+    pub pose: Pose,
+    /// Whether the text always faces the camera.
+    pub billboard: bool,
+    /// Font size (pixels when `scale_invariant`).
+    pub font_size: f64,
+    /// Whether `font_size` is in screen pixels.
+    pub scale_invariant: bool,
+    /// Colour.
+    pub color: Color,
+    /// The text.
+    pub text: String,
+}
+
 /// `foxglove.KeyValuePair`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct KeyValuePair {
@@ -159,7 +259,7 @@ pub struct KeyValuePair {
     pub value: String,
 }
 
-/// `foxglove.SceneEntity` (only spheres and lines are used).
+/// `foxglove.SceneEntity` (cubes, cylinders and models are not used).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SceneEntity {
     /// Timestamp.
@@ -174,8 +274,8 @@ pub struct SceneEntity {
     pub frame_locked: bool,
     /// Metadata.
     pub metadata: Vec<KeyValuePair>,
-    /// Arrows (unused).
-    pub arrows: Vec<Value>,
+    /// Arrows.
+    pub arrows: Vec<ArrowPrimitive>,
     /// Cubes (unused).
     pub cubes: Vec<Value>,
     /// Spheres.
@@ -184,12 +284,34 @@ pub struct SceneEntity {
     pub cylinders: Vec<Value>,
     /// Lines.
     pub lines: Vec<LinePrimitive>,
-    /// Triangles (unused).
-    pub triangles: Vec<Value>,
-    /// Texts (unused).
-    pub texts: Vec<Value>,
+    /// Triangle lists.
+    pub triangles: Vec<TriangleListPrimitive>,
+    /// Texts.
+    pub texts: Vec<TextPrimitive>,
     /// Models (unused).
     pub models: Vec<Value>,
+}
+
+impl SceneEntity {
+    /// An entity at `time_ns` in [`FRAME_ID`] without any primitive.
+    pub fn empty(time_ns: u64, id: &str) -> Self {
+        SceneEntity {
+            timestamp: Time::from_ns(time_ns),
+            frame_id: FRAME_ID.into(),
+            id: id.into(),
+            lifetime: Time { sec: 0, nsec: 0 },
+            frame_locked: false,
+            metadata: Vec::new(),
+            arrows: Vec::new(),
+            cubes: Vec::new(),
+            spheres: Vec::new(),
+            cylinders: Vec::new(),
+            lines: Vec::new(),
+            triangles: Vec::new(),
+            texts: Vec::new(),
+            models: Vec::new(),
+        }
+    }
 }
 
 /// `foxglove.SceneUpdate`.
@@ -210,11 +332,16 @@ pub struct SceneStyle {
     pub follower_diameter_m: f64,
     /// Line thickness, screen pixels.
     pub line_thickness_px: f64,
+    /// Drawn diameter of a contact-point sphere, m.
+    pub contact_diameter_m: f64,
+    /// Drawn length of a contact-force arrow (shaft and head), m.
+    pub arrow_length_m: f64,
 }
 
 impl SceneStyle {
     /// Spheres of the bodies' drag-area diameter `2 sqrt(S/π)`, but at least
-    /// 1 % of the tether length so that they stay visible next to the line.
+    /// 1 % of the tether length so that they stay visible next to the line;
+    /// contact spheres of 2 % and force arrows of 10 % of the tether length.
     pub fn for_bodies(lead_area_m2: f64, follower_area_m2: f64, tether_length_m: f64) -> Self {
         let d =
             |s: f64| (2.0 * (s.max(0.0) / std::f64::consts::PI).sqrt()).max(0.01 * tether_length_m);
@@ -222,6 +349,8 @@ impl SceneStyle {
             lead_diameter_m: d(lead_area_m2),
             follower_diameter_m: d(follower_area_m2),
             line_thickness_px: 2.0,
+            contact_diameter_m: 0.02 * tether_length_m,
+            arrow_length_m: 0.1 * tether_length_m,
         }
     }
 }
@@ -244,6 +373,42 @@ const LINE_COLOR: Color = Color {
     b: 0.30,
     a: 1.0,
 };
+const PANEL_COLOR: Color = Color {
+    r: 0.35,
+    g: 0.45,
+    b: 0.70,
+    a: 0.6,
+};
+const PANEL_EDGE_COLOR: Color = Color {
+    r: 0.75,
+    g: 0.80,
+    b: 0.90,
+    a: 1.0,
+};
+const LABEL_COLOR: Color = Color {
+    r: 1.0,
+    g: 1.0,
+    b: 1.0,
+    a: 1.0,
+};
+const STICKING_COLOR: Color = Color {
+    r: 0.20,
+    g: 0.85,
+    b: 0.30,
+    a: 1.0,
+};
+const SLIDING_COLOR: Color = Color {
+    r: 1.0,
+    g: 0.55,
+    b: 0.10,
+    a: 1.0,
+};
+const FORCE_COLOR: Color = Color {
+    r: 0.95,
+    g: 0.25,
+    b: 0.60,
+    a: 1.0,
+};
 
 /// The scene at `time_ns`: the line strip through `line_points` (lead first,
 /// follower last) and the two body spheres.
@@ -261,16 +426,7 @@ pub fn scene_update(time_ns: u64, line_points: &[[f64; 3]], style: &SceneStyle) 
     SceneUpdate {
         deletions: Vec::new(),
         entities: vec![SceneEntity {
-            timestamp: Time::from_ns(time_ns),
-            frame_id: FRAME_ID.into(),
-            id: ENTITY_ID.into(),
-            lifetime: Time { sec: 0, nsec: 0 },
-            frame_locked: false,
-            metadata: Vec::new(),
-            arrows: Vec::new(),
-            cubes: Vec::new(),
             spheres,
-            cylinders: Vec::new(),
             lines: vec![LinePrimitive {
                 kind: LINE_STRIP,
                 pose: Pose::at([0.0; 3]),
@@ -281,11 +437,109 @@ pub fn scene_update(time_ns: u64, line_points: &[[f64; 3]], style: &SceneStyle) 
                 colors: Vec::new(),
                 indices: Vec::new(),
             }],
-            triangles: Vec::new(),
-            texts: Vec::new(),
-            models: Vec::new(),
+            ..SceneEntity::empty(time_ns, ENTITY_ID)
         }],
     }
+}
+
+/// The structure at `time_ns`: each quad as two triangles of each winding,
+/// its outline as a line loop and its name at its centre; the metadata
+/// lists `quad <index>` = name. Entity [`STRUCTURE_ENTITY_ID`].
+pub fn structure_entity(time_ns: u64, quads: &[QuadConfig], style: &SceneStyle) -> SceneEntity {
+    let mut e = SceneEntity::empty(time_ns, STRUCTURE_ENTITY_ID);
+    for (i, q) in quads.iter().enumerate() {
+        let c = q.corners_m;
+        let p = |k: usize| Xyz::from(c[k]);
+        e.triangles.push(TriangleListPrimitive {
+            pose: Pose::at([0.0; 3]),
+            points: [0, 1, 2, 0, 2, 3, 0, 2, 1, 0, 3, 2].map(p).to_vec(),
+            color: PANEL_COLOR,
+            colors: Vec::new(),
+            indices: Vec::new(),
+        });
+        e.lines.push(LinePrimitive {
+            kind: LINE_LOOP,
+            pose: Pose::at([0.0; 3]),
+            thickness: style.line_thickness_px,
+            scale_invariant: true,
+            points: (0..4).map(p).collect(),
+            color: PANEL_EDGE_COLOR,
+            colors: Vec::new(),
+            indices: Vec::new(),
+        });
+        let centre: [f64; 3] =
+            std::array::from_fn(|k| c.iter().map(|corner| corner[k]).sum::<f64>() / 4.0);
+        e.texts.push(TextPrimitive {
+            pose: Pose::at(centre),
+            billboard: true,
+            font_size: 14.0,
+            scale_invariant: true,
+            color: LABEL_COLOR,
+            text: q.name.clone(),
+        });
+        e.metadata.push(KeyValuePair {
+            key: format!("quad {i}"),
+            value: q.name.clone(),
+        });
+    }
+    e
+}
+
+/// The active contacts at `time_ns`: a sphere at each point (sticking or
+/// sliding colour), an arrow along the force with its head at the point
+/// (none for a zero force) and a label `#<id> <force> N`. Entity
+/// [`CONTACTS_ENTITY_ID`], empty without contact.
+pub fn contacts_entity(
+    time_ns: u64,
+    contacts: &[ContactSample],
+    style: &SceneStyle,
+) -> SceneEntity {
+    let mut e = SceneEntity::empty(time_ns, CONTACTS_ENTITY_ID);
+    let d = style.contact_diameter_m;
+    let len = style.arrow_length_m;
+    for c in contacts {
+        e.spheres.push(SpherePrimitive {
+            pose: Pose::at(c.point_m),
+            size: Xyz { x: d, y: d, z: d },
+            color: if c.sliding {
+                SLIDING_COLOR
+            } else {
+                STICKING_COLOR
+            },
+        });
+        let f = c.force_n;
+        let magnitude = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+        if magnitude > 0.0 && magnitude.is_finite() && len > 0.0 {
+            let u = f.map(|x| x / magnitude);
+            let tail: [f64; 3] = std::array::from_fn(|k| c.point_m[k] - len * u[k]);
+            e.arrows.push(ArrowPrimitive {
+                pose: Pose::along(tail, u),
+                shaft_length: 0.75 * len,
+                shaft_diameter: 0.04 * len,
+                head_length: 0.25 * len,
+                head_diameter: 0.10 * len,
+                color: FORCE_COLOR,
+            });
+        }
+        let above: [f64; 3] = [c.point_m[0], c.point_m[1], c.point_m[2] + d];
+        e.texts.push(TextPrimitive {
+            pose: Pose::at(above),
+            billboard: true,
+            font_size: 12.0,
+            scale_invariant: true,
+            color: LABEL_COLOR,
+            text: format!(
+                "#{} {} N",
+                c.id,
+                crate::commands::format_number(Some(magnitude), crate::commands::Dim::Force)
+            ),
+        });
+    }
+    e.metadata.push(KeyValuePair {
+        key: "active".into(),
+        value: contacts.len().to_string(),
+    });
+    e
 }
 
 fn number(description: &str) -> Value {
@@ -372,6 +626,10 @@ fn pose(description: &str) -> Value {
     )
 }
 
+fn boolean(description: &str) -> Value {
+    json!({"type": "boolean", "description": description})
+}
+
 fn unused_primitives(title: &str, description: &str) -> Value {
     array_of(json!({"title": title, "type": "object"}), description)
 }
@@ -410,6 +668,41 @@ pub fn scene_update_schema() -> Value {
             "indices": array_of(json!({"type": "integer", "minimum": 0}), "Indices into `points` (empty: all points in order)"),
         }),
     );
+    let arrow = object(
+        "foxglove.ArrowPrimitive",
+        "An arrow",
+        json!({
+            "pose": pose("Position of the arrow's tail and orientation of the arrow (identity: along +x)"),
+            "shaft_length": number("Length of the arrow shaft"),
+            "shaft_diameter": number("Diameter of the arrow shaft"),
+            "head_length": number("Length of the arrow head"),
+            "head_diameter": number("Diameter of the arrow head"),
+            "color": color("Colour of the arrow"),
+        }),
+    );
+    let triangles = object(
+        "foxglove.TriangleListPrimitive",
+        "A set of triangles or a surface tiled by triangles",
+        json!({
+            "pose": pose("Origin of the triangles relative to the frame"),
+            "points": array_of(vector3("foxglove.Point3", "A point in 3D space"), "Vertices, interpreted in triples (0-1-2, 3-4-5, ...)"),
+            "color": color("Colour of the whole shape, unless `colors` is non-empty"),
+            "colors": array_of(color("A colour"), "Per-vertex colours (empty, or as many as the points)"),
+            "indices": array_of(json!({"type": "integer", "minimum": 0}), "Indices into `points` (empty: all points in order)"),
+        }),
+    );
+    let text = object(
+        "foxglove.TextPrimitive",
+        "A text label",
+        json!({
+            "pose": pose("Position of the centre of the text box and orientation of the text"),
+            "billboard": boolean("Whether the text always faces the camera (true) or follows `pose.orientation` (false)"),
+            "font_size": number("Font size (height of one line of text)"),
+            "scale_invariant": boolean("Whether font_size is in screen pixels (true) or in world units (false)"),
+            "color": color("Colour of the text"),
+            "text": {"type": "string", "description": "Text"},
+        }),
+    );
     let entity = object(
         "foxglove.SceneEntity",
         "A visual element of a 3D scene; its primitives share one frame of reference",
@@ -426,13 +719,13 @@ pub fn scene_update_schema() -> Value {
                 })),
                 "User metadata (unique keys)",
             ),
-            "arrows": unused_primitives("foxglove.ArrowPrimitive", "Arrow primitives"),
+            "arrows": array_of(arrow, "Arrow primitives"),
             "cubes": unused_primitives("foxglove.CubePrimitive", "Cube primitives"),
             "spheres": array_of(sphere, "Sphere primitives"),
             "cylinders": unused_primitives("foxglove.CylinderPrimitive", "Cylinder primitives"),
             "lines": array_of(line, "Line primitives"),
-            "triangles": unused_primitives("foxglove.TriangleListPrimitive", "Triangle list primitives"),
-            "texts": unused_primitives("foxglove.TextPrimitive", "Text primitives"),
+            "triangles": array_of(triangles, "Triangle list primitives"),
+            "texts": array_of(text, "Text primitives"),
             "models": unused_primitives("foxglove.ModelPrimitive", "Model primitives"),
         }),
     );
@@ -492,36 +785,187 @@ mod tests {
         );
         assert_eq!(e["spheres"][1]["pose"]["position"]["z"], 0.0);
 
-        // Every field the message has is declared in the schema, and every
-        // required field is present.
-        fn check(v: &Value, s: &Value, path: &str) {
-            match v {
-                Value::Object(m) => {
-                    let props = s["properties"].as_object();
-                    if let Some(props) = props {
-                        for (k, sub) in m {
-                            let ps = props
-                                .get(k)
-                                .unwrap_or_else(|| panic!("{path}.{k} not in schema"));
-                            check(sub, ps, &format!("{path}.{k}"));
-                        }
-                        if let Some(req) = s["required"].as_array() {
-                            for r in req {
-                                assert!(m.contains_key(r.as_str().unwrap()), "{path}: missing {r}");
-                            }
-                        }
-                    }
-                }
-                Value::Array(a) => {
-                    for x in a {
-                        check(x, &s["items"], &format!("{path}[]"));
-                    }
-                }
-                _ => {}
-            }
-        }
         let schema = scene_update_schema();
         assert_eq!(schema["title"], SCENE_UPDATE_SCHEMA_NAME);
         check(&msg, &schema, "");
+    }
+
+    /// Every field the message has is declared in the schema, with its
+    /// type, and every required field is present.
+    fn check(v: &Value, s: &Value, path: &str) {
+        let ty = s["type"].as_str();
+        match v {
+            Value::Object(m) => {
+                assert!(ty.is_none_or(|t| t == "object"), "{path}: {ty:?}");
+                let props = s["properties"].as_object();
+                if let Some(props) = props {
+                    for (k, sub) in m {
+                        let ps = props
+                            .get(k)
+                            .unwrap_or_else(|| panic!("{path}.{k} not in schema"));
+                        check(sub, ps, &format!("{path}.{k}"));
+                    }
+                    if let Some(req) = s["required"].as_array() {
+                        for r in req {
+                            assert!(m.contains_key(r.as_str().unwrap()), "{path}: missing {r}");
+                        }
+                    }
+                }
+            }
+            Value::Array(a) => {
+                assert!(ty.is_none_or(|t| t == "array"), "{path}: {ty:?}");
+                for x in a {
+                    check(x, &s["items"], &format!("{path}[]"));
+                }
+            }
+            Value::Number(_) => {
+                assert!(
+                    ty.is_none_or(|t| t == "number" || t == "integer"),
+                    "{path}: {ty:?}"
+                );
+            }
+            Value::Bool(_) => assert!(ty.is_none_or(|t| t == "boolean"), "{path}: {ty:?}"),
+            Value::String(_) => assert!(ty.is_none_or(|t| t == "string"), "{path}: {ty:?}"),
+            Value::Null => panic!("{path}: null"),
+        }
+    }
+
+    fn quad(name: &str) -> QuadConfig {
+        QuadConfig {
+            name: name.into(),
+            corners_m: [
+                [-5.0, -2.0, 97.0],
+                [3.0, -2.0, 97.0],
+                [3.0, 2.0, 97.0],
+                [-5.0, 2.0, 97.0],
+            ],
+            thickness_m: 0.05,
+            friction: 0.3,
+            restitution: 0.5,
+        }
+    }
+
+    #[test]
+    fn structure_and_contacts_match_the_schema() {
+        let style = SceneStyle::for_bodies(0.01, 0.01, 10.0);
+        let quads = [quad("panel A"), quad("panel B")];
+        let contacts = [
+            ContactSample {
+                id: 1,
+                quad: 0,
+                edge: 1,
+                element: 3,
+                point_m: [3.0, 0.0, 97.0],
+                force_n: [-3.0, 0.0, -4.0],
+                sliding: false,
+            },
+            ContactSample {
+                id: 2,
+                quad: 1,
+                edge: 1,
+                element: 4,
+                point_m: [3.0, 1.0, 97.0],
+                force_n: [0.0; 3],
+                sliding: true,
+            },
+        ];
+        let mut update = scene_update(2_000_000_000, &[[0.0; 3], [1.0; 3]], &style);
+        update
+            .entities
+            .push(structure_entity(2_000_000_000, &quads, &style));
+        update
+            .entities
+            .push(contacts_entity(2_000_000_000, &contacts, &style));
+        let msg = serde_json::to_value(&update).unwrap();
+        check(&msg, &scene_update_schema(), "");
+
+        let s = &msg["entities"][1];
+        assert_eq!(s["id"], "structure");
+        assert_eq!(s["triangles"].as_array().unwrap().len(), 2);
+        assert_eq!(s["triangles"][0]["points"].as_array().unwrap().len(), 12);
+        assert_eq!(s["lines"][1]["type"], LINE_LOOP);
+        assert_eq!(
+            s["lines"][0]["points"][2],
+            json!({"x": 3.0, "y": 2.0, "z": 97.0})
+        );
+        assert_eq!(s["texts"][1]["text"], "panel B");
+        assert_eq!(
+            s["texts"][0]["pose"]["position"],
+            json!({"x": -1.0, "y": 0.0, "z": 97.0})
+        );
+        assert_eq!(
+            s["metadata"][1],
+            json!({"key": "quad 1", "value": "panel B"})
+        );
+
+        let c = &msg["entities"][2];
+        assert_eq!(c["id"], "contacts");
+        assert_eq!(c["spheres"].as_array().unwrap().len(), 2);
+        assert_eq!(c["spheres"][1]["pose"]["position"]["y"], 1.0);
+        assert_ne!(c["spheres"][0]["color"], c["spheres"][1]["color"]);
+        // No arrow for the zero force; the other's head is at the point.
+        let arrows = c["arrows"].as_array().unwrap();
+        assert_eq!(arrows.len(), 1);
+        assert_eq!(c["texts"][0]["text"], "#1 5 N");
+        assert_eq!(c["texts"][1]["text"], "#2 0 N");
+        let a = &arrows[0];
+        let len = a["shaft_length"].as_f64().unwrap() + a["head_length"].as_f64().unwrap();
+        assert!((len - 1.0).abs() < 1e-12);
+        let tail = &a["pose"]["position"];
+        let q = &a["pose"]["orientation"];
+        let (qx, qy, qz, qw) = (
+            q["x"].as_f64().unwrap(),
+            q["y"].as_f64().unwrap(),
+            q["z"].as_f64().unwrap(),
+            q["w"].as_f64().unwrap(),
+        );
+        // The rotated +x axis: first column of the rotation matrix.
+        let dir = [
+            1.0 - 2.0 * (qy * qy + qz * qz),
+            2.0 * (qx * qy + qw * qz),
+            2.0 * (qx * qz - qw * qy),
+        ];
+        let tip = [
+            tail["x"].as_f64().unwrap() + len * dir[0],
+            tail["y"].as_f64().unwrap() + len * dir[1],
+            tail["z"].as_f64().unwrap() + len * dir[2],
+        ];
+        for (k, want) in [3.0, 0.0, 97.0].into_iter().enumerate() {
+            assert!((tip[k] - want).abs() < 1e-12, "{tip:?}");
+        }
+        assert!((dir[0] + 0.6).abs() < 1e-12 && (dir[2] + 0.8).abs() < 1e-12);
+
+        // Without contact: an empty entity that clears the markers.
+        let none = serde_json::to_value(contacts_entity(0, &[], &style)).unwrap();
+        assert_eq!(none["spheres"], json!([]));
+        assert_eq!(none["arrows"], json!([]));
+    }
+
+    #[test]
+    fn arrow_orientations() {
+        let rotate_x = |q: &Quaternion| {
+            [
+                1.0 - 2.0 * (q.y * q.y + q.z * q.z),
+                2.0 * (q.x * q.y + q.w * q.z),
+                2.0 * (q.x * q.z - q.w * q.y),
+            ]
+        };
+        let s = 0.5f64.sqrt();
+        for d in [
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, -1.0],
+            [s, -s, 0.0],
+            [0.6, 0.0, -0.8],
+        ] {
+            let q = Pose::along([0.0; 3], d).orientation;
+            let n = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+            assert!((n - 1.0).abs() < 1e-12);
+            let r = rotate_x(&q);
+            for k in 0..3 {
+                assert!((r[k] - d[k]).abs() < 1e-12, "{d:?} -> {r:?}");
+            }
+        }
     }
 }

@@ -13,10 +13,12 @@
 //! | `/tension` | `tether.Tension` | `time_s`, `tension_n` (one per element, from the lead), `max_tension_n`, `max_tension_element`, `tension_lead_end_n`, `tension_follower_end_n` |
 //! | `/beads` | `tether.Beads` | `time_s`, `released`, `positions` (bead 1..n−1, `{x, y, z}` or `null` while on the reel) |
 //! | `/events` | `tether.Event` | `time_s`, `kind`, `detail` |
-//! | `/scene` | `foxglove.SceneUpdate` | entity `tether` in frame `world`: the line strip lead → released beads → follower, and the two bodies as spheres |
+//! | `/scene` | `foxglove.SceneUpdate` | entity `tether` in frame `world`: the line strip lead → released beads → follower, and the two bodies as spheres; with a structure also the entities `structure` (the quads, outlined and named) and `contacts` (contact points, force arrows, labels) — see [`foxglove`] |
+//! | `/contacts` (structure only) | `tether.Contacts` | `time_s`, `active`, `contact_force_n` (sum of magnitudes), `contacts`: one object per active contact with `id`, `quad`, `quad_name`, `edge`, `element`, `point`, `force` (`{x, y, z}`, of the tether on the structure), `force_n` (magnitude), `sliding` |
 //!
 //! Every topic but `/events` has one message per sample. The resolved
-//! scenario is stored as the metadata record `scenario`.
+//! scenario is stored as the metadata record `scenario`. `/contacts` exists
+//! only when the scenario has quads ([`topics`]).
 
 use std::collections::BTreeMap;
 use std::io::{self, Seek, Write};
@@ -25,9 +27,10 @@ use mcap::records::{MessageHeader, Metadata};
 use mcap::{WriteOptions, Writer};
 use serde::Serialize;
 use serde_json::{json, Value};
-use tether_core::{Event, Sample};
+use tether_core::config::QuadConfig;
+use tether_core::{Event, EventName, Sample};
 
-use super::foxglove::{self, SceneStyle, Xyz};
+use super::foxglove::{self, SceneEntity, SceneStyle, Xyz};
 use super::timeseries_csv::norm3;
 
 /// Message encoding of every channel.
@@ -35,7 +38,7 @@ pub const MESSAGE_ENCODING: &str = "json";
 /// Schema encoding of every schema.
 pub const SCHEMA_ENCODING: &str = "jsonschema";
 
-/// The topics, in channel order.
+/// The topics of every run, in channel order.
 pub const TOPICS: [&str; 7] = [
     "/lead",
     "/follower",
@@ -45,6 +48,73 @@ pub const TOPICS: [&str; 7] = [
     "/events",
     "/scene",
 ];
+
+/// The topic of the contact list, after [`TOPICS`] when the scenario has a
+/// structure.
+pub const CONTACTS_TOPIC: &str = "/contacts";
+/// Schema name of [`CONTACTS_TOPIC`].
+pub const CONTACTS_SCHEMA_NAME: &str = "tether.Contacts";
+
+/// The topics of a run, in channel order: [`TOPICS`], and
+/// [`CONTACTS_TOPIC`] when `structure` (the scenario has quads).
+pub fn topics(structure: bool) -> Vec<&'static str> {
+    let mut t = TOPICS.to_vec();
+    if structure {
+        t.push(CONTACTS_TOPIC);
+    }
+    t
+}
+
+/// Every event kind, in declaration order (the `enum` of the
+/// `tether.Event` schema).
+pub const EVENT_KINDS: [EventName; 15] = [
+    EventName::Separation,
+    EventName::BeadRelease,
+    EventName::LineFullyOut,
+    EventName::ReelStall,
+    EventName::ReelRestart,
+    EventName::Snatch,
+    EventName::GroundImpact,
+    EventName::ContactMade,
+    EventName::ContactSlidPastBead,
+    EventName::ContactReleased,
+    EventName::FaceImpact,
+    EventName::Severance,
+    EventName::RetrievalStart,
+    EventName::RetrievalStop,
+    EventName::BeadAbsorbed,
+];
+
+/// The position of `kind` in [`EVENT_KINDS`]. The match has no wildcard,
+/// so a new event kind does not compile until it is listed.
+const fn event_kind_index(kind: EventName) -> usize {
+    match kind {
+        EventName::Separation => 0,
+        EventName::BeadRelease => 1,
+        EventName::LineFullyOut => 2,
+        EventName::ReelStall => 3,
+        EventName::ReelRestart => 4,
+        EventName::Snatch => 5,
+        EventName::GroundImpact => 6,
+        EventName::ContactMade => 7,
+        EventName::ContactSlidPastBead => 8,
+        EventName::ContactReleased => 9,
+        EventName::FaceImpact => 10,
+        EventName::Severance => 11,
+        EventName::RetrievalStart => 12,
+        EventName::RetrievalStop => 13,
+        EventName::BeadAbsorbed => 14,
+    }
+}
+
+// Every kind is listed once, in its place.
+const _: () = {
+    let mut i = 0;
+    while i < EVENT_KINDS.len() {
+        assert!(event_kind_index(EVENT_KINDS[i]) == i);
+        i += 1;
+    }
+};
 
 /// The simulated time `time_s` in whole nanoseconds (rounded; negative
 /// times and NaN map to 0).
@@ -89,6 +159,27 @@ struct BeadsMsg {
     time_s: f64,
     released: usize,
     positions: Vec<Option<Xyz>>,
+}
+
+#[derive(Serialize)]
+struct ContactMsg<'a> {
+    id: usize,
+    quad: usize,
+    quad_name: &'a str,
+    edge: usize,
+    element: usize,
+    point: Xyz,
+    force: Xyz,
+    force_n: f64,
+    sliding: bool,
+}
+
+#[derive(Serialize)]
+struct ContactsMsg<'a> {
+    time_s: f64,
+    active: usize,
+    contact_force_n: f64,
+    contacts: Vec<ContactMsg<'a>>,
 }
 
 #[derive(Serialize)]
@@ -193,7 +284,7 @@ pub fn topic_schemas() -> [(&'static str, Value); 7] {
                 "A discrete event of the run",
                 json!({
                     "time_s": num("Simulated time, s"),
-                    "kind": {"type": "string", "enum": ["separation", "bead-release", "line-fully-out", "reel-stall", "reel-restart", "snatch", "ground-impact"], "description": "What happened"},
+                    "kind": {"type": "string", "enum": EVENT_KINDS.map(|k| k.as_str()), "description": "What happened"},
                     "detail": {"type": "string", "description": "Which node or element, in words"},
                 }),
             ),
@@ -203,6 +294,38 @@ pub fn topic_schemas() -> [(&'static str, Value); 7] {
             foxglove::scene_update_schema(),
         ),
     ]
+}
+
+/// The JSON schema of [`CONTACTS_TOPIC`], schema name
+/// [`CONTACTS_SCHEMA_NAME`].
+pub fn contacts_schema() -> Value {
+    let count = |d: &str| json!({"type": "integer", "minimum": 0, "description": d});
+    let contact = json!({
+        "type": "object",
+        "description": "One active contact of the tether with a quad edge",
+        "properties": {
+            "id": count("Contact number (1, 2, ... in the order made; kept while it slides past beads)"),
+            "quad": count("Quad index, 0-based in scenario order"),
+            "quad_name": {"type": "string", "description": "Name of the quad"},
+            "edge": count("Edge of the quad, 0..3 (edge i runs from corner i to corner i + 1)"),
+            "element": count("Element carrying the contact, 1-based from the lead"),
+            "point": vec3("Contact point, m"),
+            "force": vec3("Force of the tether on the structure at the point, N"),
+            "force_n": num("Magnitude of the force, N"),
+            "sliding": {"type": "boolean", "description": "Whether the contact slides along the edge (side force at the friction limit)"},
+        },
+        "required": ["id", "quad", "quad_name", "edge", "element", "point", "force", "force_n", "sliding"],
+    });
+    schema(
+        CONTACTS_SCHEMA_NAME,
+        "Edge contacts of the tether with the structure at one sample",
+        json!({
+            "time_s": num("Simulated time, s"),
+            "active": count("Number of active contacts"),
+            "contact_force_n": num("Sum of the contact-force magnitudes, N"),
+            "contacts": {"type": "array", "items": contact, "description": "The active contacts"},
+        }),
+    )
 }
 
 /// Facts written into the file besides the messages.
@@ -215,9 +338,12 @@ pub struct McapInfo {
     pub scenario: Value,
     /// How `/scene` draws the bodies.
     pub style: SceneStyle,
+    /// The structure's quads (empty: no structure, no `/contacts` topic and
+    /// no structure or contact entities in `/scene`).
+    pub quads: Vec<QuadConfig>,
 }
 
-/// Index of each channel in [`TOPICS`].
+/// Index of each channel in [`topics`].
 #[derive(Debug, Clone, Copy)]
 enum Channel {
     Lead = 0,
@@ -227,16 +353,23 @@ enum Channel {
     Beads,
     Events,
     Scene,
+    Contacts,
 }
+
+const CHANNELS: usize = 8;
 
 /// Streams a run into an MCAP file.
 pub struct McapRun<W: Write + Seek> {
     w: Writer<W>,
-    channel_ids: [u16; 7],
-    sequence: [u32; 7],
+    channel_ids: [u16; CHANNELS],
+    sequence: [u32; CHANNELS],
     style: SceneStyle,
     buf: Vec<u8>,
     points: Vec<[f64; 3]>,
+    /// Quad names, by index.
+    quad_names: Vec<String>,
+    /// The structure entity (re-sent with each scene), when there are quads.
+    structure: Option<SceneEntity>,
 }
 
 fn to_io(e: mcap::McapError) -> io::Error {
@@ -256,13 +389,18 @@ impl<W: Write + Seek> McapRun<W> {
             mcap::LIBRARY_IDENTIFIER
         ));
         let mut w = opts.create(inner).map_err(to_io)?;
-        let mut channel_ids = [0u16; 7];
+        let structure = !info.quads.is_empty();
+        let mut schemas = topic_schemas().to_vec();
+        if structure {
+            schemas.push((CONTACTS_SCHEMA_NAME, contacts_schema()));
+        }
+        let mut channel_ids = [0u16; CHANNELS];
         let no_meta = BTreeMap::new();
-        for (i, (name, schema)) in topic_schemas().iter().enumerate() {
+        for (i, ((name, schema), topic)) in schemas.iter().zip(topics(structure)).enumerate() {
             let data = serde_json::to_vec(schema)?;
             let sid = w.add_schema(name, SCHEMA_ENCODING, &data).map_err(to_io)?;
             channel_ids[i] = w
-                .add_channel(sid, TOPICS[i], MESSAGE_ENCODING, &no_meta)
+                .add_channel(sid, topic, MESSAGE_ENCODING, &no_meta)
                 .map_err(to_io)?;
         }
         let mut meta = BTreeMap::new();
@@ -284,16 +422,23 @@ impl<W: Write + Seek> McapRun<W> {
         Ok(McapRun {
             w,
             channel_ids,
-            sequence: [0; 7],
+            sequence: [0; CHANNELS],
             style: info.style,
             buf: Vec::with_capacity(4096),
             points: Vec::new(),
+            quad_names: info.quads.iter().map(|q| q.name.clone()).collect(),
+            structure: structure.then(|| foxglove::structure_entity(0, &info.quads, &info.style)),
         })
     }
 
     fn emit<T: Serialize>(&mut self, ch: Channel, t_ns: u64, msg: &T) -> io::Result<()> {
         self.buf.clear();
         serde_json::to_writer(&mut self.buf, msg)?;
+        self.emit_buf(ch, t_ns)
+    }
+
+    /// Writes the message in `self.buf` on `ch`.
+    fn emit_buf(&mut self, ch: Channel, t_ns: u64) -> io::Result<()> {
         let i = ch as usize;
         let header = MessageHeader {
             channel_id: self.channel_ids[i],
@@ -362,9 +507,45 @@ impl<W: Write + Seek> McapRun<W> {
         points.push(s.lead.position_m);
         points.extend(s.bead_position_m.iter().filter(|p| released(p)).copied());
         points.push(s.follower.position_m);
-        let scene = foxglove::scene_update(t, &points, &self.style);
+        let mut scene = foxglove::scene_update(t, &points, &self.style);
         self.points = points;
-        self.emit(Channel::Scene, t, &scene)
+        if let Some(structure) = &self.structure {
+            let mut e = structure.clone();
+            e.timestamp = foxglove::Time::from_ns(t);
+            scene.entities.push(e);
+            scene
+                .entities
+                .push(foxglove::contacts_entity(t, &s.contacts, &self.style));
+        }
+        self.emit(Channel::Scene, t, &scene)?;
+        if self.structure.is_some() {
+            let contacts = s
+                .contacts
+                .iter()
+                .map(|c| ContactMsg {
+                    id: c.id,
+                    quad: c.quad,
+                    quad_name: self.quad_names.get(c.quad).map_or("", String::as_str),
+                    edge: c.edge,
+                    element: c.element,
+                    point: c.point_m.into(),
+                    force: c.force_n.into(),
+                    force_n: norm3(&c.force_n),
+                    sliding: c.sliding,
+                })
+                .collect();
+            let msg = ContactsMsg {
+                time_s: s.time_s,
+                active: s.contacts.len(),
+                contact_force_n: s.contact_force_n,
+                contacts,
+            };
+            // Serialised here: `msg` borrows the quad names from `self`.
+            self.buf.clear();
+            serde_json::to_writer(&mut self.buf, &msg)?;
+            self.emit_buf(Channel::Contacts, t)?;
+        }
+        Ok(())
     }
 
     /// Writes one event on `/events`.
@@ -408,6 +589,7 @@ mod tests {
             scenario_name: "t".into(),
             scenario: json!({"k": 1}),
             style: SceneStyle::for_bodies(0.1, 0.1, 100.0),
+            quads: Vec::new(),
         };
         let mut m = McapRun::new(Cursor::new(Vec::new()), &info).unwrap();
         let mut s = Sample {
@@ -430,6 +612,7 @@ mod tests {
         let stats = summary.stats.unwrap();
         assert_eq!(stats.message_count, 3 * 6 + 1);
         let topics: Vec<_> = summary.channels.values().map(|c| c.topic.clone()).collect();
+        assert_eq!(topics.len(), TOPICS.len());
         for t in TOPICS {
             assert!(topics.contains(&t.to_string()), "{t}");
         }
@@ -457,6 +640,7 @@ mod tests {
             }
             if msg.channel.topic == "/scene" {
                 assert_eq!(schema.name, "foxglove.SceneUpdate");
+                assert_eq!(v["entities"].as_array().unwrap().len(), 1);
                 assert_eq!(
                     v["entities"][0]["lines"][0]["points"]
                         .as_array()
@@ -467,5 +651,101 @@ mod tests {
             }
         }
         assert_eq!(beads, 3);
+    }
+
+    #[test]
+    fn event_schema_lists_every_kind() {
+        let schemas = topic_schemas();
+        let kinds = &schemas[5].1["properties"]["kind"]["enum"];
+        assert_eq!(kinds.as_array().unwrap().len(), 15);
+        assert_eq!(kinds[0], "separation");
+        assert_eq!(kinds[14], "bead-absorbed");
+        let e = serde_json::to_value(EventName::ContactSlidPastBead).unwrap();
+        assert_eq!(kinds[8], e);
+    }
+
+    #[test]
+    fn structure_adds_the_contacts_topic_and_scene_entities() {
+        let quad = QuadConfig {
+            name: "panel".into(),
+            corners_m: [
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+            ],
+            thickness_m: 0.01,
+            friction: 0.3,
+            restitution: 0.5,
+        };
+        let info = McapInfo {
+            scenario_name: "t".into(),
+            scenario: json!({}),
+            style: SceneStyle::for_bodies(0.1, 0.1, 10.0),
+            quads: vec![quad],
+        };
+        let mut m = McapRun::new(Cursor::new(Vec::new()), &info).unwrap();
+        let mut s = Sample {
+            tension_n: vec![1.0, 2.0],
+            bead_position_m: vec![[0.5, 0.5, 1.0]],
+            ..Default::default()
+        };
+        let contact = tether_core::output::ContactSample {
+            id: 1,
+            quad: 0,
+            edge: 2,
+            element: 2,
+            point_m: [0.5, 1.0, 0.0],
+            force_n: [0.0, 3.0, -4.0],
+            sliding: true,
+        };
+        for k in 0..4 {
+            s.time_s = k as f64 * 0.1;
+            s.contacts = vec![contact; k % 3];
+            s.contact_force_n = 5.0 * (k % 3) as f64;
+            m.write_sample(&s).unwrap();
+        }
+        let bytes = m.finish().unwrap().into_inner();
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let topics: Vec<_> = summary.channels.values().map(|c| c.topic.clone()).collect();
+        assert_eq!(topics.len(), TOPICS.len() + 1);
+        assert!(topics.contains(&CONTACTS_TOPIC.to_string()));
+        assert_eq!(summary.stats.unwrap().message_count, 4 * 7);
+        let (mut rows, mut scenes) = (Vec::new(), 0);
+        for msg in mcap::MessageStream::new(&bytes).unwrap() {
+            let msg = msg.unwrap();
+            let v: Value = serde_json::from_slice(&msg.data).unwrap();
+            match msg.channel.topic.as_str() {
+                CONTACTS_TOPIC => {
+                    assert_eq!(msg.channel.schema.as_ref().unwrap().name, "tether.Contacts");
+                    assert_eq!(msg.log_time, time_ns(v["time_s"].as_f64().unwrap()));
+                    let list = v["contacts"].as_array().unwrap();
+                    assert_eq!(v["active"], list.len());
+                    for c in list {
+                        assert_eq!(c["quad_name"], "panel");
+                        assert_eq!(c["force_n"], 5.0);
+                        assert_eq!(c["force"], json!({"x": 0.0, "y": 3.0, "z": -4.0}));
+                        assert_eq!(c["sliding"], true);
+                    }
+                    rows.push(list.len());
+                }
+                "/scene" => {
+                    let ids: Vec<&str> = v["entities"]
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .map(|e| e["id"].as_str().unwrap())
+                        .collect();
+                    assert_eq!(ids, ["tether", "structure", "contacts"]);
+                    assert_eq!(v["entities"][1]["texts"][0]["text"], "panel");
+                    let n = v["entities"][2]["spheres"].as_array().unwrap().len();
+                    assert_eq!(n, (scenes % 3) as usize);
+                    scenes += 1;
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(rows, [0, 1, 2, 0]);
+        assert_eq!(scenes, 4);
     }
 }

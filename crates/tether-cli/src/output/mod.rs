@@ -5,12 +5,15 @@
 //! - [`TIMESERIES_FILE`] (`timeseries.csv`): one row per sample
 //!   ([`timeseries_csv`]);
 //! - [`MCAP_FILE`] (`run.mcap`): every sample and event on MCAP topics, with
-//!   a Foxglove 3D scene ([`mcap_writer`], [`foxglove`]).
+//!   a Foxglove 3D scene ([`mcap_writer`], [`foxglove`]);
+//! - [`CONTACTS_FILE`] (`contacts.csv`), only when the scenario has a
+//!   structure (quads): one row per active edge contact per sample
+//!   ([`timeseries_csv::ContactsCsv`]).
 //!
 //! [`RunOutput`] is the [`Observer`] that streams a run into the CSV and MCAP
 //! files as it goes (nothing is buffered but the events), under temporary
 //! names ([`atomic`]); [`RunOutput::finish`] writes the summary and renames
-//! all three only when the run has succeeded.
+//! all of them only when the run has succeeded.
 
 pub mod atomic;
 pub mod foxglove;
@@ -28,7 +31,7 @@ use tether_core::{Event, Observer, Sample};
 
 use self::atomic::AtomicOutputs;
 use self::mcap_writer::{McapInfo, McapRun};
-use self::timeseries_csv::TimeseriesCsv;
+use self::timeseries_csv::{ContactsCsv, TimeseriesCsv};
 use crate::exit::CliError;
 
 /// File name of the summary.
@@ -37,8 +40,20 @@ pub const SUMMARY_FILE: &str = "summary.json";
 pub const TIMESERIES_FILE: &str = "timeseries.csv";
 /// File name of the MCAP recording.
 pub const MCAP_FILE: &str = "run.mcap";
-/// Every output file of a run.
+/// File name of the contact table (scenarios with a structure only).
+pub const CONTACTS_FILE: &str = "contacts.csv";
+/// Every output file of a run without a structure.
 pub const OUTPUT_FILES: [&str; 3] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE];
+
+/// The output files of a run: [`OUTPUT_FILES`], and [`CONTACTS_FILE`] when
+/// the scenario has a structure (quads).
+pub fn output_files(structure: bool) -> Vec<&'static str> {
+    let mut v = OUTPUT_FILES.to_vec();
+    if structure {
+        v.push(CONTACTS_FILE);
+    }
+    v
+}
 
 /// Streams a run's samples and events into the output files.
 ///
@@ -48,32 +63,48 @@ pub struct RunOutput {
     // Field order matters: the writers close their files before `files`
     // removes the temporaries of an unfinished run.
     csv: Option<TimeseriesCsv<BufWriter<File>>>,
+    contacts: Option<ContactsCsv<BufWriter<File>>>,
     mcap: Option<McapRun<BufWriter<File>>>,
     events: Vec<Event>,
     error: Option<CliError>,
     csv_path: PathBuf,
+    contacts_path: PathBuf,
     mcap_path: PathBuf,
     files: AtomicOutputs,
 }
 
 impl RunOutput {
-    /// Creates `dir` if needed and opens the temporary CSV and MCAP files.
+    /// Creates `dir` if needed and opens the temporary CSV and MCAP files
+    /// (and `contacts.csv` when `info` has a structure).
     pub fn create(dir: &Path, info: &McapInfo) -> Result<Self, CliError> {
+        let structure = !info.quads.is_empty();
         let mut files = AtomicOutputs::new(dir)?;
         let csv_path = dir.join(TIMESERIES_FILE);
+        let contacts_path = dir.join(CONTACTS_FILE);
         let mcap_path = dir.join(MCAP_FILE);
         let csv_file = files.create(TIMESERIES_FILE)?;
-        let csv = TimeseriesCsv::new(BufWriter::new(csv_file))
+        let csv = TimeseriesCsv::new(BufWriter::new(csv_file), structure)
             .map_err(|e| CliError::output(&csv_path, e))?;
+        let contacts = if structure {
+            let f = files.create(CONTACTS_FILE)?;
+            Some(
+                ContactsCsv::new(BufWriter::new(f))
+                    .map_err(|e| CliError::output(&contacts_path, e))?,
+            )
+        } else {
+            None
+        };
         let mcap_file = files.create(MCAP_FILE)?;
         let mcap = McapRun::new(BufWriter::new(mcap_file), info)
             .map_err(|e| CliError::output(&mcap_path, e))?;
         Ok(RunOutput {
             csv: Some(csv),
+            contacts,
             mcap: Some(mcap),
             events: Vec::new(),
             error: None,
             csv_path,
+            contacts_path,
             mcap_path,
             files,
         })
@@ -95,15 +126,22 @@ impl RunOutput {
         }
     }
 
+    /// Number of `contacts.csv` rows written (0 without a structure).
+    pub fn contact_rows(&self) -> u64 {
+        self.contacts.as_ref().map_or(0, |c| c.rows())
+    }
+
     /// Completes the CSV and MCAP files, writes `summary` (the document of
-    /// [`summary_json::summary_document`]) and renames all three to their
+    /// [`summary_json::summary_document`]) and renames all of them to their
     /// final names. Returns the final paths.
     pub fn finish(self, summary: &Value) -> Result<Vec<PathBuf>, CliError> {
         let RunOutput {
             csv,
+            contacts,
             mcap,
             error,
             csv_path,
+            contacts_path,
             mcap_path,
             mut files,
             ..
@@ -111,6 +149,7 @@ impl RunOutput {
         if let Some(e) = error {
             // Close the files before `files` removes them.
             drop(csv);
+            drop(contacts);
             drop(mcap);
             return Err(e);
         }
@@ -122,6 +161,11 @@ impl RunOutput {
             csv.finish()
                 .and_then(sync)
                 .map_err(|e| CliError::output(&csv_path, e))?;
+        }
+        if let Some(c) = contacts {
+            c.finish()
+                .and_then(sync)
+                .map_err(|e| CliError::output(&contacts_path, e))?;
         }
         if let Some(m) = mcap {
             m.finish()
@@ -147,6 +191,13 @@ impl Observer for RunOutput {
         if let Some(c) = self.csv.as_mut() {
             if let Err(e) = c.write_sample(s) {
                 let p = self.csv_path.clone();
+                self.fail(p, e);
+                return;
+            }
+        }
+        if let Some(c) = self.contacts.as_mut() {
+            if let Err(e) = c.write_sample(s) {
+                let p = self.contacts_path.clone();
                 self.fail(p, e);
                 return;
             }

@@ -1,7 +1,11 @@
 //! `summary.json`: every summary metric of a run at the top level, in SI
 //! units with snake_case keys (`null` for a metric whose event did not
 //! happen), together with the program, its version, the resolved scenario
-//! and the run's events.
+//! and the run's events. The metrics are the fields of [`Summary`], the
+//! space-tether ones (`contacts`, `first_contact_time_s`,
+//! `max_contact_force_n`, `time_in_contact_s`, `face_impacts`,
+//! `severance_time_s`, `beads_absorbed`) included for every scenario (0 or
+//! `null` without a structure).
 //!
 //! ```json
 //! {
@@ -12,6 +16,8 @@
 //!   "line_fully_out_time_s": 3.1,
 //!   "max_tension_n": 1234.5,
 //!   "lead_impact_time_s": null,
+//!   "contacts": 0,
+//!   "first_contact_time_s": null,
 //!   ...
 //!   "events": [{"time_s": 0.0, "kind": "separation", "detail": ""}, ...]
 //! }
@@ -97,6 +103,31 @@ mod tests {
         ] {
             assert!(doc.get(key).is_some(), "{key}");
         }
+        // The space-tether metrics: counts and times as numbers, null when
+        // they did not occur.
+        assert_eq!(doc["contacts"], 0);
+        assert_eq!(doc["face_impacts"], 0);
+        assert_eq!(doc["beads_absorbed"], 0);
+        assert_eq!(doc["time_in_contact_s"], 0.0);
+        for key in [
+            "first_contact_time_s",
+            "max_contact_force_n",
+            "severance_time_s",
+        ] {
+            assert!(doc[key].is_null(), "{key}");
+        }
+        let s = Summary {
+            contacts: 3,
+            first_contact_time_s: Some(0.5),
+            max_contact_force_n: Some(7.25),
+            severance_time_s: Some(2.0),
+            ..Default::default()
+        };
+        let doc2 = summary_document("q", Value::Null, &s, &[]);
+        assert_eq!(doc2["contacts"], 3);
+        assert_eq!(doc2["first_contact_time_s"], 0.5);
+        assert_eq!(doc2["max_contact_force_n"], 7.25);
+        assert_eq!(doc2["severance_time_s"], 2.0);
         let mut buf = Vec::new();
         write_json(&mut buf, &doc).unwrap();
         let back: Value = serde_json::from_slice(&buf).unwrap();

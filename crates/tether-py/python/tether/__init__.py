@@ -7,7 +7,8 @@ The simulator is written in Rust; this package drives it from Python:
   :meth:`Scenario.set` (the same key paths and units as ``tether run --set``);
 - :func:`run` simulates it (without holding the GIL) and returns a
   :class:`Result`: the ``summary.json`` document as a dict and every sample as
-  numpy arrays (SI units);
+  numpy arrays (SI units), with the contacts of the tether with a structure
+  (``Result.contact_force``, ``Result.contacts``) for a space scenario;
 - :func:`atmosphere` is the U.S. Standard Atmosphere 1976 over numpy arrays;
 - :func:`sweep` runs one scenario for many values of a parameter, in-process
   on every core or one task per run on a Dask cluster, into a pandas
@@ -46,8 +47,10 @@ import numpy.typing as npt
 
 from tether import _tether
 from tether._tether import (
+    CONTACTS_COLUMNS,
     METRIC_COLUMNS,
     TIMESERIES_COLUMNS,
+    TIMESERIES_CONTACT_COLUMNS,
     Body,
     Reel,
     Result,
@@ -64,8 +67,10 @@ if TYPE_CHECKING:
     import pandas as _pd  # type: ignore[import-untyped, unused-ignore]
 
 __all__ = [
+    "CONTACTS_COLUMNS",
     "METRIC_COLUMNS",
     "TIMESERIES_COLUMNS",
+    "TIMESERIES_CONTACT_COLUMNS",
     "AtmosphereState",
     "Body",
     "OptimizeResult",

@@ -24,6 +24,8 @@ __all__ = [
     "_optimize",
     "METRIC_COLUMNS",
     "TIMESERIES_COLUMNS",
+    "TIMESERIES_CONTACT_COLUMNS",
+    "CONTACTS_COLUMNS",
     "__version__",
 ]
 
@@ -32,6 +34,11 @@ __version__: str
 METRIC_COLUMNS: List[str]
 #: The columns of timeseries.csv (and of Result.to_pandas()), in order.
 TIMESERIES_COLUMNS: List[str]
+#: The columns timeseries.csv (and Result.to_pandas()) adds after
+#: TIMESERIES_COLUMNS for a scenario with a structure.
+TIMESERIES_CONTACT_COLUMNS: List[str]
+#: The columns of contacts.csv (and of Result.contacts), in order.
+CONTACTS_COLUMNS: List[str]
 
 _Path = Union[str, "os.PathLike[str]"]
 _F64 = np.float64
@@ -145,8 +152,17 @@ class Result:
     @property
     def max_tension_element(self) -> npt.NDArray[np.int64]: ...
     @property
+    def contact_force(self) -> npt.NDArray[_F64]: ...
+    @property
+    def active_contacts(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def has_structure(self) -> bool: ...
+    @property
+    def contacts(self) -> Dict[str, npt.NDArray[Any]]: ...
+    @property
     def events(self) -> List[Tuple[float, str, str]]: ...
     def to_pandas(self) -> pandas.DataFrame: ...
+    def contacts_to_pandas(self) -> pandas.DataFrame: ...
     def __len__(self) -> int: ...
 
 def run(scenario: Scenario, output_rate: Optional[float] = None) -> Result: ...
