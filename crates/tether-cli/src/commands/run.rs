@@ -231,15 +231,38 @@ pub fn summary_table(s: &Summary, us: bool, space: bool) -> QuantityTable {
     t
 }
 
+/// How many contact and face-impact events of the bodies and the line are
+/// listed one by one; more are counted by kind.
+const LISTED_CONTACT_EVENTS: usize = 4;
+
+/// Whether an event is one of the contact kinds, which may be many.
+fn is_contact_event(kind: EventName) -> bool {
+    matches!(
+        kind,
+        EventName::ContactMade
+            | EventName::ContactSlidPastBead
+            | EventName::ContactReleased
+            | EventName::FaceImpact
+    )
+}
+
 /// One line listing the events: those of the bodies and the line with
-/// their times; bead releases and bead ground impacts only counted.
+/// their times; events of beads (releases, ground and face impacts,
+/// absorptions) only counted; contact events listed while there are few
+/// ([`LISTED_CONTACT_EVENTS`]), else counted by kind with the first time.
 fn events_line(events: &[Event]) -> String {
     let of_bead = |e: &Event| e.kind == EventName::BeadRelease || e.detail.starts_with("bead ");
+    let time = |t: f64| super::format_number(Some(t), Dim::Time);
+    let contacts = events
+        .iter()
+        .filter(|e| !of_bead(e) && is_contact_event(e.kind))
+        .count();
+    let list_contacts = contacts <= LISTED_CONTACT_EVENTS;
     let mut parts: Vec<String> = events
         .iter()
-        .filter(|e| !of_bead(e))
+        .filter(|e| !of_bead(e) && (list_contacts || !is_contact_event(e.kind)))
         .map(|e| {
-            let t = super::format_number(Some(e.time_s), Dim::Time);
+            let t = time(e.time_s);
             if e.detail.is_empty() {
                 format!("{} at {t} s", e.kind.as_str())
             } else {
@@ -247,15 +270,35 @@ fn events_line(events: &[Event]) -> String {
             }
         })
         .collect();
-    for (kind, what) in [
-        (EventName::BeadRelease, "bead releases"),
-        (EventName::GroundImpact, "bead ground impacts"),
-    ] {
+    if !list_contacts {
+        for kind in crate::output::mcap_writer::EVENT_KINDS {
+            if !is_contact_event(kind) {
+                continue;
+            }
+            let mut of_kind = events.iter().filter(|e| e.kind == kind && !of_bead(e));
+            if let Some(first) = of_kind.next() {
+                let n = 1 + of_kind.count();
+                parts.push(format!(
+                    "{n} {} (first at {} s)",
+                    kind.as_str(),
+                    time(first.time_s)
+                ));
+            }
+        }
+    }
+    for kind in crate::output::mcap_writer::EVENT_KINDS {
         let n = events
             .iter()
             .filter(|e| e.kind == kind && of_bead(e))
             .count();
         if n > 0 {
+            let what = match kind {
+                EventName::BeadRelease => "bead releases".to_string(),
+                EventName::GroundImpact => "bead ground impacts".to_string(),
+                EventName::FaceImpact => "bead face impacts".to_string(),
+                EventName::BeadAbsorbed => "beads absorbed".to_string(),
+                other => format!("bead {} events", other.as_str()),
+            };
             parts.push(format!("{n} {what}"));
         }
     }
@@ -287,6 +330,42 @@ mod tests {
         assert_eq!(
             line,
             "events: separation at 0 s, ground-impact (lead) at 40 s, 2 bead releases, 1 bead ground impacts\n"
+        );
+    }
+
+    #[test]
+    fn bead_and_contact_events() {
+        let ev = |kind, detail: &str, t| Event {
+            time_s: t,
+            kind,
+            detail: detail.into(),
+        };
+        // Few contact events: listed; bead face impacts and absorptions counted.
+        let line = events_line(&[
+            ev(EventName::ContactMade, "contact 1", 0.5),
+            ev(EventName::FaceImpact, "bead 2 on panel", 0.6),
+            ev(EventName::FaceImpact, "follower on panel", 0.7),
+            ev(EventName::ContactReleased, "contact 1", 0.8),
+            ev(EventName::BeadAbsorbed, "bead 4", 0.9),
+            ev(EventName::BeadAbsorbed, "bead 3", 1.0),
+        ]);
+        assert_eq!(
+            line,
+            "events: contact-made (contact 1) at 0.5 s, face-impact (follower on panel) at 0.7 s, \
+             contact-released (contact 1) at 0.8 s, 1 bead face impacts, 2 beads absorbed\n"
+        );
+        // Many: counted by kind, with the first time; the others still listed.
+        let mut many = vec![ev(EventName::Separation, "", 0.0)];
+        for k in 0..5 {
+            let t = 1.0 + k as f64;
+            many.push(ev(EventName::ContactMade, "contact", t));
+            many.push(ev(EventName::ContactReleased, "contact", t + 0.5));
+        }
+        many.push(ev(EventName::Severance, "element 2", 9.0));
+        assert_eq!(
+            events_line(&many),
+            "events: separation at 0 s, severance (element 2) at 9 s, \
+             5 contact-made (first at 1 s), 5 contact-released (first at 1.5 s)\n"
         );
     }
 
