@@ -8,8 +8,10 @@ use toml_edit::{Item, Table};
 
 use tether_core::atmosphere::Atmosphere;
 use tether_core::config::{
-    BodyConfig, Damping, Deployment, EndMotion, Environment, InitialConditions, ReelConfig,
-    SolverConfig, SteadyStateConfig, TetherConfig, Vec3,
+    unit_vector, AppliedForceConfig, BodyConfig, Damping, Deployment, ElectrodynamicConfig,
+    EndMotion, Environment, ForceTarget, InitialConditions, QuadConfig, ReelConfig,
+    RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SolverConfig, SpaceConfig,
+    SteadyStateConfig, TetherConfig, Vec3,
 };
 use tether_core::drag_table::DragTable;
 use tether_core::reel::ResistanceLaw;
@@ -18,13 +20,19 @@ use tether_core::{ConfigError, Simulation, SystemConfig};
 
 use super::engine_errors::engine_problem;
 use super::errors::{At, ErrorKind, Problem};
-use super::read::Tab;
+use super::read::{self, Tab};
 use super::schema;
 use super::tables::{self, CsvTable};
 use super::units::{mass_from_weight_n, Quantity as Q, Units};
 
 /// Default of `simulation.output_rate`, Hz.
 pub(crate) const DEFAULT_OUTPUT_RATE_HZ: f64 = 100.0;
+
+/// Default of `structure.quad[i].friction` (μ).
+pub(crate) const DEFAULT_QUAD_FRICTION: f64 = 0.3;
+
+/// Default of `structure.quad[i].restitution`.
+pub(crate) const DEFAULT_QUAD_RESTITUTION: f64 = 0.5;
 
 /// Placeholder spool radius, m, for `fully-deployed` scenarios without a
 /// reel (the engine requires a radius but does not use the reel then).
@@ -67,14 +75,18 @@ struct Reader<'b> {
     info: Info,
 }
 
-fn table<'a>(root: &Tab<'a>, name: &str) -> Result<Tab<'a>, Problem> {
-    let t = root.child(name)?;
-    let keys: Vec<&str> = schema::table_keys(name)
+/// The keys of the schema table `name`.
+fn keys_of(name: &str) -> Vec<&'static str> {
+    schema::table_keys(name)
         .unwrap_or_default()
         .iter()
         .map(|k| k.name)
-        .collect();
-    t.check_keys(&keys)?;
+        .collect()
+}
+
+fn table<'a>(root: &Tab<'a>, name: &str) -> Result<Tab<'a>, Problem> {
+    let t = root.child(name)?;
+    t.check_keys(&keys_of(name))?;
     Ok(t)
 }
 
@@ -110,6 +122,22 @@ impl Reader<'_> {
         }
         let f = q.to_si(self.units);
         Ok(v.map(|v| v.into_iter().map(|x| x * f).collect()))
+    }
+
+    /// An array of `n` points `[x, y, z]` in quantity `q`, converted to SI.
+    fn points(
+        &mut self,
+        tab: &Tab,
+        key: &str,
+        n: usize,
+        q: Q,
+    ) -> Result<Option<Vec<Vec3>>, Problem> {
+        let v = tab.points(key, n)?;
+        if v.is_some() {
+            self.info.labels.push((tab.key(key), q.unit(self.units)));
+        }
+        let f = q.to_si(self.units);
+        Ok(v.map(|v| v.into_iter().map(|p| p.map(|x| x * f)).collect()))
     }
 
     /// At most one of two keys; `Some((true, v))` for the first.
@@ -467,6 +495,9 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
             .unwrap_or(SteadyStateConfig::default().relative_speed_band_m_s),
     };
 
+    // The space-tether tables, and the skip rope of [deployment].
+    let space = read_space(&mut r, &root, &d, tether.beads)?;
+
     let config = SystemConfig {
         lead: lead.config,
         follower: follower.config,
@@ -482,7 +513,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         environment,
         solver,
         steady_state,
-        space: Default::default(),
+        space,
     };
     config
         .validate()
@@ -566,4 +597,202 @@ fn read_reel(r: &mut Reader, root: &Tab, fully_deployed: bool) -> Result<ReelCon
         resistance,
         friction_n: r.qty(&t, "friction", Q::Force)?.unwrap_or(0.0),
     })
+}
+
+/// Reads the space-tether tables (`[[structure.quad]]`, `[electrodynamic]`,
+/// `[[applied_force]]`, `[severance]`, `[retrieval]`) and the skip rope of
+/// `[deployment]`. Ranges are left to `SpaceConfig::validate`, whose keys
+/// are these tables' key paths.
+fn read_space(
+    r: &mut Reader,
+    root: &Tab,
+    deployment: &Tab,
+    beads: usize,
+) -> Result<SpaceConfig, Problem> {
+    // [[structure.quad]]
+    let structure = table(root, "structure")?;
+    let mut quads = Vec::new();
+    for (i, q) in structure.tables("quad")?.into_iter().enumerate() {
+        q.check_keys(&keys_of("structure.quad"))?;
+        let name = q
+            .string("name")?
+            .map_or_else(|| format!("quad {i}"), str::to_string);
+        let corners = r.points(&q, "corners", 4, Q::Length)?.ok_or_else(|| {
+            q.missing(
+                "corners",
+                " (four points [x, y, z] in order around the quad)",
+            )
+        })?;
+        quads.push(QuadConfig {
+            name,
+            corners_m: [corners[0], corners[1], corners[2], corners[3]],
+            thickness_m: r.required(&q, "thickness", Q::Length)?,
+            friction: q.number("friction")?.unwrap_or(DEFAULT_QUAD_FRICTION),
+            restitution: q.number("restitution")?.unwrap_or(DEFAULT_QUAD_RESTITUTION),
+        });
+    }
+
+    // [electrodynamic]
+    let ed = table(root, "electrodynamic")?;
+    let electrodynamic = match ed.table {
+        None => None,
+        Some(_) => Some(ElectrodynamicConfig {
+            current_a: r.required(&ed, "current", Q::Current)?,
+            magnetic_field_t: r
+                .vector(&ed, "magnetic_field", 3, Q::MagneticField)?
+                .map(vec3)
+                .ok_or_else(|| ed.missing("magnetic_field", " ([Bx, By, Bz], T)"))?,
+        }),
+    };
+
+    // [[applied_force]]
+    let mut applied_forces = Vec::new();
+    for f in root.tables("applied_force")? {
+        f.check_keys(&keys_of("applied_force"))?;
+        let target = force_target(&f, beads)?;
+        let force_n = r
+            .vector(&f, "force", 3, Q::Force)?
+            .map(vec3)
+            .ok_or_else(|| f.missing("force", " ([Fx, Fy, Fz])"))?;
+        applied_forces.push(AppliedForceConfig {
+            target,
+            force_n,
+            start_s: r.required(&f, "start", Q::Time)?,
+            end_s: r.required(&f, "end", Q::Time)?,
+        });
+    }
+
+    // [severance]
+    let sv = table(root, "severance")?;
+    let severance = match sv.table {
+        None => None,
+        Some(_) => {
+            let element = sv
+                .whole("element")?
+                .map(|e| usize::try_from(e).unwrap_or(usize::MAX));
+            let time_s = r.qty(&sv, "time", Q::Time)?;
+            let breaking_load_n = r.qty(&sv, "breaking_load", Q::Force)?;
+            if time_s.is_none() && breaking_load_n.is_none() {
+                let mut p = sv.missing("time", "");
+                p.message = "missing: give `time` (when to cut), `breaking_load` (the tension \
+                             at which the line breaks) or both in [severance]"
+                    .to_string();
+                return Err(p);
+            }
+            if element.is_none() && breaking_load_n.is_none() {
+                return Err(sv.missing(
+                    "element",
+                    " (the element to cut at `time`; without it give a `breaking_load`, \
+                     which lets whichever element first exceeds it break)",
+                ));
+            }
+            Some(SeveranceConfig {
+                element,
+                time_s,
+                breaking_load_n,
+            })
+        }
+    };
+
+    // [retrieval]
+    let rt = table(root, "retrieval")?;
+    let retrieval = match rt.table {
+        None => None,
+        Some(_) => {
+            if !rt.has("law") {
+                return Err(rt.missing("law", " (\"rate\" or \"torque\")"));
+            }
+            let law = rt.choice("law", &["rate", "torque"], "rate")?;
+            let start_time_s = r.qty(&rt, "start_time", Q::Time)?.unwrap_or(0.0);
+            let rate = r.qty(&rt, "rate", Q::Speed)?;
+            let torque = r.qty(&rt, "torque", Q::Torque)?;
+            let why = format!(" (required when law = \"{law}\")");
+            let law = if law == "rate" {
+                r.warn_unused(&rt, "torque", "only used with law = \"torque\"");
+                RetrievalLaw::Rate {
+                    rate_m_s: rate.ok_or_else(|| rt.missing("rate", &why))?,
+                }
+            } else {
+                r.warn_unused(&rt, "rate", "only used with law = \"rate\"");
+                RetrievalLaw::Torque {
+                    torque_n_m: torque.ok_or_else(|| rt.missing("torque", &why))?,
+                }
+            };
+            Some(RetrievalConfig {
+                start_time_s,
+                law,
+                stop_line_out_m: r.qty(&rt, "stop_line_out", Q::Length)?.unwrap_or(0.0),
+            })
+        }
+    };
+
+    // [deployment] skip_rope_speed, skip_rope_direction
+    let speed = r.qty(deployment, "skip_rope_speed", Q::Speed)?;
+    let direction = r
+        .vector(deployment, "skip_rope_direction", 3, Q::Dimensionless)?
+        .map(vec3);
+    let skip_rope = match (speed, direction) {
+        (None, None) => None,
+        (Some(speed_m_s), Some(d)) => Some(SkipRopeConfig {
+            speed_m_s,
+            // Normalised; a zero vector is left for validation to reject.
+            direction: unit_vector(&d).map_or(d, |u| [u.x, u.y, u.z]),
+        }),
+        (Some(_), None) => {
+            return Err(deployment.missing(
+                "skip_rope_direction",
+                " (required with skip_rope_speed: the direction of the motion)",
+            ))
+        }
+        (None, Some(_)) => {
+            return Err(deployment.missing(
+                "skip_rope_speed",
+                " (required with skip_rope_direction: the peak speed at mid-line)",
+            ))
+        }
+    };
+
+    Ok(SpaceConfig {
+        quads,
+        electrodynamic,
+        applied_forces,
+        severance,
+        retrieval,
+        skip_rope,
+    })
+}
+
+/// The `target` of an applied force: `"lead"`, `"follower"` or `"bead N"`
+/// (the range of N is checked by the engine's validation).
+fn force_target(f: &Tab, beads: usize) -> Result<ForceTarget, Problem> {
+    let key = f.key("target");
+    let Some(item) = f.get("target") else {
+        return Err(f.missing(
+            "target",
+            &format!(" (\"lead\", \"follower\" or \"bead N\" with N from 1 to {beads})"),
+        ));
+    };
+    let s = read::string(item, &key)?;
+    match s {
+        "lead" => return Ok(ForceTarget::Lead),
+        "follower" => return Ok(ForceTarget::Follower),
+        _ => {}
+    }
+    if let Some(n) = s
+        .strip_prefix("bead ")
+        .and_then(|n| n.trim().parse::<usize>().ok())
+    {
+        return Ok(ForceTarget::Bead(n));
+    }
+    let hint = schema::suggest(s, ["lead", "follower"])
+        .map(|c| format!(" (did you mean \"{c}\"?)"))
+        .unwrap_or_default();
+    Err(Problem::value(
+        ErrorKind::Invalid,
+        &key,
+        format!(
+            "expected \"lead\", \"follower\" or \"bead N\" with N from 1 to {beads}, found {}{hint}",
+            read::describe(item)
+        ),
+    ))
 }

@@ -38,7 +38,7 @@ mod units;
 
 use std::path::{Path, PathBuf};
 
-use toml_edit::{Document, DocumentMut, Value};
+use toml_edit::{Document, DocumentMut, Item, Value};
 
 use tether_core::{ConfigError, SystemConfig};
 
@@ -173,38 +173,57 @@ impl Scenario {
     /// keys that hold no number.
     pub fn get_f64(&self, key: &str) -> Option<f64> {
         let path = spans::parse_path(key).ok()?;
-        let mut item = self.doc.as_item();
-        let mut found = true;
-        for seg in &path {
-            let next = match seg {
-                spans::Seg::Key(k) => item.get(k.as_str()),
-                spans::Seg::Index(i) => item.get(*i),
-            };
-            match next {
-                Some(i) if !i.is_none() => item = i,
-                _ => {
-                    found = false;
-                    break;
+        let at = |segs: &[spans::Seg]| {
+            let mut item = self.doc.as_item();
+            for seg in segs {
+                item = match seg {
+                    spans::Seg::Key(k) => item.get(k.as_str()),
+                    spans::Seg::Index(i) => item.get(*i),
                 }
+                .filter(|i| !i.is_none())?;
             }
-        }
-        if found {
+            Some(item)
+        };
+        if let Some(item) = at(&path) {
             return match item.as_value()? {
                 Value::Float(f) => Some(*f.value()),
                 Value::Integer(i) => Some(*i.value() as f64),
                 _ => None,
             };
         }
-        // Defaults: `table.key` or `table.key[i]`.
-        let (t, k) = match path.as_slice() {
-            [spans::Seg::Key(t), spans::Seg::Key(k)] => (t, k),
-            [spans::Seg::Key(t), spans::Seg::Key(k), spans::Seg::Index(_)] => (t, k),
-            _ => return None,
+        // Defaults: `table.key`, `table.key[i]` (a vector element), or a
+        // key of an existing element of an array of tables
+        // (`structure.quad[0].friction`).
+        let segs = match path.as_slice() {
+            [rest @ .., spans::Seg::Index(_)] => rest,
+            all => all,
         };
+        let [parent @ .., spans::Seg::Key(k)] = segs else {
+            return None;
+        };
+        if parent.is_empty() {
+            return None;
+        }
+        let table = parent
+            .iter()
+            .filter_map(|s| match s {
+                spans::Seg::Key(k) => Some(k.as_str()),
+                spans::Seg::Index(_) => None,
+            })
+            .collect::<Vec<_>>()
+            .join(".");
+        let t = table.as_str();
         let spec = schema::spec(t, k)?;
+        let parent_item = at(parent);
+        // A top-level table may be absent; a deeper one (an element of an
+        // array of tables) must exist.
+        let table_like = parent_item.is_some_and(Item::is_table_like);
+        if !(table_like || parent.len() == 1 && parent_item.is_none()) {
+            return None;
+        }
         if let Some(p) = spec.partner {
             // The other of an exclusive pair is given: this one has no value.
-            if self.doc.get(t).and_then(|t| t.get(p)).is_some() {
+            if parent_item.and_then(|t| t.get(p)).is_some() {
                 return None;
             }
         }

@@ -155,7 +155,10 @@ fn check_path(path: &[(Seg, Range<usize>)], o: &Override) -> Result<(), Scenario
     let too_deep = |r: &Range<usize>, what: String| {
         o.error(ErrorKind::UnknownKey, Some(o.key.clone()), at(r), what)
     };
+    // The schema table of the current position, and how messages name it
+    // (`structure.quad[0]` for an element of an array of tables).
     let mut table = String::new();
+    let mut place = String::new();
     let mut i = 0;
     while i < path.len() {
         let (seg, range) = &path[i];
@@ -171,7 +174,7 @@ fn check_path(path: &[(Seg, Range<usize>)], o: &Override) -> Result<(), Scenario
         };
         let allowed: Vec<&str> = keys.iter().map(|k| k.name).collect();
         let Some(spec) = keys.iter().find(|k| k.name == name) else {
-            return Err(unknown(name, &table, &allowed, range));
+            return Err(unknown(name, &place, &allowed, range));
         };
         i += 1;
         let rest = &path[i..];
@@ -183,7 +186,45 @@ fn check_path(path: &[(Seg, Range<usize>)], o: &Override) -> Result<(), Scenario
         match spec.kind {
             Kind::Table => {
                 table = name.clone();
+                place = table.clone();
                 continue;
+            }
+            Kind::TableArray(element) => {
+                let example = schema::table_keys(element)
+                    .and_then(|k| k.iter().find(|k| k.kind == Kind::Num))
+                    .map_or("key", |k| k.name);
+                match rest {
+                    [] => return Ok(()),
+                    [(Seg::Index(_), r)] => {
+                        return Err(too_deep(
+                            r,
+                            format!(
+                                "`{here}` holds tables: set one of their keys \
+                                 (e.g. `{here}[0].{example}`) or the whole `{here}`"
+                            ),
+                        ))
+                    }
+                    [(Seg::Index(_), _), ..] => {
+                        table = element.to_string();
+                        place = path_string(
+                            &path[..=i]
+                                .iter()
+                                .map(|(s, _)| s.clone())
+                                .collect::<Vec<_>>(),
+                        );
+                        i += 1;
+                        continue;
+                    }
+                    [(Seg::Key(_), r), ..] => {
+                        return Err(too_deep(
+                            r,
+                            format!(
+                                "`{here}` is an array of tables: give an index \
+                                 (e.g. `{here}[0].{example}`)"
+                            ),
+                        ))
+                    }
+                }
             }
             Kind::Vec(n) => {
                 if let Some((seg, r)) = rest.first() {
@@ -204,6 +245,30 @@ fn check_path(path: &[(Seg, Range<usize>)], o: &Override) -> Result<(), Scenario
                             r,
                             format!("`{here}` holds numbers, nothing below them"),
                         ));
+                    }
+                }
+            }
+            Kind::Points(n) => {
+                for (depth, (seg, r)) in rest.iter().enumerate() {
+                    let (len, what) = if depth == 0 {
+                        (n, format!("`{here}` has {n} points"))
+                    } else {
+                        (3, "a point has 3 coordinates".to_string())
+                    };
+                    match seg {
+                        _ if depth >= 2 => {
+                            return Err(too_deep(
+                                r,
+                                format!("`{here}` holds points of numbers, nothing below them"),
+                            ))
+                        }
+                        Seg::Index(k) if *k < len => {}
+                        Seg::Index(k) => {
+                            return Err(too_deep(r, format!("{what}: index {k} is out of range")))
+                        }
+                        Seg::Key(_) => {
+                            return Err(too_deep(r, format!("`{here}` is an array, not a table")))
+                        }
                     }
                 }
             }
@@ -361,28 +426,46 @@ pub(crate) fn apply(
             }
             Seg::Index(i) => {
                 let what = path_string(&path[..n]);
-                if !item.is_array() {
-                    return fail(format!(
-                        "cannot set {}: {what} is {}, not an array",
-                        o.key,
-                        describe(item)
-                    ));
-                }
-                let Some(array) = item.as_array_mut() else {
-                    return fail(format!("cannot set {}", o.key));
+                let len = match &*item {
+                    Item::ArrayOfTables(a) => a.len(),
+                    Item::Value(Value::Array(a)) => a.len(),
+                    _ => {
+                        return fail(format!(
+                            "cannot set {}: {what} is {}, not an array",
+                            o.key,
+                            describe(item)
+                        ))
+                    }
                 };
-                let len = array.len();
-                let Some(element) = array.get_mut(*i) else {
+                let Some(element) = item.get_mut(*i) else {
                     return fail(format!("cannot set {}: {what} has {len} elements", o.key));
                 };
                 if last {
+                    let Item::Value(old) = element else {
+                        return fail(format!(
+                            "cannot set {}: {what}[{i}] is a table (set one of its keys, or the whole {what})",
+                            o.key
+                        ));
+                    };
                     let mut value = value;
-                    *value.decor_mut() = element.decor().clone();
-                    *element = value;
+                    *value.decor_mut() = old.decor().clone();
+                    *old = value;
                     return Ok(());
                 }
-                // Arrays of scalars only: nothing below an element.
-                return fail(format!("cannot set {}: {what}[{i}] is not a table", o.key));
+                // Below an element: a key of a table (an array of tables) or
+                // an element of an array (a point of `corners`).
+                let fits = match path.get(n + 1) {
+                    Some(Seg::Key(_)) => element.is_table_like(),
+                    _ => element.is_array(),
+                };
+                if !fits {
+                    return fail(format!(
+                        "cannot set {}: {what}[{i}] is {}",
+                        o.key,
+                        describe(element)
+                    ));
+                }
+                item = element;
             }
         }
     }
@@ -428,6 +511,18 @@ mod tests {
         assert!(parse("tether.length[0]=1").is_err());
         assert!(parse("tether=5").is_ok());
         assert!(parse("x.y=5").is_err());
+        // Arrays of tables: an index, then a key of the element table.
+        assert!(parse("structure.quad[0].friction=0.5").is_ok());
+        assert!(parse("structure.quad[0].corners[3][2]=1").is_ok());
+        assert!(parse("structure.quad[0].corners[4]=1").is_err());
+        assert!(parse("structure.quad[0].corners[0][3]=1").is_err());
+        assert!(parse("structure.quad=[]").is_ok());
+        assert!(parse("structure.quad[0]=1").is_err());
+        assert!(parse("structure.quad.friction=1").is_err());
+        assert!(parse("applied_force[2].end=4").is_ok());
+        let e = parse("applied_force[0].ned=4").unwrap_err();
+        assert!(e.message.contains("in applied_force[0]"), "{}", e.message);
+        assert!(e.message.contains("did you mean `end`"), "{}", e.message);
     }
 
     #[test]
@@ -447,5 +542,19 @@ mod tests {
         assert!(doc.to_string().contains("mass = 3\n"), "{doc}");
         let (o, p, v) = parse("lead.drag.mach[0]=3").unwrap();
         assert!(apply(&mut doc, &o, &p, v, Units::Us).is_err());
+        let mut doc: DocumentMut =
+            "[[structure.quad]]\nthickness = 1 # m\ncorners = [[0, 0, 0], [1, 0, 0]]\n"
+                .parse()
+                .unwrap();
+        let (o, p, v) = parse("structure.quad[0].thickness=2").unwrap();
+        apply(&mut doc, &o, &p, v, Units::Si).unwrap();
+        let (o, p, v) = parse("structure.quad[0].corners[1][0]=3").unwrap();
+        apply(&mut doc, &o, &p, v, Units::Si).unwrap();
+        assert_eq!(
+            doc.to_string(),
+            "[[structure.quad]]\nthickness = 2 # m\ncorners = [[0, 0, 0], [3, 0, 0]]\n"
+        );
+        let (o, p, v) = parse("structure.quad[1].thickness=2").unwrap();
+        assert!(apply(&mut doc, &o, &p, v, Units::Si).is_err());
     }
 }

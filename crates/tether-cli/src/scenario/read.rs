@@ -270,6 +270,69 @@ impl<'a> Tab<'a> {
             .transpose()
     }
 
+    /// An array of `n` points `[x, y, z]` of finite numbers at `key`, if
+    /// present.
+    pub(crate) fn points(&self, key: &str, n: usize) -> Result<Option<Vec<[f64; 3]>>, Problem> {
+        let Some(item) = self.get(key) else {
+            return Ok(None);
+        };
+        let full = self.key(key);
+        let what = format!("an array of {n} points [x, y, z]");
+        let Some(array) = item.as_array() else {
+            return Err(type_error(&full, &what, item));
+        };
+        if array.len() != n {
+            return Err(Problem::value(
+                ErrorKind::Invalid,
+                &full,
+                format!("expected {what}, found {} elements", array.len()),
+            ));
+        }
+        array
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let p = numbers(&Item::Value(v.clone()), &format!("{full}[{i}]"), Some(3))?;
+                Ok([p[0], p[1], p[2]])
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Some)
+    }
+
+    /// The elements of the array of tables at `key` — `[[key]]` sections,
+    /// or an inline array of inline tables — each a table at `key[i]`;
+    /// empty when absent.
+    pub(crate) fn tables(&self, key: &str) -> Result<Vec<Tab<'a>>, Problem> {
+        let Some(item) = self.get(key) else {
+            return Ok(Vec::new());
+        };
+        let full = self.key(key);
+        let len = match item {
+            Item::ArrayOfTables(a) => a.len(),
+            Item::Value(Value::Array(a)) => a.len(),
+            _ => {
+                let what =
+                    format!("an array of tables ([[{full}]] sections, with double brackets)");
+                return Err(type_error(&full, &what, item));
+            }
+        };
+        (0..len)
+            .map(|i| {
+                let path = format!("{full}[{i}]");
+                match item.get(i) {
+                    Some(e) => match e.as_table_like() {
+                        Some(t) => Ok(Tab {
+                            path,
+                            table: Some(t),
+                        }),
+                        None => Err(type_error(&path, "a table", e)),
+                    },
+                    None => Err(type_error(&path, "a table", &Item::None)),
+                }
+            })
+            .collect()
+    }
+
     /// The problem for a missing required `key`: points at this table's
     /// header (or the top of the file).
     pub(crate) fn missing(&self, key: &str, why: &str) -> Problem {
@@ -277,6 +340,9 @@ impl<'a> Tab<'a> {
             "at the top level".to_string()
         } else if self.table.is_none() {
             format!("(the scenario has no [{}] table)", self.path)
+        } else if self.path.ends_with(']') {
+            // An element of an array of tables: `structure.quad[0]`.
+            format!("in {}", self.path)
         } else {
             format!("in [{}]", self.path)
         };

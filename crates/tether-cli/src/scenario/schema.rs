@@ -27,6 +27,12 @@ pub(crate) enum Kind {
     DragTable,
     /// A reel resistance table `{ against, x, resistance }` or a CSV file name.
     ReelTable,
+    /// An array of tables (`[[structure.quad]]`, or an inline array of
+    /// inline tables), each with the keys of the schema table of this name
+    /// in [`TABLES`].
+    TableArray(&'static str),
+    /// An array of this many points `[x, y, z]` in the key's quantity.
+    Points(usize),
 }
 
 /// One key of a table.
@@ -94,6 +100,16 @@ pub(crate) const ROOT: &[KeySpec] = &[
     table("reel"),
     table("deployment"),
     table("steady_state"),
+    table("structure"),
+    key(
+        "applied_force",
+        Kind::TableArray("applied_force"),
+        None,
+        None,
+    ),
+    table("electrodynamic"),
+    table("severance"),
+    table("retrieval"),
 ];
 
 // The solver and steady-state defaults are the engine's
@@ -173,9 +189,64 @@ const DEPLOYMENT: &[KeySpec] = &[
     text("method"),
     num("initial_line_out", Q::Length, Some(0.0)),
     key("direction", Kind::Vec(3), Some(Q::Dimensionless), None),
+    num("skip_rope_speed", Q::Speed, None),
+    key(
+        "skip_rope_direction",
+        Kind::Vec(3),
+        Some(Q::Dimensionless),
+        None,
+    ),
 ];
 
 const STEADY_STATE: &[KeySpec] = &[num("band", Q::Speed, None)];
+
+// The space-tether tables (`tether_core::config::SpaceConfig`).
+
+const STRUCTURE: &[KeySpec] = &[key("quad", Kind::TableArray("structure.quad"), None, None)];
+
+/// One `[[structure.quad]]`.
+const QUAD: &[KeySpec] = &[
+    text("name"),
+    key("corners", Kind::Points(4), Some(Q::Length), None),
+    num("thickness", Q::Length, None),
+    num(
+        "friction",
+        Q::Dimensionless,
+        Some(super::build::DEFAULT_QUAD_FRICTION),
+    ),
+    num(
+        "restitution",
+        Q::Dimensionless,
+        Some(super::build::DEFAULT_QUAD_RESTITUTION),
+    ),
+];
+
+const ELECTRODYNAMIC: &[KeySpec] = &[
+    num("current", Q::Current, None),
+    key("magnetic_field", Kind::Vec(3), Some(Q::MagneticField), None),
+];
+
+/// One `[[applied_force]]`.
+const APPLIED_FORCE: &[KeySpec] = &[
+    text("target"),
+    key("force", Kind::Vec(3), Some(Q::Force), None),
+    num("start", Q::Time, None),
+    num("end", Q::Time, None),
+];
+
+const SEVERANCE: &[KeySpec] = &[
+    key("element", Kind::Int, None, None),
+    num("time", Q::Time, None),
+    num("breaking_load", Q::Force, None),
+];
+
+const RETRIEVAL: &[KeySpec] = &[
+    text("law"),
+    num("start_time", Q::Time, Some(0.0)),
+    num("rate", Q::Speed, None),
+    num("torque", Q::Torque, None),
+    num("stop_line_out", Q::Length, Some(0.0)),
+];
 
 /// Keys of an inline drag table.
 pub(crate) const DRAG_TABLE: &[&str] = &["mach", "cd"];
@@ -193,9 +264,17 @@ pub(crate) const TABLES: &[(&str, &[KeySpec])] = &[
     ("reel", REEL),
     ("deployment", DEPLOYMENT),
     ("steady_state", STEADY_STATE),
+    ("structure", STRUCTURE),
+    ("structure.quad", QUAD),
+    ("electrodynamic", ELECTRODYNAMIC),
+    ("applied_force", APPLIED_FORCE),
+    ("severance", SEVERANCE),
+    ("retrieval", RETRIEVAL),
 ];
 
-/// The keys of the table called `name` (`""` for the top level).
+/// The keys of the table called `name` (`""` for the top level; the
+/// element table of an array of tables is named by its key path without
+/// indices, `structure.quad`).
 pub(crate) fn table_keys(name: &str) -> Option<&'static [KeySpec]> {
     if name.is_empty() {
         return Some(ROOT);
@@ -267,6 +346,9 @@ pub(crate) fn suggest<'a>(
 pub(crate) fn unknown_key_message(key: &str, table: &str, allowed: &[&str]) -> String {
     let place = if table.is_empty() {
         "at the top level".to_string()
+    } else if table.ends_with(']') {
+        // An element of an array of tables: `structure.quad[0]`.
+        format!("in {table}")
     } else {
         format!("in [{table}]")
     };
@@ -299,25 +381,39 @@ mod tests {
     #[test]
     fn every_key_is_documented() {
         let docs = include_str!("../../../../docs/scenario.md");
+        // A section is a `## title` or `### title` heading up to the next
+        // heading of either level.
         let section = |title: &str| {
             let start = docs
-                .find(&format!("\n## {title}"))
+                .find(&format!("\n## {title}\n"))
+                .or_else(|| docs.find(&format!("\n### {title}\n")))
                 .unwrap_or_else(|| panic!("docs/scenario.md has no section {title}"));
-            let rest = &docs[start + 4..];
-            let end = rest.find("\n## ").unwrap_or(rest.len());
+            let rest = &docs[start + 1..];
+            let body = rest.find('\n').map_or(rest.len(), |i| i + 1);
+            let rest = &rest[body..];
+            let end = [rest.find("\n## "), rest.find("\n### ")]
+                .into_iter()
+                .flatten()
+                .min()
+                .unwrap_or(rest.len());
             &rest[..end]
         };
         let root = section("Top level");
-        for k in ROOT.iter().filter(|k| k.kind != Kind::Table) {
+        let nested = |k: &&KeySpec| !matches!(k.kind, Kind::Table | Kind::TableArray(_));
+        for k in ROOT.iter().filter(nested) {
             assert!(root.contains(&format!("| `{}` |", k.name)), "{}", k.name);
         }
         for (table, keys) in TABLES {
+            if !keys.iter().any(|k| nested(&k)) {
+                continue;
+            }
             let title = match *table {
                 "lead" | "follower" => "[lead] and [follower]".to_string(),
+                "structure.quad" | "applied_force" => format!("[[{table}]]"),
                 t => format!("[{t}]"),
             };
             let text = section(&title);
-            for k in keys.iter() {
+            for k in keys.iter().filter(nested) {
                 assert!(
                     text.contains(&format!("| `{}` |", k.name)),
                     "docs/scenario.md: [{table}] {} is not documented",
@@ -332,8 +428,11 @@ mod tests {
         for k in ROOT.iter().filter(|k| k.kind == Kind::Table) {
             assert!(table_keys(k.name).is_some(), "{}", k.name);
         }
-        for (_, keys) in TABLES {
+        for (_, keys) in TABLES.iter().chain([&("", ROOT)]) {
             for k in keys.iter() {
+                if let Kind::TableArray(t) = k.kind {
+                    assert!(table_keys(t).is_some(), "{}", k.name);
+                }
                 if let Some(p) = k.partner {
                     assert!(keys.iter().any(|o| o.name == p), "{}", k.name);
                 }

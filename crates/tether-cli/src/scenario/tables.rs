@@ -243,12 +243,15 @@ pub(crate) fn config_problem(
     Problem::named(ErrorKind::Invalid, key, message, at)
 }
 
-/// Splits an engine key like `mach[3]` into (`mach`, Some(3)).
+/// Splits an engine key like `mach[3]` into (`mach`, Some(3)): only a
+/// trailing index (`structure.quad[0].thickness` has none).
 pub(crate) fn split_index(key: &str) -> (&str, Option<usize>) {
-    match key.find('[') {
-        Some(i) => (&key[..i], key[i + 1..].trim_end_matches(']').parse().ok()),
-        None => (key, None),
+    if let Some(open) = key.strip_suffix(']').and_then(|k| k.rfind('[')) {
+        if let Ok(i) = key[open + 1..key.len() - 1].parse() {
+            return (&key[..open], Some(i));
+        }
     }
+    (key, None)
 }
 
 /// A table error raised by `DragTable::new` / `Table1D::new` for a table
@@ -451,5 +454,13 @@ mod tests {
         assert_eq!(&text[s[1].clone()], "0.2");
         assert_eq!(split_index("mach[3]"), ("mach", Some(3)));
         assert_eq!(split_index("cd"), ("cd", None));
+        assert_eq!(
+            split_index("structure.quad[0].thickness"),
+            ("structure.quad[0].thickness", None)
+        );
+        assert_eq!(
+            split_index("structure.quad[0].corners[2]"),
+            ("structure.quad[0].corners", Some(2))
+        );
     }
 }

@@ -68,6 +68,12 @@ pub(crate) enum Quantity {
     ForceTime,
     /// N/(m/s)² / lbf/(ft/s)² (R1 of the line-out-rate law).
     ForcePerSpeedSquared,
+    /// N·m / lbf·ft (the retrieval drive torque).
+    Torque,
+    /// A in both systems (the electrodynamic current).
+    Current,
+    /// T in both systems (the magnetic field).
+    MagneticField,
 }
 
 impl Quantity {
@@ -77,7 +83,11 @@ impl Quantity {
             return 1.0;
         }
         match self {
-            Quantity::Dimensionless | Quantity::Time | Quantity::Frequency => 1.0,
+            Quantity::Dimensionless
+            | Quantity::Time
+            | Quantity::Frequency
+            | Quantity::Current
+            | Quantity::MagneticField => 1.0,
             Quantity::Length | Quantity::Speed | Quantity::Acceleration => FOOT_M,
             Quantity::Area => FOOT_M * FOOT_M,
             Quantity::Mass => SLUG_KG,
@@ -86,6 +96,7 @@ impl Quantity {
             Quantity::LinearDensity => SLUG_KG / FOOT_M,
             Quantity::ForcePerLength => POUND_FORCE_N / FOOT_M,
             Quantity::ForcePerSpeedSquared => POUND_FORCE_N / (FOOT_M * FOOT_M),
+            Quantity::Torque => POUND_FORCE_N * FOOT_M,
         }
     }
 
@@ -106,6 +117,9 @@ impl Quantity {
             Quantity::ForcePerLength => ("N/m", "lbf/ft"),
             Quantity::ForceTime => ("N s", "lbf s"),
             Quantity::ForcePerSpeedSquared => ("N/(m/s)^2", "lbf/(ft/s)^2"),
+            Quantity::Torque => ("N m", "lbf ft"),
+            Quantity::Current => ("A", "A"),
+            Quantity::MagneticField => ("T", "T"),
         };
         match units {
             Units::Si => si,
@@ -136,6 +150,11 @@ mod tests {
         let r1 = Quantity::ForcePerSpeedSquared.to_si(Units::Us);
         assert!((r1 - 47.880_258_980_335_84).abs() < 1e-9, "{r1}");
         assert_eq!(Quantity::Force.unit(Units::Us), "lbf");
+        // 1 lbf ft = 1.3558 N m; amperes and teslas are the same in both.
+        let torque = Quantity::Torque.to_si(Units::Us);
+        assert!((torque - 1.355_817_948_331_400_4).abs() < 1e-12, "{torque}");
+        assert_eq!(Quantity::Current.to_si(Units::Us), 1.0);
+        assert_eq!(Quantity::MagneticField.unit(Units::Us), "T");
         assert_eq!(Units::parse("us"), Some(Units::Us));
         assert_eq!(Units::parse("US"), None);
     }

@@ -9,7 +9,8 @@ use super::{check, finite_vec, non_negative, positive, Vec3};
 use crate::error::ConfigError;
 
 /// One flat quad of the structure (a solar panel, a truss face), fixed in
-/// the frame of the simulation (the station frame in orbit).
+/// the frame of the simulation (the station frame in orbit). Scenario
+/// files: one `[[structure.quad]]` each.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct QuadConfig {
     /// Name used in events and outputs (default `quad <index>`).
@@ -31,6 +32,7 @@ pub struct QuadConfig {
 /// Current along the tether in a constant magnetic field: each element
 /// carries the Lorentz force `I ℓ × B`, half on each end node, with ℓ the
 /// element's vector from the lead-side node to the follower-side node.
+/// Scenario files: `[electrodynamic]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ElectrodynamicConfig {
     /// Current I, A, flowing from the lead towards the follower (any sign).
@@ -39,7 +41,8 @@ pub struct ElectrodynamicConfig {
     pub magnetic_field_t: Vec3,
 }
 
-/// Which node an applied force acts on.
+/// Which node an applied force acts on (scenario files: `target = "lead"`,
+/// `"follower"` or `"bead N"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(tag = "kind", content = "index", rename_all = "kebab-case")]
 pub enum ForceTarget {
@@ -51,7 +54,8 @@ pub enum ForceTarget {
     Bead(usize),
 }
 
-/// A constant force on one node over a time window.
+/// A constant force on one node over a time window. Scenario files: one
+/// `[[applied_force]]` each.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AppliedForceConfig {
     /// The node it acts on.
@@ -64,7 +68,7 @@ pub struct AppliedForceConfig {
     pub end_s: f64,
 }
 
-/// Cutting the tether.
+/// Cutting the tether. Scenario files: `[severance]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SeveranceConfig {
     /// The element cut, 1 ..= elements counted from the lead (1 is the
@@ -77,7 +81,8 @@ pub struct SeveranceConfig {
     pub breaking_load_n: Option<f64>,
 }
 
-/// How the reel hauls line in during retrieval.
+/// How the reel hauls line in during retrieval (scenario files:
+/// `retrieval.law = "rate"` with `rate`, or `"torque"` with `torque`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "law", rename_all = "kebab-case")]
 pub enum RetrievalLaw {
@@ -96,7 +101,7 @@ pub enum RetrievalLaw {
 }
 
 /// Retrieval: the reel hauls line in and absorbs beads as they arrive (the
-/// reverse of pop-out deployment).
+/// reverse of pop-out deployment). Scenario files: `[retrieval]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RetrievalConfig {
     /// When hauling starts, s (>= 0). Before it the reel is locked.
@@ -110,7 +115,8 @@ pub struct RetrievalConfig {
 
 /// An initial out-of-plane "skip-rope" motion of the line: every node gets
 /// the extra velocity `speed · sin(π x/L) · direction`, x its distance along
-/// the line from the lead.
+/// the line from the lead. Scenario files: `skip_rope_speed` and
+/// `skip_rope_direction` in `[deployment]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SkipRopeConfig {
     /// Peak speed at mid-line, m/s.
@@ -142,8 +148,10 @@ impl SpaceConfig {
         *self != SpaceConfig::default()
     }
 
-    /// Checks every field against its range; keys are scenario key paths
-    /// (`structure.quad[2].friction`, `severance.element`, …). `elements` is
+    /// Checks every field against its range; keys are scenario key paths,
+    /// arrays of tables indexed from 0 (`structure.quad[2].friction`,
+    /// `applied_force[0].end`, `severance.element`,
+    /// `deployment.skip_rope_speed`, …). `elements` is
     /// the tether's element count, `length_m` its length.
     pub fn validate(&self, elements: usize, length_m: f64) -> Result<(), ConfigError> {
         for (i, q) in self.quads.iter().enumerate() {
@@ -247,15 +255,15 @@ impl SpaceConfig {
         if let Some(s) = &self.skip_rope {
             check(
                 s.speed_m_s.is_finite(),
-                "initial.skip_rope_speed",
+                "deployment.skip_rope_speed",
                 s.speed_m_s,
                 "m/s",
                 "a finite speed",
             )?;
-            finite_vec("initial.skip_rope_direction", &s.direction, "")?;
+            finite_vec("deployment.skip_rope_direction", &s.direction, "")?;
             if super::unit_vector(&s.direction).is_none() {
                 return Err(ConfigError::new(
-                    "initial.skip_rope_direction",
+                    "deployment.skip_rope_direction",
                     format!("{:?}", s.direction),
                     "a non-zero direction vector",
                 ));
