@@ -17,9 +17,12 @@
 //! `first_contact_time_s`, the time in contact agrees with the samples in
 //! contact, and the MCAP file carries the same contacts.
 //!
-//! The same checks run twice: on the outputs the `tether` binary writes for
-//! a scenario file, and on those [`RunOutput`] writes for the same case
-//! built in code (which needs no scenario parsing).
+//! The same checks run on the outputs the `tether` binary writes for the
+//! scenario file, on those it writes for an oblique variant (the follower
+//! also starts along the edge, so the contact slides and the follower
+//! strikes the panel: the along-edge force is held to the friction cone),
+//! and on those [`RunOutput`] writes for the case built in code (which
+//! needs no scenario parsing).
 
 mod common;
 
@@ -218,7 +221,7 @@ fn num(v: &Value, key: &str) -> f64 {
 }
 
 /// Every check of the outputs in `dir` of the edge-swing case.
-fn check_space_outputs(dir: &Path) {
+fn check_space_outputs(dir: &Path) -> Table {
     // The four outputs, no temporaries.
     assert_eq!(
         names_in(dir),
@@ -266,7 +269,6 @@ fn check_space_outputs(dir: &Path) {
     let max_force = num(&s, "max_contact_force_n");
     let in_contact = num(&s, "time_in_contact_s");
     assert!(max_force > 0.0 && in_contact > 0.0);
-    assert_eq!(s["face_impacts"], 0);
     assert!(s["severance_time_s"].is_null());
     assert_eq!(s["beads_absorbed"], 0);
 
@@ -281,6 +283,8 @@ fn check_space_outputs(dir: &Path) {
     assert_eq!(made.len(), n_contacts, "{events:?}");
     assert_eq!(made[0], first);
     assert!(events.iter().any(|e| e["kind"] == "contact-released"));
+    let impacts = events.iter().filter(|e| e["kind"] == "face-impact").count();
+    assert_eq!(s["face_impacts"].as_u64(), Some(impacts as u64));
 
     // contacts.csv against timeseries.csv: as many rows at each time as
     // active_contacts there, whose force magnitudes sum to contact_force_n.
@@ -377,6 +381,7 @@ fn check_space_outputs(dir: &Path) {
     }
 
     check_mcap(dir, &t, &active, &cs, n_contacts);
+    cs
 }
 
 /// `run.mcap`: the `/contacts` topic carries what `contacts.csv` has; the
@@ -497,6 +502,47 @@ fn binary_writes_the_contact_outputs() {
     assert!(!table.contains("— s") && !table.contains("— N"), "{table}");
     assert!(table.contains("contact-made"), "{table}");
     assert!(table.contains("contacts.csv"), "{table}");
+}
+
+#[test]
+fn oblique_swing_slides_within_the_friction_cone() {
+    // A sideways start (2 m/s along the edge as well): the line meets the
+    // edge obliquely, slides along it and the follower strikes the panel's
+    // underside.
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = tmp.path().join("edge-swing.toml");
+    fs::write(&scenario, SPACE_SCENARIO).unwrap();
+    let out = tmp.path().join("out");
+    let o = tether(
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "follower.velocity[1]=2",
+            "--quiet",
+        ],
+        tmp.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cs = check_space_outputs(&out);
+    // The case does exercise the cone: some rows slide, and the along-edge
+    // force comes near its limit μ (check_space_outputs holds it below).
+    let i = cs.col("sliding");
+    assert!(cs.rows.iter().any(|r| r[i] == "true"), "no sliding contact");
+    let (fx, fy, fz) = (
+        cs.f64s("force_x_n"),
+        cs.f64s("force_y_n"),
+        cs.f64s("force_z_n"),
+    );
+    let ratio = (0..fx.len())
+        .map(|k| fy[k].abs() / fx[k].hypot(fz[k]).max(1e-300))
+        .fold(0.0, f64::max);
+    assert!(ratio > 0.9 * FRICTION, "largest along-edge ratio {ratio}");
+    // The contact point moves along the edge.
+    let y = cs.f64s("point_y_m");
+    assert!(y.iter().any(|&y| y.abs() > 0.1), "{:?}", &y[..5]);
 }
 
 #[test]
