@@ -41,7 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             [2.0, 1.0, -0.6],
             [0.8, 1.0, -0.6],
         ],
-        thickness_m: 0.01,
+        thickness_m: 0.002,
         friction: mu,
         restitution: 0.5,
     });

@@ -35,7 +35,8 @@
 /// assert!((t1 / t2 - k).abs() < 1e-12);
 /// ```
 pub fn capstan_split(sl1_m: f64, sl2_m: f64, total_m: f64, k: f64) -> Option<f64> {
-    if !(sl1_m + sl2_m > total_m) || total_m <= 0.0 {
+    let stretched = sl1_m + sl2_m;
+    if stretched.is_nan() || stretched <= total_m || total_m <= 0.0 {
         return None;
     }
     let a = 1.0 - k;
@@ -85,7 +86,8 @@ pub fn wrap_tensions(
             let (t_a, t_b) = (tension_n[c], tension_n[c + 1]);
             let (hi, lo) = if t_a >= t_b { (c, c + 1) } else { (c + 1, c) };
             let (t_hi, t_lo) = (tension_n[hi], tension_n[lo]);
-            if !(t_hi > limit[c] * t_lo * (1.0 + 1e-12)) || t_hi == 0.0 {
+            let within = t_hi <= limit[c] * t_lo * (1.0 + 1e-12);
+            if within || t_hi.is_nan() || t_hi == 0.0 {
                 continue;
             }
             let total = ul_m[c] + ul_m[c + 1];

@@ -49,7 +49,7 @@ pub fn closest(edge: &Edge, s0: &Vector3<f64>, s1: &Vector3<f64>) -> Option<Clos
     let (a, b, c) = (e.dot(&e), e.dot(&s), s.dot(&s));
     let (d, f) = (e.dot(&w), s.dot(&w));
     let den = a * c - b * b;
-    if !(den > 1e-14 * a * c) {
+    if den.is_nan() || den <= 1e-14 * a * c {
         return None;
     }
     // Minimise |E0 + e p − S0 − s q|² over p and q (eq. 5).

@@ -81,12 +81,13 @@ impl Quad {
         let longest = edges.iter().map(|e| e.length_m).fold(0.0, f64::max);
         if edges
             .iter()
-            .any(|e| !(e.length_m > 1e-9 * longest.max(1e-300)))
+            .any(|e| e.length_m.is_nan() || e.length_m <= 1e-9 * longest.max(1e-300))
         {
             return Err("four distinct corners (two corners coincide)".into());
         }
         let n = (corners_m[2] - corners_m[0]).cross(&(corners_m[3] - corners_m[1]));
-        if !(n.norm() > 1e-12 * longest * longest) {
+        let area = n.norm();
+        if area.is_nan() || area <= 1e-12 * longest * longest {
             return Err("corners spanning a non-zero area".into());
         }
         let normal = n.normalize();

@@ -93,8 +93,8 @@ pub fn solve_wrap(
         }
     };
     for _outer in 0..8 {
-        for k in 0..=m {
-            sl_m[k] = (point(contacts, k + 1) - point(contacts, k)).norm();
+        for (k, sl) in sl_m.iter_mut().enumerate().take(m + 1) {
+            *sl = (point(contacts, k + 1) - point(contacts, k)).norm();
         }
         for c in 0..m.min(MAX_CONTACTS_PER_ELEMENT) {
             let d_in = point(contacts, c + 1) - point(contacts, c);

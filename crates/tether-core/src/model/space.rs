@@ -241,14 +241,32 @@ pub const SHORT_PIECE_FRACTION: f64 = 0.02;
 
 /// A contact is released when the chord over it has swung back this many
 /// quad thicknesses beyond the edge (hysteresis: a tether lying on a face,
-/// one thickness above the edge's line, does not flicker on and off).
-pub const RELEASE_MARGIN_THICKNESSES: f64 = 2.0;
+/// one thickness above the edge's line, does not flicker on and off). The
+/// price: at release the path over the contact point is longer than the
+/// straight chord by about (1.5 t)² / (2 l) for pieces of length l, and that
+/// elastic energy is lost; keep the thickness small against the elements.
+pub const RELEASE_MARGIN_THICKNESSES: f64 = 1.5;
+
+/// At a sign change of the triple product the lines must meet: their gap,
+/// relative to the two lengths, must be below this (else they only turned
+/// parallel).
+pub const CROSSING_GAP_FRACTION: f64 = 1e-6;
 
 /// Relative tolerance of the bounds test at the ends of a piece and an edge.
 pub const BOUNDS_TOLERANCE: f64 = 1e-6;
 
 /// The most contacts at a time over the whole tether.
 pub const MAX_CONTACTS: usize = 64;
+
+/// Within this fraction of its element's rest length of a contact point, a
+/// node's pull towards it fades smoothly (see [`soft_unit`]).
+pub const SOFT_DIRECTION_FRACTION: f64 = 1e-3;
+
+/// `v / sqrt(|v|² + ε²)`: the unit vector of `v`, fading to zero within ε.
+#[inline]
+fn soft_unit(v: Vector3<f64>, eps: f64) -> Vector3<f64> {
+    v / (v.norm_squared() + eps * eps).sqrt()
+}
 
 #[inline]
 fn unit(v: Vector3<f64>) -> Vector3<f64> {
@@ -455,8 +473,12 @@ impl TetherOde<'_> {
                     &mut trials[start..cursor],
                     w_scale,
                 );
-                u_a = unit(pts[1] - pa);
-                u_b = unit(pts[m] - pb);
+                // A node at a contact point would see the direction of its
+                // piece flip as it passes: soften it within a thousandth of
+                // the element's length.
+                let eps = SOFT_DIRECTION_FRACTION * spec.rest_m;
+                u_a = soft_unit(pts[1] - pa, eps);
+                u_b = soft_unit(pts[m] - pb, eps);
                 t_a = tp[0];
                 t_b = tp[m];
                 t_max = tp[..=m].iter().cloned().fold(0.0, f64::max);
@@ -809,10 +831,8 @@ impl TetherOde<'_> {
     pub(crate) fn try_make_contact(
         &mut self,
         y: &[f64],
-        e: usize,
-        piece: usize,
-        quad: usize,
-        edge: usize,
+        (e, piece): (usize, usize),
+        (quad, edge): (usize, usize),
         before: f64,
         t: f64,
     ) -> Option<ActiveContact> {
@@ -829,7 +849,10 @@ impl TetherOde<'_> {
         };
         let slack = (cl.q_fraction - tol.q_fraction).abs() <= BOUNDS_TOLERANCE
             && (cl.p_m - tol.p_m).abs() <= BOUNDS_TOLERANCE * ed.length_m;
-        if !(within_bounds(&ed, &cl) || slack) {
+        // The sign also changes when the lines become parallel without
+        // meeting: a crossing needs the lines to meet.
+        let reach = ed.length_m + (b - a).norm();
+        if !(within_bounds(&ed, &cl) || slack) || cl.gap_m > CROSSING_GAP_FRACTION * reach {
             return None;
         }
         if self.mode.space.contacts.len() >= MAX_CONTACTS
@@ -892,8 +915,19 @@ impl TetherOde<'_> {
         let edge = self.p.space.edge(ct.quad, ct.edge);
         let (a, b) = self.chord(y, c);
         let Some(cl) = closest(edge, &a, &b) else {
-            return ChordCrossing::Through;
+            return ChordCrossing::Elsewhere;
         };
+        // The release fires with the chord RELEASE_MARGIN_THICKNESSES
+        // thicknesses past the edge's line (in the triple product's measure
+        // d sin φ); a larger gap means the lines only turned parallel.
+        let chord = b - a;
+        let sin = edge.unit.cross(&chord).norm() / chord.norm().max(1e-300);
+        let allowed = (RELEASE_MARGIN_THICKNESSES + 1.0) * self.p.space.quads[ct.quad].thickness_m
+            / sin.max(1e-3)
+            + CROSSING_GAP_FRACTION * (edge.length_m + chord.norm());
+        if cl.gap_m > allowed {
+            return ChordCrossing::Elsewhere;
+        }
         let q_ok = (-BOUNDS_TOLERANCE..=1.0 + BOUNDS_TOLERANCE).contains(&cl.q_fraction);
         let p_ok = (-BOUNDS_TOLERANCE * edge.length_m..=edge.length_m * (1.0 + BOUNDS_TOLERANCE))
             .contains(&cl.p_m);
@@ -915,14 +949,12 @@ impl TetherOde<'_> {
         (first.then_some(a), last.then_some(b))
     }
 
-    /// Continues contact `old` (just removed) on element `next`, beyond the
-    /// bead it slid past (`at_lead_end`: the bead is `next`'s lead-side
-    /// node). `y` is the state now, `y_before` at the start of the step
-    /// (for the side the element came from).
+    /// Continues contact `old` (just removed, with load `old_load`, N) on
+    /// element `next`, beyond the bead it slid past (`at_lead_end`: the bead
+    /// is `next`'s lead-side node). `y` is the state now.
     pub(crate) fn hand_over_contact(
         &mut self,
         y: &[f64],
-        y_before: &[f64],
         old: &ActiveContact,
         next: usize,
         at_lead_end: bool,
@@ -965,7 +997,6 @@ impl TetherOde<'_> {
         let eps = 1e-6 * len;
         let shift = unit(load) * eps;
         let free = side(&edge, &(a0 - shift), &(b0 - shift));
-        let _ = y_before;
         let c = ActiveContact {
             id: old.id,
             quad: old.quad,

@@ -595,10 +595,7 @@ impl RunState {
                 }
                 emit(EventName::GroundImpact, node_name(i, n));
             }
-            _ => {
-                drop(emit);
-                self.apply_space_event(ode, kind, t, obs);
-            }
+            _ => self.apply_space_event(ode, kind, t, obs),
         }
         // The run ends when every free end body is down.
         let free: Vec<usize> = [0, n]

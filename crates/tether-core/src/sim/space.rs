@@ -32,8 +32,7 @@ impl RunState {
         &mut self,
         ode: &mut TetherOde<'_>,
         c: &crate::model::space::ActiveContact,
-        chord_a: Option<usize>,
-        chord_b: Option<usize>,
+        (chord_a, chord_b): (Option<usize>, Option<usize>),
         t: f64,
         load: Vector3<f64>,
         obs: &mut dyn Observer,
@@ -66,10 +65,8 @@ impl RunState {
             return false;
         }
         let y = std::mem::take(&mut self.ybuf);
-        let pb = std::mem::take(&mut self.pbuf);
-        let made = ode.hand_over_contact(&y, &pb, c, next, bead == b, t, load);
+        let made = ode.hand_over_contact(&y, c, next, bead == b, t, load);
         self.ybuf = y;
-        self.pbuf = pb;
         if !made {
             return false;
         }
@@ -107,7 +104,7 @@ impl RunState {
             let c = ode.mode.space.contacts.remove(i);
             if why == SWUNG_BACK
                 && !c.superseded
-                && self.hand_over(ode, &c, chord_a, chord_b, t, load, obs)
+                && self.hand_over(ode, &c, (chord_a, chord_b), t, load, obs)
             {
                 continue;
             }
@@ -297,7 +294,7 @@ impl RunState {
                     g
                 };
                 let y = std::mem::take(&mut self.ybuf);
-                let made = ode.try_make_contact(&y, element, piece, quad, edge, before, t);
+                let made = ode.try_make_contact(&y, (element, piece), (quad, edge), before, t);
                 self.ybuf = y;
                 let Some(c) = made else { return };
                 // Sliding past a bead: the same edge holds a contact (or just
