@@ -69,6 +69,13 @@ fn hash_summary(s: &Summary) -> u64 {
     h.word(s.steps_accepted);
     h.word(s.steps_rejected);
     h.word(s.rhs_evals);
+    h.word(s.contacts as u64);
+    h.opt(s.first_contact_time_s);
+    h.opt(s.max_contact_force_n);
+    h.f(s.time_in_contact_s);
+    h.word(s.face_impacts as u64);
+    h.opt(s.severance_time_s);
+    h.word(s.beads_absorbed as u64);
     h.0
 }
 
@@ -87,6 +94,18 @@ fn hash_recording(r: &Recorder) -> u64 {
     h.fs(&r.tension_n);
     for p in &r.bead_position_m {
         h.fs(p);
+    }
+    for v in &r.bead_velocity_m_s {
+        h.fs(v);
+    }
+    h.fs(&r.contact_force_n);
+    for (i, c) in &r.contacts {
+        h.word(*i as u64);
+        h.word((c.id * 1000 + c.quad * 10 + c.edge) as u64);
+        h.word(c.element as u64);
+        h.fs(&c.point_m);
+        h.fs(&c.force_n);
+        h.word(u64::from(c.sliding));
     }
     h.fs(&r.max_tension_n);
     for &e in &r.max_tension_element {
@@ -291,4 +310,99 @@ fn val_rhs_has_no_hidden_state() {
         ode.mode.released
     );
     assert!(ode.mode.released >= 3 && checked > 50);
+}
+
+/// A space run with edge contacts (made, sliding, released), face impacts,
+/// an applied force and a severance: the contact state committed between
+/// steps must not make a run depend on anything but its configuration.
+fn space_config() -> SystemConfig {
+    use tether_core::atmosphere::Atmosphere;
+    use tether_core::config::{
+        AppliedForceConfig, Damping, Deployment, EndMotion, ForceTarget, QuadConfig,
+        SeveranceConfig,
+    };
+    let mut c = SystemConfig::frost1999_nominal();
+    c.environment.atmosphere = Atmosphere::Vacuum;
+    c.environment.ground = false;
+    c.lead.motion = EndMotion::Fixed;
+    c.initial.lead_position_m = [0.0; 3];
+    c.initial.lead_velocity_m_s = [0.0; 3];
+    c.initial.follower_velocity_m_s = Some([5.0, 0.4, 0.0]);
+    c.deployment = Deployment::FullyDeployed {
+        direction: Some([0.0, 0.0, -1.0]),
+    };
+    c.follower.mass_kg = 1.0;
+    c.tether.length_m = 2.0;
+    c.tether.linear_density_kg_m = 0.01;
+    c.tether.axial_stiffness_n = 2e3;
+    c.tether.beads = 4;
+    c.tether.damping = Damping::Ratio { ratio: 0.05 };
+    c.solver.end_time_s = 2.0;
+    c.space.quads.push(QuadConfig {
+        name: "panel".into(),
+        corners_m: [
+            [0.8, -1.0, -0.6],
+            [2.0, -1.0, -0.6],
+            [2.0, 1.0, -0.6],
+            [0.8, 1.0, -0.6],
+        ],
+        thickness_m: 0.005,
+        friction: 0.3,
+        restitution: 0.5,
+    });
+    c.space.applied_forces.push(AppliedForceConfig {
+        target: ForceTarget::Bead(2),
+        force_n: [0.0, 0.5, 0.0],
+        start_s: 0.2,
+        end_s: 0.4,
+    });
+    c.space.severance = Some(SeveranceConfig {
+        element: Some(2),
+        time_s: Some(1.5),
+        breaking_load_n: None,
+    });
+    c
+}
+
+#[test]
+fn val_space_run_with_contacts_is_bit_identical_across_threads() {
+    let c = space_config();
+    let sim = Simulation::new(&c).unwrap();
+    let (hs, hr, s, _) = run(&sim);
+    assert!(s.contacts >= 1, "the space case must make contact: {s:?}");
+    assert_eq!(s.severance_time_s, Some(1.5));
+    let results: Vec<(u64, u64)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..4)
+            .map(|_| {
+                scope.spawn(|| {
+                    let (a, b, _, _) = run(&sim);
+                    (a, b)
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (i, r) in results.iter().enumerate() {
+        assert_eq!(*r, (hs, hr), "thread {i} differs from the serial run");
+    }
+    let again = run(&Simulation::new(&c).unwrap());
+    assert_eq!((again.0, again.1), (hs, hr), "a fresh Simulation differs");
+}
+
+#[test]
+fn val_space_output_rate_does_not_change_the_trajectory() {
+    let mut c = space_config();
+    // A slack drop onto the panel too, so a node comes to rest on a face.
+    c.initial.follower_velocity_m_s = Some([4.0, 0.3, 0.0]);
+    let sim = Simulation::new(&c).unwrap();
+    let (_, a) = sim.run_recorded(20.0).unwrap();
+    let (_, b) = sim.run_recorded(64.0).unwrap();
+    let summary_only = sim.run_summary().unwrap();
+    assert_eq!(a.step_times_s, b.step_times_s, "step times differ");
+    assert_eq!(a.events, b.events, "events differ");
+    assert_eq!(
+        summary_only.steps_accepted as usize,
+        a.step_times_s.len(),
+        "the summary-only run took other steps"
+    );
 }
