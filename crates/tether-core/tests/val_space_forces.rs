@@ -102,11 +102,11 @@ fn val_applied_force_delivers_its_impulse() {
     assert!((rec.time_s[k] - 1.5).abs() < 1e-12);
     let beads = c.tether.beads;
     let mut p = [0.0; 3];
-    for j in 0..3 {
-        p[j] += c.lead.mass_kg * rec.lead[k].velocity_m_s[j]
+    for (j, pj) in p.iter_mut().enumerate() {
+        *pj += c.lead.mass_kg * rec.lead[k].velocity_m_s[j]
             + c.follower.mass_kg * rec.follower[k].velocity_m_s[j];
         for b in 0..beads {
-            p[j] += bead_mass * rec.bead_velocity_m_s[k * beads + b][j];
+            *pj += bead_mass * rec.bead_velocity_m_s[k * beads + b][j];
         }
     }
     for j in 0..3 {
