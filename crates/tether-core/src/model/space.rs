@@ -259,7 +259,7 @@ pub const BOUNDS_TOLERANCE: f64 = 1e-6;
 pub const MAX_CONTACTS: usize = 64;
 
 /// Within this fraction of its element's rest length of a contact point, a
-/// node's pull towards it fades smoothly (see [`soft_unit`]).
+/// node's pull towards it fades smoothly, as `v / sqrt(|v|² + ε²)`.
 pub const SOFT_DIRECTION_FRACTION: f64 = 1e-3;
 
 /// `v / sqrt(|v|² + ε²)`: the unit vector of `v`, fading to zero within ε.
@@ -605,20 +605,18 @@ impl TetherOde<'_> {
     /// contact positions).
     fn piece_ends(&self, y: &[f64], e: usize, piece: usize) -> (Vector3<f64>, Vector3<f64>) {
         let (a, b) = self.element_nodes(e);
-        let on: Vec<&ActiveContact> = self
-            .mode
-            .space
-            .contacts
-            .iter()
-            .filter(|c| c.element == e)
-            .collect();
+        // Contacts are sorted by element: this element's are one run.
+        let list = &self.mode.space.contacts;
+        let start = list.partition_point(|c| c.element < e);
+        let count = list[start..].partition_point(|c| c.element == e);
+        let on = &list[start..start + count];
         let point = |i: usize| -> Vector3<f64> {
             if i == 0 {
                 pos(y, a)
             } else if i == on.len() + 1 {
                 pos(y, b)
             } else {
-                let c = on[i - 1];
+                let c = &on[i - 1];
                 self.p.space.edge(c.quad, c.edge).point(c.p_m)
             }
         };
@@ -781,6 +779,17 @@ impl TetherOde<'_> {
             if tr.off_edge {
                 off.push(i);
             }
+        }
+        // Keep the order along each element (two contacts may have slipped
+        // past each other).
+        let sorted = self.mode.space.contacts.windows(2).all(|w| {
+            w[0].element < w[1].element || (w[0].element == w[1].element && w[0].w_m >= w[1].w_m)
+        });
+        if !sorted && off.is_empty() {
+            self.mode
+                .space
+                .contacts
+                .sort_by(|a, b| a.element.cmp(&b.element).then(b.w_m.total_cmp(&a.w_m)));
         }
         off
     }
