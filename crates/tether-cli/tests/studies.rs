@@ -279,6 +279,41 @@ fn envelope_command_streams_csv_and_figures() {
     assert_eq!(t.curves[0].rows.len(), 3);
     assert!(t.curves[0].rows[1].result.is_err());
     assert_eq!(t.curves[0].transient.len(), 3);
+    // A file from before the space-tether metrics (without their columns)
+    // still reads, with the same rows.
+    let text = std::fs::read_to_string(out("j1").join("envelope.csv")).unwrap();
+    let space = [
+        "contacts",
+        "first_contact_time_s",
+        "max_contact_force_n",
+        "time_in_contact_s",
+        "face_impacts",
+        "severance_time_s",
+        "beads_absorbed",
+    ];
+    let mut rows = csv::Reader::from_reader(text.as_bytes());
+    let header = rows.headers().unwrap().clone();
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !space.contains(&&header[i]))
+        .collect();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(keep.iter().map(|&i| &header[i])).unwrap();
+    for r in rows.records() {
+        let r = r.unwrap();
+        w.write_record(keep.iter().map(|&i| &r[i])).unwrap();
+    }
+    let old = d.path().join("old-envelope.csv");
+    std::fs::write(&old, w.into_inner().unwrap()).unwrap();
+    let t_old = tether_cli::plot::read_envelope_csv(&old).unwrap();
+    assert_eq!(t_old.curves[0].rows.len(), 3);
+    assert_eq!(
+        t_old.curves[0].rows[0]
+            .result
+            .as_ref()
+            .unwrap()
+            .max_tension_n,
+        t.curves[0].rows[0].result.as_ref().unwrap().max_tension_n
+    );
     // An unknown key is refused before any run.
     let o = tether(&[
         "envelope",
