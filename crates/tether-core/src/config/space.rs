@@ -109,7 +109,8 @@ pub struct RetrievalConfig {
     /// The haul-in law.
     pub law: RetrievalLaw,
     /// Hauling stops (the reel locks) when line out falls to this, m
-    /// (>= 0, < tether length; default 0).
+    /// (>= 0, < tether length; default 0), or to the shortest exit element
+    /// length if that is longer.
     pub stop_line_out_m: f64,
 }
 
