@@ -723,12 +723,8 @@ fn frictionless_pendulum(v0: Vec3, with_wall: bool) -> SystemConfig {
 /// elastic energy Σ ½ (EA/UL_k)(SL_k − UL_k)² = ½ (EA/l0)(SL − l0)² with
 /// SL the path length over the contact points (`Recorder.contacts`).
 ///
-/// The bead's velocity is not in the recorder: it is the central difference
-/// of its sampled positions at 20 kHz, whose error h² v'''/6 is below 2e-3
-/// of the bead's vibration velocity (ω ≈ 2000 rad/s) — its forces depend on
-/// the positions only, so its motion is smooth through contacts and
-/// impacts. The bead's kinetic energy is ~1e-4 of E0, so that error is
-/// negligible. E0 = ½ m_f v0² + ½ m_b (v0/2)² (the bead starts at half the
+/// The bead's velocity is the sampled state (`Recorder.bead_velocity_m_s`).
+/// E0 = ½ m_f v0² + ½ m_b (v0/2)² (the bead starts at half the
 /// follower's velocity), heights from the start.
 ///
 /// Bound 1e-4 of E0: integration error at rtol 1e-9 is ~1e-7, and the
@@ -762,11 +758,8 @@ fn energy_conserved_with_frictionless_edge_and_elastic_impacts() {
         let cs = contacts_at(&rec, k);
         let vf = V3::from(rec.follower[k].velocity_m_s);
         let mut e = 0.5 * m_f * vf.norm_squared();
-        let dt = rec.time_s[k + 1] - rec.time_s[k - 1];
         for j in 0..nb {
-            let vb = (V3::from(rec.bead_position_m[(k + 1) * nb + j])
-                - V3::from(rec.bead_position_m[(k - 1) * nb + j]))
-                / dt;
+            let vb = V3::from(rec.bead_velocity_m_s[k * nb + j]);
             e += 0.5 * m_b * vb.norm_squared();
         }
         let nn = nodes.len();
