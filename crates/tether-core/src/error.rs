@@ -47,4 +47,23 @@ pub enum SimError {
     /// The integrator failed (step-size underflow, non-finite state, …).
     #[error("integration failed: {0}")]
     Integration(#[from] IntegrationError),
+    /// An element was stretched beyond twice its rest length (tension above
+    /// EA), where the linear elastic line model no longer means anything;
+    /// the run stops rather than report such loads. Checked when space
+    /// features are on (see docs/space.md, "Known limitations").
+    #[error(
+        "element {element} stretched beyond twice its rest length at t = {time_s} s \
+         (tension {tension_n:.6e} N > EA = {ea_n} N): the linear elastic line has left its range \
+         (hauling line in over an edge is a known limitation, see docs/space.md)"
+    )]
+    StrainLimit {
+        /// Time, s.
+        time_s: f64,
+        /// Element, 1-based from the lead.
+        element: usize,
+        /// Its tension, N.
+        tension_n: f64,
+        /// The line's EA, N.
+        ea_n: f64,
+    },
 }

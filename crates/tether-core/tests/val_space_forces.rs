@@ -217,3 +217,38 @@ fn val_severed_follower_flies_free() {
     // Before the cut the line was pulling it round (its velocity turned).
     assert!(rec.follower[after[0]].velocity_m_s[0] < -1e-3);
 }
+
+#[test]
+fn val_a_line_hauled_beyond_twice_its_length_stops_the_run() {
+    // Both ends held, the reel hauls in: the line's strain passes 100 %
+    // (tension > EA) when a bit more than half the line is in — the linear
+    // elastic model's range ends there and the run stops with a named error
+    // rather than report such loads.
+    let mut c = free_line(4);
+    c.lead.motion = EndMotion::Fixed;
+    c.follower.motion = EndMotion::Fixed;
+    let v = 1.0;
+    c.space.retrieval = Some(RetrievalConfig {
+        start_time_s: 0.0,
+        law: RetrievalLaw::Rate { rate_m_s: v },
+        stop_line_out_m: 0.5,
+    });
+    c.solver.end_time_s = 9.0;
+    let err = Simulation::new(&c).unwrap().run_summary().unwrap_err();
+    match err {
+        tether_core::SimError::StrainLimit {
+            time_s,
+            tension_n,
+            ea_n,
+            ..
+        } => {
+            assert!(tension_n > ea_n);
+            // Line out s(t) = L − v t and the line stays straight between
+            // its fixed ends, so its mean strain L/s − 1 passes 1 at
+            // s = L/2, t = 5 s; the stretch waves launched by the haul make
+            // the local strain lead the mean by up to ~10 %.
+            assert!(time_s > 4.5 && time_s <= 5.0 + 1e-9, "stopped at {time_s} s");
+        }
+        other => panic!("expected the strain limit, got {other}"),
+    }
+}
