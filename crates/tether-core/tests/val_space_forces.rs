@@ -247,7 +247,10 @@ fn val_a_line_hauled_beyond_twice_its_length_stops_the_run() {
             // its fixed ends, so its mean strain L/s − 1 passes 1 at
             // s = L/2, t = 5 s; the stretch waves launched by the haul make
             // the local strain lead the mean by up to ~10 %.
-            assert!(time_s > 4.5 && time_s <= 5.0 + 1e-9, "stopped at {time_s} s");
+            assert!(
+                time_s > 4.5 && time_s <= 5.0 + 1e-9,
+                "stopped at {time_s} s"
+            );
         }
         other => panic!("expected the strain limit, got {other}"),
     }
