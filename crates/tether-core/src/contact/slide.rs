@@ -26,7 +26,7 @@ fn unit(v: Vector3<f64>) -> Vector3<f64> {
 /// `prev_m` (tension `t_prev_n`) and `next_m` (tension `t_next_n`), split
 /// along and normal to the edge direction `edge_unit`.
 ///
-/// (Eq. 16 of the scan divides both terms by the distance to `Seg(L)`;
+/// (Eq. 16 of the scan writes the second term as `(Seg(L) − IP)/|Seg(0) − IP|`;
 /// each piece's direction is of course its own: towards `Seg(0)` for T2.)
 ///
 /// ```
