@@ -26,6 +26,7 @@
 
 mod common;
 
+use common::Table;
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::Path;
@@ -162,38 +163,6 @@ fn names_in(dir: &Path) -> Vec<String> {
         .collect();
     v.sort();
     v
-}
-
-/// A CSV file as text fields.
-struct Table {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    fn read(path: &Path) -> Table {
-        let mut r = csv::Reader::from_path(path).unwrap();
-        let header = r.headers().unwrap().iter().map(str::to_string).collect();
-        let rows = r
-            .records()
-            .map(|rec| rec.unwrap().iter().map(str::to_string).collect())
-            .collect();
-        Table { header, rows }
-    }
-    fn col(&self, name: &str) -> usize {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header))
-    }
-    fn f64s(&self, name: &str) -> Vec<f64> {
-        let i = self.col(name);
-        self.rows.iter().map(|r| r[i].parse().unwrap()).collect()
-    }
-    fn usizes(&self, name: &str) -> Vec<usize> {
-        let i = self.col(name);
-        self.rows.iter().map(|r| r[i].parse().unwrap()).collect()
-    }
 }
 
 fn norm(v: [f64; 3]) -> f64 {

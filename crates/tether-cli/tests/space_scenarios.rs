@@ -22,7 +22,10 @@
 //!
 //! All four run in a few seconds together.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::Table;
+use std::path::PathBuf;
 use std::process::Command;
 
 use serde_json::Value;
@@ -38,38 +41,6 @@ fn scenario_path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios/space")
         .join(format!("{name}.toml"))
-}
-
-/// A CSV file as named columns of text.
-struct Table {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    fn read(path: &Path) -> Table {
-        let mut r = csv::Reader::from_path(path).unwrap();
-        let header = r.headers().unwrap().iter().map(str::to_string).collect();
-        let rows = r
-            .records()
-            .map(|rec| rec.unwrap().iter().map(str::to_string).collect())
-            .collect();
-        Table { header, rows }
-    }
-    fn col(&self, name: &str) -> usize {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header))
-    }
-    fn f64s(&self, name: &str) -> Vec<f64> {
-        let i = self.col(name);
-        self.rows.iter().map(|r| r[i].parse().unwrap()).collect()
-    }
-    fn strs(&self, name: &str) -> Vec<String> {
-        let i = self.col(name);
-        self.rows.iter().map(|r| r[i].clone()).collect()
-    }
 }
 
 /// What `tether run` wrote for one scenario.

@@ -3,6 +3,7 @@
 /// A small SI scenario: a 100 kg lead and a 5 kg drogue on 100 m of line,
 /// 10 beads, released at 1000 m and 50 m/s; the line is fully out well
 /// before 10 s and nothing reaches the ground.
+#[allow(dead_code)] // not every test binary that includes `common` uses it
 pub const SMALL_SCENARIO: &str = r#"
 units = "si"
 
@@ -34,3 +35,42 @@ beads = 10
 radius = 0.05
 mass = 1
 "#;
+
+/// A CSV file as named columns of text (the space-output tests read
+/// timeseries.csv and contacts.csv with it).
+#[allow(dead_code)] // not every test binary that includes `common` reads CSV
+pub struct Table {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+#[allow(dead_code)]
+impl Table {
+    pub fn read(path: &std::path::Path) -> Table {
+        let mut r = csv::Reader::from_path(path).unwrap();
+        let header = r.headers().unwrap().iter().map(str::to_string).collect();
+        let rows = r
+            .records()
+            .map(|rec| rec.unwrap().iter().map(str::to_string).collect())
+            .collect();
+        Table { header, rows }
+    }
+    pub fn col(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header))
+    }
+    pub fn f64s(&self, name: &str) -> Vec<f64> {
+        let i = self.col(name);
+        self.rows.iter().map(|r| r[i].parse().unwrap()).collect()
+    }
+    pub fn usizes(&self, name: &str) -> Vec<usize> {
+        let i = self.col(name);
+        self.rows.iter().map(|r| r[i].parse().unwrap()).collect()
+    }
+    pub fn strs(&self, name: &str) -> Vec<String> {
+        let i = self.col(name);
+        self.rows.iter().map(|r| r[i].clone()).collect()
+    }
+}
