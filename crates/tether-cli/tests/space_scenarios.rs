@@ -338,12 +338,22 @@ fn skip_rope_retrieval_strikes_both_wings_with_small_forces() {
         assert!((y[i].abs() - 0.8).abs() < 1e-9 && (z[i] - 9.0).abs() < 1e-9);
         assert_eq!(quads[i] == "0", y[i] > 0.0);
     }
-    // Every strike is made and released as the line swings back.
+    // Every strike is made and released as the line swings back, but the
+    // last may still be on at the end (then it is in contacts.csv at the
+    // final time).
     let made = r.of_kind("contact-made");
     let released = r.of_kind("contact-released");
     assert!(made.len() >= 4, "{} strikes", made.len());
     assert_eq!(made.len(), r.num("contacts") as usize);
-    assert_eq!(released.len(), made.len());
+    let t_end = *r.ts.f64s("time_s").last().unwrap();
+    let still_on = r
+        .contacts
+        .f64s("time_s")
+        .iter()
+        .filter(|&&t| t == t_end)
+        .count();
+    assert!(still_on <= 1, "{still_on} contacts on at the end");
+    assert_eq!(released.len() + still_on, made.len());
     assert!(released
         .iter()
         .all(|e| e.1.ends_with("the tether swung back")));

@@ -112,6 +112,9 @@ pub enum EventName {
     RetrievalStop,
     /// A bead reached the reel and was absorbed (retrieval).
     BeadAbsorbed,
+    /// A contact slid to a corner of its quad and went on along the edge
+    /// that meets it there (the line still wraps the quad).
+    ContactTurnedCorner,
 }
 
 impl EventName {
@@ -133,6 +136,7 @@ impl EventName {
             EventName::RetrievalStart => "retrieval-start",
             EventName::RetrievalStop => "retrieval-stop",
             EventName::BeadAbsorbed => "bead-absorbed",
+            EventName::ContactTurnedCorner => "contact-turned-corner",
         }
     }
 }

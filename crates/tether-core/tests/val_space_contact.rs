@@ -1258,3 +1258,222 @@ fn summary_reports_contact_count_and_first_time() {
         summary.time_in_contact_s
     );
 }
+
+// ------------------------------------------ 7. a line running over an edge
+
+/// Whether any straight piece of the line at sample `k` (node to contact
+/// point to … to node) passes through quad `q` of `c`.
+fn line_passes_through(c: &SystemConfig, rec: &Recorder, k: usize) -> Option<String> {
+    let nodes = nodes_at(rec, k);
+    let cs = contacts_at(rec, k);
+    for (e, w) in nodes.windows(2).enumerate() {
+        let mut pts = vec![w[0]];
+        let mut on: Vec<_> = cs.iter().filter(|x| x.element == e + 1).collect();
+        // Contacts along the element from its first node.
+        on.sort_by(|x, y| {
+            (V3::from(x.point_m) - w[0])
+                .norm()
+                .total_cmp(&(V3::from(y.point_m) - w[0]).norm())
+        });
+        pts.extend(on.iter().map(|x| V3::from(x.point_m)));
+        pts.push(w[1]);
+        for (qi, qc) in c.space.quads.iter().enumerate() {
+            let quad = tether_core::contact::Quad::new(qc).unwrap();
+            for s in pts.windows(2) {
+                if quad.segment_passes_through(&s[0], &s[1]) {
+                    return Some(format!(
+                        "at {} s a piece of element {} from {:?} to {:?} passes through quad {qi}",
+                        rec.time_s[k],
+                        e + 1,
+                        s[0],
+                        s[1]
+                    ));
+                }
+            }
+        }
+    }
+    None
+}
+
+/// A frictionless Atwood machine over an edge, run until a bead has been
+/// carried over it. Set-up as the capstan runs (a line of 2 beads over the
+/// top edge of a vertical plate, legs swung into place at 60° below the
+/// horizontal by equal pulls F = 10 N along the legs, radial ringing damped
+/// by viscous element damping), μ = 0; then at t2 the lead's pull steps to
+/// ρF, ρ = 1.5. With no friction the tension is the same on both sides of
+/// the edge and the whole line runs over it as over a frictionless pulley:
+/// every mass moves along its leg with the Atwood acceleration
+/// a = (ρ − 1) F / (2 m + 2 m_b) (the light beads ride on the line; the
+/// line's elastic stretch changes by ~1e-5 of a leg).
+///
+/// Bead 2 starts 1 m up the follower's leg from the edge: it reaches the
+/// edge at t2 + √(2 d_b / a) and must pass over it onto the lead's leg
+/// (its velocity turned through the wrap angle, its speed kept), the
+/// contact going on over element 3. Checked: the pass event at that time
+/// (to 1e-3 relative in the time since t2), the Atwood acceleration fitted
+/// to the follower's approach before and after the pass (to 1 %), bead 2 on
+/// the lead's leg at the end at the distance the line ran, and no piece of
+/// the line through the plate at any sample.
+#[test]
+fn line_runs_over_frictionless_edge_like_a_pulley_as_a_bead_passes() {
+    let (m, f, ea) = (1.0, 10.0, 1.0e5);
+    let density = 5e-3;
+    let (l, beads) = (4.0, 2usize);
+    let r = 2.0;
+    let m_b = density * l / beads as f64;
+    let rho = 1.5;
+    let mut c = space_line(
+        beads,
+        l,
+        density,
+        ea,
+        m,
+        m,
+        [-r, 0.0, 1e-6],
+        [1.0, 0.0, 0.0],
+        0.0,
+    );
+    c.tether.damping = Damping::Viscous {
+        coefficient_n_s: 120.0,
+    };
+    c.space.quads.push(quad(
+        "plate",
+        [
+            [0.0, -1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 1.0, -1.0],
+            [0.0, -1.0, -1.0],
+        ],
+        0.01,
+        0.0,
+        0.5,
+    ));
+    let dir = |deg: f64, outward: f64| -> V3 {
+        let a = deg.to_radians();
+        V3::new(outward * a.cos(), 0.0, -a.sin())
+    };
+    let alpha1 = 30.0f64;
+    let inertia = m * r * r + m_b * (0.5 * r) * (0.5 * r);
+    let t0 = 0.005;
+    let t1 = t0 + 2.0 * ellip_k((0.5 * alpha1.to_radians()).sin()) * (inertia / (f * r)).sqrt();
+    let t2 = t1 + 0.6;
+    let a_ref = (rho - 1.0) * f / (2.0 * (m + m_b));
+    let s_end = 1.6;
+    let t_end = t2 + (2.0 * s_end / a_ref).sqrt();
+    let far = t_end + 10.0;
+    let af = |target, force: V3, start_s, end_s| AppliedForceConfig {
+        target,
+        force_n: [force.x, force.y, force.z],
+        start_s,
+        end_s,
+    };
+    let push = V3::new(0.0, 0.0, -0.01);
+    let (u1, u2) = (dir(60.0, -1.0), dir(60.0, 1.0));
+    c.space.applied_forces = vec![
+        af(ForceTarget::Bead(1), push, 0.0, t0),
+        af(ForceTarget::Bead(2), push, 0.0, t0),
+        af(ForceTarget::Lead, dir(alpha1, -1.0) * f, t0, t1),
+        af(ForceTarget::Follower, dir(alpha1, 1.0) * f, t0, t1),
+        af(ForceTarget::Lead, u1 * f, t1, t2),
+        af(ForceTarget::Lead, u1 * (rho * f), t2, far),
+        af(ForceTarget::Follower, u2 * f, t1, far),
+    ];
+    c.solver.end_time_s = t_end;
+    let (summary, rec) = run(&c, 1000.0);
+    let log = event_log(&rec);
+    println!("{log}");
+    // The edge point, and where bead 2 and the follower are at t2.
+    let k2 = sample_at(&rec, t2);
+    let x = contacts_at(&rec, k2)
+        .first()
+        .map(|ct| V3::from(ct.point_m))
+        .unwrap_or_else(|| panic!("no contact at t2:\n{log}"));
+    let d_b = (nodes_at(&rec, k2)[2] - x).norm();
+    let t_pass_ref = t2 + (2.0 * d_b / a_ref).sqrt();
+    let passes: Vec<_> = rec
+        .events
+        .iter()
+        .filter(|e| e.kind == EventName::ContactSlidPastBead)
+        .collect();
+    assert_eq!(
+        passes.len(),
+        1,
+        "bead 2 should pass over the edge once:\n{log}"
+    );
+    assert!(
+        passes[0].detail.contains("bead 2") && passes[0].detail.contains("onto element 3"),
+        "{}",
+        passes[0].detail
+    );
+    let t_pass = passes[0].time_s;
+    println!(
+        "pulley: bead 2 at {d_b:.6} m from the edge at t2; passes at {t_pass:.6} s, Atwood \
+         reference {t_pass_ref:.6} s (rel {:.2e} of the run since t2); {} steps",
+        (t_pass - t_pass_ref) / (t_pass_ref - t2),
+        summary.steps_accepted
+    );
+    assert!(
+        ((t_pass - t_pass_ref) / (t_pass_ref - t2)).abs() < 1e-3,
+        "bead 2 passes the edge at {t_pass} s, the frictionless Atwood machine brings it there \
+         at {t_pass_ref} s"
+    );
+    assert!(
+        event_times(&rec, EventName::ContactReleased).is_empty(),
+        "the line stays on the edge:\n{log}"
+    );
+    // Atwood acceleration from the follower's approach, before and after.
+    let fit = |from: f64, to: f64| {
+        let (mut ts, mut ds) = (Vec::new(), Vec::new());
+        for (k, &t) in rec.time_s.iter().enumerate() {
+            if t >= from && t <= to {
+                ts.push(t);
+                ds.push(-(V3::from(rec.follower[k].position_m) - x).norm());
+            }
+        }
+        assert!(ts.len() > 100, "too few samples in [{from}, {to}]");
+        fit_acceleration(&ts, &ds, from)
+    };
+    for (label, from, to) in [
+        ("before the pass", t2 + 0.05, t_pass - 0.01),
+        ("after the pass", t_pass + 0.01, t_end),
+    ] {
+        let a = fit(from, to);
+        println!(
+            "pulley: acceleration {label} {a:.5} m/s², Atwood {a_ref:.5} m/s² (rel {:.2e})",
+            (a - a_ref) / a_ref
+        );
+        assert!(
+            ((a - a_ref) / a_ref).abs() < 1e-2,
+            "acceleration {label} {a:.5} m/s², frictionless Atwood reference {a_ref:.5} m/s²"
+        );
+    }
+    // At the end bead 2 is on the lead's leg, as far from the edge as the
+    // line ran past it.
+    let k_end = rec.time_s.len() - 1;
+    let nodes = nodes_at(&rec, k_end);
+    let ran = 0.5 * a_ref * (rec.time_s[k_end] - t2).powi(2);
+    let (b2, lead) = (nodes[2] - x, nodes[0] - x);
+    println!(
+        "pulley: at the end bead 2 is {:.5} m from the edge (line ran {:.5} m past it), {:.2e} rad \
+         off the lead's leg",
+        b2.norm(),
+        ran - d_b,
+        angle(&b2, &lead)
+    );
+    assert!(
+        angle(&b2, &lead) < 1e-2,
+        "bead 2 should be on the lead's leg: {:.3e} rad off it",
+        angle(&b2, &lead)
+    );
+    assert!(
+        (b2.norm() - (ran - d_b)).abs() < 1e-2 * (ran - d_b),
+        "bead 2 is {} m past the edge, the line ran {} m past it",
+        b2.norm(),
+        ran - d_b
+    );
+    for k in 0..rec.time_s.len() {
+        if let Some(msg) = line_passes_through(&c, &rec, k) {
+            panic!("{msg}");
+        }
+    }
+}

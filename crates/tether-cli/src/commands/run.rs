@@ -241,6 +241,7 @@ fn is_contact_event(kind: EventName) -> bool {
         kind,
         EventName::ContactMade
             | EventName::ContactSlidPastBead
+            | EventName::ContactTurnedCorner
             | EventName::ContactReleased
             | EventName::FaceImpact
     )

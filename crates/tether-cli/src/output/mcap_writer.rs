@@ -67,7 +67,7 @@ pub fn topics(structure: bool) -> Vec<&'static str> {
 
 /// Every event kind, in declaration order (the `enum` of the
 /// `tether.Event` schema).
-pub const EVENT_KINDS: [EventName; 15] = [
+pub const EVENT_KINDS: [EventName; 16] = [
     EventName::Separation,
     EventName::BeadRelease,
     EventName::LineFullyOut,
@@ -83,6 +83,7 @@ pub const EVENT_KINDS: [EventName; 15] = [
     EventName::RetrievalStart,
     EventName::RetrievalStop,
     EventName::BeadAbsorbed,
+    EventName::ContactTurnedCorner,
 ];
 
 /// The position of `kind` in [`EVENT_KINDS`]. The match has no wildcard,
@@ -104,6 +105,7 @@ const fn event_kind_index(kind: EventName) -> usize {
         EventName::RetrievalStart => 12,
         EventName::RetrievalStop => 13,
         EventName::BeadAbsorbed => 14,
+        EventName::ContactTurnedCorner => 15,
     }
 }
 
@@ -657,9 +659,10 @@ mod tests {
     fn event_schema_lists_every_kind() {
         let schemas = topic_schemas();
         let kinds = &schemas[5].1["properties"]["kind"]["enum"];
-        assert_eq!(kinds.as_array().unwrap().len(), 15);
+        assert_eq!(kinds.as_array().unwrap().len(), 16);
         assert_eq!(kinds[0], "separation");
         assert_eq!(kinds[14], "bead-absorbed");
+        assert_eq!(kinds[15], "contact-turned-corner");
         let e = serde_json::to_value(EventName::ContactSlidPastBead).unwrap();
         assert_eq!(kinds[8], e);
     }

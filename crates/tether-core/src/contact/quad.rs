@@ -126,6 +126,35 @@ impl Quad {
         self.normal.dot(x) - self.offset_m
     }
 
+    /// Whether the segment `a → b` passes through the quad: its ends lie on
+    /// opposite sides of the plane and it meets the plane on the quad.
+    ///
+    /// ```
+    /// use tether_core::config::QuadConfig;
+    /// use tether_core::contact::Quad;
+    /// use nalgebra::Vector3;
+    /// let q = Quad::new(&QuadConfig {
+    ///     name: "panel".into(),
+    ///     corners_m: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ///     thickness_m: 0.01,
+    ///     friction: 0.3,
+    ///     restitution: 0.5,
+    /// }).unwrap();
+    /// let v = |x: f64, y: f64, z: f64| Vector3::new(x, y, z);
+    /// assert!(q.segment_passes_through(&v(0.5, 0.5, 1.0), &v(0.2, 0.7, -1.0)));
+    /// assert!(!q.segment_passes_through(&v(1.5, 0.5, 1.0), &v(1.2, 0.5, -1.0)));
+    /// assert!(!q.segment_passes_through(&v(0.5, 0.5, 1.0), &v(0.5, 0.5, 0.5)));
+    /// ```
+    pub fn segment_passes_through(&self, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+        let (da, db) = (self.signed_distance_m(a), self.signed_distance_m(b));
+        // Strictly opposite sides (NaN is neither).
+        if da * db >= 0.0 || (da * db).is_nan() {
+            return false;
+        }
+        let x = a + (b - a) * (da / (da - db));
+        self.contains_projection(&x)
+    }
+
     /// Whether the point's projection on the plane lies on the quad (its
     /// edges included).
     pub fn contains_projection(&self, x: &Vector3<f64>) -> bool {

@@ -259,8 +259,19 @@ pub const BOUNDS_TOLERANCE: f64 = 1e-6;
 pub const MAX_CONTACTS: usize = 64;
 
 /// Within this fraction of its element's rest length of a contact point, a
-/// node's pull towards it fades smoothly, as `v / sqrt(|v|² + ε²)`.
-pub const SOFT_DIRECTION_FRACTION: f64 = 1e-3;
+/// node's pull towards it fades smoothly, as `v / sqrt(|v|² + ε²)` (only so
+/// that a node exactly at the point gets no direction at all: a bead that
+/// reaches a contact point passes over the edge at an event, see
+/// [`BEAD_PASS_FRACTION`]).
+pub const SOFT_DIRECTION_FRACTION: f64 = 1e-9;
+
+/// Within this fraction of the interior element length of a contact point,
+/// an interior bead at an end of the chord over the contact lowers the
+/// release margin quadratically to zero: a bead the line carries through the
+/// contact point releases the contact exactly as it passes, and the contact
+/// goes on over the neighbouring element (the line runs through the contact
+/// like a rope over a pulley).
+pub const BEAD_PASS_FRACTION: f64 = 0.01;
 
 /// `v / sqrt(|v|² + ε²)`: the unit vector of `v`, fading to zero within ε.
 #[inline]
@@ -603,7 +614,12 @@ impl TetherOde<'_> {
 
     /// The ends of piece `piece` of element `e` at state `y` (committed
     /// contact positions).
-    fn piece_ends(&self, y: &[f64], e: usize, piece: usize) -> (Vector3<f64>, Vector3<f64>) {
+    pub(crate) fn piece_ends(
+        &self,
+        y: &[f64],
+        e: usize,
+        piece: usize,
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let (a, b) = self.element_nodes(e);
         // Contacts are sorted by element: this element's are one run.
         let list = &self.mode.space.contacts;
@@ -623,9 +639,18 @@ impl TetherOde<'_> {
         (point(piece), point(piece + 1))
     }
 
+    /// The point of the `j`-th contact (from the lead side) of element `e`.
+    fn contact_point_of(&self, e: usize, j: usize) -> Option<Vector3<f64>> {
+        let list = &self.mode.space.contacts;
+        let start = list.partition_point(|c| c.element < e);
+        list.get(start + j)
+            .filter(|c| c.element == e)
+            .map(|c| self.p.space.edge(c.quad, c.edge).point(c.p_m))
+    }
+
     /// The chord over contact `c` (from the point before it to the point
     /// after it on its element).
-    fn chord(&self, y: &[f64], c: usize) -> (Vector3<f64>, Vector3<f64>) {
+    pub(crate) fn chord(&self, y: &[f64], c: usize) -> (Vector3<f64>, Vector3<f64>) {
         let ct = &self.mode.space.contacts[c];
         let first = self
             .mode
@@ -638,6 +663,58 @@ impl TetherOde<'_> {
         let (a, _) = self.piece_ends(y, ct.element, i);
         let (_, b) = self.piece_ends(y, ct.element, i + 1);
         (a, b)
+    }
+
+    /// The interior bead at an end of the chord over contact `c`, nearest to
+    /// its point: (node, distance from the point, m).
+    pub(crate) fn chord_bead(&self, y: &[f64], c: usize) -> Option<(usize, f64)> {
+        let ct = &self.mode.space.contacts[c];
+        let x = self.p.space.edge(ct.quad, ct.edge).point(ct.p_m);
+        let n = self.p.chain.elements;
+        let (na, nb) = self.chord_nodes(c);
+        [na, nb]
+            .into_iter()
+            .flatten()
+            .filter(|&i| i != 0 && i != n)
+            .map(|i| (i, (pos(y, i) - x).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    /// Whether node `node` is being carried by the line into a contact
+    /// point on quad `quad`: it ends the chord over one of that quad's
+    /// contacts and moves within 45° of straight at the point. Such a node
+    /// comes within the thickness of the face only because the line runs
+    /// over the edge there: it rides over the edge (see
+    /// [`BEAD_PASS_FRACTION`]) instead of striking the face.
+    pub(crate) fn carried_into_edge(&self, y: &[f64], node: usize, quad: usize) -> bool {
+        let v = vel(y, node);
+        (0..self.mode.space.contacts.len()).any(|c| {
+            let ct = &self.mode.space.contacts[c];
+            if ct.quad != quad {
+                return false;
+            }
+            let (na, nb) = self.chord_nodes(c);
+            if na != Some(node) && nb != Some(node) {
+                return false;
+            }
+            let to = self.p.space.edge(ct.quad, ct.edge).point(ct.p_m) - pos(y, node);
+            v.dot(&to) > std::f64::consts::FRAC_1_SQRT_2 * v.norm() * to.norm()
+        })
+    }
+
+    /// The fraction of the release margin that applies to contact `c` at
+    /// state `y`: 1, falling quadratically to 0 as an interior bead at an end of
+    /// its chord comes within [`BEAD_PASS_FRACTION`] of an element of the
+    /// contact point.
+    fn bead_margin_factor(&self, y: &[f64], c: usize) -> f64 {
+        let r0 = BEAD_PASS_FRACTION * self.p.chain.interior_length_m;
+        match self.chord_bead(y, c) {
+            // Quadratic: a bead the line carries through the point puts the
+            // chord on the free side linearly in its distance, so the event
+            // fires as it passes.
+            Some((_, r)) if r0 > 0.0 => (r / r0).min(1.0).powi(2),
+            _ => 1.0,
+        }
     }
 
     /// The largest tension among the elements the severance watches, N.
@@ -744,7 +821,9 @@ impl TetherOde<'_> {
                 } else {
                     0.0
                 };
-                d - RELEASE_MARGIN_THICKNESSES * sp.quads[ct.quad].thickness_m
+                d - RELEASE_MARGIN_THICKNESSES
+                    * sp.quads[ct.quad].thickness_m
+                    * self.bead_margin_factor(y, c)
             }
             EventKind::FacePlane { node, quad } => sp.quads[quad].signed_distance_m(&pos(y, node)),
             EventKind::FaceImpact { node, quad } => {
@@ -792,15 +871,6 @@ impl TetherOde<'_> {
                 .sort_by(|a, b| a.element.cmp(&b.element).then(b.w_m.total_cmp(&a.w_m)));
         }
         off
-    }
-
-    /// The load of contact `c` on its edge from the last evaluation, N.
-    pub(crate) fn contact_load(&self, c: usize) -> Vector3<f64> {
-        self.scratch
-            .contacts
-            .get(c)
-            .map(|t| t.load_n)
-            .unwrap_or_else(Vector3::zeros)
     }
 
     /// Resting nodes that lift off at state `y` (the last evaluation did
@@ -864,6 +934,56 @@ impl TetherOde<'_> {
         if !(within_bounds(&ed, &cl) || slack) || cl.gap_m > CROSSING_GAP_FRACTION * reach {
             return None;
         }
+        // A piece that ends at a contact point touches the lines of the
+        // other edges through that point (a contact at a corner): that is
+        // not a crossing.
+        // A piece that crosses the edge's line at its end node, where that
+        // node ends the chord over a contact of another element on the
+        // same edge, is collinear with that chord's neighbour: the bead is
+        // at the contact point, and that contact's release hands it over.
+        let (na, nb) = self.element_nodes(e);
+        let count = self
+            .mode
+            .space
+            .contacts
+            .iter()
+            .filter(|c| c.element == e)
+            .count();
+        let near_pass = BEAD_PASS_FRACTION * p.chain.interior_length_m;
+        let q = cl.q_fraction.clamp(0.0, 1.0);
+        let piece_len = (b - a).norm();
+        let end_node = if piece == 0 && q * piece_len <= near_pass {
+            Some(na)
+        } else if piece == count && (1.0 - q) * piece_len <= near_pass {
+            Some(nb)
+        } else {
+            None
+        };
+        if let Some(node) = end_node {
+            let held = (0..self.mode.space.contacts.len()).any(|i| {
+                let o = &self.mode.space.contacts[i];
+                let (ca, cb) = self.chord_nodes(i);
+                o.element != e
+                    && o.quad == quad
+                    && o.edge == edge
+                    && (ca == Some(node) || cb == Some(node))
+            });
+            if held {
+                return None;
+            }
+        }
+        let x_new = ed.point(cl.p_m.clamp(0.0, ed.length_m));
+        let start = piece
+            .checked_sub(1)
+            .and_then(|j| self.contact_point_of(e, j));
+        let end = self.contact_point_of(e, piece);
+        if [start, end]
+            .into_iter()
+            .flatten()
+            .any(|x| (x - x_new).norm() <= BOUNDS_TOLERANCE * reach)
+        {
+            return None;
+        }
         if self.mode.space.contacts.len() >= MAX_CONTACTS
             || self
                 .mode
@@ -898,7 +1018,6 @@ impl TetherOde<'_> {
         } else {
             on[piece].w_m
         };
-        let q = cl.q_fraction.clamp(0.0, 1.0);
         let w = w_end + (1.0 - q) * (w_start - w_end);
         let side0 = if before != 0.0 { before.signum() } else { 1.0 };
         self.mode.space.contacts_made += 1;
@@ -947,6 +1066,51 @@ impl TetherOde<'_> {
         }
     }
 
+    /// Contact `c` has slid to an end of its edge and off it. If the chord
+    /// over it still passes through its quad, the line wraps the edge that
+    /// meets this one at that corner: the contact moves there (same id and
+    /// line split, at the corner) and the new edge's index is returned.
+    /// Otherwise (or if a neighbouring contact of the element already holds
+    /// that edge) `None`: the contact is released.
+    pub(crate) fn turn_corner(&mut self, y: &[f64], c: usize) -> Option<usize> {
+        let ct = self.mode.space.contacts[c];
+        let quad = &self.p.space.quads[ct.quad];
+        let edge = &quad.edges[ct.edge];
+        let tol = BOUNDS_TOLERANCE * edge.length_m;
+        let k = quad.edges.len();
+        let (next_edge, at_start) = if ct.p_m >= edge.length_m - tol {
+            ((ct.edge + 1) % k, true)
+        } else if ct.p_m <= tol {
+            ((ct.edge + k - 1) % k, false)
+        } else {
+            return None;
+        };
+        let (a, b) = self.chord(y, c);
+        if !quad.segment_passes_through(&a, &b) {
+            return None;
+        }
+        let list = &self.mode.space.contacts;
+        let neighbour_holds = |i: Option<usize>| {
+            i.and_then(|i| list.get(i)).is_some_and(|o| {
+                o.element == ct.element && o.quad == ct.quad && o.edge == next_edge
+            })
+        };
+        if neighbour_holds(c.checked_sub(1)) || neighbour_holds(Some(c + 1)) {
+            return None;
+        }
+        let new = &quad.edges[next_edge];
+        let s = side(new, &a, &b);
+        if s == 0.0 {
+            return None;
+        }
+        let ct = &mut self.mode.space.contacts[c];
+        ct.edge = next_edge;
+        ct.p_m = if at_start { 0.0 } else { new.length_m };
+        // The chord lies on the wrapped side of the new edge too.
+        ct.side = -s.signum();
+        Some(next_edge)
+    }
+
     /// The nodes at the ends of the chord over contact `c`: `Some(node)` where
     /// the chord ends at a node (the first / last contact of its element).
     pub(crate) fn chord_nodes(&self, c: usize) -> (Option<usize>, Option<usize>) {
@@ -958,9 +1122,11 @@ impl TetherOde<'_> {
         (first.then_some(a), last.then_some(b))
     }
 
-    /// Continues contact `old` (just removed, with load `old_load`, N) on
-    /// element `next`, beyond the bead it slid past (`at_lead_end`: the bead
-    /// is `next`'s lead-side node). `y` is the state now.
+    /// Continues contact `old` (just removed) on element `next`, beyond the
+    /// bead it slid past (`at_lead_end`: the bead is `next`'s lead-side
+    /// node). `y` is the state now. The line runs on over the same edge
+    /// point, so the wrapped side of the chord (oriented from the lead)
+    /// and with it `side` are the same as before.
     pub(crate) fn hand_over_contact(
         &mut self,
         y: &[f64],
@@ -968,7 +1134,6 @@ impl TetherOde<'_> {
         next: usize,
         at_lead_end: bool,
         t: f64,
-        old_load: Vector3<f64>,
     ) -> bool {
         let p = self.p;
         let (s, rate) = self.line_out_at(y);
@@ -987,35 +1152,12 @@ impl TetherOde<'_> {
         } else {
             spec.rest_m / scale * ((pb - x).norm() / len).clamp(0.0, 1.0)
         };
-        // The side the element came from: its whole chord (it has no contact
-        // on this edge) at the start of the step.
-        let on: Vec<ActiveContact> = self
-            .mode
-            .space
-            .contacts
-            .iter()
-            .filter(|c| c.element == next)
-            .copied()
-            .collect();
-        let piece = if at_lead_end { 0 } else { on.len() };
-        let (a0, b0) = self.piece_ends(y, next, piece);
-        // The element now passes through the contact point, so its sign is
-        // moot; the free side is the one away from the old contact's load
-        // (the load points from the edge into the wrapped tether's chord).
-        let load = old_load;
-        let eps = 1e-6 * len;
-        let shift = unit(load) * eps;
-        let free = side(&edge, &(a0 - shift), &(b0 - shift));
         let c = ActiveContact {
             id: old.id,
             quad: old.quad,
             edge: old.edge,
             element: next,
-            side: if free != 0.0 {
-                free.signum()
-            } else {
-                -old.side
-            },
+            side: old.side,
             p_m: old.p_m,
             w_m: w,
             made_s: t,
@@ -1023,6 +1165,24 @@ impl TetherOde<'_> {
         };
         self.insert_contact(c);
         true
+    }
+
+    /// The signed distance of the chord `s0 → s1` (oriented from the lead)
+    /// from the edge of contact `c`'s kind (quad, edge, side), m: positive
+    /// on the free side, negative on the wrapped side.
+    pub(crate) fn chord_side_m(
+        &self,
+        c: &ActiveContact,
+        s0: &Vector3<f64>,
+        s1: &Vector3<f64>,
+    ) -> f64 {
+        let edge = self.p.space.edge(c.quad, c.edge);
+        let norm = edge.length_m * (s1 - s0).norm();
+        if norm > 0.0 {
+            c.side * side(edge, s0, s1) / norm
+        } else {
+            0.0
+        }
     }
 
     /// Inserts a contact in order (element, then from the lead side).

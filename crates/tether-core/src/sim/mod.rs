@@ -261,7 +261,7 @@ impl Simulation {
                 let off = ode.commit_contacts(&y);
                 run.ybuf = y;
                 if !off.is_empty() {
-                    run.release_contacts(&mut ode, &off, t, "slid off the edge", observer);
+                    run.release_contacts(&mut ode, &off, t, space::SLID_OFF, observer);
                     ode.rebuild_events();
                     if !matches!(outcome, StepOutcome::Event { .. }) {
                         if matches!(outcome, StepOutcome::Finished) {

@@ -2,7 +2,7 @@
 //! bead and released, face impacts, severance, retrieval and bead
 //! absorption (see `model::space`).
 
-use nalgebra::Vector3;
+use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use super::RunState;
 use crate::config::{EndMotion, RetrievalLaw};
@@ -17,6 +17,24 @@ use crate::reel::ReelMode;
 /// as a fraction of the element's rest length.
 const PASS_DISTANCE_FRACTION: f64 = 0.05;
 
+/// A bead within this fraction of the interior element length of the
+/// contact point when the chord over it swings back is passing over the
+/// edge (see `hand_over`).
+const BEAD_SNAP_FRACTION: f64 = 1e-4;
+
+/// How far past the contact point a bead passing over the edge is set, as a
+/// fraction of the interior element length (at least).
+const PASS_OFFSET_FRACTION: f64 = 1e-6;
+
+fn unit(v: Vector3<f64>) -> Vector3<f64> {
+    let n = v.norm();
+    if n > 0.0 {
+        v / n
+    } else {
+        Vector3::zeros()
+    }
+}
+
 fn fmt_point(x: &Vector3<f64>) -> String {
     format!("({:.4}, {:.4}, {:.4}) m", x.x, x.y, x.z)
 }
@@ -24,24 +42,43 @@ fn fmt_point(x: &Vector3<f64>) -> String {
 /// The reason given when a contact's chord crosses back over its edge.
 pub(super) const SWUNG_BACK: &str = "the tether swung back";
 
+/// The reason given when a contact is pulled off the end of its edge at the
+/// end of a step.
+pub(super) const SLID_OFF: &str = "slid off the edge";
+
+/// The reason given when the chord over a contact swings past the end of
+/// its edge.
+const SLID_OFF_THE_END: &str = "slid off the end of the edge";
+
 impl RunState {
     /// A contact whose chord swung back because a bead at its end reached
     /// the edge point has slid past that bead: it continues on the
-    /// neighbouring element. Returns whether it was handed over.
+    /// neighbouring element if the line beyond the bead still wraps the
+    /// edge. `chord` is the chord over the contact before it was removed
+    /// (oriented from the lead). Returns whether it was handed over.
+    ///
+    /// A bead that passes the contact point itself (within
+    /// [`BEAD_SNAP_FRACTION`] of an element) goes over the edge like line
+    /// over a pulley: its velocity turns through the wrap angle (its speed
+    /// kept) and it is set a hair past the point, between the two chords,
+    /// so that the element behind it is clear of the edge and the one
+    /// ahead wraps it.
+    #[allow(clippy::too_many_arguments)]
     fn hand_over(
         &mut self,
         ode: &mut TetherOde<'_>,
         c: &crate::model::space::ActiveContact,
         (chord_a, chord_b): (Option<usize>, Option<usize>),
+        chord: (Vector3<f64>, Vector3<f64>),
         t: f64,
-        load: Vector3<f64>,
         obs: &mut dyn Observer,
     ) -> bool {
         let p = ode.p;
         let n = p.chain.elements;
         let edge = p.space.quads[c.quad].edges[c.edge];
         let x = edge.point(c.p_m);
-        let tol = PASS_DISTANCE_FRACTION * p.chain.interior_length_m;
+        let l = p.chain.interior_length_m;
+        let tol = PASS_DISTANCE_FRACTION * l;
         let (a, b) = ode.element_nodes(c.element);
         // The bead at the edge, and the neighbouring element beyond it.
         let (bead, next) = if chord_a == Some(a) && a != 0 && (pos(&self.ybuf, a) - x).norm() <= tol
@@ -64,8 +101,70 @@ impl RunState {
         {
             return false;
         }
+        // `far`: the point beyond the bead on `next`; `near`: the other end
+        // of the old chord. Chords are oriented from the lead.
+        let ahead = bead == b;
+        let on_next = ode
+            .mode
+            .space
+            .contacts
+            .iter()
+            .filter(|o| o.element == next)
+            .count();
+        let far = if ahead {
+            ode.piece_ends(&self.ybuf, next, 0).1
+        } else {
+            ode.piece_ends(&self.ybuf, next, on_next).0
+        };
+        let near = if ahead { chord.0 } else { chord.1 };
+        let oriented = |q: Vector3<f64>, other: Vector3<f64>| {
+            if ahead {
+                (q, other)
+            } else {
+                (other, q)
+            }
+        };
+        // Whether, with the bead at `q`, the old element is clear of the
+        // edge and `next` wraps it.
+        let clears = |q: Vector3<f64>| {
+            let (s0, s1) = oriented(q, far);
+            let (n0, n1) = if ahead { (near, q) } else { (q, near) };
+            (
+                ode.chord_side_m(c, &n0, &n1) >= 0.0,
+                ode.chord_side_m(c, &s0, &s1) < 0.0,
+            )
+        };
+        let xb = pos(&self.ybuf, bead);
+        let r = (xb - x).norm();
+        let mut moved = false;
+        if r < BEAD_SNAP_FRACTION * l {
+            let u_near = unit(near - x);
+            let u_far = unit(far - x);
+            let dir = u_near - u_far;
+            if dir.norm() > 1e-9 {
+                let q = x + dir.normalize() * r.max(PASS_OFFSET_FRACTION * l);
+                if clears(q) == (true, true) {
+                    set_pos(&mut self.ybuf, bead, &q);
+                    let v = vel(&self.ybuf, bead);
+                    let turn =
+                        UnitQuaternion::rotation_between(&(-u_far), &u_near).unwrap_or_else(|| {
+                            UnitQuaternion::from_axis_angle(
+                                &Unit::new_normalize(edge.unit),
+                                std::f64::consts::PI,
+                            )
+                        });
+                    set_vel(&mut self.ybuf, bead, &(turn * v));
+                    moved = true;
+                }
+            }
+        }
+        if !moved && !clears(xb).1 {
+            // The line beyond the bead is clear of the edge too: a plain
+            // release.
+            return false;
+        }
         let y = std::mem::take(&mut self.ybuf);
-        let made = ode.hand_over_contact(&y, c, next, bead == b, t, load);
+        let made = ode.hand_over_contact(&y, c, next, ahead, t);
         self.ybuf = y;
         if !made {
             return false;
@@ -99,13 +198,32 @@ impl RunState {
         let mut idx = which.to_vec();
         idx.sort_unstable();
         for &i in idx.iter().rev() {
-            let (chord_a, chord_b) = ode.chord_nodes(i);
-            let load = ode.contact_load(i);
+            if why == SLID_OFF || why == SLID_OFF_THE_END {
+                let y = std::mem::take(&mut self.ybuf);
+                let old_edge = ode.mode.space.contacts[i].edge;
+                let turned = ode.turn_corner(&y, i);
+                self.ybuf = y;
+                if let Some(edge) = turned {
+                    let c = &ode.mode.space.contacts[i];
+                    if !c.superseded {
+                        obs.on_event(&Event {
+                            time_s: t,
+                            kind: EventName::ContactTurnedCorner,
+                            detail: format!(
+                                "contact {} on element {} at {}: from edge {old_edge} onto edge {edge}",
+                                c.id,
+                                c.element + 1,
+                                p.space.quad_name(c.quad),
+                            ),
+                        });
+                    }
+                    continue;
+                }
+            }
+            let nodes = ode.chord_nodes(i);
+            let chord = ode.chord(&self.ybuf, i);
             let c = ode.mode.space.contacts.remove(i);
-            if why == SWUNG_BACK
-                && !c.superseded
-                && self.hand_over(ode, &c, (chord_a, chord_b), t, load, obs)
-            {
+            if why == SWUNG_BACK && !c.superseded && self.hand_over(ode, &c, nodes, chord, t, obs) {
                 continue;
             }
             ode.mode
@@ -389,7 +507,7 @@ impl RunState {
                 match verdict {
                     ChordCrossing::Through => self.release_contacts(ode, &[i], t, SWUNG_BACK, obs),
                     ChordCrossing::OffTheEnd => {
-                        self.release_contacts(ode, &[i], t, "slid off the end of the edge", obs)
+                        self.release_contacts(ode, &[i], t, SLID_OFF_THE_END, obs)
                     }
                     // The chord's line crossed the edge's line beyond the
                     // chord: still wrapped, on the other sign.
@@ -406,7 +524,10 @@ impl RunState {
                 let v = vel(&self.ybuf, node);
                 let side = ode.mode.space.face_side[node * p.space.quads.len() + quad];
                 let approach = -side * v.dot(&q.normal);
-                if !q.contains_projection(&x) || approach <= 0.0 {
+                if !q.contains_projection(&x)
+                    || approach <= 0.0
+                    || ode.carried_into_edge(&self.ybuf, node, quad)
+                {
                     return;
                 }
                 let mut vr = rebound_velocity(&v, &q.normal, q.restitution);
