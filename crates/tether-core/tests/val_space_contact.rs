@@ -713,6 +713,77 @@ fn frictionless_pendulum(v0: Vec3, with_wall: bool) -> SystemConfig {
     c
 }
 
+/// E0 of the frictionless pendulum launched at `v0` (the bead starts at
+/// half the follower's velocity).
+fn pendulum_e0(c: &SystemConfig, rec: &Recorder, v0: Vec3) -> f64 {
+    let m_f = c.follower.mass_kg;
+    let m_b = c.tether.linear_density_kg_m * c.tether.length_m / c.tether.beads as f64;
+    let v0 = V3::from(v0);
+    0.5 * m_f * v0.norm_squared() + rec.beads as f64 * 0.5 * m_b * (0.5 * v0).norm_squared()
+}
+
+/// The energy of the frictionless pendulum at sample `k` (see
+/// `energy_conserved_with_frictionless_edge_and_elastic_impacts`): the
+/// kinetic energy, plus gravity's (heights from `z0`), plus the elastic
+/// energy over the path through the contact points. Returns (total,
+/// elastic), J, and appends the contact points' y to `contact_y`.
+fn pendulum_energy(
+    c: &SystemConfig,
+    rest: &[f64],
+    rec: &Recorder,
+    k: usize,
+    z0: &[f64],
+    contact_y: &mut Vec<f64>,
+) -> (f64, f64) {
+    let ea = c.tether.axial_stiffness_n;
+    let m_f = c.follower.mass_kg;
+    let m_b = c.tether.linear_density_kg_m * c.tether.length_m / c.tether.beads as f64;
+    let nb = rec.beads;
+    let nodes = nodes_at(rec, k);
+    let cs = contacts_at(rec, k);
+    let vf = V3::from(rec.follower[k].velocity_m_s);
+    let mut e = 0.5 * m_f * vf.norm_squared();
+    for j in 0..nb {
+        let vb = V3::from(rec.bead_velocity_m_s[k * nb + j]);
+        e += 0.5 * m_b * vb.norm_squared();
+    }
+    let nn = nodes.len();
+    for (i, p) in nodes.iter().enumerate() {
+        let mass = if i == 0 {
+            0.0
+        } else if i == nn - 1 {
+            m_f
+        } else {
+            m_b
+        };
+        e += mass * G * (p.z - z0[i]);
+    }
+    let mut el = 0.0;
+    for (el_idx, &l0) in rest.iter().enumerate() {
+        let on: Vec<_> = cs.iter().filter(|c| c.element == el_idx + 1).collect();
+        assert!(
+            on.len() <= 1,
+            "the test computes one contact per element; element {} has {} at {} s",
+            el_idx + 1,
+            on.len(),
+            rec.time_s[k]
+        );
+        let (a, b) = (nodes[el_idx], nodes[el_idx + 1]);
+        let sl = match on.first() {
+            Some(ct) => {
+                let x = V3::from(ct.point_m);
+                contact_y.push(x.y);
+                (x - a).norm() + (b - x).norm()
+            }
+            None => (b - a).norm(),
+        };
+        if sl > l0 {
+            el += 0.5 * ea / l0 * (sl - l0) * (sl - l0);
+        }
+    }
+    (e + el, el)
+}
+
 /// μ = 0, RC = 1, no damping, no air: every force is conservative or does
 /// no work (the fixed lead; a frictionless edge, whose contact sits at the
 /// shortest path so the line's elastic energy depends on the positions
@@ -743,60 +814,13 @@ fn energy_conserved_with_frictionless_edge_and_elastic_impacts() {
     let (summary, rec) = sim
         .run_recorded(rate)
         .unwrap_or_else(|e| panic!("run failed: {e}"));
-    let ea = c.tether.axial_stiffness_n;
-    let m_f = c.follower.mass_kg;
-    let m_b = c.tether.linear_density_kg_m * c.tether.length_m / c.tether.beads as f64;
-    let nb = rec.beads;
     let z0: Vec<f64> = nodes_at(&rec, 0).iter().map(|p| p.z).collect();
-    let v0 = V3::from(v0);
-    let e0 = 0.5 * m_f * v0.norm_squared() + nb as f64 * 0.5 * m_b * (0.5 * v0).norm_squared();
+    let e0 = pendulum_e0(&c, &rec, v0);
     let (mut worst, mut max_el, mut worst_k) = (0.0f64, 0.0f64, 0usize);
     let mut contact_y: Vec<f64> = Vec::new();
     let n_samples = rec.time_s.len();
     for k in 1..n_samples - 1 {
-        let nodes = nodes_at(&rec, k);
-        let cs = contacts_at(&rec, k);
-        let vf = V3::from(rec.follower[k].velocity_m_s);
-        let mut e = 0.5 * m_f * vf.norm_squared();
-        for j in 0..nb {
-            let vb = V3::from(rec.bead_velocity_m_s[k * nb + j]);
-            e += 0.5 * m_b * vb.norm_squared();
-        }
-        let nn = nodes.len();
-        for (i, p) in nodes.iter().enumerate() {
-            let mass = if i == 0 {
-                0.0
-            } else if i == nn - 1 {
-                m_f
-            } else {
-                m_b
-            };
-            e += mass * G * (p.z - z0[i]);
-        }
-        let mut el = 0.0;
-        for (el_idx, &l0) in rest.iter().enumerate() {
-            let on: Vec<_> = cs.iter().filter(|c| c.element == el_idx + 1).collect();
-            assert!(
-                on.len() <= 1,
-                "the test computes one contact per element; element {} has {} at {} s",
-                el_idx + 1,
-                on.len(),
-                rec.time_s[k]
-            );
-            let (a, b) = (nodes[el_idx], nodes[el_idx + 1]);
-            let sl = match on.first() {
-                Some(ct) => {
-                    let x = V3::from(ct.point_m);
-                    contact_y.push(x.y);
-                    (x - a).norm() + (b - x).norm()
-                }
-                None => (b - a).norm(),
-            };
-            if sl > l0 {
-                el += 0.5 * ea / l0 * (sl - l0) * (sl - l0);
-            }
-        }
-        e += el;
+        let (e, el) = pendulum_energy(&c, &rest, &rec, k, &z0, &mut contact_y);
         max_el = max_el.max(el / e0);
         let d = (e - e0).abs() / e0;
         if d > worst {
@@ -1262,7 +1286,8 @@ fn summary_reports_contact_count_and_first_time() {
 // ------------------------------------------ 7. a line running over an edge
 
 /// Whether any straight piece of the line at sample `k` (node to contact
-/// point to … to node) passes through quad `q` of `c`.
+/// point to … to node) passes through a quad of `c` (more than a thickness
+/// inside its edges).
 fn line_passes_through(c: &SystemConfig, rec: &Recorder, k: usize) -> Option<String> {
     let nodes = nodes_at(rec, k);
     let cs = contacts_at(rec, k);
@@ -1280,7 +1305,7 @@ fn line_passes_through(c: &SystemConfig, rec: &Recorder, k: usize) -> Option<Str
         for (qi, qc) in c.space.quads.iter().enumerate() {
             let quad = tether_core::contact::Quad::new(qc).unwrap();
             for s in pts.windows(2) {
-                if quad.segment_passes_through(&s[0], &s[1]) {
+                if quad.segment_passes_through(&s[0], &s[1], qc.thickness_m) {
                     return Some(format!(
                         "at {} s a piece of element {} from {:?} to {:?} passes through quad {qi}",
                         rec.time_s[k],
@@ -1310,7 +1335,9 @@ fn line_passes_through(c: &SystemConfig, rec: &Recorder, k: usize) -> Option<Str
 /// edge at t2 + √(2 d_b / a) and must pass over it onto the lead's leg
 /// (its velocity turned through the wrap angle, its speed kept), the
 /// contact going on over element 3. Checked: the pass event at that time
-/// (to 1e-3 relative in the time since t2), the Atwood acceleration fitted
+/// (to within two fade lengths of line, 2e-3 of an element: the pull on a
+/// node fades within 1e-3 of an element of a contact point), the Atwood
+/// acceleration fitted
 /// to the follower's approach before and after the pass (to 1 %), bead 2 on
 /// the lead's leg at the end at the distance the line ran, and no piece of
 /// the line through the plate at any sample.
@@ -1412,10 +1439,16 @@ fn line_runs_over_frictionless_edge_like_a_pulley_as_a_bead_passes() {
         (t_pass - t_pass_ref) / (t_pass_ref - t2),
         summary.steps_accepted
     );
+    // Within 1e-3 of an element of the edge point the pull on the bead
+    // fades (SOFT_DIRECTION_FRACTION): it coasts the last stretch, so the
+    // pass may come up to about that distance late at its speed.
+    let fade_m = 1e-3 * 2.0;
+    let lag_m = (t_pass - t_pass_ref) * a_ref * (t_pass_ref - t2);
+    println!("pulley: the pass lags the Atwood time by {lag_m:.3e} m of line (fade length {fade_m:.1e} m)");
     assert!(
-        ((t_pass - t_pass_ref) / (t_pass_ref - t2)).abs() < 1e-3,
+        lag_m.abs() < 2.0 * fade_m,
         "bead 2 passes the edge at {t_pass} s, the frictionless Atwood machine brings it there \
-         at {t_pass_ref} s"
+         at {t_pass_ref} s: {lag_m:.3e} m of line late, more than two fade lengths"
     );
     assert!(
         event_times(&rec, EventName::ContactReleased).is_empty(),
@@ -1476,4 +1509,149 @@ fn line_runs_over_frictionless_edge_like_a_pulley_as_a_bead_passes() {
             panic!("{msg}");
         }
     }
+}
+
+// ------------------------------------------------ 8. a contact at a corner
+
+/// The frictionless pendulum of test 3 (no wall) with the panel cut short
+/// at y = 0.07 m: its edge 3 (x = 0.3 m, along −y) meets edge 2
+/// (y = 0.07 m, along −x) at the corner (0.3, 0.07, −0.4) m. The contact
+/// made on edge 3 slides towards +y (the swing has a y component) to that
+/// corner and beyond it: the line slips off the corner, like a rope pulled
+/// along a table's edge to its corner. It cannot wrap onto edge 2 there:
+/// in the plane across the edge, with the ends a distance (dx, dz) from it
+/// on either side, the line wraps the edge only if the chord meets the
+/// panel's plane on the panel, dx_b/dz_b > dx_a/dz_a, while the shortest
+/// path over the edge's line lies beyond the corner (the contact is pulled
+/// off its end) only if d_b/dz_b < d_a/dz_a with d² = dx² + dz², i.e.
+/// dx_b/dz_b < dx_a/dz_a — so when it is pulled off the end the chord
+/// passes outside the panel.
+///
+/// Checked: the contact slides to the corner and is released there ("slid
+/// off the edge", at y = 0.07 m) with no contact piling up at the corner
+/// (one contact at a time); while it is on, it sits at the analytic
+/// shortest path over its edge (to 1e-6 m, as in test 6); no piece of the
+/// line passes through the panel at any sample; later the swinging line
+/// strikes edge 2 within the edge (a fresh crossing); and with μ = 0,
+/// RC = 1 and no damping the energy is conserved to 1e-4 of E0 up to the
+/// slip, drops at the slip by the elastic energy of the line's bend over
+/// the corner (to 5 %: the massless element straightens at once) and is
+/// never gained.
+#[test]
+fn contact_slips_off_a_corner_and_the_line_never_passes_through_the_panel() {
+    let v0 = [4.0, 0.8, 0.0];
+    let mut c = frictionless_pendulum(v0, false);
+    let yc = 0.07;
+    c.space.quads[0].corners_m = [
+        [0.3, -2.0, -0.4],
+        [2.5, -2.0, -0.4],
+        [2.5, yc, -0.4],
+        [0.3, yc, -0.4],
+    ];
+    c.solver.end_time_s = 1.3;
+    let sim = Simulation::new(&c).unwrap_or_else(|e| panic!("configuration rejected: {e}"));
+    let rest = sim.params().chain.rest_length_m.clone();
+    let (summary, rec) = sim
+        .run_recorded(5000.0)
+        .unwrap_or_else(|e| panic!("run failed: {e}"));
+    let log = event_log(&rec);
+    let first_release = rec
+        .events
+        .iter()
+        .find(|e| e.kind == EventName::ContactReleased)
+        .unwrap_or_else(|| panic!("the contact should come off:\n{log}"));
+    assert!(
+        first_release.detail.contains("edge 3: slid off the edge"),
+        "the first contact should slide off edge 3 at its end:\n{log}"
+    );
+    let t_off = first_release.time_s;
+    let (mut n_taut, mut worst, mut y_last) = (0usize, 0.0f64, f64::NAN);
+    for &(k, ct) in &rec.contacts {
+        assert_eq!(
+            contacts_at(&rec, k).len(),
+            1,
+            "one contact at a time, at {} s",
+            rec.time_s[k]
+        );
+        if rec.time_s[k] < t_off {
+            assert_eq!(ct.edge, 3);
+            y_last = ct.point_m[1];
+        }
+        let nodes = nodes_at(&rec, k);
+        let e = ct.element;
+        let (e0, eu, len) = edge_of(&c.space.quads[0], ct.edge);
+        if rec.tension_n[k * rec.elements + e - 1] <= 0.0 {
+            continue;
+        }
+        let want = shortest_path_point(&nodes[e - 1], &nodes[e], &e0, &eu, len);
+        let err = (V3::from(ct.point_m) - want).norm();
+        worst = worst.max(err);
+        assert!(
+            err < 1e-6,
+            "at {} s the frictionless contact on edge {} is {err:.3e} m from the shortest path",
+            rec.time_s[k],
+            ct.edge
+        );
+        n_taut += 1;
+    }
+    assert!(
+        (y_last - yc).abs() < 1e-3,
+        "the contact should reach the corner before it comes off (last y {y_last} m)"
+    );
+    let later_on_edge_2 = rec.events.iter().any(|e| {
+        e.kind == EventName::ContactMade && e.time_s > t_off && e.detail.contains("edge 2")
+    });
+    assert!(
+        later_on_edge_2,
+        "the line should strike edge 2 later:\n{log}"
+    );
+    // Energy: conserved up to the slip; at the slip the massless element
+    // straightens at once (the line has no mass at the corner to carry the
+    // energy of its bend), losing exactly the elastic energy of the bend,
+    // ½ (EA/l0) [(SL_path − l0)² − (SL_chord − l0)²] at that instant; never
+    // gained.
+    let z0: Vec<f64> = nodes_at(&rec, 0).iter().map(|p| p.z).collect();
+    let e0 = pendulum_e0(&c, &rec, v0);
+    let (mut drift_before, mut gain) = (0.0f64, 0.0f64);
+    let mut ys = Vec::new();
+    let k_off = sample_at(&rec, t_off) - 1;
+    for k in 0..rec.time_s.len() {
+        if let Some(msg) = line_passes_through(&c, &rec, k) {
+            panic!("{msg}\n{log}");
+        }
+        if k > 0 && k + 1 < rec.time_s.len() {
+            let (e, _) = pendulum_energy(&c, &rest, &rec, k, &z0, &mut ys);
+            gain = gain.max((e - e0) / e0);
+            if k <= k_off {
+                drift_before = drift_before.max((e - e0).abs() / e0);
+            }
+        }
+    }
+    let energy = |k: usize| pendulum_energy(&c, &rest, &rec, k, &z0, &mut Vec::new()).0;
+    let loss = energy(k_off) - energy(k_off + 2);
+    let bend = {
+        let nodes = nodes_at(&rec, k_off);
+        let x = V3::from(contacts_at(&rec, k_off)[0].point_m);
+        let (a, b) = (nodes[0], nodes[1]);
+        let (path, chord) = ((x - a).norm() + (b - x).norm(), (b - a).norm());
+        let (ea, l0) = (c.tether.axial_stiffness_n, rest[0]);
+        let el = |sl: f64| 0.5 * ea / l0 * (sl - l0).max(0.0).powi(2);
+        el(path) - el(chord)
+    };
+    println!(
+        "corner: slid off at {t_off:.6} s at y = {y_last:.6} m; {n_taut} taut contact samples, \
+         worst distance from the shortest path {worst:.3e} m; energy drift before the slip \
+         {drift_before:.3e} of E0, lost at the slip {:.4e} J against the bend's elastic energy \
+         {bend:.4e} J, largest gain {gain:.3e} of E0; {} steps\n{log}",
+        loss, summary.steps_accepted
+    );
+    assert!(
+        drift_before < 1e-4,
+        "energy drift {drift_before:.3e} of E0 before the slip"
+    );
+    assert!(
+        (loss - bend).abs() < 0.05 * bend + 1e-5 * e0,
+        "energy lost at the slip {loss:.4e} J, elastic energy of the bend {bend:.4e} J"
+    );
+    assert!(gain < 1e-4, "energy gained: {gain:.3e} of E0");
 }

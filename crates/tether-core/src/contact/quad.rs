@@ -127,7 +127,8 @@ impl Quad {
     }
 
     /// Whether the segment `a → b` passes through the quad: its ends lie on
-    /// opposite sides of the plane and it meets the plane on the quad.
+    /// opposite sides of the plane and it meets the plane on the quad, at
+    /// least `inset_m` inside every edge.
     ///
     /// ```
     /// use tether_core::config::QuadConfig;
@@ -141,18 +142,21 @@ impl Quad {
     ///     restitution: 0.5,
     /// }).unwrap();
     /// let v = |x: f64, y: f64, z: f64| Vector3::new(x, y, z);
-    /// assert!(q.segment_passes_through(&v(0.5, 0.5, 1.0), &v(0.2, 0.7, -1.0)));
-    /// assert!(!q.segment_passes_through(&v(1.5, 0.5, 1.0), &v(1.2, 0.5, -1.0)));
-    /// assert!(!q.segment_passes_through(&v(0.5, 0.5, 1.0), &v(0.5, 0.5, 0.5)));
+    /// assert!(q.segment_passes_through(&v(0.5, 0.5, 1.0), &v(0.2, 0.7, -1.0), 0.0));
+    /// assert!(!q.segment_passes_through(&v(0.5, 0.5, 1.0), &v(0.2, 0.7, -1.0), 0.4));
+    /// assert!(!q.segment_passes_through(&v(1.5, 0.5, 1.0), &v(1.2, 0.5, -1.0), 0.0));
+    /// assert!(!q.segment_passes_through(&v(0.5, 0.5, 1.0), &v(0.5, 0.5, 0.5), 0.0));
     /// ```
-    pub fn segment_passes_through(&self, a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+    pub fn segment_passes_through(&self, a: &Vector3<f64>, b: &Vector3<f64>, inset_m: f64) -> bool {
         let (da, db) = (self.signed_distance_m(a), self.signed_distance_m(b));
         // Strictly opposite sides (NaN is neither).
         if da * db >= 0.0 || (da * db).is_nan() {
             return false;
         }
         let x = a + (b - a) * (da / (da - db));
-        self.contains_projection(&x)
+        self.edges
+            .iter()
+            .all(|e| e.unit.cross(&(x - e.start_m)).dot(&self.normal) >= inset_m)
     }
 
     /// Whether the point's projection on the plane lies on the quad (its

@@ -184,13 +184,19 @@ pub struct SpaceMode {
     pub next_mark: usize,
     /// Number of contacts made so far (the last id).
     pub contacts_made: usize,
-    /// Contacts released at the last event time: (id, element, quad, edge, time).
-    pub recently_released: Vec<(usize, usize, usize, usize, f64)>,
+    /// Contacts released at the last event time: (id, element, quad, edge,
+    /// time, side).
+    pub recently_released: Vec<(usize, usize, usize, usize, f64, f64)>,
     /// Retrieval has started.
     pub retrieval_started: bool,
     /// Per node: the quad whose face it rests on (after an impact too slow
     /// to rebound, see [`REST_SPEED_M_S`]).
     pub resting: Vec<Option<usize>>,
+    /// Crossings put off: (element, quad, edge) of an element that crossed
+    /// an edge at its end node while that node ended the chord over a
+    /// contact of its neighbour on the same edge. When that contact is
+    /// released the element takes it over.
+    pub deferred: Vec<(usize, usize, usize)>,
 }
 
 /// A node whose rebound speed off a face would be below this, m/s, comes to
@@ -259,10 +265,13 @@ pub const BOUNDS_TOLERANCE: f64 = 1e-6;
 pub const MAX_CONTACTS: usize = 64;
 
 /// Within this fraction of its element's rest length of a contact point, a
-/// node's pull towards it fades smoothly, as `v / sqrt(|v|² + ε²)` (only so
-/// that a node exactly at the point gets no direction at all: a bead that
-/// reaches a contact point passes over the edge at an event, see
-/// [`BEAD_PASS_FRACTION`]).
+/// node's pull towards it fades smoothly, as `v / sqrt(|v|² + ε²)`: only so
+/// that a node exactly at the point gets no direction at all. A bead that
+/// reaches the point passes over the edge at an event (see
+/// [`BEAD_PASS_FRACTION`]), so it never sees its direction flip; a wider
+/// fade would leave a bead just past the point without the pull of the
+/// piece it joined (1e-3 put 5 % on the line's acceleration after a pass
+/// in `val_space_contact`'s frictionless Atwood machine).
 pub const SOFT_DIRECTION_FRACTION: f64 = 1e-9;
 
 /// Within this fraction of the interior element length of a contact point,
@@ -272,6 +281,12 @@ pub const SOFT_DIRECTION_FRACTION: f64 = 1e-9;
 /// goes on over the neighbouring element (the line runs through the contact
 /// like a rope over a pulley).
 pub const BEAD_PASS_FRACTION: f64 = 0.01;
+
+/// A node closer than this many quad thicknesses to a contact point it is
+/// carried into does not strike the face (see `carried_into_edge`): a line
+/// meeting the face at 12° or more reaches the thickness within this
+/// distance of the edge.
+pub const CARRIED_REACH_THICKNESSES: f64 = 5.0;
 
 /// `v / sqrt(|v|² + ε²)`: the unit vector of `v`, fading to zero within ε.
 #[inline]
@@ -682,7 +697,8 @@ impl TetherOde<'_> {
 
     /// Whether node `node` is being carried by the line into a contact
     /// point on quad `quad`: it ends the chord over one of that quad's
-    /// contacts and moves within 45° of straight at the point. Such a node
+    /// contacts, is within [`CARRIED_REACH_THICKNESSES`] thicknesses of the
+    /// point and moves within 45° of straight at it. Such a node
     /// comes within the thickness of the face only because the line runs
     /// over the edge there: it rides over the edge (see
     /// [`BEAD_PASS_FRACTION`]) instead of striking the face.
@@ -698,7 +714,8 @@ impl TetherOde<'_> {
                 return false;
             }
             let to = self.p.space.edge(ct.quad, ct.edge).point(ct.p_m) - pos(y, node);
-            v.dot(&to) > std::f64::consts::FRAC_1_SQRT_2 * v.norm() * to.norm()
+            let near = CARRIED_REACH_THICKNESSES * self.p.space.quads[quad].thickness_m;
+            to.norm() <= near && v.dot(&to) > std::f64::consts::FRAC_1_SQRT_2 * v.norm() * to.norm()
         })
     }
 
@@ -889,6 +906,35 @@ impl TetherOde<'_> {
         lifted
     }
 
+    /// Holds the nodes still resting on a face on its surface: a node that
+    /// has sunk below it or moves into it within a step (its push flipped
+    /// away and back) is put back on the surface with its velocity into the
+    /// face removed. Returns whether any was (the state changed).
+    pub(crate) fn settle_resting(&self, y: &mut [f64]) -> bool {
+        let mut changed = false;
+        let nq = self.p.space.quads.len();
+        for i in 0..self.mode.space.resting.len() {
+            let Some(q) = self.mode.space.resting[i] else {
+                continue;
+            };
+            let quad = &self.p.space.quads[q];
+            let n_out = quad.normal * self.mode.space.face_side[i * nq + q];
+            let x = pos(y, i);
+            let v = vel(y, i);
+            let d = n_out.dot(&x) - n_out.dot(&quad.normal) * quad.offset_m;
+            let v_in = v.dot(&n_out).min(0.0);
+            let sunk = d < quad.thickness_m * (1.0 - 1e-9);
+            if sunk || v_in < -1e-9 {
+                if sunk {
+                    super::set_pos(y, i, &(x + n_out * (quad.thickness_m - d)));
+                }
+                super::set_vel(y, i, &(v - n_out * v_in));
+                changed = true;
+            }
+        }
+        changed
+    }
+
     /// Whether any node rests on a face.
     pub fn any_resting(&self) -> bool {
         self.mode.space.resting.iter().any(|r| r.is_some())
@@ -969,6 +1015,9 @@ impl TetherOde<'_> {
                     && (ca == Some(node) || cb == Some(node))
             });
             if held {
+                if !self.mode.space.deferred.contains(&(e, quad, edge)) {
+                    self.mode.space.deferred.push((e, quad, edge));
+                }
                 return None;
             }
         }
@@ -984,6 +1033,25 @@ impl TetherOde<'_> {
         {
             return None;
         }
+        let side0 = if before != 0.0 { before.signum() } else { 1.0 };
+        self.make_contact_at(y, (e, piece), (quad, edge), &cl, side0, t)
+    }
+
+    /// Makes a contact of piece `piece` of element `e` on an edge at the
+    /// closest point `cl` (clamped to the edge and the piece), with free
+    /// side `side0`. Returns the new contact.
+    fn make_contact_at(
+        &mut self,
+        y: &[f64],
+        (e, piece): (usize, usize),
+        (quad, edge): (usize, usize),
+        cl: &Closest,
+        side0: f64,
+        t: f64,
+    ) -> Option<ActiveContact> {
+        let p = self.p;
+        let ed = *p.space.edge(quad, edge);
+        let q = cl.q_fraction.clamp(0.0, 1.0);
         if self.mode.space.contacts.len() >= MAX_CONTACTS
             || self
                 .mode
@@ -1019,7 +1087,6 @@ impl TetherOde<'_> {
             on[piece].w_m
         };
         let w = w_end + (1.0 - q) * (w_start - w_end);
-        let side0 = if before != 0.0 { before.signum() } else { 1.0 };
         self.mode.space.contacts_made += 1;
         let c = ActiveContact {
             id: self.mode.space.contacts_made,
@@ -1086,7 +1153,7 @@ impl TetherOde<'_> {
             return None;
         };
         let (a, b) = self.chord(y, c);
-        if !quad.segment_passes_through(&a, &b) {
+        if !quad.segment_passes_through(&a, &b, tol) {
             return None;
         }
         let list = &self.mode.space.contacts;

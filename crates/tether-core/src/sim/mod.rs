@@ -247,8 +247,10 @@ impl Simulation {
                 // evaluation may have been for an output sample).
                 ode.rhs(t, &y, &mut run.dbuf);
                 let lifted = ode.lift_resting(&y);
+                let mut y = y;
+                let settled = ode.settle_resting(&mut y);
                 run.ybuf = y;
-                if !lifted.is_empty() {
+                if !lifted.is_empty() || settled {
                     ode.rebuild_events();
                     stepper.restart(&mut ode, t, &run.ybuf)?;
                     continue;

@@ -22,6 +22,13 @@ const PASS_DISTANCE_FRACTION: f64 = 0.05;
 /// edge (see `hand_over`).
 const BEAD_SNAP_FRACTION: f64 = 1e-4;
 
+/// A contact handed over to the element beyond a bead that is not at the
+/// contact point lengthens that element's path by the detour over the
+/// point; beyond this fraction of the interior element length (unless the
+/// straight element would pass through the quad, or its own crossing of
+/// the edge was put off) the contact is released instead.
+const MAX_DETOUR_FRACTION: f64 = 1e-3;
+
 /// How far past the contact point a bead passing over the edge is set, as a
 /// fraction of the interior element length (at least).
 const PASS_OFFSET_FRACTION: f64 = 1e-6;
@@ -57,9 +64,9 @@ impl RunState {
     /// edge. `chord` is the chord over the contact before it was removed
     /// (oriented from the lead). Returns whether it was handed over.
     ///
-    /// A bead that passes the contact point itself (within
-    /// [`BEAD_SNAP_FRACTION`] of an element) goes over the edge like line
-    /// over a pulley: its velocity turns through the wrap angle (its speed
+    /// A bead that the line carries through the contact point itself
+    /// (within [`BEAD_SNAP_FRACTION`] of an element, moving within 45° of
+    /// along the line) goes over the edge like line over a pulley: its velocity turns through the wrap angle (its speed
     /// kept) and it is set a hair past the point, between the two chords,
     /// so that the element behind it is clear of the edge and the one
     /// ahead wraps it.
@@ -137,9 +144,13 @@ impl RunState {
         let xb = pos(&self.ybuf, bead);
         let r = (xb - x).norm();
         let mut moved = false;
-        if r < BEAD_SNAP_FRACTION * l {
-            let u_near = unit(near - x);
-            let u_far = unit(far - x);
+        let u_near = unit(near - x);
+        let u_far = unit(far - x);
+        // Carried by the line into the point (moving within 45° of along
+        // the line beyond it, towards the point), not swinging across it.
+        let v_b = vel(&self.ybuf, bead);
+        let carried = v_b.dot(&(-u_far)) > std::f64::consts::FRAC_1_SQRT_2 * v_b.norm();
+        if r < BEAD_SNAP_FRACTION * l && carried {
             let dir = u_near - u_far;
             if dir.norm() > 1e-9 {
                 let q = x + dir.normalize() * r.max(PASS_OFFSET_FRACTION * l);
@@ -158,10 +169,23 @@ impl RunState {
                 }
             }
         }
-        if !moved && !clears(xb).1 {
-            // The line beyond the bead is clear of the edge too: a plain
-            // release.
-            return false;
+        if !moved {
+            if !clears(xb).1 {
+                // The line beyond the bead is clear of the edge too: a plain
+                // release.
+                return false;
+            }
+            // Going on over the edge point lengthens the line beyond the
+            // bead by the detour: only a hair (else its tension would jump),
+            // unless the element beyond crossed the edge already (its
+            // crossing was put off) or would pass through the quad.
+            let detour = (xb - x).norm() + (far - x).norm() - (far - xb).norm();
+            let quad = &p.space.quads[c.quad];
+            let through = quad.segment_passes_through(&xb, &far, 0.0);
+            let deferred = ode.mode.space.deferred.contains(&(next, c.quad, c.edge));
+            if detour > MAX_DETOUR_FRACTION * l * if deferred { 10.0 } else { 1.0 } && !through {
+                return false;
+            }
         }
         let y = std::mem::take(&mut self.ybuf);
         let made = ode.hand_over_contact(&y, c, next, ahead, t);
@@ -223,7 +247,14 @@ impl RunState {
             let nodes = ode.chord_nodes(i);
             let chord = ode.chord(&self.ybuf, i);
             let c = ode.mode.space.contacts.remove(i);
-            if why == SWUNG_BACK && !c.superseded && self.hand_over(ode, &c, nodes, chord, t, obs) {
+            let handed =
+                why == SWUNG_BACK && !c.superseded && self.hand_over(ode, &c, nodes, chord, t, obs);
+            // Crossings put off because of this contact are settled.
+            ode.mode
+                .space
+                .deferred
+                .retain(|d| (d.1, d.2) != (c.quad, c.edge));
+            if handed {
                 continue;
             }
             ode.mode
@@ -233,7 +264,7 @@ impl RunState {
             ode.mode
                 .space
                 .recently_released
-                .push((c.id, c.element, c.quad, c.edge, t));
+                .push((c.id, c.element, c.quad, c.edge, t, c.side));
             if !c.superseded {
                 obs.on_event(&Event {
                     time_s: t,
@@ -435,12 +466,13 @@ impl RunState {
                         None
                     }
                 };
-                let mut passed: Option<(usize, usize)> = None;
+                // (id, shared bead, free side of the contact passed on).
+                let mut passed: Option<(usize, usize, f64)> = None;
                 for (i, o) in ode.mode.space.contacts.iter().enumerate() {
                     if o.element != element && o.quad == quad && o.edge == edge && !o.superseded {
                         if let Some(node) = shares(o.element) {
                             if near(node, &self.ybuf) {
-                                passed = Some((o.id, node));
+                                passed = Some((o.id, node, o.side));
                                 let _ = i;
                                 break;
                             }
@@ -456,7 +488,7 @@ impl RunState {
                         {
                             if let Some(node) = shares(rr.1) {
                                 if near(node, &self.ybuf) {
-                                    passed = Some((rr.0, node));
+                                    passed = Some((rr.0, node, rr.5));
                                     break;
                                 }
                             }
@@ -464,7 +496,7 @@ impl RunState {
                     }
                 }
                 let name = p.space.quad_name(quad);
-                if let Some((id, node)) = passed {
+                if let Some((id, node, _)) = passed {
                     ode.mode.space.contacts_made -= 1;
                     for o in ode.mode.space.contacts.iter_mut() {
                         if o.id == id && o.element != element {
