@@ -1335,9 +1335,7 @@ fn line_passes_through(c: &SystemConfig, rec: &Recorder, k: usize) -> Option<Str
 /// edge at t2 + √(2 d_b / a) and must pass over it onto the lead's leg
 /// (its velocity turned through the wrap angle, its speed kept), the
 /// contact going on over element 3. Checked: the pass event at that time
-/// (to within two fade lengths of line, 2e-3 of an element: the pull on a
-/// node fades within 1e-3 of an element of a contact point), the Atwood
-/// acceleration fitted
+/// (to 1e-3 relative in the time since t2), the Atwood acceleration fitted
 /// to the follower's approach before and after the pass (to 1 %), bead 2 on
 /// the lead's leg at the end at the distance the line ran, and no piece of
 /// the line through the plate at any sample.
@@ -1439,16 +1437,15 @@ fn line_runs_over_frictionless_edge_like_a_pulley_as_a_bead_passes() {
         (t_pass - t_pass_ref) / (t_pass_ref - t2),
         summary.steps_accepted
     );
-    // Within 1e-3 of an element of the edge point the pull on the bead
-    // fades (SOFT_DIRECTION_FRACTION): it coasts the last stretch, so the
-    // pass may come up to about that distance late at its speed.
-    let fade_m = 1e-3 * 2.0;
+    // The release that hands the contact over fires once the chord is on
+    // the free side by the bead-scaled margin 1.5 t (r/r₀)², which the
+    // bead reaches a fraction of a millimetre past the point.
     let lag_m = (t_pass - t_pass_ref) * a_ref * (t_pass_ref - t2);
-    println!("pulley: the pass lags the Atwood time by {lag_m:.3e} m of line (fade length {fade_m:.1e} m)");
+    println!("pulley: the pass lags the Atwood time by {lag_m:.3e} m of line");
     assert!(
-        lag_m.abs() < 2.0 * fade_m,
+        ((t_pass - t_pass_ref) / (t_pass_ref - t2)).abs() < 1e-3,
         "bead 2 passes the edge at {t_pass} s, the frictionless Atwood machine brings it there \
-         at {t_pass_ref} s: {lag_m:.3e} m of line late, more than two fade lengths"
+         at {t_pass_ref} s ({lag_m:.3e} m of line late)"
     );
     assert!(
         event_times(&rec, EventName::ContactReleased).is_empty(),
