@@ -200,6 +200,104 @@ struct CapstanRun {
     ea: f64,
 }
 
+/// The line over the plate's edge of the capstan and pulley runs, swung
+/// into place (see [`capstan_run`]): its configuration with the plate of
+/// friction `mu`, the parameters, and the applied forces of stages 1–3
+/// up to t2, when the caller takes over both pulls (the follower's stays F
+/// along its leg, `u2 * f`).
+struct EdgeLegs {
+    c: SystemConfig,
+    /// End mass and bead mass, kg; pull F, N; EA, N; edge to end mass, m.
+    m: f64,
+    m_b: f64,
+    f: f64,
+    ea: f64,
+    /// End of the bead push, of the swing, and of the rest, s.
+    t0: f64,
+    t1: f64,
+    t2: f64,
+    /// Leg directions from the edge point (lead side, follower side).
+    u1: V3,
+    u2: V3,
+}
+
+/// A unit vector in the x–z plane `deg` below the horizontal, towards +x
+/// (`outward` = 1) or −x (−1).
+fn leg_dir(deg: f64, outward: f64) -> V3 {
+    let a = deg.to_radians();
+    V3::new(outward * a.cos(), 0.0, -a.sin())
+}
+
+fn applied(target: ForceTarget, force: V3, start_s: f64, end_s: f64) -> AppliedForceConfig {
+    AppliedForceConfig {
+        target,
+        force_n: [force.x, force.y, force.z],
+        start_s,
+        end_s,
+    }
+}
+
+fn edge_legs(mu: f64) -> EdgeLegs {
+    let (m, f, ea) = (1.0, 10.0, 1.0e5);
+    let density = 5e-3; // bead mass m_b = ρ L / beads = 0.01 kg
+    let (l, beads) = (4.0, 2usize);
+    let r = 2.0; // edge to end mass, m
+    let m_b = density * l / beads as f64;
+    let mut c = space_line(
+        beads,
+        l,
+        density,
+        ea,
+        m,
+        m,
+        [-r, 0.0, 1e-6],
+        [1.0, 0.0, 0.0],
+        0.0,
+    );
+    c.tether.damping = Damping::Viscous {
+        coefficient_n_s: 120.0,
+    };
+    c.space.quads.push(quad(
+        "plate",
+        [
+            [0.0, -1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 1.0, -1.0],
+            [0.0, -1.0, -1.0],
+        ],
+        0.01,
+        mu,
+        0.5,
+    ));
+    let alpha1 = 30.0f64;
+    let inertia = m * r * r + m_b * (0.5 * r) * (0.5 * r);
+    let t0 = 0.005;
+    let t1 = t0 + 2.0 * ellip_k((0.5 * alpha1.to_radians()).sin()) * (inertia / (f * r)).sqrt();
+    let t2 = t1 + 0.6;
+    let push = V3::new(0.0, 0.0, -0.01);
+    let (u1, u2) = (leg_dir(60.0, -1.0), leg_dir(60.0, 1.0));
+    c.space.applied_forces = vec![
+        applied(ForceTarget::Bead(1), push, 0.0, t0),
+        applied(ForceTarget::Bead(2), push, 0.0, t0),
+        applied(ForceTarget::Lead, leg_dir(alpha1, -1.0) * f, t0, t1),
+        applied(ForceTarget::Follower, leg_dir(alpha1, 1.0) * f, t0, t1),
+        applied(ForceTarget::Lead, u1 * f, t1, t2),
+        applied(ForceTarget::Follower, u2 * f, t1, t2),
+    ];
+    EdgeLegs {
+        c,
+        m,
+        m_b,
+        f,
+        ea,
+        t0,
+        t1,
+        t2,
+        u1,
+        u2,
+    }
+}
+
 /// A line over a horizontal edge, in zero gravity, each end mass pulled by
 /// a constant applied force ("weight") along a fixed direction in the
 /// vertical x–z plane.
@@ -238,88 +336,47 @@ struct CapstanRun {
 ///    response is at rest at the final stretch exactly when the second is
 ///    applied), so the tension ratio never exceeds ρ.
 fn capstan_run(ratio_of_capstan: f64) -> CapstanRun {
-    let (m, f, mu, ea) = (1.0, 10.0, 0.5, 1.0e5);
-    let density = 5e-3; // bead mass m_b = ρ L / beads = 0.01 kg
-    let (l, beads) = (4.0, 2usize);
-    let r = 2.0; // edge to end mass, m
-    let m_b = density * l / beads as f64;
+    let mu = 0.5;
     let theta = 2.0 * PI / 3.0;
     let k = (mu * theta).exp();
     let rho = ratio_of_capstan * k;
-    let mut c = space_line(
-        beads,
-        l,
-        density,
-        ea,
-        m,
-        m,
-        [-r, 0.0, 1e-6],
-        [1.0, 0.0, 0.0],
-        0.0,
-    );
-    c.tether.damping = Damping::Viscous {
-        coefficient_n_s: 120.0,
-    };
-    c.space.quads.push(quad(
-        "plate",
-        [
-            [0.0, -1.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [0.0, 1.0, -1.0],
-            [0.0, -1.0, -1.0],
-        ],
-        0.01,
-        mu,
-        0.5,
-    ));
-    let dir = |deg: f64, outward: f64| -> V3 {
-        let a = deg.to_radians();
-        V3::new(outward * a.cos(), 0.0, -a.sin())
-    };
-    let alpha1 = 30.0f64;
-    let inertia = m * r * r + m_b * (0.5 * r) * (0.5 * r);
-    let t0 = 0.005;
-    let t_half = 2.0 * ellip_k((0.5 * alpha1.to_radians()).sin()) * (inertia / (f * r)).sqrt();
-    let t1 = t0 + t_half;
     // Lowest radial mode of a leg: edge –k_p– bead m_b –k_e– mass m, with
     // k_p = k_e = EA / 1 m (the line sticks on the edge: the leg is on its own).
-    let (kp, ke) = (ea / 1.0, ea / 1.0);
-    let bq = m_b * ke + m * (kp + ke);
-    let disc = (bq * bq - 4.0 * m_b * m * kp * ke).sqrt();
-    let omega_r = (2.0 * kp * ke / (bq + disc)).sqrt();
-    let t2 = t1 + 0.6;
-    let t3 = t2 + PI / omega_r;
-    let t_end = if ratio_of_capstan < 1.0 {
-        t3 + 1.0
-    } else {
-        t3 + 0.45
+    let radial_half_period = |m: f64, m_b: f64, ea: f64| {
+        let (kp, ke) = (ea / 1.0, ea / 1.0);
+        let bq = m_b * ke + m * (kp + ke);
+        let disc = (bq * bq - 4.0 * m_b * m * kp * ke).sqrt();
+        PI / (2.0 * kp * ke / (bq + disc)).sqrt()
     };
+    let extra = if ratio_of_capstan < 1.0 { 1.0 } else { 0.45 };
+    let legs = edge_legs(mu);
+    let EdgeLegs {
+        mut c,
+        m,
+        m_b,
+        f,
+        ea,
+        t0,
+        t1,
+        t2,
+        u1,
+        u2,
+    } = legs;
+    let t_half = t1 - t0;
+    let t3 = t2 + radial_half_period(m, m_b, ea);
+    let t_end = t3 + extra;
     let far = t_end + 10.0;
-    let af = |target, force: V3, start_s, end_s| AppliedForceConfig {
-        target,
-        force_n: [force.x, force.y, force.z],
-        start_s,
-        end_s,
-    };
-    let push = V3::new(0.0, 0.0, -0.01);
-    let u1 = dir(60.0, -1.0);
-    let u2 = dir(60.0, 1.0);
-    c.space.applied_forces = vec![
-        af(ForceTarget::Bead(1), push, 0.0, t0),
-        af(ForceTarget::Bead(2), push, 0.0, t0),
-        af(ForceTarget::Lead, dir(alpha1, -1.0) * f, t0, t1),
-        af(ForceTarget::Follower, dir(alpha1, 1.0) * f, t0, t1),
-        af(ForceTarget::Lead, u1 * f, t1, t2),
-        af(ForceTarget::Lead, u1 * (0.5 * (1.0 + rho) * f), t2, t3),
-        af(ForceTarget::Lead, u1 * (rho * f), t3, far),
-        af(ForceTarget::Follower, u2 * f, t1, far),
-    ];
+    c.space.applied_forces.extend([
+        applied(ForceTarget::Lead, u1 * (0.5 * (1.0 + rho) * f), t2, t3),
+        applied(ForceTarget::Lead, u1 * (rho * f), t3, far),
+        applied(ForceTarget::Follower, u2 * f, t2, far),
+    ]);
     c.solver.end_time_s = t_end;
     let (summary, rec) = run(&c, 1000.0);
     println!(
         "capstan ratio {ratio_of_capstan} k: k = {k:.6}, swing half period {t_half:.6} s, \
          radial half period {:.6} s, {} steps",
-        PI / omega_r,
+        t3 - t2,
         summary.steps_accepted
     );
     CapstanRun {
@@ -1341,68 +1398,25 @@ fn line_passes_through(c: &SystemConfig, rec: &Recorder, k: usize) -> Option<Str
 /// the line through the plate at any sample.
 #[test]
 fn line_runs_over_frictionless_edge_like_a_pulley_as_a_bead_passes() {
-    let (m, f, ea) = (1.0, 10.0, 1.0e5);
-    let density = 5e-3;
-    let (l, beads) = (4.0, 2usize);
-    let r = 2.0;
-    let m_b = density * l / beads as f64;
     let rho = 1.5;
-    let mut c = space_line(
-        beads,
-        l,
-        density,
-        ea,
-        m,
-        m,
-        [-r, 0.0, 1e-6],
-        [1.0, 0.0, 0.0],
-        0.0,
-    );
-    c.tether.damping = Damping::Viscous {
-        coefficient_n_s: 120.0,
-    };
-    c.space.quads.push(quad(
-        "plate",
-        [
-            [0.0, -1.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [0.0, 1.0, -1.0],
-            [0.0, -1.0, -1.0],
-        ],
-        0.01,
-        0.0,
-        0.5,
-    ));
-    let dir = |deg: f64, outward: f64| -> V3 {
-        let a = deg.to_radians();
-        V3::new(outward * a.cos(), 0.0, -a.sin())
-    };
-    let alpha1 = 30.0f64;
-    let inertia = m * r * r + m_b * (0.5 * r) * (0.5 * r);
-    let t0 = 0.005;
-    let t1 = t0 + 2.0 * ellip_k((0.5 * alpha1.to_radians()).sin()) * (inertia / (f * r)).sqrt();
-    let t2 = t1 + 0.6;
-    let a_ref = (rho - 1.0) * f / (2.0 * (m + m_b));
     let s_end = 1.6;
+    let legs = edge_legs(0.0);
+    let EdgeLegs {
+        mut c,
+        m,
+        m_b,
+        f,
+        t2,
+        u1,
+        u2,
+        ..
+    } = legs;
+    let a_ref = (rho - 1.0) * f / (2.0 * (m + m_b));
     let t_end = t2 + (2.0 * s_end / a_ref).sqrt();
-    let far = t_end + 10.0;
-    let af = |target, force: V3, start_s, end_s| AppliedForceConfig {
-        target,
-        force_n: [force.x, force.y, force.z],
-        start_s,
-        end_s,
-    };
-    let push = V3::new(0.0, 0.0, -0.01);
-    let (u1, u2) = (dir(60.0, -1.0), dir(60.0, 1.0));
-    c.space.applied_forces = vec![
-        af(ForceTarget::Bead(1), push, 0.0, t0),
-        af(ForceTarget::Bead(2), push, 0.0, t0),
-        af(ForceTarget::Lead, dir(alpha1, -1.0) * f, t0, t1),
-        af(ForceTarget::Follower, dir(alpha1, 1.0) * f, t0, t1),
-        af(ForceTarget::Lead, u1 * f, t1, t2),
-        af(ForceTarget::Lead, u1 * (rho * f), t2, far),
-        af(ForceTarget::Follower, u2 * f, t1, far),
-    ];
+    c.space.applied_forces.extend([
+        applied(ForceTarget::Lead, u1 * (rho * f), t2, t_end + 10.0),
+        applied(ForceTarget::Follower, u2 * f, t2, t_end + 10.0),
+    ]);
     c.solver.end_time_s = t_end;
     let (summary, rec) = run(&c, 1000.0);
     let log = event_log(&rec);
