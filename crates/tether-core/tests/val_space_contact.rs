@@ -86,6 +86,23 @@ fn quad(name: &str, corners_m: [Vec3; 4], thickness_m: f64, friction: f64, rc: f
     }
 }
 
+/// A 2 m × 1 m vertical plate in the plane x = `x_m`, hanging below its top
+/// edge (edge 0, along +y at z = 0); thickness 0.01 m, friction `mu`, RC 0.5.
+fn vertical_plate(x_m: f64, mu: f64) -> QuadConfig {
+    quad(
+        "plate",
+        [
+            [x_m, -1.0, 0.0],
+            [x_m, 1.0, 0.0],
+            [x_m, 1.0, -1.0],
+            [x_m, -1.0, -1.0],
+        ],
+        0.01,
+        mu,
+        0.5,
+    )
+}
+
 /// Edge `i` of a quad as (start corner, unit direction, length).
 fn edge_of(q: &QuadConfig, i: usize) -> (V3, V3, f64) {
     let a = V3::from(q.corners_m[i]);
@@ -257,18 +274,7 @@ fn edge_legs(mu: f64) -> EdgeLegs {
     c.tether.damping = Damping::Viscous {
         coefficient_n_s: 120.0,
     };
-    c.space.quads.push(quad(
-        "plate",
-        [
-            [0.0, -1.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [0.0, 1.0, -1.0],
-            [0.0, -1.0, -1.0],
-        ],
-        0.01,
-        mu,
-        0.5,
-    ));
+    c.space.quads.push(vertical_plate(0.0, mu));
     let alpha1 = 30.0f64;
     let inertia = m * r * r + m_b * (0.5 * r) * (0.5 * r);
     let t0 = 0.005;
@@ -952,18 +958,7 @@ fn edge_crossing_is_detected_at_any_translation_speed() {
             0.0,
         );
         c.initial.lead_velocity_m_s = [0.0, 0.0, -v];
-        c.space.quads.push(quad(
-            "plate",
-            [
-                [0.2, -1.0, 0.0],
-                [0.2, 1.0, 0.0],
-                [0.2, 1.0, -1.0],
-                [0.2, -1.0, -1.0],
-            ],
-            0.01,
-            0.3,
-            0.5,
-        ));
+        c.space.quads.push(vertical_plate(0.2, 0.3));
         let t_ref = d / v;
         c.solver.end_time_s = 1.5 * t_ref;
         let (summary, rec) = run(&c, 20.0 / t_ref);
