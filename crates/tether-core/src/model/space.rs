@@ -185,8 +185,8 @@ pub struct SpaceMode {
     /// Number of contacts made so far (the last id).
     pub contacts_made: usize,
     /// Contacts released at the last event time: (id, element, quad, edge,
-    /// time, side).
-    pub recently_released: Vec<(usize, usize, usize, usize, f64, f64)>,
+    /// time).
+    pub recently_released: Vec<(usize, usize, usize, usize, f64)>,
     /// Retrieval has started.
     pub retrieval_started: bool,
     /// Per node: the quad whose face it rests on (after an impact too slow
@@ -294,14 +294,22 @@ fn soft_unit(v: Vector3<f64>, eps: f64) -> Vector3<f64> {
     v / (v.norm_squared() + eps * eps).sqrt()
 }
 
+/// The unit vector of `v`, or zero for a zero vector.
 #[inline]
-fn unit(v: Vector3<f64>) -> Vector3<f64> {
+pub(crate) fn unit(v: Vector3<f64>) -> Vector3<f64> {
     let n = v.norm();
     if n > 0.0 {
         v / n
     } else {
         Vector3::zeros()
     }
+}
+
+/// The run of `list` (sorted by element) on element `e`.
+fn element_run(list: &[ActiveContact], e: usize) -> &[ActiveContact] {
+    let start = list.partition_point(|c| c.element < e);
+    let count = list[start..].partition_point(|c| c.element == e);
+    &list[start..start + count]
 }
 
 /// The nodes (a, b) of element `e` (global index) in the current mode.
@@ -589,11 +597,11 @@ impl TetherOde<'_> {
             if !self.element_in_air(e) || mode.cut[e] {
                 continue;
             }
-            let on: Vec<&ActiveContact> = mode.contacts.iter().filter(|c| c.element == e).collect();
+            let on = element_run(&mode.contacts, e);
             for piece in 0..=on.len() {
                 for (q, quad) in sp.quads.iter().enumerate() {
                     for edge in 0..quad.edges.len() {
-                        let touches = |c: Option<&&ActiveContact>| {
+                        let touches = |c: Option<&ActiveContact>| {
                             c.is_some_and(|c| c.quad == q && c.edge == edge)
                         };
                         let before = piece.checked_sub(1).and_then(|i| on.get(i));
@@ -636,11 +644,7 @@ impl TetherOde<'_> {
         piece: usize,
     ) -> (Vector3<f64>, Vector3<f64>) {
         let (a, b) = self.element_nodes(e);
-        // Contacts are sorted by element: this element's are one run.
-        let list = &self.mode.space.contacts;
-        let start = list.partition_point(|c| c.element < e);
-        let count = list[start..].partition_point(|c| c.element == e);
-        let on = &list[start..start + count];
+        let on = self.contacts_of(e);
         let point = |i: usize| -> Vector3<f64> {
             if i == 0 {
                 pos(y, a)
@@ -654,12 +658,16 @@ impl TetherOde<'_> {
         (point(piece), point(piece + 1))
     }
 
+    /// The contacts of element `e`, from its lead side (the list is sorted
+    /// by element: they are one run).
+    pub(crate) fn contacts_of(&self, e: usize) -> &[ActiveContact] {
+        element_run(&self.mode.space.contacts, e)
+    }
+
     /// The point of the `j`-th contact (from the lead side) of element `e`.
     fn contact_point_of(&self, e: usize, j: usize) -> Option<Vector3<f64>> {
-        let list = &self.mode.space.contacts;
-        let start = list.partition_point(|c| c.element < e);
-        list.get(start + j)
-            .filter(|c| c.element == e)
+        self.contacts_of(e)
+            .get(j)
             .map(|c| self.p.space.edge(c.quad, c.edge).point(c.p_m))
     }
 
@@ -988,13 +996,7 @@ impl TetherOde<'_> {
         // same edge, is collinear with that chord's neighbour: the bead is
         // at the contact point, and that contact's release hands it over.
         let (na, nb) = self.element_nodes(e);
-        let count = self
-            .mode
-            .space
-            .contacts
-            .iter()
-            .filter(|c| c.element == e)
-            .count();
+        let count = self.contacts_of(e).len();
         let near_pass = BEAD_PASS_FRACTION * p.chain.interior_length_m;
         let q = cl.q_fraction.clamp(0.0, 1.0);
         let piece_len = (b - a).norm();
@@ -1052,30 +1054,14 @@ impl TetherOde<'_> {
         let p = self.p;
         let ed = *p.space.edge(quad, edge);
         let q = cl.q_fraction.clamp(0.0, 1.0);
-        if self.mode.space.contacts.len() >= MAX_CONTACTS
-            || self
-                .mode
-                .space
-                .contacts
-                .iter()
-                .filter(|c| c.element == e)
-                .count()
-                >= MAX_CONTACTS_PER_ELEMENT
-        {
+        let on = self.contacts_of(e);
+        if self.mode.space.contacts.len() >= MAX_CONTACTS || on.len() >= MAX_CONTACTS_PER_ELEMENT {
             return None;
         }
         let (s, rate) = self.line_out_at(y);
         let spec = self.global_spec(e, s, rate)?;
         let scale = self.w_scale(s);
         // Unstretched line at the ends of the piece, measured from node b.
-        let on: Vec<ActiveContact> = self
-            .mode
-            .space
-            .contacts
-            .iter()
-            .filter(|c| c.element == e)
-            .copied()
-            .collect();
         let w_start = if piece == 0 {
             spec.rest_m / scale
         } else {

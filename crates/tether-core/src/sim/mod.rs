@@ -242,12 +242,11 @@ impl Simulation {
             }
             run.emit_samples(&mut ode, &stepper, observer, false);
             if p.space.active && ode.any_resting() && matches!(outcome, StepOutcome::Accepted) {
-                let y = std::mem::take(&mut run.ybuf);
+                let mut y = std::mem::take(&mut run.ybuf);
                 // Judge lift-off on the forces at the step's end (the last
                 // evaluation may have been for an output sample).
                 ode.rhs(t, &y, &mut run.dbuf);
                 let lifted = ode.lift_resting(&y);
-                let mut y = y;
                 let settled = ode.settle_resting(&mut y);
                 run.ybuf = y;
                 if !lifted.is_empty() || settled {

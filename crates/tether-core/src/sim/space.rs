@@ -7,7 +7,7 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 use super::RunState;
 use crate::config::{EndMotion, RetrievalLaw};
 use crate::contact::rebound_velocity;
-use crate::model::space::{ChordCrossing, REST_SPEED_M_S};
+use crate::model::space::{unit, ChordCrossing, REST_SPEED_M_S};
 use crate::model::{node_name, pos, set_pos, set_vel, vel, EventKind, TetherOde};
 use crate::output::{Event, EventName, Observer};
 use crate::reel::ReelMode;
@@ -32,15 +32,6 @@ const MAX_DETOUR_FRACTION: f64 = 1e-3;
 /// How far past the contact point a bead passing over the edge is set, as a
 /// fraction of the interior element length (at least).
 const PASS_OFFSET_FRACTION: f64 = 1e-6;
-
-fn unit(v: Vector3<f64>) -> Vector3<f64> {
-    let n = v.norm();
-    if n > 0.0 {
-        v / n
-    } else {
-        Vector3::zeros()
-    }
-}
 
 fn fmt_point(x: &Vector3<f64>) -> String {
     format!("({:.4}, {:.4}, {:.4}) m", x.x, x.y, x.z)
@@ -111,13 +102,7 @@ impl RunState {
         // `far`: the point beyond the bead on `next`; `near`: the other end
         // of the old chord. Chords are oriented from the lead.
         let ahead = bead == b;
-        let on_next = ode
-            .mode
-            .space
-            .contacts
-            .iter()
-            .filter(|o| o.element == next)
-            .count();
+        let on_next = ode.contacts_of(next).len();
         let far = if ahead {
             ode.piece_ends(&self.ybuf, next, 0).1
         } else {
@@ -264,7 +249,7 @@ impl RunState {
             ode.mode
                 .space
                 .recently_released
-                .push((c.id, c.element, c.quad, c.edge, t, c.side));
+                .push((c.id, c.element, c.quad, c.edge, t));
             if !c.superseded {
                 obs.on_event(&Event {
                     time_s: t,
@@ -466,13 +451,13 @@ impl RunState {
                         None
                     }
                 };
-                // (id, shared bead, free side of the contact passed on).
-                let mut passed: Option<(usize, usize, f64)> = None;
+                // (id, shared bead) of the contact passed on.
+                let mut passed: Option<(usize, usize)> = None;
                 for (i, o) in ode.mode.space.contacts.iter().enumerate() {
                     if o.element != element && o.quad == quad && o.edge == edge && !o.superseded {
                         if let Some(node) = shares(o.element) {
                             if near(node, &self.ybuf) {
-                                passed = Some((o.id, node, o.side));
+                                passed = Some((o.id, node));
                                 let _ = i;
                                 break;
                             }
@@ -488,7 +473,7 @@ impl RunState {
                         {
                             if let Some(node) = shares(rr.1) {
                                 if near(node, &self.ybuf) {
-                                    passed = Some((rr.0, node, rr.5));
+                                    passed = Some((rr.0, node));
                                     break;
                                 }
                             }
@@ -496,7 +481,7 @@ impl RunState {
                     }
                 }
                 let name = p.space.quad_name(quad);
-                if let Some((id, node, _)) = passed {
+                if let Some((id, node)) = passed {
                     ode.mode.space.contacts_made -= 1;
                     for o in ode.mode.space.contacts.iter_mut() {
                         if o.id == id && o.element != element {
