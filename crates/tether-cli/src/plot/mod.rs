@@ -511,19 +511,10 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
         .collect();
     // Files written before the space-tether metrics existed lack only those
     // columns (read as absent: no contacts).
-    const SPACE_METRICS: [&str; 7] = [
-        "contacts",
-        "first_contact_time_s",
-        "max_contact_force_n",
-        "time_in_contact_s",
-        "face_impacts",
-        "severance_time_s",
-        "beads_absorbed",
-    ];
     let missing = crate::sweep::METRIC_COLUMNS
         .iter()
         .zip(&metric_cols)
-        .any(|(m, c)| c.is_none() && !SPACE_METRICS.contains(m));
+        .any(|(m, c)| c.is_none() && !crate::sweep::SPACE_METRIC_COLUMNS.contains(m));
     if missing || col("error").is_none() {
         return Err(format!(
             "{shown}: not an envelope.csv (metric columns missing)"

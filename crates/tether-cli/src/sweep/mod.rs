@@ -82,6 +82,42 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "wall_time_s",
 ];
 
+/// Where the space-tether metrics start in [`METRIC_COLUMNS`], and how many.
+const SPACE_METRICS_AT: (usize, usize) = (16, 7);
+
+/// The space-tether metrics of [`METRIC_COLUMNS`], from `contacts` to
+/// `beads_absorbed` (envelope files written before they existed lack only
+/// these).
+pub const SPACE_METRIC_COLUMNS: &[&str] = METRIC_COLUMNS
+    .split_at(SPACE_METRICS_AT.0)
+    .1
+    .split_at(SPACE_METRICS_AT.1)
+    .0;
+
+const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+// The slice is the run it should be.
+const _: () = {
+    assert!(same(SPACE_METRIC_COLUMNS[0], "contacts"));
+    assert!(same(
+        SPACE_METRIC_COLUMNS[SPACE_METRICS_AT.1 - 1],
+        "beads_absorbed"
+    ));
+};
+
 /// The metrics of `s` aligned with [`METRIC_COLUMNS`] (`None` where the
 /// metric did not occur).
 pub fn metric_values(s: &Summary) -> Vec<Option<f64>> {
