@@ -39,6 +39,8 @@ SPACE_METRICS = [
     "max_contact_force_n",
     "time_in_contact_s",
     "face_impacts",
+    "time_through_panel_s",
+    "first_through_panel_time_s",
     "severance_time_s",
     "beads_absorbed",
 ]
@@ -71,6 +73,8 @@ def test_summary_equals_summary_json(space: Tuple[tether.Result, Path]) -> None:
     assert py["max_contact_force_n"] > 0
     assert py["time_in_contact_s"] > 0
     assert py["severance_time_s"] is None
+    assert py["time_through_panel_s"] == 0.0
+    assert py["first_through_panel_time_s"] is None
     assert result.has_structure
 
 

@@ -115,6 +115,10 @@ pub enum EventName {
     /// A contact slid to a corner of its quad and went on along the edge
     /// that meets it there (the line still wraps the quad).
     ContactTurnedCorner,
+    /// A piece of the line was found passing through a panel at the end of
+    /// a step (a crossing the contact model missed; it should not happen):
+    /// reported once when it starts, with the element, quad and depth.
+    LineThroughPanel,
 }
 
 impl EventName {
@@ -137,6 +141,7 @@ impl EventName {
             EventName::RetrievalStop => "retrieval-stop",
             EventName::BeadAbsorbed => "bead-absorbed",
             EventName::ContactTurnedCorner => "contact-turned-corner",
+            EventName::LineThroughPanel => "line-through-panel",
         }
     }
 }

@@ -73,6 +73,13 @@ pub struct Summary {
     pub time_in_contact_s: f64,
     /// Number of face impacts.
     pub face_impacts: usize,
+    /// Total time with a piece of the line passing through a panel (meeting
+    /// its plane more than its thickness inside its edges) at the ends of
+    /// the steps, s. It should be 0: anything else is a crossing of an edge
+    /// the contact model missed, and the results after it are suspect.
+    pub time_through_panel_s: f64,
+    /// When a piece of the line was first found passing through a panel, s.
+    pub first_through_panel_time_s: Option<f64>,
     /// Time the tether was cut, s.
     pub severance_time_s: Option<f64>,
     /// Beads absorbed by the reel during retrieval.

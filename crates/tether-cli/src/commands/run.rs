@@ -220,6 +220,16 @@ pub fn summary_table(s: &Summary, us: bool, space: bool) -> QuantityTable {
             .row("max contact force", s.max_contact_force_n, Dim::Force)
             .row("time in contact", Some(s.time_in_contact_s), Dim::Time)
             .row("face impacts", count(s.face_impacts as u64), Dim::Count)
+            .row(
+                "time through a panel",
+                Some(s.time_through_panel_s),
+                Dim::Time,
+            )
+            .row(
+                "first through a panel",
+                s.first_through_panel_time_s,
+                Dim::Time,
+            )
             .row("severance time", s.severance_time_s, Dim::Time)
             .row("beads absorbed", count(s.beads_absorbed as u64), Dim::Count);
     }
@@ -242,6 +252,7 @@ fn is_contact_event(kind: EventName) -> bool {
         EventName::ContactMade
             | EventName::ContactSlidPastBead
             | EventName::ContactTurnedCorner
+            | EventName::LineThroughPanel
             | EventName::ContactReleased
             | EventName::FaceImpact
     )
@@ -378,12 +389,14 @@ mod tests {
         assert_eq!(default_out_dir(""), PathBuf::from("run"));
     }
 
-    const SPACE_LABELS: [&str; 7] = [
+    const SPACE_LABELS: [&str; 9] = [
         "contacts",
         "first contact time",
         "max contact force",
         "time in contact",
         "face impacts",
+        "time through a panel",
+        "first through a panel",
         "severance time",
         "beads absorbed",
     ];
@@ -438,6 +451,8 @@ mod tests {
         assert_eq!(line("max contact force"), "12.5 N");
         assert_eq!(line("time in contact"), "1.25 s");
         assert_eq!(line("face impacts"), "1");
+        assert_eq!(line("time through a panel"), "0 s");
+        assert_eq!(line("first through a panel"), "—");
         assert_eq!(line("severance time"), "—");
         assert_eq!(line("beads absorbed"), "3");
         // The Frost rows are all still there, in the same order.

@@ -67,7 +67,7 @@ pub fn topics(structure: bool) -> Vec<&'static str> {
 
 /// Every event kind, in declaration order (the `enum` of the
 /// `tether.Event` schema).
-pub const EVENT_KINDS: [EventName; 16] = [
+pub const EVENT_KINDS: [EventName; 17] = [
     EventName::Separation,
     EventName::BeadRelease,
     EventName::LineFullyOut,
@@ -84,6 +84,7 @@ pub const EVENT_KINDS: [EventName; 16] = [
     EventName::RetrievalStop,
     EventName::BeadAbsorbed,
     EventName::ContactTurnedCorner,
+    EventName::LineThroughPanel,
 ];
 
 /// The position of `kind` in [`EVENT_KINDS`]. The match has no wildcard,
@@ -106,6 +107,7 @@ const fn event_kind_index(kind: EventName) -> usize {
         EventName::RetrievalStop => 13,
         EventName::BeadAbsorbed => 14,
         EventName::ContactTurnedCorner => 15,
+        EventName::LineThroughPanel => 16,
     }
 }
 
@@ -659,10 +661,11 @@ mod tests {
     fn event_schema_lists_every_kind() {
         let schemas = topic_schemas();
         let kinds = &schemas[5].1["properties"]["kind"]["enum"];
-        assert_eq!(kinds.as_array().unwrap().len(), 16);
+        assert_eq!(kinds.as_array().unwrap().len(), 17);
         assert_eq!(kinds[0], "separation");
         assert_eq!(kinds[14], "bead-absorbed");
         assert_eq!(kinds[15], "contact-turned-corner");
+        assert_eq!(kinds[16], "line-through-panel");
         let e = serde_json::to_value(EventName::ContactSlidPastBead).unwrap();
         assert_eq!(kinds[8], e);
     }

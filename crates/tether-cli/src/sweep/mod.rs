@@ -73,6 +73,8 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "max_contact_force_n",
     "time_in_contact_s",
     "face_impacts",
+    "time_through_panel_s",
+    "first_through_panel_time_s",
     "severance_time_s",
     "beads_absorbed",
     "end_time_s",
@@ -83,7 +85,7 @@ pub const METRIC_COLUMNS: &[&str] = &[
 ];
 
 /// Where the space-tether metrics start in [`METRIC_COLUMNS`], and how many.
-const SPACE_METRICS_AT: (usize, usize) = (16, 7);
+const SPACE_METRICS_AT: (usize, usize) = (16, 9);
 
 /// The space-tether metrics of [`METRIC_COLUMNS`], from `contacts` to
 /// `beads_absorbed` (envelope files written before they existed lack only
@@ -156,13 +158,15 @@ pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
         max_contact_force_n: g(18),
         time_in_contact_s: f(19),
         face_impacts: u(20) as usize,
-        severance_time_s: g(21),
-        beads_absorbed: u(22) as usize,
-        end_time_s: f(23),
-        steps_accepted: u(24),
-        steps_rejected: u(25),
-        rhs_evals: u(26),
-        wall_time_s: f(27),
+        time_through_panel_s: f(21),
+        first_through_panel_time_s: g(22),
+        severance_time_s: g(23),
+        beads_absorbed: u(24) as usize,
+        end_time_s: f(25),
+        steps_accepted: u(26),
+        steps_rejected: u(27),
+        rhs_evals: u(28),
+        wall_time_s: f(29),
     }
 }
 

@@ -148,15 +148,91 @@ impl Quad {
     /// assert!(!q.segment_passes_through(&v(0.5, 0.5, 1.0), &v(0.5, 0.5, 0.5), 0.0));
     /// ```
     pub fn segment_passes_through(&self, a: &Vector3<f64>, b: &Vector3<f64>, inset_m: f64) -> bool {
+        self.segment_inset_m(a, b).is_some_and(|d| d >= inset_m)
+    }
+
+    /// Where the segment `a → b` meets the quad's plane, how far inside the
+    /// quad that point is, m: its distance from the nearest edge's line,
+    /// positive inside every edge, negative outside one. `None` unless the
+    /// ends lie strictly on opposite sides of the plane.
+    ///
+    /// ```
+    /// use tether_core::config::QuadConfig;
+    /// use tether_core::contact::Quad;
+    /// use nalgebra::Vector3;
+    /// let q = Quad::new(&QuadConfig {
+    ///     name: "panel".into(),
+    ///     corners_m: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ///     thickness_m: 0.01,
+    ///     friction: 0.3,
+    ///     restitution: 0.5,
+    /// }).unwrap();
+    /// let v = |x: f64, y: f64, z: f64| Vector3::new(x, y, z);
+    /// // Meets the plane at (0.3, 0.6): 0.3 m from the nearest edge (x = 0).
+    /// let d = q.segment_inset_m(&v(0.3, 0.6, 1.0), &v(0.3, 0.6, -1.0)).unwrap();
+    /// assert!((d - 0.3).abs() < 1e-12);
+    /// // Meets it 0.2 m beyond the edge x = 1.
+    /// let d = q.segment_inset_m(&v(1.2, 0.5, 1.0), &v(1.2, 0.5, -1.0)).unwrap();
+    /// assert!((d + 0.2).abs() < 1e-12);
+    /// assert_eq!(q.segment_inset_m(&v(0.5, 0.5, 1.0), &v(0.5, 0.5, 0.5)), None);
+    /// ```
+    pub fn segment_inset_m(&self, a: &Vector3<f64>, b: &Vector3<f64>) -> Option<f64> {
         let (da, db) = (self.signed_distance_m(a), self.signed_distance_m(b));
         // Strictly opposite sides (NaN is neither).
         if da * db >= 0.0 || (da * db).is_nan() {
-            return false;
+            return None;
         }
         let x = a + (b - a) * (da / (da - db));
-        self.edges
-            .iter()
-            .all(|e| e.unit.cross(&(x - e.start_m)).dot(&self.normal) >= inset_m)
+        Some(
+            self.edges
+                .iter()
+                .map(|e| e.unit.cross(&(x - e.start_m)).dot(&self.normal))
+                .fold(f64::INFINITY, f64::min),
+        )
+    }
+
+    /// The free-side sign of a line wrapped on one of this quad's edges
+    /// whose chord (the straight line past the contact point) runs `a → b`:
+    /// the sign `σ` with `σ · side(edge, a, b)` positive when the chord
+    /// meets the plane outside the edge (the line is clear of it) and
+    /// negative when it meets it on the quad's side (the line wraps the
+    /// edge). It is the sign of `M̂ · (b − a)`, whichever the edge: with the
+    /// corners counter-clockwise about M̂, `M̂ × Ê` points into the quad, and
+    /// `side(edge, a, b) = L_E s M̂ · (a − b)` where `s` is how far inside the
+    /// edge's line the chord meets the plane. So it follows from the
+    /// geometry alone: the end of a wrapped line on the lead side stays on
+    /// its side of the plane. 0 when the chord is (within `1e-9` of its
+    /// length) parallel to the plane: the sign is then undecided.
+    ///
+    /// ```
+    /// use tether_core::config::QuadConfig;
+    /// use tether_core::contact::{side, Quad};
+    /// use nalgebra::Vector3;
+    /// let q = Quad::new(&QuadConfig {
+    ///     name: "panel".into(),
+    ///     corners_m: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ///     thickness_m: 0.01,
+    ///     friction: 0.3,
+    ///     restitution: 0.5,
+    /// }).unwrap();
+    /// let v = |x: f64, y: f64, z: f64| Vector3::new(x, y, z);
+    /// let edge = &q.edges[1]; // x = 1, along +y
+    /// // Wrapped: the chord meets the plane at x = 0.9, on the quad.
+    /// let (a, b) = (v(0.8, 0.5, 1.0), v(1.0, 0.5, -1.0));
+    /// assert!(q.free_side(&a, &b) * side(edge, &a, &b) < 0.0);
+    /// // Clear: it meets the plane at x = 1.1, beyond the edge.
+    /// let (a, b) = (v(1.2, 0.5, 1.0), v(1.0, 0.5, -1.0));
+    /// assert!(q.free_side(&a, &b) * side(edge, &a, &b) > 0.0);
+    /// // The same holds with the chord run the other way.
+    /// assert!(q.free_side(&b, &a) * side(edge, &b, &a) > 0.0);
+    /// ```
+    pub fn free_side(&self, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+        let d = self.normal.dot(&(b - a));
+        if d.abs() > 1e-9 * (b - a).norm() {
+            d.signum()
+        } else {
+            0.0
+        }
     }
 
     /// Whether the point's projection on the plane lies on the quad (its

@@ -139,7 +139,11 @@ pub struct ActiveContact {
     pub edge: usize,
     /// Element carrying it (global index, 0 = the element at the lead).
     pub element: usize,
-    /// Sign of the triple product before the contact was made.
+    /// The free-side sign of the triple product of its chord (the sign on
+    /// the side clear of the edge), from the geometry
+    /// ([`Quad::free_side`](crate::contact::Quad::free_side): which side of
+    /// the quad's plane the chord's lead end is on); the triple product's
+    /// sign before the crossing only where the chord lies in the plane.
     pub side: f64,
     /// Position along the edge, m.
     pub p_m: f64,
@@ -151,6 +155,21 @@ pub struct ActiveContact {
     /// A neighbour element took it over (it slid past a bead); its release
     /// is not reported again.
     pub superseded: bool,
+}
+
+/// A piece of the line found passing through a panel: it meets the quad's
+/// plane more than the quad's thickness inside its edges. The contact
+/// model should never let that happen (a crossing of an edge it missed);
+/// the run reports it (event `line-through-panel`, summary
+/// `time_through_panel_s`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Penetration {
+    /// Element (global index from 0) of the piece.
+    pub element: usize,
+    /// The quad it passes through.
+    pub quad: usize,
+    /// How far inside the quad's edges it meets the plane, m.
+    pub depth_m: f64,
 }
 
 /// What a right-hand-side evaluation solved for one contact.
@@ -658,6 +677,34 @@ impl TetherOde<'_> {
         (point(piece), point(piece + 1))
     }
 
+    /// The deepest piece of the line passing through a panel at state `y`
+    /// (see [`Penetration`]), if any.
+    pub(crate) fn line_through_panel(&self, y: &[f64]) -> Option<Penetration> {
+        let quads = &self.p.space.quads;
+        let mut worst: Option<Penetration> = None;
+        for e in 0..self.p.chain.elements {
+            if !self.element_in_air(e) || self.mode.space.cut[e] {
+                continue;
+            }
+            for j in 0..=self.contacts_of(e).len() {
+                let (a, b) = self.piece_ends(y, e, j);
+                for (k, q) in quads.iter().enumerate() {
+                    let Some(d) = q.segment_inset_m(&a, &b) else {
+                        continue;
+                    };
+                    if d > q.thickness_m && worst.is_none_or(|w| d > w.depth_m) {
+                        worst = Some(Penetration {
+                            element: e,
+                            quad: k,
+                            depth_m: d,
+                        });
+                    }
+                }
+            }
+        }
+        worst
+    }
+
     /// The contacts of element `e`, from its lead side (the list is sorted
     /// by element: they are one run).
     pub(crate) fn contacts_of(&self, e: usize) -> &[ActiveContact] {
@@ -1035,7 +1082,21 @@ impl TetherOde<'_> {
         {
             return None;
         }
-        let side0 = if before != 0.0 { before.signum() } else { 1.0 };
+        // The free side from the geometry (which side of the quad's plane
+        // the piece's lead end is on). A piece that crossed the edge's line
+        // from the quad's side was passing through the quad and is coming
+        // out of it: no contact.
+        let geometric = p.space.quads[quad].free_side(&a, &b);
+        if geometric != 0.0 && before != 0.0 && geometric != before.signum() {
+            return None;
+        }
+        let side0 = if geometric != 0.0 {
+            geometric
+        } else if before != 0.0 {
+            before.signum()
+        } else {
+            1.0
+        };
         self.make_contact_at(y, (e, piece), (quad, edge), &cl, side0, t)
     }
 
@@ -1156,11 +1217,16 @@ impl TetherOde<'_> {
         if s == 0.0 {
             return None;
         }
+        let geometric = quad.free_side(&a, &b);
         let ct = &mut self.mode.space.contacts[c];
         ct.edge = next_edge;
         ct.p_m = if at_start { 0.0 } else { new.length_m };
         // The chord lies on the wrapped side of the new edge too.
-        ct.side = -s.signum();
+        ct.side = if geometric != 0.0 {
+            geometric
+        } else {
+            -s.signum()
+        };
         Some(next_edge)
     }
 
@@ -1178,8 +1244,9 @@ impl TetherOde<'_> {
     /// Continues contact `old` (just removed) on element `next`, beyond the
     /// bead it slid past (`at_lead_end`: the bead is `next`'s lead-side
     /// node). `y` is the state now. The line runs on over the same edge
-    /// point, so the wrapped side of the chord (oriented from the lead)
-    /// and with it `side` are the same as before.
+    /// point; the new contact's `side` is that of its own chord's geometry
+    /// (the same as before while the line's ends stay on their sides of the
+    /// quad's plane).
     pub(crate) fn hand_over_contact(
         &mut self,
         y: &[f64],
@@ -1216,13 +1283,23 @@ impl TetherOde<'_> {
             made_s: t,
             superseded: false,
         };
-        self.insert_contact(c);
+        let i = self.insert_contact(c);
+        // The free side from the new chord's geometry.
+        let (a, b) = self.chord(y, i);
+        let g = p.space.quads[old.quad].free_side(&a, &b);
+        if g != 0.0 {
+            self.mode.space.contacts[i].side = g;
+        }
         true
     }
 
     /// The signed distance of the chord `s0 → s1` (oriented from the lead)
     /// from the edge of contact `c`'s kind (quad, edge, side), m: positive
-    /// on the free side, negative on the wrapped side.
+    /// on the free side, negative on the wrapped side. The free side is that
+    /// of the chord's own geometry ([`Quad::free_side`]), `c.side` only
+    /// where the chord lies in the quad's plane.
+    ///
+    /// [`Quad::free_side`]: crate::contact::Quad::free_side
     pub(crate) fn chord_side_m(
         &self,
         c: &ActiveContact,
@@ -1231,21 +1308,25 @@ impl TetherOde<'_> {
     ) -> f64 {
         let edge = self.p.space.edge(c.quad, c.edge);
         let norm = edge.length_m * (s1 - s0).norm();
+        let g = self.p.space.quads[c.quad].free_side(s0, s1);
+        let sign = if g != 0.0 { g } else { c.side };
         if norm > 0.0 {
-            c.side * side(edge, s0, s1) / norm
+            sign * side(edge, s0, s1) / norm
         } else {
             0.0
         }
     }
 
     /// Inserts a contact in order (element, then from the lead side).
-    pub(crate) fn insert_contact(&mut self, c: ActiveContact) {
+    /// Returns its index.
+    pub(crate) fn insert_contact(&mut self, c: ActiveContact) -> usize {
         let list = &mut self.mode.space.contacts;
         let at = list
             .iter()
             .position(|x| x.element > c.element || (x.element == c.element && x.w_m < c.w_m))
             .unwrap_or(list.len());
         list.insert(at, c);
+        at
     }
 
     /// Contacts on element `from` move to element `to` with `w += shift_m`

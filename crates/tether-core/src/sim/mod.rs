@@ -170,6 +170,7 @@ impl Simulation {
             impacts: [None, None],
             pbuf: y0.clone(),
             last_point_s: 0.0,
+            through_panel: false,
         };
         observer.on_start(&RunInfo {
             beads: n - 1,
@@ -223,8 +224,11 @@ impl Simulation {
             if !ode.mode.space.contacts.is_empty() {
                 run.tracker.s.time_in_contact_s += t - run.last_point_s;
             }
-            run.last_point_s = t;
             run.ybuf.copy_from_slice(stepper.y());
+            if p.space.active && !p.space.quads.is_empty() {
+                run.check_through_panel(&ode, t, observer);
+            }
+            run.last_point_s = t;
             let y = std::mem::take(&mut run.ybuf);
             run.observe_point(&mut ode, t, &y, accepted_point.then(|| stepper.dydt()));
             run.ybuf = y;
@@ -399,6 +403,8 @@ struct RunState {
     pbuf: Vec<f64>,
     /// Time of the last point observed, s.
     last_point_s: f64,
+    /// Whether a piece of the line passed through a panel at the last point.
+    through_panel: bool,
 }
 
 impl RunState {
@@ -408,6 +414,30 @@ impl RunState {
     /// the tensions of that same evaluation (after an accepted step, the
     /// integrator's last stage is exactly there); otherwise the right-hand
     /// side is evaluated again.
+    /// Checks the state just reached (`self.ybuf`, at `t`) for a piece of
+    /// the line passing through a panel: adds the step to the time through
+    /// one and reports when it starts.
+    fn check_through_panel(&mut self, ode: &TetherOde<'_>, t: f64, obs: &mut dyn Observer) {
+        let found = ode.line_through_panel(&self.ybuf);
+        if found.is_some() {
+            self.tracker.s.time_through_panel_s += t - self.last_point_s;
+            self.tracker.s.first_through_panel_time_s.get_or_insert(t);
+        }
+        if let (Some(pen), false) = (found, self.through_panel) {
+            obs.on_event(&Event {
+                time_s: t,
+                kind: EventName::LineThroughPanel,
+                detail: format!(
+                    "element {} passes through {} {:.6} m inside its edges",
+                    pen.element + 1,
+                    ode.p.space.quad_name(pen.quad),
+                    pen.depth_m
+                ),
+            });
+        }
+        self.through_panel = found.is_some();
+    }
+
     fn observe_point(&mut self, ode: &mut TetherOde<'_>, t: f64, y: &[f64], dydt: Option<&[f64]>) {
         let n = ode.p.chain.elements;
         let d: &[f64] = match dydt {

@@ -7,7 +7,7 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 use super::RunState;
 use crate::config::{EndMotion, RetrievalLaw};
 use crate::contact::rebound_velocity;
-use crate::model::space::{unit, ChordCrossing, REST_SPEED_M_S};
+use crate::model::space::{unit, ChordCrossing, BEAD_PASS_FRACTION, REST_SPEED_M_S};
 use crate::model::{node_name, pos, set_pos, set_vel, vel, EventKind, TetherOde};
 use crate::output::{Event, EventName, Observer};
 use crate::reel::ReelMode;
@@ -528,7 +528,26 @@ impl RunState {
                     }
                     // The chord's line crossed the edge's line beyond the
                     // chord: still wrapped, on the other sign.
-                    ChordCrossing::Elsewhere => ode.mode.space.contacts[i].side *= -1.0,
+                    ChordCrossing::Elsewhere => {
+                        // The chord's line crossed the edge's line beyond
+                        // the chord. Unless the free side had the wrong sign
+                        // (the geometry says which), the chord no longer
+                        // reaches across the quad's plane, or a bead at its
+                        // end has reached the contact point: the line is
+                        // clear of the edge.
+                        let (a, b) = ode.chord(&self.ybuf, i);
+                        let c = ode.mode.space.contacts[i];
+                        let g = p.space.quads[c.quad].free_side(&a, &b);
+                        let l = p.chain.interior_length_m;
+                        let at_bead = ode
+                            .chord_bead(&self.ybuf, i)
+                            .is_some_and(|(_, r)| r <= BEAD_PASS_FRACTION * l);
+                        if g != 0.0 && g != c.side && !at_bead {
+                            ode.mode.space.contacts[i].side = g;
+                        } else {
+                            self.release_contacts(ode, &[i], t, SWUNG_BACK, obs)
+                        }
+                    }
                 }
             }
             EventKind::FacePlane { node, quad } => {
