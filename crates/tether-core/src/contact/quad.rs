@@ -182,13 +182,37 @@ impl Quad {
         if da * db >= 0.0 || (da * db).is_nan() {
             return None;
         }
-        let x = a + (b - a) * (da / (da - db));
-        Some(
-            self.edges
-                .iter()
-                .map(|e| e.unit.cross(&(x - e.start_m)).dot(&self.normal))
-                .fold(f64::INFINITY, f64::min),
-        )
+        Some(self.inset_m(&(a + (b - a) * (da / (da - db)))))
+    }
+
+    /// How far inside the quad's outline the point's projection on the
+    /// plane lies, m: its distance from the nearest edge's line, negative
+    /// outside.
+    pub fn inset_m(&self, x: &Vector3<f64>) -> f64 {
+        self.edges
+            .iter()
+            .map(|e| e.unit.cross(&(x - e.start_m)).dot(&self.normal))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The edge whose line the point's projection is nearest inside (the
+    /// one that sets [`Quad::inset_m`]).
+    pub fn nearest_edge(&self, x: &Vector3<f64>) -> usize {
+        let d = |i: usize| {
+            let e = &self.edges[i];
+            e.unit.cross(&(x - e.start_m)).dot(&self.normal)
+        };
+        (1..4).fold(0, |best, i| if d(i) < d(best) { i } else { best })
+    }
+
+    /// How far inside the quad's slab the point is, m: the smaller of its
+    /// inset in the outline and its depth below the face
+    /// (`thickness − |distance from the plane|`). Positive inside the
+    /// plate's material, which no node may enter: it strikes the face, or
+    /// the rim along an edge.
+    pub fn slab_depth_m(&self, x: &Vector3<f64>) -> f64 {
+        self.inset_m(x)
+            .min(self.thickness_m - self.signed_distance_m(x).abs())
     }
 
     /// The free-side sign of a line wrapped on one of this quad's edges
@@ -238,8 +262,6 @@ impl Quad {
     /// Whether the point's projection on the plane lies on the quad (its
     /// edges included).
     pub fn contains_projection(&self, x: &Vector3<f64>) -> bool {
-        self.edges
-            .iter()
-            .all(|e| e.unit.cross(&(x - e.start_m)).dot(&self.normal) >= 0.0)
+        self.inset_m(x) >= 0.0
     }
 }

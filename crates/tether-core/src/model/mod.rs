@@ -149,6 +149,15 @@ pub enum EventKind {
         /// Quad index.
         quad: usize,
     },
+    /// Node enters a quad's slab through its rim: its projection crosses
+    /// an edge's line within the thickness of the plane (the slab depth
+    /// rises through 0).
+    RimImpact {
+        /// Node index.
+        node: usize,
+        /// Quad index.
+        quad: usize,
+    },
 }
 
 /// Discrete state of a run: what changes only at events.

@@ -650,6 +650,7 @@ impl TetherOde<'_> {
                 }
                 self.events.push(EventKind::FacePlane { node: i, quad: q });
                 self.events.push(EventKind::FaceImpact { node: i, quad: q });
+                self.events.push(EventKind::RimImpact { node: i, quad: q });
             }
         }
     }
@@ -903,6 +904,7 @@ impl TetherOde<'_> {
                 let s = self.mode.space.face_side[node * sp.quads.len() + quad];
                 s * q.signed_distance_m(&pos(y, node)) - q.thickness_m
             }
+            EventKind::RimImpact { node, quad } => sp.quads[quad].slab_depth_m(&pos(y, node)),
             _ => unreachable!("not a space event"),
         }
     }

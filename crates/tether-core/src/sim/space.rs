@@ -596,6 +596,50 @@ impl RunState {
                     ),
                 );
             }
+            EventKind::RimImpact { node, quad } => {
+                // The rim is the strip of the plate's edge within the
+                // thickness of the plane, its normal the edge's outward
+                // normal in the plane; a node striking it rebounds by eq. 22
+                // with that normal (the Note's law for the face, applied to
+                // the plate's side face). Entering through the face is the
+                // face impact's.
+                let q = &p.space.quads[quad];
+                let x = pos(&self.ybuf, node);
+                let v = vel(&self.ybuf, node);
+                if q.signed_distance_m(&x).abs() >= q.thickness_m * (1.0 - 1e-9)
+                    || ode.carried_into_edge(&self.ybuf, node, quad)
+                {
+                    return;
+                }
+                let k = q.nearest_edge(&x);
+                let inward = q.normal.cross(&q.edges[k].unit);
+                let approach = v.dot(&inward);
+                // A node creeping into the rim (slower than a face's rest
+                // speed) is pressed there by the line wrapped over the edge:
+                // bouncing it would chatter without end (a Zeno sequence),
+                // and the edge contact, not the rim, carries that load.
+                if approach <= REST_SPEED_M_S {
+                    return;
+                }
+                let vr = rebound_velocity(&v, &inward, q.restitution);
+                set_vel(&mut self.ybuf, node, &vr);
+                // On the rim exactly (a hair outside).
+                let inset = q.inset_m(&x);
+                let out = inset + q.thickness_m * 1e-12 + 1e-15;
+                set_pos(&mut self.ybuf, node, &(x - inward * out));
+                self.tracker.s.face_impacts += 1;
+                emit(
+                    obs,
+                    EventName::FaceImpact,
+                    format!(
+                        "{} on {} rim at edge {k} at {:.6} m/s normal speed, rebound {:.6} m/s",
+                        node_name(node, n),
+                        p.space.quad_name(quad),
+                        approach,
+                        -vr.dot(&inward)
+                    ),
+                );
+            }
             _ => unreachable!("not a space event: {kind:?}"),
         }
     }
@@ -610,5 +654,6 @@ fn is_space(k: EventKind) -> bool {
             | EventKind::ContactRelease(_)
             | EventKind::FacePlane { .. }
             | EventKind::FaceImpact { .. }
+            | EventKind::RimImpact { .. }
     )
 }
