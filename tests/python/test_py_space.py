@@ -41,6 +41,7 @@ SPACE_METRICS = [
     "face_impacts",
     "time_through_panel_s",
     "first_through_panel_time_s",
+    "max_through_panel_depth_m",
     "severance_time_s",
     "beads_absorbed",
 ]
@@ -75,6 +76,7 @@ def test_summary_equals_summary_json(space: Tuple[tether.Result, Path]) -> None:
     assert py["severance_time_s"] is None
     assert py["time_through_panel_s"] == 0.0
     assert py["first_through_panel_time_s"] is None
+    assert py["max_through_panel_depth_m"] is None
     assert result.has_structure
 
 

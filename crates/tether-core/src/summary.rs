@@ -80,6 +80,9 @@ pub struct Summary {
     pub time_through_panel_s: f64,
     /// When a piece of the line was first found passing through a panel, s.
     pub first_through_panel_time_s: Option<f64>,
+    /// The deepest such piece: how far inside the quad's edges it met the
+    /// plane, m (`None` if none did).
+    pub max_through_panel_depth_m: Option<f64>,
     /// Time the tether was cut, s.
     pub severance_time_s: Option<f64>,
     /// Beads absorbed by the reel during retrieval.

@@ -13,7 +13,11 @@
 //!   translation speed (no tunnelling), at the analytic crossing time;
 //! * release when the tether swings back, after which the line is straight;
 //! * a frictionless contact sits at the shortest path over the edge;
-//! * the summary's contact metrics.
+//! * the summary's contact metrics;
+//! * a node striking a panel's rim (the plate's side within its thickness)
+//!   rebounds by eq. 22 with the rim's normal;
+//! * a line placed through a panel is reported (`line-through-panel`) with
+//!   its geometric depth.
 //!
 //! Every reference is computed in this file from first principles; none is
 //! an earlier output of the engine. Systems are the thesis' nominal case with
@@ -1660,4 +1664,173 @@ fn contact_slips_off_a_corner_and_the_line_never_passes_through_the_panel() {
         "energy lost at the slip {loss:.4e} J, elastic energy of the bend {bend:.4e} J"
     );
     assert!(gain < 1e-4, "energy gained: {gain:.3e} of E0");
+}
+
+// ------------------------------------------------------- 9. the panel's rim
+
+/// A 1 kg follower glides in the plane of a horizontal panel (plane z = 0,
+/// x, y in [−1, 1] m, thickness h = 0.02 m, RC = 0.6), 5 mm above the
+/// plane (inside the thickness), at v0 = (0.4, 0.05, 0) m/s from
+/// x0 = −1.5 m, without gravity. The lead is fixed 12 m above on a line of
+/// EA = 1e-6 N (its pull is below 1e-6 N). The follower reaches the
+/// panel's rim, the side face x = −1 m of the plate, at
+/// t_r = (−1 − x0)/v0x = 1.25 s and rebounds by eq. 22 with the rim's
+/// normal −x̂: v_x → −RC v_x, v_y and v_z kept. No face impact happens (it
+/// never comes within the thickness over the face), and the line never
+/// passes through the panel.
+#[test]
+fn node_striking_a_panel_rim_rebounds_with_restitution() {
+    let (h, rc, l, x0, z0) = (0.02, 0.6, 12.0, -1.5, 0.005);
+    let v0 = V3::new(0.4, 0.05, 0.0);
+    let mut c = space_line(
+        1,
+        l,
+        1e-3,
+        1e-6,
+        1.0,
+        1.0,
+        [x0, 0.0, z0 + l],
+        [0.0, 0.0, -1.0],
+        0.0,
+    );
+    c.lead.motion = EndMotion::Fixed;
+    c.initial.follower_velocity_m_s = Some([v0.x, v0.y, v0.z]);
+    c.space.quads.push(quad(
+        "panel",
+        [
+            [-1.0, -1.0, 0.0],
+            [1.0, -1.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [-1.0, 1.0, 0.0],
+        ],
+        h,
+        0.3,
+        rc,
+    ));
+    let t_r = (-1.0 - x0) / v0.x;
+    c.solver.end_time_s = 2.0 * t_r;
+    let (summary, rec) = run(&c, 1000.0);
+    let impacts: Vec<_> = rec
+        .events
+        .iter()
+        .filter(|e| e.kind == EventName::FaceImpact)
+        .collect();
+    println!(
+        "rim impact: {:?}, reference {t_r} s",
+        impacts.iter().map(|e| e.time_s).collect::<Vec<_>>()
+    );
+    assert_eq!(
+        impacts.len(),
+        1,
+        "expected one rim impact of the follower, got:\n{}",
+        event_log(&rec)
+    );
+    assert!(
+        impacts[0].detail.contains("rim at edge 3"),
+        "the impact should be on the rim of edge 3 (x = −1): {}",
+        impacts[0].detail
+    );
+    assert!(
+        ((impacts[0].time_s - t_r) / t_r).abs() < 1e-6,
+        "rim impact at {} s, reference {t_r} s",
+        impacts[0].time_s
+    );
+    let k = rec
+        .time_s
+        .iter()
+        .position(|&t| t > impacts[0].time_s)
+        .unwrap();
+    let v_after = V3::from(rec.follower[k].velocity_m_s);
+    let want = V3::new(-rc * v0.x, v0.y, v0.z);
+    println!("rim impact: V_R {v_after:?}, reference {want:?}");
+    assert!(
+        (v_after - want).norm() < 1e-6 * v0.norm(),
+        "rebound velocity {v_after:?}, eq. 22 with the rim's normal gives {want:?}"
+    );
+    let x_max = rec
+        .follower
+        .iter()
+        .map(|b| b.position_m[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        x_max <= -1.0 + 1e-9,
+        "the follower entered the rim: x = {x_max} m"
+    );
+    assert_eq!(summary.time_through_panel_s, 0.0);
+    assert_eq!(summary.first_through_panel_time_s, None);
+}
+
+// -------------------------------------- 10. a line through a panel reported
+
+/// The penetration report itself can fail: a straight line of 2 beads held
+/// between fixed ends at (0, 0, ±1) m, placed through a horizontal panel
+/// (plane z = 0, x in [−0.3, 2] m, y in [−1, 1] m) from the start, so
+/// that no edge crossing ever happens. Its middle element meets the plane
+/// at the origin, 0.3 m inside the nearest edge (x = −0.3 m). The run
+/// must report `line-through-panel` at the end of its first step with
+/// that depth, and count the whole run (every step ends through the panel)
+/// as time through it.
+#[test]
+fn line_placed_through_a_panel_is_reported_with_its_depth() {
+    let mut c = space_line(
+        2,
+        2.0,
+        1e-3,
+        100.0,
+        1.0,
+        1.0,
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+        0.0,
+    );
+    c.lead.motion = EndMotion::Fixed;
+    c.follower.motion = EndMotion::Fixed;
+    c.space.quads.push(quad(
+        "panel",
+        [
+            [-0.3, -1.0, 0.0],
+            [2.0, -1.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [-0.3, 1.0, 0.0],
+        ],
+        0.01,
+        0.3,
+        0.5,
+    ));
+    c.solver.end_time_s = 1.0;
+    let (summary, rec) = run(&c, 100.0);
+    let through: Vec<_> = rec
+        .events
+        .iter()
+        .filter(|e| e.kind == EventName::LineThroughPanel)
+        .collect();
+    println!(
+        "line through a panel: {through:?}; time {} s from {:?} s, depth {:?} m",
+        summary.time_through_panel_s,
+        summary.first_through_panel_time_s,
+        summary.max_through_panel_depth_m
+    );
+    assert_eq!(
+        through.len(),
+        1,
+        "one report, when it starts:\n{}",
+        event_log(&rec)
+    );
+    assert!(
+        through[0].detail.contains("element 2") && through[0].detail.contains("0.300000 m"),
+        "{}",
+        through[0].detail
+    );
+    let first = summary.first_through_panel_time_s.expect("reported");
+    assert!(first > 0.0 && first < 0.1, "first found at {first} s");
+    assert!(
+        (summary.time_through_panel_s - 1.0).abs() < 1e-12,
+        "time through {} s, the whole run (1 s) from its first step",
+        summary.time_through_panel_s
+    );
+    let depth = summary.max_through_panel_depth_m.expect("depth");
+    assert!(
+        (depth - 0.3).abs() < 1e-9,
+        "depth {depth} m, geometry 0.3 m"
+    );
 }

@@ -230,6 +230,11 @@ pub fn summary_table(s: &Summary, us: bool, space: bool) -> QuantityTable {
                 s.first_through_panel_time_s,
                 Dim::Time,
             )
+            .row(
+                "deepest through a panel",
+                s.max_through_panel_depth_m,
+                Dim::Length,
+            )
             .row("severance time", s.severance_time_s, Dim::Time)
             .row("beads absorbed", count(s.beads_absorbed as u64), Dim::Count);
     }
@@ -389,7 +394,7 @@ mod tests {
         assert_eq!(default_out_dir(""), PathBuf::from("run"));
     }
 
-    const SPACE_LABELS: [&str; 9] = [
+    const SPACE_LABELS: [&str; 10] = [
         "contacts",
         "first contact time",
         "max contact force",
@@ -397,6 +402,7 @@ mod tests {
         "face impacts",
         "time through a panel",
         "first through a panel",
+        "deepest through a panel",
         "severance time",
         "beads absorbed",
     ];
@@ -453,6 +459,7 @@ mod tests {
         assert_eq!(line("face impacts"), "1");
         assert_eq!(line("time through a panel"), "0 s");
         assert_eq!(line("first through a panel"), "—");
+        assert_eq!(line("deepest through a panel"), "—");
         assert_eq!(line("severance time"), "—");
         assert_eq!(line("beads absorbed"), "3");
         // The Frost rows are all still there, in the same order.

@@ -75,6 +75,7 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "face_impacts",
     "time_through_panel_s",
     "first_through_panel_time_s",
+    "max_through_panel_depth_m",
     "severance_time_s",
     "beads_absorbed",
     "end_time_s",
@@ -85,7 +86,7 @@ pub const METRIC_COLUMNS: &[&str] = &[
 ];
 
 /// Where the space-tether metrics start in [`METRIC_COLUMNS`], and how many.
-const SPACE_METRICS_AT: (usize, usize) = (16, 9);
+const SPACE_METRICS_AT: (usize, usize) = (16, 10);
 
 /// The space-tether metrics of [`METRIC_COLUMNS`], from `contacts` to
 /// `beads_absorbed` (envelope files written before they existed lack only
@@ -160,13 +161,14 @@ pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
         face_impacts: u(20) as usize,
         time_through_panel_s: f(21),
         first_through_panel_time_s: g(22),
-        severance_time_s: g(23),
-        beads_absorbed: u(24) as usize,
-        end_time_s: f(25),
-        steps_accepted: u(26),
-        steps_rejected: u(27),
-        rhs_evals: u(28),
-        wall_time_s: f(29),
+        max_through_panel_depth_m: g(23),
+        severance_time_s: g(24),
+        beads_absorbed: u(25) as usize,
+        end_time_s: f(26),
+        steps_accepted: u(27),
+        steps_rejected: u(28),
+        rhs_evals: u(29),
+        wall_time_s: f(30),
     }
 }
 

@@ -1102,6 +1102,51 @@ impl TetherOde<'_> {
         self.make_contact_at(y, (e, piece), (quad, edge), &cl, side0, t)
     }
 
+    /// Settles the crossings put off at an end node held by a neighbour's
+    /// contact (see [`TetherOde::try_make_contact`]) that the neighbour's
+    /// release has not handed over: where a piece of that element now
+    /// passes through the quad (the node left the contact point onto the
+    /// face instead of passing over the edge), the element wraps the edge
+    /// too and the contact is made now, at the edge's point closest to the
+    /// piece. Returns the contacts made.
+    pub(crate) fn resolve_deferred(&mut self, y: &[f64], t: f64) -> Vec<ActiveContact> {
+        let mut made = Vec::new();
+        let mut i = 0;
+        while i < self.mode.space.deferred.len() {
+            let (e, quad, edge) = self.mode.space.deferred[i];
+            if e >= self.p.chain.elements || !self.element_in_air(e) || self.mode.space.cut[e] {
+                self.mode.space.deferred.remove(i);
+                continue;
+            }
+            let q = &self.p.space.quads[quad];
+            let ed = q.edges[edge];
+            let mut contact = None;
+            for j in 0..=self.contacts_of(e).len() {
+                let (a, b) = self.piece_ends(y, e, j);
+                if !q.segment_passes_through(&a, &b, 0.0) {
+                    continue;
+                }
+                let (Some(cl), sign) = (closest(&ed, &a, &b), q.free_side(&a, &b)) else {
+                    continue;
+                };
+                if sign == 0.0 {
+                    continue;
+                }
+                contact = self.make_contact_at(y, (e, j), (quad, edge), &cl, sign, t);
+                if contact.is_some() {
+                    break;
+                }
+            }
+            if let Some(c) = contact {
+                made.push(c);
+                self.mode.space.deferred.remove(i);
+            } else {
+                i += 1;
+            }
+        }
+        made
+    }
+
     /// Makes a contact of piece `piece` of element `e` on an edge at the
     /// closest point `cl` (clamped to the edge and the piece), with free
     /// side `side0`. Returns the new contact.

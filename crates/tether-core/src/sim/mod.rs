@@ -277,6 +277,18 @@ impl Simulation {
                     }
                 }
             }
+            if p.space.active
+                && !ode.mode.space.deferred.is_empty()
+                && !matches!(outcome, StepOutcome::Event { .. })
+                && run.resolve_deferred(&mut ode, t, observer)
+            {
+                ode.rebuild_events();
+                if matches!(outcome, StepOutcome::Finished) {
+                    break;
+                }
+                stepper.restart(&mut ode, t, &run.ybuf)?;
+                continue;
+            }
             match outcome {
                 StepOutcome::Accepted => {}
                 StepOutcome::Finished => break,
@@ -422,6 +434,10 @@ impl RunState {
         if found.is_some() {
             self.tracker.s.time_through_panel_s += t - self.last_point_s;
             self.tracker.s.first_through_panel_time_s.get_or_insert(t);
+        }
+        if let Some(pen) = found {
+            let m = &mut self.tracker.s.max_through_panel_depth_m;
+            *m = Some(m.map_or(pen.depth_m, |d: f64| d.max(pen.depth_m)));
         }
         if let (Some(pen), false) = (found, self.through_panel) {
             obs.on_event(&Event {

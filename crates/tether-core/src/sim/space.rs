@@ -193,6 +193,50 @@ impl RunState {
         true
     }
 
+    /// Counts and reports a contact just made.
+    fn report_contact_made(
+        &mut self,
+        ode: &TetherOde<'_>,
+        c: &crate::model::space::ActiveContact,
+        t: f64,
+        obs: &mut dyn Observer,
+    ) {
+        let p = ode.p;
+        self.tracker.s.first_contact_time_s.get_or_insert(t);
+        self.tracker.s.contacts = ode.mode.space.contacts_made;
+        let x = p.space.quads[c.quad].edges[c.edge].point(c.p_m);
+        obs.on_event(&Event {
+            time_s: t,
+            kind: EventName::ContactMade,
+            detail: format!(
+                "contact {} on element {} at {} edge {}, {}",
+                c.id,
+                c.element + 1,
+                p.space.quad_name(c.quad),
+                c.edge,
+                fmt_point(&x)
+            ),
+        });
+    }
+
+    /// Makes the contacts of crossings put off whose element now passes
+    /// through the quad (see `TetherOde::resolve_deferred`) at the end of
+    /// an accepted step; returns whether any was made.
+    pub(super) fn resolve_deferred(
+        &mut self,
+        ode: &mut TetherOde<'_>,
+        t: f64,
+        obs: &mut dyn Observer,
+    ) -> bool {
+        let y = std::mem::take(&mut self.ybuf);
+        let made = ode.resolve_deferred(&y, t);
+        self.ybuf = y;
+        for c in &made {
+            self.report_contact_made(ode, c, t, obs);
+        }
+        !made.is_empty()
+    }
+
     /// Removes contacts `which` (indices into the active list) and reports
     /// each release that is not a hand-over to a neighbour.
     pub(super) fn release_contacts(
@@ -501,20 +545,7 @@ impl RunState {
                         ),
                     );
                 } else {
-                    if self.tracker.s.first_contact_time_s.is_none() {
-                        self.tracker.s.first_contact_time_s = Some(t);
-                    }
-                    self.tracker.s.contacts = ode.mode.space.contacts_made;
-                    emit(
-                        obs,
-                        EventName::ContactMade,
-                        format!(
-                            "contact {} on element {} at {name} edge {edge}, {}",
-                            c.id,
-                            element + 1,
-                            fmt_point(&x)
-                        ),
-                    );
+                    self.report_contact_made(ode, &c, t, obs);
                 }
             }
             EventKind::ContactRelease(i) => {
