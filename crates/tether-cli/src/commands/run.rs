@@ -136,6 +136,9 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let doc = summary_document(scenario.name(), scenario_json, &summary, out.events());
     let events = out.events().to_vec();
     let paths = out.finish(&doc)?;
+    if let Some(w) = through_panel_warning(&summary) {
+        eprintln!("warning: {w}");
+    }
 
     let mut stdout = io::stdout().lock();
     let print = |stdout: &mut io::StdoutLock<'_>, text: &str| {
@@ -169,6 +172,19 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         print(&mut stdout, &text)?;
     }
     Ok(())
+}
+
+/// The warning for a run in which a piece of the line passed through a
+/// panel (printed on standard error, even with `--quiet`).
+fn through_panel_warning(s: &Summary) -> Option<String> {
+    let first = s.first_through_panel_time_s?;
+    Some(format!(
+        "a piece of the line passed through a panel for {:.4} s from {first:.4} s (deepest {:.4} m \
+         inside its edges): the contact model missed a crossing of an edge, and the contact \
+         history after {first:.4} s is suspect (see docs/space.md, \"The line through a panel\")",
+        s.time_through_panel_s,
+        s.max_through_panel_depth_m.unwrap_or(0.0),
+    ))
 }
 
 /// The table of every summary metric. `space`: the scenario has
@@ -392,6 +408,20 @@ mod tests {
         assert_eq!(default_out_dir("a/b c"), PathBuf::from("a_b_c"));
         assert_eq!(default_out_dir(".."), PathBuf::from("run"));
         assert_eq!(default_out_dir(""), PathBuf::from("run"));
+    }
+
+    #[test]
+    fn through_panel_warning_names_time_and_depth() {
+        assert_eq!(through_panel_warning(&Summary::default()), None);
+        let s = Summary {
+            time_through_panel_s: 0.25,
+            first_through_panel_time_s: Some(94.5),
+            max_through_panel_depth_m: Some(0.0233),
+            ..Default::default()
+        };
+        let w = through_panel_warning(&s).unwrap();
+        assert!(w.contains("for 0.2500 s from 94.5000 s"), "{w}");
+        assert!(w.contains("deepest 0.0233 m"), "{w}");
     }
 
     const SPACE_LABELS: [&str; 10] = [
