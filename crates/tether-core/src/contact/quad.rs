@@ -265,3 +265,92 @@ impl Quad {
         self.inset_m(x) >= 0.0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::side;
+
+    /// A skewed convex quad in a tilted plane.
+    fn tilted() -> Quad {
+        let (u, v) = (
+            Vector3::new(1.0, 0.2, 0.3).normalize(),
+            Vector3::new(-0.1, 1.0, 0.4),
+        );
+        let v = (v - u * u.dot(&v)).normalize();
+        let o = Vector3::new(0.5, -1.0, 2.0);
+        let p = |a: f64, b: f64| o + u * a + v * b;
+        let c = [p(0.0, 0.0), p(3.0, 0.2), p(2.6, 2.1), p(0.3, 1.7)];
+        Quad::new(&QuadConfig {
+            name: "tilted".into(),
+            corners_m: c.map(|x| [x.x, x.y, x.z]),
+            thickness_m: 0.05,
+            friction: 0.3,
+            restitution: 0.5,
+        })
+        .unwrap()
+    }
+
+    /// Deterministic pseudo-random numbers in [−1, 1).
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    #[test]
+    fn free_side_matches_where_the_chord_meets_the_plane() {
+        // Dir = L_E s M̂·(a − b), s the crossing point's distance inside the
+        // edge's line; so free_side · Dir > 0 exactly when s < 0 (clear).
+        let q = tilted();
+        let mut st = 7u64;
+        let centre = q.corners_m.iter().sum::<Vector3<f64>>() / 4.0;
+        for _ in 0..2000 {
+            let r = |st: &mut u64| Vector3::new(lcg(st), lcg(st), lcg(st)) * 4.0;
+            let (a, b) = (centre + r(&mut st), centre + r(&mut st));
+            let (da, db) = (q.signed_distance_m(&a), q.signed_distance_m(&b));
+            if da * db >= 0.0 {
+                continue;
+            }
+            let x = a + (b - a) * (da / (da - db));
+            for e in &q.edges {
+                let s = q.normal.cross(&e.unit).dot(&(x - e.start_m));
+                let dir = side(e, &a, &b);
+                let want = e.length_m * s * q.normal.dot(&(a - b));
+                assert!(
+                    (dir - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                    "Dir {dir}, L s M·(a − b) = {want}"
+                );
+                if s.abs() > 1e-9 {
+                    assert_eq!(
+                        q.free_side(&a, &b) * dir > 0.0,
+                        s < 0.0,
+                        "s = {s}: free side {} Dir {dir}",
+                        q.free_side(&a, &b)
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn slab_depth_is_positive_only_inside_the_plate() {
+        let q = tilted();
+        let n = q.normal;
+        let e = &q.edges[1];
+        let inward = n.cross(&e.unit);
+        let mid = e.point(0.5 * e.length_m);
+        // Inside the outline by 0.2 m, within the thickness: inside.
+        let x = mid + inward * 0.2 + n * 0.01;
+        assert!((q.slab_depth_m(&x) - 0.04).abs() < 1e-12);
+        assert_eq!(q.nearest_edge(&x), 1);
+        // Beside the rim, within the thickness: outside by 1 cm.
+        let x = mid - inward * 0.01 - n * 0.02;
+        assert!((q.slab_depth_m(&x) + 0.01).abs() < 1e-12);
+        assert!((q.inset_m(&x) + 0.01).abs() < 1e-12);
+        // Over the face, beyond the thickness: outside.
+        let x = mid + inward * 0.2 + n * 0.08;
+        assert!((q.slab_depth_m(&x) + 0.03).abs() < 1e-12);
+    }
+}
