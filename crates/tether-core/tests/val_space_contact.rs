@@ -615,6 +615,47 @@ fn capstan_case(ratio_of_capstan: f64) {
 
 // ------------------------------------------------------ 2. face impact
 
+/// A 1 kg follower starting at `start_m` with velocity `v0` under `gravity`
+/// (along −z), on a line of one bead and EA = 1e-6 N (a pull below 1e-6 N)
+/// from a lead fixed `l_m` straight above it; a horizontal 2 m × 2 m panel
+/// in the plane z = 0 (x, y in [−1, 1] m), thickness `h_m`, friction 0.3,
+/// restitution `rc`.
+fn follower_over_square_panel(
+    start_m: V3,
+    v0: V3,
+    l_m: f64,
+    gravity: f64,
+    h_m: f64,
+    rc: f64,
+) -> SystemConfig {
+    let mut c = space_line(
+        1,
+        l_m,
+        1e-3,
+        1e-6,
+        1.0,
+        1.0,
+        [start_m.x, start_m.y, start_m.z + l_m],
+        [0.0, 0.0, -1.0],
+        gravity,
+    );
+    c.lead.motion = EndMotion::Fixed;
+    c.initial.follower_velocity_m_s = Some([v0.x, v0.y, v0.z]);
+    c.space.quads.push(quad(
+        "panel",
+        [
+            [-1.0, -1.0, 0.0],
+            [1.0, -1.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [-1.0, 1.0, 0.0],
+        ],
+        h_m,
+        0.3,
+        rc,
+    ));
+    c
+}
+
 /// A 1 kg follower falls under gravity (g = 9.80665) onto a horizontal
 /// panel (plane z = 0, thickness h = 0.02 m, RC = 0.6), starting at
 /// z0 = 1 m with velocity (0.3, 0.1, −0.5) m/s. The lead is fixed 12 m
@@ -635,31 +676,7 @@ fn capstan_case(ratio_of_capstan: f64) {
 fn bead_dropped_onto_panel_rebounds_with_restitution() {
     let (z0, h, rc, l) = (1.0, 0.02, 0.6, 12.0);
     let v0 = V3::new(0.3, 0.1, -0.5);
-    let mut c = space_line(
-        1,
-        l,
-        1e-3,
-        1e-6,
-        1.0,
-        1.0,
-        [0.0, 0.0, z0 + l],
-        [0.0, 0.0, -1.0],
-        G,
-    );
-    c.lead.motion = EndMotion::Fixed;
-    c.initial.follower_velocity_m_s = Some([v0.x, v0.y, v0.z]);
-    c.space.quads.push(quad(
-        "panel",
-        [
-            [-1.0, -1.0, 0.0],
-            [1.0, -1.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [-1.0, 1.0, 0.0],
-        ],
-        h,
-        0.3,
-        rc,
-    ));
+    let mut c = follower_over_square_panel(V3::new(0.0, 0.0, z0), v0, l, G, h, rc);
     let t_i = (v0.z + (v0.z * v0.z + 2.0 * G * (z0 - h)).sqrt()) / G;
     let v_i = v0 - V3::z() * (G * t_i);
     let t_i2 = t_i + 2.0 * rc * (-v_i.z) / G;
@@ -1682,31 +1699,7 @@ fn contact_slips_off_a_corner_and_the_line_never_passes_through_the_panel() {
 fn node_striking_a_panel_rim_rebounds_with_restitution() {
     let (h, rc, l, x0, z0) = (0.02, 0.6, 12.0, -1.5, 0.005);
     let v0 = V3::new(0.4, 0.05, 0.0);
-    let mut c = space_line(
-        1,
-        l,
-        1e-3,
-        1e-6,
-        1.0,
-        1.0,
-        [x0, 0.0, z0 + l],
-        [0.0, 0.0, -1.0],
-        0.0,
-    );
-    c.lead.motion = EndMotion::Fixed;
-    c.initial.follower_velocity_m_s = Some([v0.x, v0.y, v0.z]);
-    c.space.quads.push(quad(
-        "panel",
-        [
-            [-1.0, -1.0, 0.0],
-            [1.0, -1.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [-1.0, 1.0, 0.0],
-        ],
-        h,
-        0.3,
-        rc,
-    ));
+    let mut c = follower_over_square_panel(V3::new(x0, 0.0, z0), v0, l, 0.0, h, rc);
     let t_r = (-1.0 - x0) / v0.x;
     c.solver.end_time_s = 2.0 * t_r;
     let (summary, rec) = run(&c, 1000.0);
