@@ -420,26 +420,23 @@ struct RunState {
 }
 
 impl RunState {
-    /// Updates the extremes at an accepted point.
-    ///
-    /// `dydt` is f(t, y) when the caller has it and the model's scratch holds
-    /// the tensions of that same evaluation (after an accepted step, the
-    /// integrator's last stage is exactly there); otherwise the right-hand
-    /// side is evaluated again.
     /// Checks the state just reached (`self.ybuf`, at `t`) for a piece of
     /// the line passing through a panel: adds the step to the time through
     /// one and reports when it starts.
     fn check_through_panel(&mut self, ode: &TetherOde<'_>, t: f64, obs: &mut dyn Observer) {
         let found = ode.line_through_panel(&self.ybuf);
-        if found.is_some() {
-            self.tracker.s.time_through_panel_s += t - self.last_point_s;
-            self.tracker.s.first_through_panel_time_s.get_or_insert(t);
-        }
-        if let Some(pen) = found {
-            let m = &mut self.tracker.s.max_through_panel_depth_m;
-            *m = Some(m.map_or(pen.depth_m, |d: f64| d.max(pen.depth_m)));
-        }
-        if let (Some(pen), false) = (found, self.through_panel) {
+        let was_through = std::mem::replace(&mut self.through_panel, found.is_some());
+        let Some(pen) = found else {
+            return;
+        };
+        let s = &mut self.tracker.s;
+        s.time_through_panel_s += t - self.last_point_s;
+        s.first_through_panel_time_s.get_or_insert(t);
+        s.max_through_panel_depth_m = Some(
+            s.max_through_panel_depth_m
+                .map_or(pen.depth_m, |d| d.max(pen.depth_m)),
+        );
+        if !was_through {
             obs.on_event(&Event {
                 time_s: t,
                 kind: EventName::LineThroughPanel,
@@ -451,9 +448,14 @@ impl RunState {
                 ),
             });
         }
-        self.through_panel = found.is_some();
     }
 
+    /// Updates the extremes at an accepted point.
+    ///
+    /// `dydt` is f(t, y) when the caller has it and the model's scratch holds
+    /// the tensions of that same evaluation (after an accepted step, the
+    /// integrator's last stage is exactly there); otherwise the right-hand
+    /// side is evaluated again.
     fn observe_point(&mut self, ode: &mut TetherOde<'_>, t: f64, y: &[f64], dydt: Option<&[f64]>) {
         let n = ode.p.chain.elements;
         let d: &[f64] = match dydt {

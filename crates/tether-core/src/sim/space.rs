@@ -557,8 +557,6 @@ impl RunState {
                     ChordCrossing::OffTheEnd => {
                         self.release_contacts(ode, &[i], t, SLID_OFF_THE_END, obs)
                     }
-                    // The chord's line crossed the edge's line beyond the
-                    // chord: still wrapped, on the other sign.
                     ChordCrossing::Elsewhere => {
                         // The chord's line crossed the edge's line beyond
                         // the chord. Unless the free side had the wrong sign
