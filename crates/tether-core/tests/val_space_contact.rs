@@ -206,28 +206,17 @@ struct CapstanRun {
     rec: Recorder,
     /// Capstan factor k = e^(μθ).
     k: f64,
-    /// Pull on the lead after the ramp, N, and on the follower, N.
+    /// Pull on the lead after the ramp, N (the follower's stays `legs.f`).
     f1: f64,
-    f2: f64,
-    /// Leg directions from the edge point (lead side, follower side).
-    u1: V3,
-    u2: V3,
-    /// Start and end of the ramp, s.
-    t2: f64,
+    /// The set-up; the ramp runs from `legs.t2` to `t3`, s.
+    legs: EdgeLegs,
     t3: f64,
-    /// End mass and bead mass, kg; EA, N.
-    m: f64,
-    m_b: f64,
-    ea: f64,
 }
 
-/// The line over the plate's edge of the capstan and pulley runs, swung
-/// into place (see [`capstan_run`]): its configuration with the plate of
-/// friction `mu`, the parameters, and the applied forces of stages 1–3
-/// up to t2, when the caller takes over both pulls (the follower's stays F
-/// along its leg, `u2 * f`).
+/// The parameters of the line over the plate's edge of the capstan and
+/// pulley runs, swung into place (see [`capstan_run`] and [`edge_legs`]).
+#[derive(Debug, Clone, Copy)]
 struct EdgeLegs {
-    c: SystemConfig,
     /// End mass and bead mass, kg; pull F, N; EA, N; edge to end mass, m.
     m: f64,
     m_b: f64,
@@ -258,7 +247,11 @@ fn applied(target: ForceTarget, force: V3, start_s: f64, end_s: f64) -> AppliedF
     }
 }
 
-fn edge_legs(mu: f64) -> EdgeLegs {
+/// The configuration of the line over the plate's edge (friction `mu`)
+/// with the applied forces of stages 1–3 up to t2, when the caller takes
+/// over both pulls (the follower's stays F along its leg, `u2 * f`), and
+/// its parameters.
+fn edge_legs(mu: f64) -> (SystemConfig, EdgeLegs) {
     let (m, f, ea) = (1.0, 10.0, 1.0e5);
     let density = 5e-3; // bead mass m_b = ρ L / beads = 0.01 kg
     let (l, beads) = (4.0, 2usize);
@@ -294,18 +287,20 @@ fn edge_legs(mu: f64) -> EdgeLegs {
         applied(ForceTarget::Lead, u1 * f, t1, t2),
         applied(ForceTarget::Follower, u2 * f, t1, t2),
     ];
-    EdgeLegs {
+    (
         c,
-        m,
-        m_b,
-        f,
-        ea,
-        t0,
-        t1,
-        t2,
-        u1,
-        u2,
-    }
+        EdgeLegs {
+            m,
+            m_b,
+            f,
+            ea,
+            t0,
+            t1,
+            t2,
+            u1,
+            u2,
+        },
+    )
 }
 
 /// A line over a horizontal edge, in zero gravity, each end mass pulled by
@@ -359,33 +354,22 @@ fn capstan_run(ratio_of_capstan: f64) -> CapstanRun {
         PI / (2.0 * kp * ke / (bq + disc)).sqrt()
     };
     let extra = if ratio_of_capstan < 1.0 { 1.0 } else { 0.45 };
-    let legs = edge_legs(mu);
-    let EdgeLegs {
-        mut c,
-        m,
-        m_b,
-        f,
-        ea,
-        t0,
-        t1,
-        t2,
-        u1,
-        u2,
-    } = legs;
-    let t_half = t1 - t0;
-    let t3 = t2 + radial_half_period(m, m_b, ea);
+    let (mut c, legs) = edge_legs(mu);
+    let (f, t2, u1) = (legs.f, legs.t2, legs.u1);
+    let t3 = t2 + radial_half_period(legs.m, legs.m_b, legs.ea);
     let t_end = t3 + extra;
     let far = t_end + 10.0;
     c.space.applied_forces.extend([
         applied(ForceTarget::Lead, u1 * (0.5 * (1.0 + rho) * f), t2, t3),
         applied(ForceTarget::Lead, u1 * (rho * f), t3, far),
-        applied(ForceTarget::Follower, u2 * f, t2, far),
+        applied(ForceTarget::Follower, legs.u2 * f, t2, far),
     ]);
     c.solver.end_time_s = t_end;
     let (summary, rec) = run(&c, 1000.0);
     println!(
-        "capstan ratio {ratio_of_capstan} k: k = {k:.6}, swing half period {t_half:.6} s, \
+        "capstan ratio {ratio_of_capstan} k: k = {k:.6}, swing half period {:.6} s, \
          radial half period {:.6} s, {} steps",
+        legs.t1 - legs.t0,
         t3 - t2,
         summary.steps_accepted
     );
@@ -393,14 +377,8 @@ fn capstan_run(ratio_of_capstan: f64) -> CapstanRun {
         rec,
         k,
         f1: rho * f,
-        f2: f,
-        u1,
-        u2,
-        t2,
+        legs,
         t3,
-        m,
-        m_b,
-        ea,
     }
 }
 
@@ -428,7 +406,7 @@ fn capstan_common(cr: &CapstanRun, label: &str) {
         event_log(rec)
     );
     // Just before the ramp: legs at rest at 60° below the horizontal.
-    let k2 = sample_at(rec, cr.t2 - 0.002);
+    let k2 = sample_at(rec, cr.legs.t2 - 0.002);
     let cs = contacts_at(rec, k2);
     assert_eq!(
         cs.len(),
@@ -529,11 +507,11 @@ fn capstan_case(ratio_of_capstan: f64) {
             .unwrap_or_else(V3::zeros);
         (V3::from(rec.lead[k].position_m) - x).norm()
     };
-    let k2 = sample_at(rec, cr.t2 - 0.002);
+    let k2 = sample_at(rec, cr.legs.t2 - 0.002);
     let r2 = dist(k2);
     if ratio_of_capstan < 1.0 {
-        let r_u = r2 / (1.0 + cr.f2 / cr.ea);
-        let stretch = r_u * (cr.f1 - cr.f2) / cr.ea;
+        let r_u = r2 / (1.0 + cr.legs.f / cr.legs.ea);
+        let stretch = r_u * (cr.f1 - cr.legs.f) / cr.legs.ea;
         let k_last = rec.time_s.len() - 1;
         let moved = dist(k_last) - r2;
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -545,7 +523,7 @@ fn capstan_case(ratio_of_capstan: f64) {
         println!(
             "capstan hold: lead moved {moved:.4e} m over {:.3} s, elastic stretch {stretch:.4e} m, \
              late wobble {:.3e} m",
-            rec.time_s[k_last] - cr.t2,
+            rec.time_s[k_last] - cr.legs.t2,
             hi - lo
         );
         assert!(
@@ -563,14 +541,14 @@ fn capstan_case(ratio_of_capstan: f64) {
         // Static edge load: the sum of the two pulls.
         let cs = contacts_at(rec, k_last);
         assert_eq!(cs.len(), 1, "{label}: contact at the end: {cs:?}");
-        let want = cr.u1 * cr.f1 + cr.u2 * cr.f2;
+        let want = cr.legs.u1 * cr.f1 + cr.legs.u2 * cr.legs.f;
         let got = V3::from(cs[0].force_n);
         assert!(
             (got - want).norm() < 1e-3 * want.norm(),
             "{label}: edge load {got:?} N, static reference {want:?} N"
         );
     } else {
-        let a_ref = (cr.f1 - cr.k * cr.f2) / ((cr.m + cr.m_b) * (1.0 + cr.k));
+        let a_ref = (cr.f1 - cr.k * cr.legs.f) / ((cr.legs.m + cr.legs.m_b) * (1.0 + cr.k));
         let (t0, t1) = (cr.t3 + 0.05, cr.t3 + 0.45);
         let (mut ts, mut ss) = (Vec::new(), Vec::new());
         for (k, &t) in rec.time_s.iter().enumerate() {
@@ -601,8 +579,8 @@ fn capstan_case(ratio_of_capstan: f64) {
         );
         // Edge load while slipping: T1 û1 + T2 û2, T2 = F2 + (m + m_b) a, T1 = k T2.
         let k_mid = sample_at(rec, 0.5 * (t0 + t1));
-        let t2_ref = cr.f2 + (cr.m + cr.m_b) * a_ref;
-        let want = cr.u1 * (cr.k * t2_ref) + cr.u2 * t2_ref;
+        let t2_ref = cr.legs.f + (cr.legs.m + cr.legs.m_b) * a_ref;
+        let want = cr.legs.u1 * (cr.k * t2_ref) + cr.legs.u2 * t2_ref;
         let cs = contacts_at(rec, k_mid);
         assert_eq!(cs.len(), 1, "{label}: contact while slipping: {cs:?}");
         let got = V3::from(cs[0].force_n);
@@ -1416,9 +1394,8 @@ fn line_passes_through(c: &SystemConfig, rec: &Recorder, k: usize) -> Option<Str
 fn line_runs_over_frictionless_edge_like_a_pulley_as_a_bead_passes() {
     let rho = 1.5;
     let s_end = 1.6;
-    let legs = edge_legs(0.0);
+    let (mut c, legs) = edge_legs(0.0);
     let EdgeLegs {
-        mut c,
         m,
         m_b,
         f,
