@@ -44,6 +44,12 @@ pub enum SimError {
     /// The scenario is invalid.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// A request to a stepped run it cannot carry out.
+    #[error(transparent)]
+    Run(#[from] crate::sim::RunError),
+    /// A checkpoint that cannot be read or resumed.
+    #[error(transparent)]
+    Checkpoint(#[from] crate::sim::CheckpointError),
     /// The integrator failed (step-size underflow, non-finite state, …).
     #[error("integration failed: {0}")]
     Integration(#[from] IntegrationError),

@@ -50,5 +50,5 @@ pub mod units;
 pub use config::SystemConfig;
 pub use error::{ConfigError, SimError};
 pub use output::{Event, EventName, Observer, Recorder, Sample};
-pub use sim::{RunOptions, Simulation};
+pub use sim::{Checkpoint, Run, RunOptions, Simulation};
 pub use summary::Summary;

@@ -2,10 +2,10 @@
 //! accepted steps, delivered to an [`Observer`]. The library does no I/O: a
 //! caller that wants files writes them from an observer.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Position, velocity and acceleration of an end body (SI).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct BodyState {
     /// Position, m.
     pub position_m: [f64; 3],
@@ -19,7 +19,7 @@ pub struct BodyState {
 ///
 /// One `Sample` is reused by the driver for every output time (no allocation
 /// per sample); an observer copies what it keeps.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Sample {
     /// Time, s.
     pub time_s: f64,
@@ -59,7 +59,7 @@ pub struct Sample {
 }
 
 /// One active edge contact in a [`Sample`].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ContactSample {
     /// Contact number (1, 2, … in the order they were made; a contact that
     /// slides past a bead keeps its number).
@@ -79,7 +79,7 @@ pub struct ContactSample {
 }
 
 /// Kinds of reported event.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum EventName {
     /// The bodies separate.
@@ -147,7 +147,7 @@ impl EventName {
 }
 
 /// A discrete event of a run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Event {
     /// Time, s, located on the dense output.
     pub time_s: f64,
@@ -158,7 +158,7 @@ pub struct Event {
 }
 
 /// Facts about a run, given to [`Observer::on_start`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunInfo {
     /// Number of beads n−1.
     pub beads: usize,
@@ -181,6 +181,23 @@ pub trait Observer {
     fn on_step(&mut self, _t0_s: f64, _t1_s: f64) {}
 }
 
+/// A borrowed observer observes for its owner (so a caller can keep its
+/// observer and lend it to a [`Run`](crate::sim::Run)).
+impl<T: Observer + ?Sized> Observer for &mut T {
+    fn on_start(&mut self, info: &RunInfo) {
+        (**self).on_start(info)
+    }
+    fn on_sample(&mut self, sample: &Sample) {
+        (**self).on_sample(sample)
+    }
+    fn on_event(&mut self, event: &Event) {
+        (**self).on_event(event)
+    }
+    fn on_step(&mut self, t0_s: f64, t1_s: f64) {
+        (**self).on_step(t0_s, t1_s)
+    }
+}
+
 /// An observer that keeps nothing.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NoOutput;
@@ -188,7 +205,7 @@ pub struct NoOutput;
 impl Observer for NoOutput {}
 
 /// An observer that records every sample and event into arrays.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Recorder {
     /// Output times, s.
     pub time_s: Vec<f64>,

@@ -17,12 +17,12 @@
 //! is). If it is still above the band at the end of the window, steady state
 //! was not reached and the metric is `None`.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::units::STANDARD_GRAVITY_M_S2;
 
 /// Every summary metric of a run (SI units; `None` when it did not occur).
-#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct Summary {
     /// Time the line is fully out (the reel locks), s.
     pub line_fully_out_time_s: Option<f64>,
@@ -101,7 +101,7 @@ pub struct Summary {
 }
 
 /// Running extremes and times, updated by the driver.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct Tracker {
     pub s: Summary,
     pub band: f64,

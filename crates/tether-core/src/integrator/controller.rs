@@ -19,7 +19,7 @@ pub(crate) const ERR_OLD_INIT: f64 = 1e-4;
 /// `[fac_min, fac_max]`. A rejected step uses the plain (I) controller,
 /// `h_new = h * max(fac_min, safety / err^alpha)`, and the step after a
 /// rejection may not grow.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PiController {
     /// Safety factor on the optimal step, in `(0, 1]` (default 0.9).
     pub safety: f64,

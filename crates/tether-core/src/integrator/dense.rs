@@ -16,7 +16,7 @@
 use super::tableau::{D1, D3, D4, D5, D6, D7};
 
 /// Coefficients of the dense output of the last accepted step.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub(crate) struct DenseOutput {
     n: usize,
     t_old: f64,

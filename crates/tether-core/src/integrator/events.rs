@@ -5,7 +5,7 @@ use super::dense::DenseOutput;
 use super::{IntegrationError, OdeSystem, Stats};
 
 /// Which sign changes of an event function `g` fire the event.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Direction {
     /// `g` goes from `< 0` to `>= 0`.
     Rising,
@@ -90,7 +90,7 @@ pub(crate) fn locate_root(
 
 /// Event bookkeeping of a [`Stepper`](super::Stepper): reference signs,
 /// scratch buffers (all sized once) and events found but not yet reported.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub(crate) struct EventState {
     /// Active event functions now.
     n: usize,

@@ -7,7 +7,7 @@ use super::tableau::*;
 use super::{Dopri5, IntegrationError, OdeSystem, PiController, Stats};
 
 /// What [`Stepper::step`] did.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum StepOutcome {
     /// A step was accepted; `t()` advanced and the end is not reached yet.
     Accepted,
@@ -54,7 +54,7 @@ pub enum StepOutcome {
 /// assert!((stepper.y()[0] - (-1.0f64).exp()).abs() < 1e-9);
 /// # Ok::<(), tether_core::integrator::IntegrationError>(())
 /// ```
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Stepper {
     rtol: f64,
     atol: f64,
@@ -472,6 +472,32 @@ impl Stepper {
         }
         self.events.reset(sys, t, y, &mut self.stats)?;
         self.eval_f(sys)
+    }
+
+    /// Cuts the last step short at `t` (`t_prev() <= t <= t()`), as an
+    /// event does: the current point becomes the dense output's value at
+    /// `t`, the dense output still covers `[t_prev, t]`, and `f` is
+    /// evaluated by the next [`Stepper::step`] (until then [`Stepper::dydt`]
+    /// is the slope of the dense output). Used when the caller changes the
+    /// system at a time inside the last step; it normally calls
+    /// [`Stepper::restart`] next.
+    ///
+    /// # Errors
+    /// [`IntegrationError::InvalidInterval`] if `t` is outside the last step.
+    pub fn truncate(&mut self, t: f64) -> Result<(), IntegrationError> {
+        if !(t >= self.t_prev && t <= self.t) {
+            return Err(IntegrationError::InvalidInterval {
+                t0: self.t_prev,
+                t_end: t,
+            });
+        }
+        if t < self.t {
+            self.t = t;
+            self.dense.eval(t, &mut self.y);
+            self.dense.eval_derivative(t, &mut self.k[0]);
+            self.f_valid = false;
+        }
+        Ok(())
     }
 
     /// Moves the end time (finite, `>= t()`); e.g. to extend a finished run.

@@ -26,6 +26,7 @@
 
 use nalgebra::Vector3;
 
+pub mod inputs;
 pub mod space;
 
 use crate::atmosphere::{Atmosphere, Us1976Table};
@@ -90,7 +91,7 @@ pub struct Params {
 }
 
 /// Kinds of event the model monitors.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum EventKind {
     /// The bodies separate (time reaches the separation time).
     Separation,
@@ -161,7 +162,7 @@ pub enum EventKind {
 }
 
 /// Discrete state of a run: what changes only at events.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Mode {
     /// Before separation: everything moves as one rigid body.
     pub joined: bool,
@@ -177,8 +178,17 @@ pub struct Mode {
     pub space: space::SpaceMode,
 }
 
+/// The per-run state of a [`TetherOde`], as a checkpoint stores it.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub(crate) struct OdeSnapshot {
+    mode: Mode,
+    inputs: inputs::RunInputs,
+    events: Vec<EventKind>,
+    scratch: Scratch,
+}
+
 /// Scratch memory of the right-hand side (sized once).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Scratch {
     /// Forces on the nodes that wait for the general pass (the end bodies,
     /// and every node while joined), N.
@@ -199,6 +209,8 @@ pub struct TetherOde<'a> {
     pub p: &'a Params,
     /// Discrete state.
     pub mode: Mode,
+    /// Inputs set between steps by a host (external forces, reel override).
+    pub inputs: inputs::RunInputs,
     events: Vec<EventKind>,
     scratch: Scratch,
 }
@@ -355,6 +367,7 @@ impl<'a> TetherOde<'a> {
                 snatch_pending: false,
                 space: space::SpaceMode::new(p, None),
             },
+            inputs: inputs::RunInputs::new(nodes),
             events: Vec::with_capacity(nodes + 8),
             scratch: Scratch {
                 force: vec![Vector3::zeros(); nodes],
@@ -555,6 +568,37 @@ impl<'a> TetherOde<'a> {
         }
     }
 
+    /// The reel's resistance at line out `s` (m) and rate `rate` (m/s), N:
+    /// the host's override if one is set, else the configured law.
+    pub fn reel_resistance_n(&self, s: f64, rate: f64) -> f64 {
+        match self.inputs.reel_resistance_override_n {
+            Some(f) => f,
+            None => self.p.reel.resistance_n(s, rate),
+        }
+    }
+
+    /// The complete per-run state of the system (discrete state, inputs,
+    /// event list and scratch), for a checkpoint.
+    pub(crate) fn snapshot(&self) -> OdeSnapshot {
+        OdeSnapshot {
+            mode: self.mode.clone(),
+            inputs: self.inputs.clone(),
+            events: self.events.clone(),
+            scratch: self.scratch.clone(),
+        }
+    }
+
+    /// The system with the per-run state of a checkpoint.
+    pub(crate) fn from_snapshot(p: &'a Params, s: OdeSnapshot) -> Self {
+        TetherOde {
+            p,
+            mode: s.mode,
+            inputs: s.inputs,
+            events: s.events,
+            scratch: s.scratch,
+        }
+    }
+
     /// Tensions of the elements, N, indexed as the full chain (elements not in
     /// the air are 0), as of the last right-hand-side evaluation.
     pub fn tensions(&self) -> &[f64] {
@@ -626,7 +670,7 @@ impl<'a> TetherOde<'a> {
             EventKind::ReelStall => y[p.reel_index() + 1],
             EventKind::ReelRestart => {
                 let (s, _) = self.line_out(y);
-                self.exit_tension(y) - p.reel.resistance_n(s, 0.0)
+                self.exit_tension(y) - self.reel_resistance_n(s, 0.0)
             }
             EventKind::Snatch => {
                 let n = p.chain.elements;

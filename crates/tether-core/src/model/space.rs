@@ -129,7 +129,7 @@ impl SpaceModel {
 }
 
 /// One edge contact (committed state).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActiveContact {
     /// Contact number, 1-based (kept when sliding past a bead).
     pub id: usize,
@@ -173,7 +173,7 @@ pub struct Penetration {
 }
 
 /// What a right-hand-side evaluation solved for one contact.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct ContactTrial {
     /// Solved position along the edge, m.
     pub p_m: f64,
@@ -188,7 +188,7 @@ pub struct ContactTrial {
 }
 
 /// Discrete space state of a run.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct SpaceMode {
     /// Active contacts, sorted by element, then from the lead side.
     pub contacts: Vec<ActiveContact>,

@@ -2,24 +2,28 @@
 //! run (validated parameters); [`Simulation::run`] creates the per-run state,
 //! advances it event by event and reports to an [`Observer`].
 
+mod checkpoint;
+mod run;
 mod space;
 
-use std::time::Instant;
+pub use checkpoint::{Checkpoint, CheckpointError};
+pub use run::{ReelState, Run, RunError};
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use crate::config::{EndMotion, SystemConfig};
 use crate::deployment::{initial_state, release_bead, to_vec3};
 use crate::error::{ConfigError, SimError};
-use crate::integrator::{Dopri5, OdeSystem, StepOutcome, Stepper};
+use crate::integrator::{Dopri5, OdeSystem, Stepper};
 use crate::model::{node_name, pos, vel, EventKind, Method, Params, TetherOde};
-use crate::output::{Event, EventName, NoOutput, Observer, Recorder, RunInfo, Sample};
+use crate::output::{Event, EventName, NoOutput, Observer, Recorder, Sample};
 use crate::reel::ReelMode;
 use crate::reference::{fly_to_ground, FreeBody};
 use crate::summary::{Summary, Tracker};
 
 /// Options of one run that do not change the physics.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunOptions {
     /// Output sample rate, Hz (`None`: no samples, summary only).
     pub output_rate_hz: Option<f64>,
@@ -120,221 +124,11 @@ impl Simulation {
         Ok((s, rec))
     }
 
-    /// Runs the simulation, reporting samples, events and steps to `observer`.
+    /// Runs the simulation, reporting samples, events and steps to `observer`
+    /// (the same as [`Simulation::start`] then [`Run::finish`]).
     pub fn run(&self, opts: &RunOptions, observer: &mut dyn Observer) -> Result<Summary, SimError> {
-        let wall = Instant::now();
-        let p = &self.params;
-        let n = p.chain.elements;
-        let t_end = p.config.solver.end_time_s;
-        let dt_out = match opts.output_rate_hz {
-            Some(r) => {
-                RunOptions::with_output_rate(r)?;
-                Some(1.0 / r)
-            }
-            None => None,
-        };
-        if let Some(dt) = dt_out {
-            if t_end / dt > MAX_SAMPLES {
-                return Err(ConfigError::new(
-                    "simulation.output_rate",
-                    format!("{} Hz", 1.0 / dt),
-                    format!("at most {MAX_SAMPLES:e} samples over the run ({t_end} s)"),
-                )
-                .into());
-            }
-        }
-        let mut ode = TetherOde::new(p);
-        let y0 = initial_state(p)?;
-        if p.space.active {
-            ode.mode.space = crate::model::space::SpaceMode::new(p, Some(&y0));
-            ode.rebuild_events();
-        }
-        if !ode.mode.joined && ode.mode.reel == ReelMode::Running {
-            ode.mode.reel = reel_mode_at_rest(&ode, &y0);
-            ode.rebuild_events();
-        }
-        let mut stepper = Stepper::new(&self.method, &mut ode, 0.0, &y0, t_end)?;
-        let mut run = RunState {
-            tracker: Tracker::new(p.config.steady_state.relative_speed_band_m_s),
-            sample: Sample {
-                tension_n: vec![0.0; n],
-                bead_position_m: vec![[f64::NAN; 3]; n - 1],
-                bead_velocity_m_s: vec![[f64::NAN; 3]; n - 1],
-                ..Default::default()
-            },
-            ybuf: y0.clone(),
-            sbuf: y0.clone(),
-            dbuf: vec![0.0; y0.len()],
-            next_sample: 0,
-            dt_out,
-            impacts: [None, None],
-            pbuf: y0.clone(),
-            last_point_s: 0.0,
-            through_panel: false,
-        };
-        observer.on_start(&RunInfo {
-            beads: n - 1,
-            elements: n,
-            end_time_s: t_end,
-        });
-        if p.space.active {
-            // Space events due at the start (a time of 0).
-            let sp = &p.space;
-            while ode.mode.space.next_mark < sp.marks.len()
-                && sp.marks[ode.mode.space.next_mark] <= 0.0
-            {
-                ode.mode.space.next_mark += 1;
-            }
-            let mut due = Vec::new();
-            if sp.retrieval.is_some_and(|r| r.start_time_s <= 0.0) {
-                due.push(EventKind::RetrievalStart);
-            }
-            if sp
-                .severance
-                .is_some_and(|s| s.time_s.is_some_and(|t| t <= 0.0))
-            {
-                due.push(EventKind::SeverTime);
-            }
-            if !due.is_empty() {
-                for kind in due {
-                    run.apply_space_event(&mut ode, kind, 0.0, observer);
-                }
-                ode.rebuild_events();
-                stepper.restart(&mut ode, 0.0, &run.ybuf)?;
-            }
-        }
-        run.emit_samples(&mut ode, &stepper, observer, true);
-        run.observe_point(&mut ode, 0.0, &y0, None);
-        if p.config.initial.separation_time_s == 0.0
-            && p.method != Method::FullyDeployed
-            && !p.retrieve_from_full
-        {
-            observer.on_event(&Event {
-                time_s: 0.0,
-                kind: EventName::Separation,
-                detail: String::new(),
-            });
-        }
-        let mut t_final = t_end;
-        loop {
-            let outcome = stepper.step(&mut ode)?;
-            let t = stepper.t();
-            observer.on_step(stepper.t_prev(), t);
-            let accepted_point = matches!(outcome, StepOutcome::Accepted | StepOutcome::Finished);
-            if !ode.mode.space.contacts.is_empty() {
-                run.tracker.s.time_in_contact_s += t - run.last_point_s;
-            }
-            run.ybuf.copy_from_slice(stepper.y());
-            if p.space.active && !p.space.quads.is_empty() {
-                run.check_through_panel(&ode, t, observer);
-            }
-            run.last_point_s = t;
-            let y = std::mem::take(&mut run.ybuf);
-            run.observe_point(&mut ode, t, &y, accepted_point.then(|| stepper.dydt()));
-            run.ybuf = y;
-            // The tensions of the point just observed (before any sample).
-            if p.space.active {
-                let ea = p.config.tether.axial_stiffness_n;
-                if let Some((e, &tt)) = ode.tensions().iter().enumerate().find(|(_, &tt)| tt > ea) {
-                    return Err(SimError::StrainLimit {
-                        time_s: t,
-                        element: e + 1,
-                        tension_n: tt,
-                        ea_n: ea,
-                    });
-                }
-            }
-            run.emit_samples(&mut ode, &stepper, observer, false);
-            if p.space.active && ode.any_resting() && matches!(outcome, StepOutcome::Accepted) {
-                let mut y = std::mem::take(&mut run.ybuf);
-                // Judge lift-off on the forces at the step's end (the last
-                // evaluation may have been for an output sample).
-                ode.rhs(t, &y, &mut run.dbuf);
-                let lifted = ode.lift_resting(&y);
-                let settled = ode.settle_resting(&mut y);
-                run.ybuf = y;
-                if !lifted.is_empty() || settled {
-                    ode.rebuild_events();
-                    stepper.restart(&mut ode, t, &run.ybuf)?;
-                    continue;
-                }
-            }
-            if p.space.active && !ode.mode.space.contacts.is_empty() {
-                // Commit the contacts' solved state; those pulled off their
-                // edges are released here.
-                let y = std::mem::take(&mut run.ybuf);
-                let off = ode.commit_contacts(&y);
-                run.ybuf = y;
-                if !off.is_empty() {
-                    run.release_contacts(&mut ode, &off, t, space::SLID_OFF, observer);
-                    ode.rebuild_events();
-                    if !matches!(outcome, StepOutcome::Event { .. }) {
-                        if matches!(outcome, StepOutcome::Finished) {
-                            break;
-                        }
-                        stepper.restart(&mut ode, t, &run.ybuf)?;
-                        continue;
-                    }
-                }
-            }
-            if p.space.active
-                && !ode.mode.space.deferred.is_empty()
-                && !matches!(outcome, StepOutcome::Event { .. })
-                && run.resolve_deferred(&mut ode, t, observer)
-            {
-                ode.rebuild_events();
-                if matches!(outcome, StepOutcome::Finished) {
-                    break;
-                }
-                stepper.restart(&mut ode, t, &run.ybuf)?;
-                continue;
-            }
-            match outcome {
-                StepOutcome::Accepted => {}
-                StepOutcome::Finished => break,
-                StepOutcome::Event { index, t } => {
-                    let kind = ode.active_events()[index];
-                    stepper.dense_eval(stepper.t_prev(), &mut run.pbuf);
-                    let done = run.apply_event(&mut ode, kind, t, observer);
-                    ode.rebuild_events();
-                    if p.space.active && !done {
-                        run.rescan_space_events(&mut ode, kind, stepper.t_prev(), t, observer);
-                    }
-                    if done {
-                        t_final = t;
-                        break;
-                    }
-                    stepper.restart(&mut ode, t, &run.ybuf)?;
-                }
-            }
-        }
-        let stats = stepper.stats();
-        let y = stepper.y();
-        let mut tracker = run.tracker;
-        tracker.finish();
-        let mut s = tracker.s;
-        let release = Vector3::from(p.config.initial.lead_position_m);
-        let horizontal =
-            |v: Vector3<f64>| ((v.x - release.x).powi(2) + (v.y - release.y).powi(2)).sqrt();
-        let lead_end = run.impacts[0].map(|(_, p)| p).unwrap_or_else(|| pos(y, 0));
-        let follower_end = run.impacts[1].map(|(_, p)| p).unwrap_or_else(|| pos(y, n));
-        s.lead_impact_time_s = run.impacts[0].map(|(t, _)| t);
-        s.follower_impact_time_s = run.impacts[1].map(|(t, _)| t);
-        s.lead_range_m = horizontal(lead_end);
-        s.follower_range_m = horizontal(follower_end);
-        s.beads_released = ode.mode.released;
-        s.end_time_s = t_final;
-        s.steps_accepted = stats.accepted;
-        s.steps_rejected = stats.rejected;
-        s.rhs_evals = stats.rhs_evals;
-        if opts.reference_lead {
-            let (ref_range, deviation) =
-                self.reference_deviation(run.impacts[0].map(|(_, p)| p))?;
-            s.untethered_lead_range_m = ref_range;
-            s.lead_impact_deviation_m = deviation;
-        }
-        s.wall_time_s = wall.elapsed().as_secs_f64();
-        Ok(s)
+        let (summary, _) = self.start(opts, observer)?.finish()?;
+        Ok(summary)
     }
 
     /// Range of the untethered lead, and the tethered lead's along-heading
@@ -390,7 +184,7 @@ pub const MAX_SAMPLES: f64 = 1e8;
 /// exceeds the resistance (a brake cannot drive the reel backwards).
 fn reel_mode_at_rest(ode: &TetherOde<'_>, y: &[f64]) -> ReelMode {
     let r = ode.p.reel_index();
-    let resist = ode.p.reel.resistance_n(y[r], 0.0);
+    let resist = ode.reel_resistance_n(y[r], 0.0);
     if resist == 0.0 || ode.exit_tension(y) > resist {
         ReelMode::Running
     } else {
@@ -399,7 +193,8 @@ fn reel_mode_at_rest(ode: &TetherOde<'_>, y: &[f64]) -> ReelMode {
 }
 
 /// Per-run bookkeeping of the driver.
-struct RunState {
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct RunState {
     tracker: Tracker,
     sample: Sample,
     /// The state at the current point (events are applied to it).
@@ -536,7 +331,7 @@ impl RunState {
         s.line_out_m = lo;
         s.line_out_rate_m_s = rate;
         s.reel_resistance_n = if ode.mode.reel == ReelMode::Running {
-            p.reel.resistance_n(lo, rate)
+            ode.reel_resistance_n(lo, rate)
         } else {
             0.0
         };
