@@ -8,7 +8,7 @@
 //! |---|---|
 //! | 0–7 | the magic `b"TETHERCK"` |
 //! | 8–11 | the format version, `u32` little-endian ([`Checkpoint::FORMAT_VERSION`]) |
-//! | 12– | the checkpoint in [postcard](https://docs.rs/postcard) (serde's compact binary format: every `f64` as its 8 bytes, so NaN and the last bit survive) |
+//! | 12– | the checkpoint in [postcard](https://docs.rs/postcard) (serde's compact binary format: every `f64` as its 8 bytes, so NaN and the last bit survive): the configuration as a JSON string (the serde form of [`SystemConfig`], numbers written shortest-round-trip and read back exactly), then the run's state |
 //!
 //! The checkpoint holds the complete configuration ([`SystemConfig`]), the
 //! run's options, and everything that changes during a run: the state
@@ -67,9 +67,17 @@ pub(crate) struct RunSnapshot {
 
 /// The saved state of a [`Run`](super::Run) (see the [module
 /// documentation](self) for the format).
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone)]
 pub struct Checkpoint {
     config: SystemConfig,
+    snapshot: RunSnapshot,
+}
+
+/// The layout written: the configuration's tagged enums need a
+/// self-describing format, so it goes as JSON text.
+#[derive(Serialize, Deserialize)]
+struct Stored {
+    config_json: String,
     snapshot: RunSnapshot,
 }
 
@@ -102,7 +110,12 @@ impl Checkpoint {
         let mut out = Vec::with_capacity(1024);
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&Self::FORMAT_VERSION.to_le_bytes());
-        postcard::to_io(self, &mut out).expect("writing to a Vec cannot fail");
+        let stored = Stored {
+            config_json: serde_json::to_string(&self.config)
+                .expect("a validated configuration is finite and serialises"),
+            snapshot: self.snapshot.clone(),
+        };
+        postcard::to_io(&stored, &mut out).expect("writing to a Vec cannot fail");
         out
     }
 
@@ -118,8 +131,14 @@ impl Checkpoint {
                 expected: Self::FORMAT_VERSION,
             });
         }
-        let (ck, rest): (Checkpoint, &[u8]) = postcard::take_from_bytes(&bytes[12..])
+        let (stored, rest): (Stored, &[u8]) = postcard::take_from_bytes(&bytes[12..])
             .map_err(|e| CheckpointError::Corrupt(e.to_string()))?;
+        let config: SystemConfig = serde_json::from_str(&stored.config_json)
+            .map_err(|e| CheckpointError::Corrupt(format!("its configuration: {e}")))?;
+        let ck = Checkpoint {
+            config,
+            snapshot: stored.snapshot,
+        };
         if !rest.is_empty() {
             return Err(CheckpointError::Corrupt(format!(
                 "{} bytes after the end of the checkpoint",

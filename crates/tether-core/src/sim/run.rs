@@ -288,6 +288,12 @@ impl<'s, O: Observer> Run<'s, O> {
         &mut self.observer
     }
 
+    /// Ends the run where it is and gives back the observer (e.g. after a
+    /// checkpoint, to resume later with the observer's records so far).
+    pub fn into_observer(self) -> O {
+        self.observer
+    }
+
     /// Advances the run to time `t_s` (from the run's time to the end time),
     /// reporting the samples, events and steps up to it to the observer.
     /// Stops earlier if the run ends earlier (every free end body down):
