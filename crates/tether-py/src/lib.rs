@@ -13,6 +13,7 @@ mod errors;
 mod optimize;
 mod run;
 mod scenario;
+mod stepping;
 mod sweep;
 
 use pyo3::prelude::*;
@@ -27,6 +28,9 @@ fn _tether(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<run::PyBody>()?;
     m.add_class::<run::PyReel>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_class::<stepping::PyRun>()?;
+    m.add_function(wrap_pyfunction!(stepping::start, m)?)?;
+    m.add_function(wrap_pyfunction!(stepping::restore, m)?)?;
     m.add_function(wrap_pyfunction!(atmosphere::_atmosphere, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;

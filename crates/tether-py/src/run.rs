@@ -218,7 +218,7 @@ fn speed(v: &[f64; 3]) -> f64 {
 
 /// Builds the Python result of a finished run; `structure`: the scenario
 /// has quads.
-fn build(
+pub(crate) fn build(
     py: Python<'_>,
     name: String,
     summary_doc: &serde_json::Value,

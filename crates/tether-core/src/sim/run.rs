@@ -336,15 +336,21 @@ impl<'s, O: Observer> Run<'s, O> {
 
     /// Runs to the end and gives the summary and the observer.
     pub fn finish(mut self) -> Result<(Summary, O), SimError> {
+        let s = self.complete()?;
+        Ok((s, self.observer))
+    }
+
+    /// Runs to the end and gives the summary, keeping the run (and its
+    /// observer) to read; [`Run::finish`] without giving the run up.
+    pub fn complete(&mut self) -> Result<Summary, SimError> {
         let end = self.sim.params.config.solver.end_time_s;
         if !self.finished {
             self.step_to(end)?;
         }
         let wall = Instant::now();
-        let s = self.summary()?;
-        let mut s = s;
+        let mut s = self.summary()?;
         s.wall_time_s = self.wall_s + wall.elapsed().as_secs_f64();
-        Ok((s, self.observer))
+        Ok(s)
     }
 
     /// The state vector at the run's time (dense output inside a pending

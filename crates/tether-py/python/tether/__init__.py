@@ -9,6 +9,10 @@ The simulator is written in Rust; this package drives it from Python:
   :class:`Result`: the ``summary.json`` document as a dict and every sample as
   numpy arrays (SI units), with the contacts of the tether with a structure
   (``Result.contact_force``, ``Result.contacts``) for a space scenario;
+- :func:`start` begins a run to step from Python (``run.step_to(t)``,
+  ``run.positions``, ``run.tensions``, ``run.set_force(node, f)``,
+  ``run.checkpoint()``, :func:`restore`, ``run.finish()``) — the coupling
+  loop of a host simulator or a winch controller;
 - :func:`atmosphere` is the U.S. Standard Atmosphere 1976 over numpy arrays;
 - :func:`sweep` runs one scenario for many values of a parameter, in-process
   on every core or one task per run on a Dask cluster, into a pandas
@@ -54,12 +58,15 @@ from tether._tether import (
     Body,
     Reel,
     Result,
+    Run,
     Scenario,
     ScenarioError,
     SimulationError,
     TetherError,
     __version__,
+    restore,
     run,
+    start,
 )
 
 if TYPE_CHECKING:
@@ -76,6 +83,7 @@ __all__ = [
     "OptimizeResult",
     "Reel",
     "Result",
+    "Run",
     "Scenario",
     "ScenarioError",
     "SimulationError",
@@ -83,7 +91,9 @@ __all__ = [
     "__version__",
     "atmosphere",
     "optimize",
+    "restore",
     "run",
+    "start",
     "sweep",
 ]
 
