@@ -34,6 +34,7 @@ pub mod deployment;
 pub mod drag_table;
 pub mod environment;
 pub mod error;
+pub(crate) mod features;
 pub mod forces;
 pub mod geometry;
 pub mod integrator;

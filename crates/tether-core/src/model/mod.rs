@@ -88,6 +88,9 @@ pub struct Params {
     /// Retrieval from a fully deployed line: the line is modelled as pop-out
     /// with every bead released and all line out, so beads can be absorbed.
     pub retrieve_from_full: bool,
+    /// The discrete features active for this configuration (their events
+    /// and discrete changes, [`crate::features`]).
+    pub(crate) features: crate::features::FeatureSet,
 }
 
 /// Kinds of event the model monitors.
@@ -212,6 +215,8 @@ pub struct TetherOde<'a> {
     /// Inputs set between steps by a host (external forces, reel override).
     pub inputs: inputs::RunInputs,
     events: Vec<EventKind>,
+    /// The feature (index in `p.features`) of each event in `events`.
+    owners: Vec<usize>,
     scratch: Scratch,
 }
 
@@ -277,7 +282,8 @@ impl Params {
                 Damping::Viscous { coefficient_n_s } => coefficient_n_s / l,
             })
             .collect();
-        Ok(Params {
+        let mut params = Params {
+            features: Default::default(),
             element_k,
             element_c,
             space,
@@ -312,7 +318,9 @@ impl Params {
             method,
             has_air,
             config: config.clone(),
-        })
+        };
+        params.features = crate::features::FeatureSet::for_params(&params);
+        Ok(params)
     }
 
     /// Number of nodes n + 1.
@@ -369,6 +377,7 @@ impl<'a> TetherOde<'a> {
             },
             inputs: inputs::RunInputs::new(nodes),
             events: Vec::with_capacity(nodes + 8),
+            owners: Vec::with_capacity(nodes + 8),
             scratch: Scratch {
                 force: vec![Vector3::zeros(); nodes],
                 tension: vec![0.0; n],
@@ -523,7 +532,7 @@ impl<'a> TetherOde<'a> {
     }
 
     #[inline]
-    fn stiffness_and_damping(&self, spec: &ElementSpec, bead_mass: f64) -> (f64, f64) {
+    pub(crate) fn stiffness_and_damping(&self, spec: &ElementSpec, bead_mass: f64) -> (f64, f64) {
         let t = &self.p.config.tether;
         let k = t.axial_stiffness_n / spec.stiffness_length_m;
         let c = match t.damping {
@@ -590,11 +599,13 @@ impl<'a> TetherOde<'a> {
 
     /// The system with the per-run state of a checkpoint.
     pub(crate) fn from_snapshot(p: &'a Params, s: OdeSnapshot) -> Self {
+        let owners = s.events.iter().map(|&k| p.features.owner(k)).collect();
         TetherOde {
             p,
             mode: s.mode,
             inputs: s.inputs,
             events: s.events,
+            owners,
             scratch: s.scratch,
         }
     }
@@ -615,70 +626,32 @@ impl<'a> TetherOde<'a> {
         &self.events
     }
 
+    /// The feature (index in the parameters' feature set) that owns active
+    /// event `i`.
+    pub(crate) fn event_owner(&self, i: usize) -> usize {
+        self.owners[i]
+    }
+
     /// Rebuilds the list of monitored events from the discrete state (call
-    /// after every change of mode).
+    /// after every change of mode): every feature's, in the order of the
+    /// feature set ([`crate::features`]).
     pub fn rebuild_events(&mut self) {
-        self.events.clear();
-        let p = self.p;
-        let n = p.chain.elements;
-        if self.mode.joined {
-            self.events.push(EventKind::Separation);
-        } else {
-            if p.method == Method::PopOut
-                && self.mode.released < n - 1
-                && self.mode.reel != ReelMode::Locked
-            {
-                self.events
-                    .push(EventKind::Release(n - 1 - self.mode.released));
-            }
-            match self.mode.reel {
-                ReelMode::Running => {
-                    self.events.push(EventKind::LineFullyOut);
-                    self.events.push(EventKind::ReelStall);
-                }
-                ReelMode::Stalled => self.events.push(EventKind::ReelRestart),
-                ReelMode::Locked | ReelMode::Retrieving => {}
-            }
-            if self.mode.snatch_pending {
-                self.events.push(EventKind::Snatch);
-            }
+        let mut events = std::mem::take(&mut self.events);
+        let mut owners = std::mem::take(&mut self.owners);
+        events.clear();
+        owners.clear();
+        for (i, f) in self.p.features.iter().enumerate() {
+            f.schedule(self, &mut events);
+            owners.resize(events.len(), i);
         }
-        if p.config.environment.ground {
-            for i in 0..=n {
-                if self.is_flying(i) && matches!(p.motion(i), EndMotion::Free) {
-                    self.events.push(EventKind::Ground(i));
-                }
-            }
-        }
-        if p.space.active {
-            self.push_space_events();
-        }
+        self.events = events;
+        self.owners = owners;
     }
 
     /// Value of the event function of `kind` at (t, y).
     pub fn event_value(&self, kind: EventKind, t: f64, y: &[f64]) -> f64 {
-        let p = self.p;
-        match kind {
-            EventKind::Separation => t - p.config.initial.separation_time_s,
-            EventKind::Release(j) => {
-                let (s, _) = self.line_out(y);
-                let m = self.first_airborne();
-                let exit = s - p.chain.suffix_length_m[m];
-                exit - (p.chain.rest_length_m[j] + p.exit_min_length_m)
-            }
-            EventKind::LineFullyOut => y[p.reel_index()] - p.config.tether.length_m,
-            EventKind::ReelStall => y[p.reel_index() + 1],
-            EventKind::ReelRestart => {
-                let (s, _) = self.line_out(y);
-                self.exit_tension(y) - self.reel_resistance_n(s, 0.0)
-            }
-            EventKind::Snatch => {
-                let n = p.chain.elements;
-                (pos(y, n) - pos(y, 0)).dot(&(vel(y, n) - vel(y, 0)))
-            }
-            EventKind::Ground(i) => y[6 * i + 2],
-            _ => self.space_event_value(kind, t, y),
-        }
+        let features = &self.p.features;
+        features.get(features.owner(kind)).value(self, kind, t, y)
     }
 }
 
@@ -913,22 +886,17 @@ impl OdeSystem for TetherOde<'_> {
     }
 
     fn events(&mut self, t: f64, y: &[f64], g: &mut [f64]) {
-        for (gi, kind) in g.iter_mut().zip(self.events.iter()) {
-            *gi = self.event_value(*kind, t, y);
+        let features = &self.p.features;
+        for ((gi, &kind), &owner) in g.iter_mut().zip(&self.events).zip(&self.owners) {
+            *gi = features.get(owner).value(self, kind, t, y);
         }
     }
 
     fn event_direction(&self, i: usize) -> Direction {
-        match self.events[i] {
-            EventKind::ReelStall
-            | EventKind::Snatch
-            | EventKind::Ground(_)
-            | EventKind::RetrievalStop
-            | EventKind::Absorb
-            | EventKind::FaceImpact { .. } => Direction::Falling,
-            EventKind::EdgeCross { .. } | EventKind::FacePlane { .. } => Direction::Either,
-            _ => Direction::Rising,
-        }
+        self.p
+            .features
+            .get(self.owners[i])
+            .direction(self.events[i])
     }
 
     fn component_name(&self, i: usize) -> String {

@@ -4,7 +4,6 @@
 
 mod checkpoint;
 mod run;
-mod space;
 
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use run::{ReelState, Run, RunError};
@@ -13,11 +12,11 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{EndMotion, SystemConfig};
-use crate::deployment::{initial_state, release_bead, to_vec3};
+use crate::deployment::{initial_state, to_vec3};
 use crate::error::{ConfigError, SimError};
 use crate::integrator::{Dopri5, OdeSystem, Stepper};
-use crate::model::{node_name, pos, vel, EventKind, Method, Params, TetherOde};
-use crate::output::{Event, EventName, NoOutput, Observer, Recorder, Sample};
+use crate::model::{pos, vel, EventKind, Method, Params, TetherOde};
+use crate::output::{NoOutput, Observer, Recorder, Sample};
 use crate::reel::ReelMode;
 use crate::reference::{fly_to_ground, FreeBody};
 use crate::summary::{Summary, Tracker};
@@ -180,71 +179,29 @@ impl Simulation {
 /// Largest number of output samples a run may produce.
 pub const MAX_SAMPLES: f64 = 1e8;
 
-/// Whether a reel at rest (s' = 0) starts turning: only if the exit tension
-/// exceeds the resistance (a brake cannot drive the reel backwards).
-fn reel_mode_at_rest(ode: &TetherOde<'_>, y: &[f64]) -> ReelMode {
-    let r = ode.p.reel_index();
-    let resist = ode.reel_resistance_n(y[r], 0.0);
-    if resist == 0.0 || ode.exit_tension(y) > resist {
-        ReelMode::Running
-    } else {
-        ReelMode::Stalled
-    }
-}
-
 /// Per-run bookkeeping of the driver.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct RunState {
-    tracker: Tracker,
-    sample: Sample,
+    pub(crate) tracker: Tracker,
+    pub(crate) sample: Sample,
     /// The state at the current point (events are applied to it).
-    ybuf: Vec<f64>,
+    pub(crate) ybuf: Vec<f64>,
     /// The state at an output time (dense output), kept apart from `ybuf`.
-    sbuf: Vec<f64>,
-    dbuf: Vec<f64>,
-    next_sample: u64,
-    dt_out: Option<f64>,
+    pub(crate) sbuf: Vec<f64>,
+    pub(crate) dbuf: Vec<f64>,
+    pub(crate) next_sample: u64,
+    pub(crate) dt_out: Option<f64>,
     /// Impact time and point of the lead and the follower.
-    impacts: [Option<(f64, Vector3<f64>)>; 2],
+    pub(crate) impacts: [Option<(f64, Vector3<f64>)>; 2],
     /// The state at the start of the step that ended in an event.
-    pbuf: Vec<f64>,
+    pub(crate) pbuf: Vec<f64>,
     /// Time of the last point observed, s.
-    last_point_s: f64,
+    pub(crate) last_point_s: f64,
     /// Whether a piece of the line passed through a panel at the last point.
-    through_panel: bool,
+    pub(crate) through_panel: bool,
 }
 
 impl RunState {
-    /// Checks the state just reached (`self.ybuf`, at `t`) for a piece of
-    /// the line passing through a panel: adds the step to the time through
-    /// one and reports when it starts.
-    fn check_through_panel(&mut self, ode: &TetherOde<'_>, t: f64, obs: &mut dyn Observer) {
-        let found = ode.line_through_panel(&self.ybuf);
-        let was_through = std::mem::replace(&mut self.through_panel, found.is_some());
-        let Some(pen) = found else {
-            return;
-        };
-        let s = &mut self.tracker.s;
-        s.time_through_panel_s += t - self.last_point_s;
-        s.first_through_panel_time_s.get_or_insert(t);
-        s.max_through_panel_depth_m = Some(
-            s.max_through_panel_depth_m
-                .map_or(pen.depth_m, |d| d.max(pen.depth_m)),
-        );
-        if !was_through {
-            obs.on_event(&Event {
-                time_s: t,
-                kind: EventName::LineThroughPanel,
-                detail: format!(
-                    "element {} passes through {} {:.6} m inside its edges",
-                    pen.element + 1,
-                    ode.p.space.quad_name(pen.quad),
-                    pen.depth_m
-                ),
-            });
-        }
-    }
-
     /// Updates the extremes at an accepted point.
     ///
     /// `dydt` is f(t, y) when the caller has it and the model's scratch holds
@@ -383,8 +340,8 @@ impl RunState {
         }
     }
 
-    /// Applies an event to the state in `ybuf` and the mode; returns true if
-    /// the run is over.
+    /// Applies an event to the state in `ybuf` and the mode (through the
+    /// feature that owns it); returns true if the run is over.
     fn apply_event(
         &mut self,
         ode: &mut TetherOde<'_>,
@@ -392,75 +349,46 @@ impl RunState {
         t: f64,
         obs: &mut dyn Observer,
     ) -> bool {
-        let p = ode.p;
-        let n = p.chain.elements;
-        let r = p.reel_index();
-        let mut emit = |name: EventName, detail: String| {
-            obs.on_event(&Event {
-                time_s: t,
-                kind: name,
-                detail,
-            })
-        };
-        match kind {
-            EventKind::Separation => {
-                ode.mode.joined = false;
-                if p.method != Method::FullyDeployed {
-                    ode.mode.reel = reel_mode_at_rest(ode, &self.ybuf);
+        let features = &ode.p.features;
+        features.apply(ode, self, kind, t, obs)
+    }
+
+    /// After an event at `t` (the step began at `t_prev`, state
+    /// `self.pbuf`): applies every other event of a feature whose events
+    /// may coincide ([`crate::features::Feature::coincident`]) that crossed
+    /// at the same time. The integrator returns simultaneous events one by
+    /// one, but the restart after the first would forget the others (e.g.
+    /// all the collinear elements of a straight line crossing an edge's line
+    /// at once, one of them within the edge).
+    fn apply_coincident(
+        &mut self,
+        ode: &mut TetherOde<'_>,
+        first: EventKind,
+        t_prev: f64,
+        t: f64,
+        obs: &mut dyn Observer,
+    ) {
+        let features = &ode.p.features;
+        let mut done = vec![first];
+        for _ in 0..10_000 {
+            let mut fired = None;
+            for (i, &k) in ode.active_events().iter().enumerate() {
+                let owner = ode.event_owner(i);
+                let f = features.get(owner);
+                if !f.coincident() || done.contains(&k) {
+                    continue;
                 }
-                emit(EventName::Separation, String::new());
-            }
-            EventKind::Release(j) => {
-                release_bead(p, &mut self.ybuf, j);
-                ode.mode.released += 1;
-                if !ode.mode.space.contacts.is_empty() {
-                    ode.split_exit_contacts(j);
+                let g0 = f.value(ode, k, t_prev, &self.pbuf);
+                let g1 = f.value(ode, k, t, &self.ybuf);
+                if f.direction(k).crossed(g0, g1) {
+                    fired = Some((k, owner));
+                    break;
                 }
-                emit(EventName::BeadRelease, node_name(j, n));
             }
-            EventKind::LineFullyOut => {
-                self.ybuf[r] = p.config.tether.length_m;
-                self.ybuf[r + 1] = 0.0;
-                ode.mode.reel = ReelMode::Locked;
-                ode.mode.snatch_pending = true;
-                self.tracker.line_locked(t);
-                emit(EventName::LineFullyOut, String::new());
-            }
-            EventKind::ReelStall => {
-                self.ybuf[r + 1] = 0.0;
-                ode.mode.reel = ReelMode::Stalled;
-                emit(EventName::ReelStall, String::new());
-            }
-            EventKind::ReelRestart => {
-                ode.mode.reel = ReelMode::Running;
-                emit(EventName::ReelRestart, String::new());
-            }
-            EventKind::Snatch => {
-                ode.mode.snatch_pending = false;
-                self.tracker.s.snatch_time_s = Some(t);
-                emit(EventName::Snatch, String::new());
-            }
-            EventKind::Ground(i) => {
-                ode.mode.down[i] = true;
-                self.ybuf[6 * i + 2] = 0.0;
-                self.ybuf[6 * i + 3..6 * i + 6].fill(0.0);
-                let point = pos(&self.ybuf, i);
-                if i == 0 {
-                    self.impacts[0] = Some((t, point));
-                    self.tracker.close_window();
-                } else if i == n {
-                    self.impacts[1] = Some((t, point));
-                    self.tracker.close_window();
-                }
-                emit(EventName::GroundImpact, node_name(i, n));
-            }
-            _ => self.apply_space_event(ode, kind, t, obs),
+            let Some((k, owner)) = fired else { return };
+            done.push(k);
+            features.get(owner).apply(ode, self, k, t, obs);
+            ode.rebuild_events();
         }
-        // The run ends when every free end body is down.
-        let free: Vec<usize> = [0, n]
-            .into_iter()
-            .filter(|&i| matches!(p.motion(i), EndMotion::Free))
-            .collect();
-        !free.is_empty() && free.iter().all(|&i| ode.mode.down[i])
     }
 }

@@ -27,12 +27,12 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint::{Checkpoint, CheckpointError, RunSnapshot};
-use super::{reel_mode_at_rest, space, RunOptions, RunState, Simulation, MAX_SAMPLES};
+use super::{RunOptions, RunState, Simulation, MAX_SAMPLES};
 use crate::config::EndMotion;
 use crate::deployment::initial_state;
 use crate::error::{ConfigError, SimError};
 use crate::integrator::{OdeSystem, StepOutcome, Stepper};
-use crate::model::{node_name, pos, vel, EventKind, Method, TetherOde};
+use crate::model::{node_name, pos, vel, Method, TetherOde};
 use crate::output::{Event, EventName, Observer, RunInfo, Sample};
 use crate::reel::ReelMode;
 use crate::summary::{Summary, Tracker};
@@ -174,14 +174,11 @@ impl Simulation {
         }
         let mut ode = TetherOde::new(p);
         let y0 = initial_state(p)?;
-        if p.space.active {
-            ode.mode.space = crate::model::space::SpaceMode::new(p, Some(&y0));
-            ode.rebuild_events();
+        // Each feature's part of the initial discrete state.
+        for f in p.features.iter() {
+            f.start(&mut ode, &y0);
         }
-        if !ode.mode.joined && ode.mode.reel == ReelMode::Running {
-            ode.mode.reel = reel_mode_at_rest(&ode, &y0);
-            ode.rebuild_events();
-        }
+        ode.rebuild_events();
         let mut stepper = Stepper::new(&self.method, &mut ode, 0.0, &y0, t_end)?;
         let mut st = RunState {
             tracker: Tracker::new(p.config.steady_state.relative_speed_band_m_s),
@@ -206,31 +203,18 @@ impl Simulation {
             elements: n,
             end_time_s: t_end,
         });
-        if p.space.active {
-            // Space events due at the start (a time of 0).
-            let sp = &p.space;
-            while ode.mode.space.next_mark < sp.marks.len()
-                && sp.marks[ode.mode.space.next_mark] <= 0.0
-            {
-                ode.mode.space.next_mark += 1;
+        // Events due at the start (a time of 0).
+        let mut due = Vec::new();
+        for f in p.features.iter() {
+            f.due_at_start(&mut ode, &mut due);
+        }
+        if !due.is_empty() {
+            for kind in due {
+                p.features
+                    .apply(&mut ode, &mut st, kind, 0.0, &mut observer);
             }
-            let mut due = Vec::new();
-            if sp.retrieval.is_some_and(|r| r.start_time_s <= 0.0) {
-                due.push(EventKind::RetrievalStart);
-            }
-            if sp
-                .severance
-                .is_some_and(|s| s.time_s.is_some_and(|t| t <= 0.0))
-            {
-                due.push(EventKind::SeverTime);
-            }
-            if !due.is_empty() {
-                for kind in due {
-                    st.apply_space_event(&mut ode, kind, 0.0, &mut observer);
-                }
-                ode.rebuild_events();
-                stepper.restart(&mut ode, 0.0, &st.ybuf)?;
-            }
+            ode.rebuild_events();
+            stepper.restart(&mut ode, 0.0, &st.ybuf)?;
         }
         st.emit_samples(&mut ode, &stepper, &mut observer, true);
         st.observe_point(&mut ode, 0.0, &y0, None);
@@ -462,11 +446,17 @@ impl<'s, O: Observer> Run<'s, O> {
 
     /// Changes the velocity of an end body whose motion is prescribed
     /// (`motion = "prescribed-velocity"`), m/s, from the run's time on.
-    pub fn set_end_velocity(&mut self, node: usize, velocity_m_s: [f64; 3]) -> Result<(), SimError> {
+    pub fn set_end_velocity(
+        &mut self,
+        node: usize,
+        velocity_m_s: [f64; 3],
+    ) -> Result<(), SimError> {
         self.check_node(node)?;
         let n = self.last_node();
-        if !matches!(self.sim.params.motion(node), EndMotion::PrescribedVelocity { .. })
-            || (node != 0 && node != n)
+        if !matches!(
+            self.sim.params.motion(node),
+            EndMotion::PrescribedVelocity { .. }
+        ) || (node != 0 && node != n)
         {
             return Err(RunError::InvalidInput {
                 what: format!("velocity of {}", node_name(node, n)),
@@ -509,7 +499,7 @@ impl<'s, O: Observer> Run<'s, O> {
         self.change_inputs(|ode, y| {
             ode.inputs.reel_resistance_override_n = resistance_n;
             if ode.mode.reel == ReelMode::Stalled
-                && reel_mode_at_rest(ode, y) == ReelMode::Running
+                && crate::features::reel::mode_at_rest(ode, y) == ReelMode::Running
             {
                 ode.mode.reel = ReelMode::Running;
                 restarted = true;
@@ -581,12 +571,10 @@ impl<'s, O: Observer> Run<'s, O> {
         observer.on_step(stepper.t_prev(), t);
         let accepted_point =
             !cut && matches!(outcome, StepOutcome::Accepted | StepOutcome::Finished);
-        if !ode.mode.space.contacts.is_empty() {
-            run.tracker.s.time_in_contact_s += t - run.last_point_s;
-        }
         run.ybuf.copy_from_slice(stepper.y());
-        if p.space.active && !p.space.quads.is_empty() {
-            run.check_through_panel(ode, t, observer);
+        // The features' measurements at the point reached.
+        for f in p.features.iter() {
+            f.at_point(ode, run, t, observer);
         }
         run.last_point_s = t;
         let y = std::mem::take(&mut run.ybuf);
@@ -605,51 +593,24 @@ impl<'s, O: Observer> Run<'s, O> {
             }
         }
         run.emit_samples(ode, stepper, observer, false);
-        if p.space.active && ode.any_resting() && matches!(outcome, StepOutcome::Accepted) {
-            let mut y = std::mem::take(&mut run.ybuf);
-            // Judge lift-off on the forces at the step's end (the last
-            // evaluation may have been for an output sample).
-            ode.rhs(t, &y, &mut run.dbuf);
-            let lifted = ode.lift_resting(&y);
-            let settled = ode.settle_resting(&mut y);
-            run.ybuf = y;
-            if !lifted.is_empty() || settled {
+        // The features' discrete changes after the point: the first that
+        // changes anything restarts the integrator here (an event that ended
+        // the step is applied first).
+        for f in p.features.after_point_order() {
+            if f.after_point(ode, run, outcome, t, observer) {
                 ode.rebuild_events();
-                stepper.restart(ode, t, &run.ybuf)?;
-                return Ok(());
-            }
-        }
-        if p.space.active && !ode.mode.space.contacts.is_empty() {
-            // Commit the contacts' solved state; those pulled off their
-            // edges are released here.
-            let y = std::mem::take(&mut run.ybuf);
-            let off = ode.commit_contacts(&y);
-            run.ybuf = y;
-            if !off.is_empty() {
-                run.release_contacts(ode, &off, t, space::SLID_OFF, observer);
-                ode.rebuild_events();
-                if !matches!(outcome, StepOutcome::Event { .. }) {
-                    if matches!(outcome, StepOutcome::Finished) {
+                match outcome {
+                    StepOutcome::Event { .. } => break,
+                    StepOutcome::Finished => {
                         self.finished = true;
                         return Ok(());
                     }
-                    stepper.restart(ode, t, &run.ybuf)?;
-                    return Ok(());
+                    StepOutcome::Accepted => {
+                        stepper.restart(ode, t, &run.ybuf)?;
+                        return Ok(());
+                    }
                 }
             }
-        }
-        if p.space.active
-            && !ode.mode.space.deferred.is_empty()
-            && !matches!(outcome, StepOutcome::Event { .. })
-            && run.resolve_deferred(ode, t, observer)
-        {
-            ode.rebuild_events();
-            if matches!(outcome, StepOutcome::Finished) {
-                self.finished = true;
-                return Ok(());
-            }
-            stepper.restart(ode, t, &run.ybuf)?;
-            return Ok(());
         }
         match outcome {
             StepOutcome::Accepted => {}
@@ -659,8 +620,8 @@ impl<'s, O: Observer> Run<'s, O> {
                 stepper.dense_eval(stepper.t_prev(), &mut run.pbuf);
                 let done = run.apply_event(ode, kind, t, observer);
                 ode.rebuild_events();
-                if p.space.active && !done {
-                    run.rescan_space_events(ode, kind, stepper.t_prev(), t, observer);
+                if !done && p.features.any_coincident() {
+                    run.apply_coincident(ode, kind, stepper.t_prev(), t, observer);
                 }
                 if done {
                     self.t_final = t;

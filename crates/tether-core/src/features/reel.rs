@@ -1,0 +1,127 @@
+//! The reel's discrete states (thesis eqs. 21–24 give its motion while it
+//! turns, [`crate::reel::Reel`]): running, stalled, locked.
+//!
+//! Events, watched while the bodies are apart:
+//! - `LineFullyOut` (running): line out s reaches the tether length L,
+//!   g = s − L rising. The reel locks (s = L, s' = 0) and the snatch is
+//!   armed ([`super::snatch`]); the summary records the lock time.
+//! - `ReelStall` (running): the line-out rate falls to zero, g = s'
+//!   falling. The reel stops (s' = 0).
+//! - `ReelRestart` (stalled): the exit tension exceeds the resistance at
+//!   rest, g = T_exit − R(s, 0) rising. The reel turns again.
+//!
+//! A reel at rest starts turning only if the exit tension exceeds its
+//! resistance (a brake cannot drive the reel backwards): [`mode_at_rest`],
+//! used at the start of a run, at separation and when a host changes the
+//! resistance.
+
+use super::Feature;
+use crate::integrator::Direction;
+use crate::model::{EventKind, TetherOde};
+use crate::output::{Event, EventName, Observer};
+use crate::reel::ReelMode;
+use crate::sim::RunState;
+
+/// Whether a reel at rest (s' = 0) starts turning: only if the exit tension
+/// exceeds the resistance (a brake cannot drive the reel backwards).
+pub(crate) fn mode_at_rest(ode: &TetherOde<'_>, y: &[f64]) -> ReelMode {
+    let r = ode.p.reel_index();
+    let resist = ode.reel_resistance_n(y[r], 0.0);
+    if resist == 0.0 || ode.exit_tension(y) > resist {
+        ReelMode::Running
+    } else {
+        ReelMode::Stalled
+    }
+}
+
+/// The reel locks when the line is fully out, stalls and restarts.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ReelLock;
+
+impl Feature for ReelLock {
+    fn schedule(&self, ode: &TetherOde<'_>, events: &mut Vec<EventKind>) {
+        if ode.mode.joined {
+            return;
+        }
+        match ode.mode.reel {
+            ReelMode::Running => {
+                events.push(EventKind::LineFullyOut);
+                events.push(EventKind::ReelStall);
+            }
+            ReelMode::Stalled => events.push(EventKind::ReelRestart),
+            ReelMode::Locked | ReelMode::Retrieving => {}
+        }
+    }
+
+    fn owns(&self, kind: EventKind) -> bool {
+        matches!(
+            kind,
+            EventKind::LineFullyOut | EventKind::ReelStall | EventKind::ReelRestart
+        )
+    }
+
+    fn value(&self, ode: &TetherOde<'_>, kind: EventKind, _t: f64, y: &[f64]) -> f64 {
+        let p = ode.p;
+        match kind {
+            EventKind::LineFullyOut => y[p.reel_index()] - p.config.tether.length_m,
+            EventKind::ReelStall => y[p.reel_index() + 1],
+            EventKind::ReelRestart => {
+                let (s, _) = ode.line_out_at(y);
+                ode.exit_tension(y) - ode.reel_resistance_n(s, 0.0)
+            }
+            _ => unreachable!("not a reel event: {kind:?}"),
+        }
+    }
+
+    fn direction(&self, kind: EventKind) -> Direction {
+        match kind {
+            EventKind::ReelStall => Direction::Falling,
+            _ => Direction::Rising,
+        }
+    }
+
+    fn apply(
+        &self,
+        ode: &mut TetherOde<'_>,
+        run: &mut RunState,
+        kind: EventKind,
+        t: f64,
+        obs: &mut dyn Observer,
+    ) {
+        let p = ode.p;
+        let r = p.reel_index();
+        let name = match kind {
+            EventKind::LineFullyOut => {
+                run.ybuf[r] = p.config.tether.length_m;
+                run.ybuf[r + 1] = 0.0;
+                ode.mode.reel = ReelMode::Locked;
+                ode.mode.snatch_pending = true;
+                run.tracker.line_locked(t);
+                EventName::LineFullyOut
+            }
+            EventKind::ReelStall => {
+                run.ybuf[r + 1] = 0.0;
+                ode.mode.reel = ReelMode::Stalled;
+                EventName::ReelStall
+            }
+            EventKind::ReelRestart => {
+                ode.mode.reel = ReelMode::Running;
+                EventName::ReelRestart
+            }
+            _ => unreachable!("not a reel event: {kind:?}"),
+        };
+        obs.on_event(&Event {
+            time_s: t,
+            kind: name,
+            detail: String::new(),
+        });
+    }
+
+    /// A running reel at rest when the bodies start apart turns only if the
+    /// exit tension exceeds its resistance.
+    fn start(&self, ode: &mut TetherOde<'_>, y0: &[f64]) {
+        if !ode.mode.joined && ode.mode.reel == ReelMode::Running {
+            ode.mode.reel = mode_at_rest(ode, y0);
+        }
+    }
+}

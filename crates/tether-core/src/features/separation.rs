@@ -1,0 +1,53 @@
+//! Separation of the bodies.
+//!
+//! Before the separation time (`initial.separation_time`, s) the whole
+//! system moves as one rigid body (the mode's `joined`; the right-hand side
+//! gives every node the acceleration (sum of external forces)/(total mass))
+//! and the reel is locked. Event `Separation`: the time reaches the
+//! separation time, g = t − t_sep (rising). The bodies then fly apart and
+//! the reel starts turning if the exit tension exceeds its resistance
+//! ([`super::reel::mode_at_rest`]).
+
+use super::Feature;
+use crate::model::{EventKind, Method, TetherOde};
+use crate::output::{Event, EventName, Observer};
+use crate::sim::RunState;
+
+/// The bodies separate at the separation time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Separation;
+
+impl Feature for Separation {
+    fn schedule(&self, ode: &TetherOde<'_>, events: &mut Vec<EventKind>) {
+        if ode.mode.joined {
+            events.push(EventKind::Separation);
+        }
+    }
+
+    fn owns(&self, kind: EventKind) -> bool {
+        kind == EventKind::Separation
+    }
+
+    fn value(&self, ode: &TetherOde<'_>, _kind: EventKind, t: f64, _y: &[f64]) -> f64 {
+        t - ode.p.config.initial.separation_time_s
+    }
+
+    fn apply(
+        &self,
+        ode: &mut TetherOde<'_>,
+        run: &mut RunState,
+        _kind: EventKind,
+        t: f64,
+        obs: &mut dyn Observer,
+    ) {
+        ode.mode.joined = false;
+        if ode.p.method != Method::FullyDeployed {
+            ode.mode.reel = super::reel::mode_at_rest(ode, &run.ybuf);
+        }
+        obs.on_event(&Event {
+            time_s: t,
+            kind: EventName::Separation,
+            detail: String::new(),
+        });
+    }
+}
