@@ -235,6 +235,7 @@ fn every_space_table_parses_into_the_engine_config() {
             // Normalised.
             direction: [0.0, 1.0, 0.0],
         }),
+        contact: Default::default(),
     };
     assert_eq!(s.config().space, expected);
     assert!(s.config().space.is_active());

@@ -29,10 +29,10 @@ use super::units::{mass_from_weight_n, Quantity as Q, Units};
 pub(crate) const DEFAULT_OUTPUT_RATE_HZ: f64 = 100.0;
 
 /// Default of `structure.quad[i].friction` (μ).
-pub(crate) const DEFAULT_QUAD_FRICTION: f64 = 0.3;
+pub(crate) const DEFAULT_QUAD_FRICTION: f64 = tether_core::config::DEFAULT_QUAD_FRICTION;
 
 /// Default of `structure.quad[i].restitution`.
-pub(crate) const DEFAULT_QUAD_RESTITUTION: f64 = 0.5;
+pub(crate) const DEFAULT_QUAD_RESTITUTION: f64 = tether_core::config::DEFAULT_QUAD_RESTITUTION;
 
 /// Placeholder spool radius, m, for `fully-deployed` scenarios without a
 /// reel (the engine requires a radius but does not use the reel then).
@@ -759,6 +759,7 @@ fn read_space(
         severance,
         retrieval,
         skip_rope,
+        contact: Default::default(),
     })
 }
 

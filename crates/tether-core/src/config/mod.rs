@@ -14,8 +14,9 @@ use crate::units::{mass_from_weight_lbf, FOOT_M, POUND_FORCE_N, STANDARD_GRAVITY
 
 pub mod space;
 pub use space::{
-    AppliedForceConfig, ElectrodynamicConfig, ForceTarget, QuadConfig, RetrievalConfig,
-    RetrievalLaw, SeveranceConfig, SkipRopeConfig, SpaceConfig,
+    AppliedForceConfig, ContactParameters, ElectrodynamicConfig, ForceTarget, QuadConfig,
+    RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SpaceConfig,
+    DEFAULT_QUAD_FRICTION, DEFAULT_QUAD_RESTITUTION,
 };
 
 /// A 3-vector in SI units (x forward, y to the side, z up).

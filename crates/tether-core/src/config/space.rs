@@ -8,6 +8,13 @@ use serde::{Deserialize, Serialize};
 use super::{check, finite_vec, non_negative, positive, Vec3};
 use crate::error::ConfigError;
 
+/// Default friction coefficient μ of a quad's edges (`structure.quad[i].friction`).
+pub const DEFAULT_QUAD_FRICTION: f64 = 0.3;
+
+/// Default coefficient of restitution RC of a quad's face
+/// (`structure.quad[i].restitution`).
+pub const DEFAULT_QUAD_RESTITUTION: f64 = 0.5;
+
 /// One flat quad of the structure (a solar panel, a truss face), fixed in
 /// the frame of the simulation (the station frame in orbit). Scenario
 /// files: one `[[structure.quad]]` each.
@@ -22,10 +29,10 @@ pub struct QuadConfig {
     /// the quad, has hit its face (Note eq. 21).
     pub thickness_m: f64,
     /// Friction coefficient μ between the tether and the quad's edges (>= 0;
-    /// default 0.3). It sets the capstan ratio e^(μθ) and the sliding limit.
+    /// default [`DEFAULT_QUAD_FRICTION`], 0.3). It sets the capstan ratio e^(μθ) and the sliding limit.
     pub friction: f64,
     /// Coefficient of restitution RC of a node hitting the face (0..=1;
-    /// default 0.5), eq. 22.
+    /// default [`DEFAULT_QUAD_RESTITUTION`], 0.5), eq. 22.
     pub restitution: f64,
 }
 
@@ -141,12 +148,178 @@ pub struct SpaceConfig {
     pub retrieval: Option<RetrievalConfig>,
     /// Initial skip-rope motion (default none).
     pub skip_rope: Option<SkipRopeConfig>,
+    /// Tolerances of the contact model (default: [`ContactParameters::DEFAULT`];
+    /// they are not a feature: changing them alone turns nothing on).
+    #[serde(default)]
+    pub contact: ContactParameters,
+}
+
+/// The tolerances of the contact model (edge contacts, faces and rims), in
+/// one place, as rapier's `IntegrationParameters`: each with its unit (most
+/// are fractions of a length of the model, named after it) and its default
+/// ([`ContactParameters::DEFAULT`], the values the model was validated with;
+/// `docs/space.md` gives the reasons).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ContactParameters {
+    /// A contact next to a piece shorter than this fraction of its element's
+    /// rest length slips without friction (sticking there would make the
+    /// piece's stiffness EA/l unbounded). Dimensionless; default 0.02.
+    pub short_piece_fraction: f64,
+    /// A contact is released when the chord over it has swung back this
+    /// many quad thicknesses beyond the edge (hysteresis: a tether lying on
+    /// a face, one thickness above the edge's line, does not flicker on and
+    /// off). The price: at release the path over the contact point is longer
+    /// than the straight chord by about (1.5 t)² / (2 l) for pieces of
+    /// length l, and that elastic energy is lost. Quad thicknesses; default
+    /// 1.5.
+    pub release_margin_thicknesses: f64,
+    /// At a sign change of the triple product the lines must meet: their
+    /// gap, relative to the sum of the edge's and the piece's lengths, must
+    /// be below this (else they only turned parallel). Dimensionless;
+    /// default 1e-6.
+    pub crossing_gap_fraction: f64,
+    /// Relative tolerance of the bounds test at the ends of a piece and an
+    /// edge (fraction of the piece, or of the edge's length). Dimensionless;
+    /// default 1e-6.
+    pub bounds_tolerance: f64,
+    /// The most contacts at a time over the whole tether (a new contact
+    /// beyond it is not made). Count; default 64.
+    pub max_contacts: usize,
+    /// Within this fraction of its element's rest length of a contact point,
+    /// a node's pull towards it fades smoothly, as `v / sqrt(|v|² + ε²)`: only
+    /// so that a node exactly at the point gets no direction at all (a wider
+    /// fade, 1e-3, put 5 % on the line's acceleration after a pass in
+    /// `val_space_contact`'s frictionless Atwood machine). Dimensionless;
+    /// default 1e-9.
+    pub soft_direction_fraction: f64,
+    /// Within this fraction of the interior element length of a contact
+    /// point, an interior bead at an end of the chord over the contact lowers
+    /// the release margin quadratically to zero: a bead the line carries
+    /// through the point releases the contact exactly as it passes, and the
+    /// contact goes on over the neighbouring element. Dimensionless; default
+    /// 0.01.
+    pub bead_pass_fraction: f64,
+    /// A node closer than this many quad thicknesses to a contact point it is
+    /// carried into does not strike the face (a line meeting the face at 12°
+    /// or more reaches the thickness within this distance of the edge). Quad
+    /// thicknesses; default 5.
+    pub carried_reach_thicknesses: f64,
+    /// A node whose rebound speed off a face would be below this comes to
+    /// rest on the face instead (no endless chatter of ever smaller
+    /// bounces); a node creeping into a rim slower than this is not bounced.
+    /// m/s; default 1e-3.
+    pub rest_speed_m_s: f64,
+    /// How far from the edge point a shared bead may be for a new contact on
+    /// the neighbouring element to count as the same contact sliding past
+    /// it. Fraction of the interior element length (plus the quad's
+    /// thickness); default 0.05.
+    pub pass_distance_fraction: f64,
+    /// A bead within this fraction of the interior element length of the
+    /// contact point when the chord over it swings back is passing over the
+    /// edge. Dimensionless; default 1e-4.
+    pub bead_snap_fraction: f64,
+    /// A contact handed over to the element beyond a bead that is not at the
+    /// contact point lengthens that element's path by the detour over the
+    /// point; beyond this fraction of the interior element length (unless
+    /// the straight element would pass through the quad) the contact is
+    /// released instead. Dimensionless; default 1e-3.
+    pub max_detour_fraction: f64,
+    /// The detour allowed is this many times larger when the element beyond
+    /// the bead had its own crossing of the edge put off. Dimensionless;
+    /// default 10.
+    pub deferred_detour_factor: f64,
+    /// How far past the contact point a bead passing over the edge is set
+    /// (at least). Fraction of the interior element length; default 1e-6.
+    pub pass_offset_fraction: f64,
+    /// A contact released within this relative time (of max(|t|, 1 s)) of a
+    /// new contact on the neighbouring element at the same edge point is
+    /// that contact sliding past their shared bead. Dimensionless; default
+    /// 1e-6.
+    pub release_window_fraction: f64,
+}
+
+impl ContactParameters {
+    /// The defaults (the values the contact model was validated with).
+    pub const DEFAULT: ContactParameters = ContactParameters {
+        short_piece_fraction: 0.02,
+        release_margin_thicknesses: 1.5,
+        crossing_gap_fraction: 1e-6,
+        bounds_tolerance: 1e-6,
+        max_contacts: 64,
+        soft_direction_fraction: 1e-9,
+        bead_pass_fraction: 0.01,
+        carried_reach_thicknesses: 5.0,
+        rest_speed_m_s: 1e-3,
+        pass_distance_fraction: 0.05,
+        bead_snap_fraction: 1e-4,
+        max_detour_fraction: 1e-3,
+        deferred_detour_factor: 10.0,
+        pass_offset_fraction: 1e-6,
+        release_window_fraction: 1e-6,
+    };
+
+    /// Checks every tolerance: finite and >= 0, the margin, reach, detour
+    /// factor and contact count > 0. Keys are `contact.<field>`.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let c = self;
+        for (key, v) in [
+            ("contact.short_piece_fraction", c.short_piece_fraction),
+            ("contact.crossing_gap_fraction", c.crossing_gap_fraction),
+            ("contact.bounds_tolerance", c.bounds_tolerance),
+            ("contact.soft_direction_fraction", c.soft_direction_fraction),
+            ("contact.bead_pass_fraction", c.bead_pass_fraction),
+            ("contact.pass_distance_fraction", c.pass_distance_fraction),
+            ("contact.bead_snap_fraction", c.bead_snap_fraction),
+            ("contact.max_detour_fraction", c.max_detour_fraction),
+            ("contact.pass_offset_fraction", c.pass_offset_fraction),
+            ("contact.release_window_fraction", c.release_window_fraction),
+        ] {
+            non_negative(key, v, "")?;
+        }
+        positive(
+            "contact.release_margin_thicknesses",
+            c.release_margin_thicknesses,
+            "quad thicknesses",
+        )?;
+        positive(
+            "contact.carried_reach_thicknesses",
+            c.carried_reach_thicknesses,
+            "quad thicknesses",
+        )?;
+        non_negative("contact.rest_speed", c.rest_speed_m_s, "m/s")?;
+        check(
+            c.deferred_detour_factor.is_finite() && c.deferred_detour_factor >= 1.0,
+            "contact.deferred_detour_factor",
+            c.deferred_detour_factor,
+            "",
+            "a finite factor >= 1",
+        )?;
+        check(
+            c.max_contacts > 0,
+            "contact.max_contacts",
+            c.max_contacts as f64,
+            "",
+            "at least 1 contact",
+        )?;
+        Ok(())
+    }
+}
+
+impl Default for ContactParameters {
+    fn default() -> Self {
+        ContactParameters::DEFAULT
+    }
 }
 
 impl SpaceConfig {
-    /// Whether any feature is on.
+    /// Whether any feature is on (the contact tolerances are not one).
     pub fn is_active(&self) -> bool {
-        *self != SpaceConfig::default()
+        let features = SpaceConfig {
+            contact: ContactParameters::DEFAULT,
+            ..self.clone()
+        };
+        features != SpaceConfig::default()
     }
 
     /// Checks every field against its range; keys are scenario key paths,
@@ -155,6 +328,7 @@ impl SpaceConfig {
     /// `deployment.skip_rope_speed`, …). `elements` is
     /// the tether's element count, `length_m` its length.
     pub fn validate(&self, elements: usize, length_m: f64) -> Result<(), ConfigError> {
+        self.contact.validate()?;
         for (i, q) in self.quads.iter().enumerate() {
             let key = format!("structure.quad[{i}]");
             for (c, corner) in q.corners_m.iter().enumerate() {
@@ -271,5 +445,37 @@ impl SpaceConfig {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The contact tolerances are checked with the key, the value and what
+    /// is allowed; changing them turns no space feature on; a configuration
+    /// saved without them reads back with the defaults.
+    #[test]
+    fn val_contact_parameters_are_checked_and_default() {
+        let mut c = SpaceConfig::default();
+        assert!(c.validate(4, 100.0).is_ok());
+        c.contact.release_margin_thicknesses = -1.0;
+        let e = c.validate(4, 100.0).unwrap_err().to_string();
+        assert!(
+            e.contains("contact.release_margin_thicknesses") && e.contains("-1"),
+            "{e}"
+        );
+        assert!(!c.is_active());
+        c.contact = ContactParameters {
+            max_contacts: 0,
+            ..ContactParameters::DEFAULT
+        };
+        let e = c.validate(4, 100.0).unwrap_err().to_string();
+        assert!(e.contains("contact.max_contacts"), "{e}");
+        let json = r#"{"quads":[],"electrodynamic":null,"applied_forces":[],
+            "severance":null,"retrieval":null,"skip_rope":null}"#;
+        let read: SpaceConfig = serde_json::from_str(json).unwrap();
+        assert_eq!(read.contact, ContactParameters::default());
+        assert_eq!(read.contact.rest_speed_m_s, 1e-3);
     }
 }

@@ -42,11 +42,7 @@ use super::Feature;
 use crate::contact::wrap::MAX_CONTACTS_PER_ELEMENT;
 use crate::contact::{closest, side, within_bounds, Closest};
 use crate::integrator::{Direction, StepOutcome};
-use crate::model::space::{
-    element_run, unit, ActiveContact, ChordCrossing, Penetration, BEAD_PASS_FRACTION,
-    BOUNDS_TOLERANCE, CARRIED_REACH_THICKNESSES, CROSSING_GAP_FRACTION, MAX_CONTACTS,
-    RELEASE_MARGIN_THICKNESSES,
-};
+use crate::model::space::{element_run, unit, ActiveContact, ChordCrossing, Penetration};
 use crate::model::{node_name, pos, set_pos, set_vel, vel, EventKind, TetherOde};
 use crate::output::{Event, EventName, Observer};
 use crate::sim::RunState;
@@ -118,7 +114,7 @@ impl Feature for EdgeContacts {
             EventKind::ContactRelease(c) => {
                 // The chord's signed distance from the edge's line (the
                 // triple product over |E| |chord|), released once it is
-                // RELEASE_MARGIN_THICKNESSES quad thicknesses on the free side.
+                // release_margin_thicknesses quad thicknesses on the free side.
                 let ct = &ode.mode.space.contacts[c];
                 let (a, b) = ode.chord(y, c);
                 let edge = &sp.quads[ct.quad].edges[ct.edge];
@@ -128,7 +124,7 @@ impl Feature for EdgeContacts {
                 } else {
                     0.0
                 };
-                d - RELEASE_MARGIN_THICKNESSES
+                d - sp.contact.release_margin_thicknesses
                     * sp.quads[ct.quad].thickness_m
                     * ode.bead_margin_factor(y, c)
             }
@@ -200,27 +196,6 @@ impl Feature for EdgeContacts {
     }
 }
 
-/// How far from the edge point a shared bead may be for a new contact on
-/// the neighbouring element to count as the same contact sliding past it,
-/// as a fraction of the element's rest length.
-const PASS_DISTANCE_FRACTION: f64 = 0.05;
-
-/// A bead within this fraction of the interior element length of the
-/// contact point when the chord over it swings back is passing over the
-/// edge (see `hand_over`).
-const BEAD_SNAP_FRACTION: f64 = 1e-4;
-
-/// A contact handed over to the element beyond a bead that is not at the
-/// contact point lengthens that element's path by the detour over the
-/// point; beyond this fraction of the interior element length (unless the
-/// straight element would pass through the quad, or its own crossing of
-/// the edge was put off) the contact is released instead.
-const MAX_DETOUR_FRACTION: f64 = 1e-3;
-
-/// How far past the contact point a bead passing over the edge is set, as a
-/// fraction of the interior element length (at least).
-const PASS_OFFSET_FRACTION: f64 = 1e-6;
-
 fn fmt_point(x: &Vector3<f64>) -> String {
     format!("({:.4}, {:.4}, {:.4}) m", x.x, x.y, x.z)
 }
@@ -282,11 +257,11 @@ impl TetherOde<'_> {
 
     /// Whether node `node` is being carried by the line into a contact
     /// point on quad `quad`: it ends the chord over one of that quad's
-    /// contacts, is within [`CARRIED_REACH_THICKNESSES`] thicknesses of the
+    /// contacts, is within [`carried_reach_thicknesses`](crate::config::ContactParameters::carried_reach_thicknesses) thicknesses of the
     /// point and moves within 45° of straight at it. Such a node
     /// comes within the thickness of the face only because the line runs
     /// over the edge there: it rides over the edge (see
-    /// [`BEAD_PASS_FRACTION`]) instead of striking the face.
+    /// [`bead_pass_fraction`](crate::config::ContactParameters::bead_pass_fraction)) instead of striking the face.
     pub(crate) fn carried_into_edge(&self, y: &[f64], node: usize, quad: usize) -> bool {
         let v = vel(y, node);
         (0..self.mode.space.contacts.len()).any(|c| {
@@ -299,17 +274,18 @@ impl TetherOde<'_> {
                 return false;
             }
             let to = self.p.space.edge(ct.quad, ct.edge).point(ct.p_m) - pos(y, node);
-            let near = CARRIED_REACH_THICKNESSES * self.p.space.quads[quad].thickness_m;
+            let near = self.p.space.contact.carried_reach_thicknesses
+                * self.p.space.quads[quad].thickness_m;
             to.norm() <= near && v.dot(&to) > std::f64::consts::FRAC_1_SQRT_2 * v.norm() * to.norm()
         })
     }
 
     /// The fraction of the release margin that applies to contact `c` at
     /// state `y`: 1, falling quadratically to 0 as an interior bead at an end of
-    /// its chord comes within [`BEAD_PASS_FRACTION`] of an element of the
+    /// its chord comes within [`bead_pass_fraction`](crate::config::ContactParameters::bead_pass_fraction) of an element of the
     /// contact point.
     fn bead_margin_factor(&self, y: &[f64], c: usize) -> f64 {
-        let r0 = BEAD_PASS_FRACTION * self.p.chain.interior_length_m;
+        let r0 = self.p.space.contact.bead_pass_fraction * self.p.chain.interior_length_m;
         match self.chord_bead(y, c) {
             // Quadratic: a bead the line carries through the point puts the
             // chord on the free side linearly in its distance, so the event
@@ -330,6 +306,7 @@ impl TetherOde<'_> {
         before: f64,
         t: f64,
     ) -> Option<ActiveContact> {
+        let cp = &self.p.space.contact;
         let p = self.p;
         let (a, b) = self.piece_ends(y, e, piece);
         let ed = *p.space.edge(quad, edge);
@@ -341,12 +318,12 @@ impl TetherOde<'_> {
             q_fraction: cl.q_fraction.clamp(0.0, 1.0),
             gap_m: cl.gap_m,
         };
-        let slack = (cl.q_fraction - tol.q_fraction).abs() <= BOUNDS_TOLERANCE
-            && (cl.p_m - tol.p_m).abs() <= BOUNDS_TOLERANCE * ed.length_m;
+        let slack = (cl.q_fraction - tol.q_fraction).abs() <= cp.bounds_tolerance
+            && (cl.p_m - tol.p_m).abs() <= cp.bounds_tolerance * ed.length_m;
         // The sign also changes when the lines become parallel without
         // meeting: a crossing needs the lines to meet.
         let reach = ed.length_m + (b - a).norm();
-        if !(within_bounds(&ed, &cl) || slack) || cl.gap_m > CROSSING_GAP_FRACTION * reach {
+        if !(within_bounds(&ed, &cl) || slack) || cl.gap_m > cp.crossing_gap_fraction * reach {
             return None;
         }
         // A piece that ends at a contact point touches the lines of the
@@ -358,7 +335,7 @@ impl TetherOde<'_> {
         // at the contact point, and that contact's release hands it over.
         let (na, nb) = self.element_nodes(e);
         let count = self.contacts_of(e).len();
-        let near_pass = BEAD_PASS_FRACTION * p.chain.interior_length_m;
+        let near_pass = cp.bead_pass_fraction * p.chain.interior_length_m;
         let q = cl.q_fraction.clamp(0.0, 1.0);
         let piece_len = (b - a).norm();
         let end_node = if piece == 0 && q * piece_len <= near_pass {
@@ -392,7 +369,7 @@ impl TetherOde<'_> {
         if [start, end]
             .into_iter()
             .flatten()
-            .any(|x| (x - x_new).norm() <= BOUNDS_TOLERANCE * reach)
+            .any(|x| (x - x_new).norm() <= cp.bounds_tolerance * reach)
         {
             return None;
         }
@@ -475,7 +452,9 @@ impl TetherOde<'_> {
         let ed = *p.space.edge(quad, edge);
         let q = cl.q_fraction.clamp(0.0, 1.0);
         let on = self.contacts_of(e);
-        if self.mode.space.contacts.len() >= MAX_CONTACTS || on.len() >= MAX_CONTACTS_PER_ELEMENT {
+        if self.mode.space.contacts.len() >= self.p.space.contact.max_contacts
+            || on.len() >= MAX_CONTACTS_PER_ELEMENT
+        {
             return None;
         }
         let (s, rate) = self.line_out_at(y);
@@ -512,25 +491,28 @@ impl TetherOde<'_> {
     /// Classifies the crossing of contact `c`'s chord with its edge's line
     /// at state `y` (eqs. 8–9 on the chord).
     pub(crate) fn chord_crossing(&self, y: &[f64], c: usize) -> ChordCrossing {
+        let cp = &self.p.space.contact;
         let ct = &self.mode.space.contacts[c];
         let edge = self.p.space.edge(ct.quad, ct.edge);
         let (a, b) = self.chord(y, c);
         let Some(cl) = closest(edge, &a, &b) else {
             return ChordCrossing::Elsewhere;
         };
-        // The release fires with the chord RELEASE_MARGIN_THICKNESSES
+        // The release fires with the chord release_margin_thicknesses
         // thicknesses past the edge's line (in the triple product's measure
         // d sin φ); a larger gap means the lines only turned parallel.
         let chord = b - a;
         let sin = edge.unit.cross(&chord).norm() / chord.norm().max(1e-300);
-        let allowed = (RELEASE_MARGIN_THICKNESSES + 1.0) * self.p.space.quads[ct.quad].thickness_m
+        let allowed = (cp.release_margin_thicknesses + 1.0)
+            * self.p.space.quads[ct.quad].thickness_m
             / sin.max(1e-3)
-            + CROSSING_GAP_FRACTION * (edge.length_m + chord.norm());
+            + cp.crossing_gap_fraction * (edge.length_m + chord.norm());
         if cl.gap_m > allowed {
             return ChordCrossing::Elsewhere;
         }
-        let q_ok = (-BOUNDS_TOLERANCE..=1.0 + BOUNDS_TOLERANCE).contains(&cl.q_fraction);
-        let p_ok = (-BOUNDS_TOLERANCE * edge.length_m..=edge.length_m * (1.0 + BOUNDS_TOLERANCE))
+        let q_ok = (-cp.bounds_tolerance..=1.0 + cp.bounds_tolerance).contains(&cl.q_fraction);
+        let p_ok = (-cp.bounds_tolerance * edge.length_m
+            ..=edge.length_m * (1.0 + cp.bounds_tolerance))
             .contains(&cl.p_m);
         match (q_ok, p_ok) {
             (true, true) => ChordCrossing::Through,
@@ -549,7 +531,7 @@ impl TetherOde<'_> {
         let ct = self.mode.space.contacts[c];
         let quad = &self.p.space.quads[ct.quad];
         let edge = &quad.edges[ct.edge];
-        let tol = BOUNDS_TOLERANCE * edge.length_m;
+        let tol = self.p.space.contact.bounds_tolerance * edge.length_m;
         let k = quad.edges.len();
         let (next_edge, at_start) = if ct.p_m >= edge.length_m - tol {
             ((ct.edge + 1) % k, true)
@@ -746,7 +728,7 @@ impl RunState {
     /// (oriented from the lead). Returns whether it was handed over.
     ///
     /// A bead that the line carries through the contact point itself
-    /// (within [`BEAD_SNAP_FRACTION`] of an element, moving within 45° of
+    /// (within [`bead_snap_fraction`](crate::config::ContactParameters::bead_snap_fraction) of an element, moving within 45° of
     /// along the line) goes over the edge like line over a pulley: its velocity turns through the wrap angle (its speed
     /// kept) and it is set a hair past the point, between the two chords,
     /// so that the element behind it is clear of the edge and the one
@@ -762,11 +744,12 @@ impl RunState {
         obs: &mut dyn Observer,
     ) -> bool {
         let p = ode.p;
+        let cp = &p.space.contact;
         let n = p.chain.elements;
         let edge = p.space.quads[c.quad].edges[c.edge];
         let x = edge.point(c.p_m);
         let l = p.chain.interior_length_m;
-        let tol = PASS_DISTANCE_FRACTION * l;
+        let tol = cp.pass_distance_fraction * l;
         let (a, b) = ode.element_nodes(c.element);
         // The bead at the edge, and the neighbouring element beyond it.
         let (bead, next) = if chord_a == Some(a) && a != 0 && (pos(&self.ybuf, a) - x).norm() <= tol
@@ -825,10 +808,10 @@ impl RunState {
         // the line beyond it, towards the point), not swinging across it.
         let v_b = vel(&self.ybuf, bead);
         let carried = v_b.dot(&(-u_far)) > std::f64::consts::FRAC_1_SQRT_2 * v_b.norm();
-        if r < BEAD_SNAP_FRACTION * l && carried {
+        if r < cp.bead_snap_fraction * l && carried {
             let dir = u_near - u_far;
             if dir.norm() > 1e-9 {
-                let q = x + dir.normalize() * r.max(PASS_OFFSET_FRACTION * l);
+                let q = x + dir.normalize() * r.max(cp.pass_offset_fraction * l);
                 if clears(q) == (true, true) {
                     set_pos(&mut self.ybuf, bead, &q);
                     let v = vel(&self.ybuf, bead);
@@ -858,7 +841,16 @@ impl RunState {
             let quad = &p.space.quads[c.quad];
             let through = quad.segment_passes_through(&xb, &far, 0.0);
             let deferred = ode.mode.space.deferred.contains(&(next, c.quad, c.edge));
-            if detour > MAX_DETOUR_FRACTION * l * if deferred { 10.0 } else { 1.0 } && !through {
+            if detour
+                > cp.max_detour_fraction
+                    * l
+                    * if deferred {
+                        cp.deferred_detour_factor
+                    } else {
+                        1.0
+                    }
+                && !through
+            {
                 return false;
             }
         }
@@ -979,7 +971,7 @@ impl RunState {
             ode.mode
                 .space
                 .recently_released
-                .retain(|r| t - r.4 <= 1e-6 * t.abs().max(1.0));
+                .retain(|r| t - r.4 <= p.space.contact.release_window_fraction * t.abs().max(1.0));
             ode.mode
                 .space
                 .recently_released
@@ -1010,6 +1002,7 @@ impl RunState {
         obs: &mut dyn Observer,
     ) {
         let p = ode.p;
+        let cp = &p.space.contact;
         let n = p.chain.elements;
         let emit = |obs: &mut dyn Observer, kind: EventName, detail: String| {
             obs.on_event(&Event {
@@ -1043,7 +1036,7 @@ impl RunState {
                 let rest = p.chain.interior_length_m;
                 let near = |node: usize, y: &[f64]| {
                     (pos(y, node) - x).norm()
-                        <= PASS_DISTANCE_FRACTION * rest + p.space.quads[quad].thickness_m
+                        <= cp.pass_distance_fraction * rest + p.space.quads[quad].thickness_m
                 };
                 let shares = |other: usize| {
                     let (oa, ob) = ode.element_nodes(other);
@@ -1073,7 +1066,7 @@ impl RunState {
                         if rr.1 != element
                             && rr.2 == quad
                             && rr.3 == edge
-                            && t - rr.4 <= 1e-6 * t.abs().max(1.0)
+                            && t - rr.4 <= cp.release_window_fraction * t.abs().max(1.0)
                         {
                             if let Some(node) = shares(rr.1) {
                                 if near(node, &self.ybuf) {
@@ -1130,7 +1123,7 @@ impl RunState {
                         let l = p.chain.interior_length_m;
                         let at_bead = ode
                             .chord_bead(&self.ybuf, i)
-                            .is_some_and(|(_, r)| r <= BEAD_PASS_FRACTION * l);
+                            .is_some_and(|(_, r)| r <= cp.bead_pass_fraction * l);
                         if g != 0.0 && g != c.side && !at_bead {
                             ode.mode.space.contacts[i].side = g;
                         } else {

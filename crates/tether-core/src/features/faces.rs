@@ -26,7 +26,6 @@ use super::Feature;
 use crate::config::EndMotion;
 use crate::contact::rebound_velocity;
 use crate::integrator::{Direction, OdeSystem, StepOutcome};
-use crate::model::space::REST_SPEED_M_S;
 use crate::model::{node_name, pos, set_pos, set_vel, vel, EventKind, TetherOde};
 use crate::output::{Event, EventName, Observer};
 use crate::sim::RunState;
@@ -210,7 +209,7 @@ impl RunState {
                 }
                 let mut vr = rebound_velocity(&v, &q.normal, q.restitution);
                 let rebound = side * vr.dot(&q.normal);
-                let rests = rebound < REST_SPEED_M_S;
+                let rests = rebound < p.space.contact.rest_speed_m_s;
                 if rests {
                     vr -= q.normal * vr.dot(&q.normal);
                     ode.mode.space.resting[node] = Some(quad);
@@ -260,7 +259,7 @@ impl RunState {
                 // speed) is pressed there by the line wrapped over the edge:
                 // bouncing it would chatter without end (a Zeno sequence),
                 // and the edge contact, not the rim, carries that load.
-                if approach <= REST_SPEED_M_S {
+                if approach <= p.space.contact.rest_speed_m_s {
                     return;
                 }
                 let vr = rebound_velocity(&v, &inward, q.restitution);

@@ -89,7 +89,7 @@ pub struct Params {
     /// with every bead released and all line out, so beads can be absorbed.
     pub retrieve_from_full: bool,
     /// The discrete features active for this configuration (their events
-    /// and discrete changes, [`crate::features`]).
+    /// and discrete changes: the crate's `features` module).
     pub(crate) features: crate::features::FeatureSet,
 }
 
@@ -634,7 +634,7 @@ impl<'a> TetherOde<'a> {
 
     /// Rebuilds the list of monitored events from the discrete state (call
     /// after every change of mode): every feature's, in the order of the
-    /// feature set ([`crate::features`]).
+    /// feature set (the crate's `features` module).
     pub fn rebuild_events(&mut self) {
         let mut events = std::mem::take(&mut self.events);
         let mut owners = std::mem::take(&mut self.owners);
@@ -877,8 +877,9 @@ impl OdeSystem for TetherOde<'_> {
 
     fn max_events(&self) -> usize {
         let q = self.p.space.quads.len();
-        let pieces = self.p.chain.elements + space::MAX_CONTACTS;
-        self.p.nodes() + 16 + 4 * q * pieces + 2 * q * self.p.nodes() + space::MAX_CONTACTS
+        let max_contacts = self.p.space.contact.max_contacts;
+        let pieces = self.p.chain.elements + max_contacts;
+        self.p.nodes() + 16 + 4 * q * pieces + 2 * q * self.p.nodes() + max_contacts
     }
 
     fn n_events(&self) -> usize {

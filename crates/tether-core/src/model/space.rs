@@ -29,7 +29,9 @@
 use nalgebra::Vector3;
 
 use super::{pos, vel, Method, Params, TetherOde};
-use crate::config::{ForceTarget, RetrievalConfig, SeveranceConfig, SpaceConfig};
+use crate::config::{
+    ContactParameters, ForceTarget, RetrievalConfig, SeveranceConfig, SpaceConfig,
+};
 use crate::contact::wrap::MAX_CONTACTS_PER_ELEMENT;
 use crate::contact::{solve_wrap, Edge, Quad, WrapContact};
 
@@ -57,6 +59,8 @@ pub struct SpaceModel {
     pub retrieval_stop_m: f64,
     /// Initial skip-rope motion: peak speed, m/s, and unit direction.
     pub skip_rope: Option<(f64, Vector3<f64>)>,
+    /// The contact model's tolerances.
+    pub contact: ContactParameters,
 }
 
 impl SpaceModel {
@@ -97,6 +101,7 @@ impl SpaceModel {
                 .retrieval
                 .map(|r| r.stop_line_out_m.max(exit_min_length_m))
                 .unwrap_or(0.0),
+            contact: c.contact,
             skip_rope: c
                 .skip_rope
                 .and_then(|s| crate::config::unit_vector(&s.direction).map(|d| (s.speed_m_s, d))),
@@ -208,7 +213,7 @@ pub struct SpaceMode {
     /// Retrieval has started.
     pub retrieval_started: bool,
     /// Per node: the quad whose face it rests on (after an impact too slow
-    /// to rebound, see [`REST_SPEED_M_S`]).
+    /// to rebound, see [`ContactParameters::rest_speed_m_s`]).
     pub resting: Vec<Option<usize>>,
     /// Crossings put off: (element, quad, edge) of an element that crossed
     /// an edge at its end node while that node ended the chord over a
@@ -216,12 +221,6 @@ pub struct SpaceMode {
     /// released the element takes it over.
     pub deferred: Vec<(usize, usize, usize)>,
 }
-
-/// A node whose rebound speed off a face would be below this, m/s, comes to
-/// rest on the face instead (no endless chatter of ever smaller bounces); it
-/// lifts off when the forces on it pull it away from the face or it leaves
-/// the quad.
-pub const REST_SPEED_M_S: f64 = 1e-3;
 
 impl SpaceMode {
     /// The initial space state for the parameters and initial state `y`.
@@ -258,53 +257,6 @@ pub enum ChordCrossing {
     /// contact holds.
     Elsewhere,
 }
-
-/// A contact next to a piece shorter than this fraction of its element's
-/// rest length slips without friction.
-pub const SHORT_PIECE_FRACTION: f64 = 0.02;
-
-/// A contact is released when the chord over it has swung back this many
-/// quad thicknesses beyond the edge (hysteresis: a tether lying on a face,
-/// one thickness above the edge's line, does not flicker on and off). The
-/// price: at release the path over the contact point is longer than the
-/// straight chord by about (1.5 t)² / (2 l) for pieces of length l, and that
-/// elastic energy is lost; keep the thickness small against the elements.
-pub const RELEASE_MARGIN_THICKNESSES: f64 = 1.5;
-
-/// At a sign change of the triple product the lines must meet: their gap,
-/// relative to the two lengths, must be below this (else they only turned
-/// parallel).
-pub const CROSSING_GAP_FRACTION: f64 = 1e-6;
-
-/// Relative tolerance of the bounds test at the ends of a piece and an edge.
-pub const BOUNDS_TOLERANCE: f64 = 1e-6;
-
-/// The most contacts at a time over the whole tether.
-pub const MAX_CONTACTS: usize = 64;
-
-/// Within this fraction of its element's rest length of a contact point, a
-/// node's pull towards it fades smoothly, as `v / sqrt(|v|² + ε²)`: only so
-/// that a node exactly at the point gets no direction at all. A bead that
-/// reaches the point passes over the edge at an event (see
-/// [`BEAD_PASS_FRACTION`]), so it never sees its direction flip; a wider
-/// fade would leave a bead just past the point without the pull of the
-/// piece it joined (1e-3 put 5 % on the line's acceleration after a pass
-/// in `val_space_contact`'s frictionless Atwood machine).
-pub const SOFT_DIRECTION_FRACTION: f64 = 1e-9;
-
-/// Within this fraction of the interior element length of a contact point,
-/// an interior bead at an end of the chord over the contact lowers the
-/// release margin quadratically to zero: a bead the line carries through the
-/// contact point releases the contact exactly as it passes, and the contact
-/// goes on over the neighbouring element (the line runs through the contact
-/// like a rope over a pulley).
-pub const BEAD_PASS_FRACTION: f64 = 0.01;
-
-/// A node closer than this many quad thicknesses to a contact point it is
-/// carried into does not strike the face (see `carried_into_edge`): a line
-/// meeting the face at 12° or more reaches the thickness within this
-/// distance of the edge.
-pub const CARRIED_REACH_THICKNESSES: f64 = 5.0;
 
 /// `v / sqrt(|v|² + ε²)`: the unit vector of `v`, fading to zero within ε.
 #[inline]
@@ -427,7 +379,7 @@ impl TetherOde<'_> {
         // slips freely: sticking there would make that piece's stiffness
         // EA/UL unbounded.
         for i in 0..m {
-            if ul[i].min(ul[i + 1]) < SHORT_PIECE_FRACTION * rest {
+            if ul[i].min(ul[i + 1]) < p.space.contact.short_piece_fraction * rest {
                 wc[i].friction = 0.0;
             }
         }
@@ -528,7 +480,7 @@ impl TetherOde<'_> {
                 // A node at a contact point would see the direction of its
                 // piece flip as it passes: soften it within a thousandth of
                 // the element's length.
-                let eps = SOFT_DIRECTION_FRACTION * spec.rest_m;
+                let eps = p.space.contact.soft_direction_fraction * spec.rest_m;
                 u_a = soft_unit(pts[1] - pa, eps);
                 u_b = soft_unit(pts[m] - pb, eps);
                 t_a = tp[0];

@@ -91,7 +91,7 @@ pub struct ReelState {
     pub resistance_n: f64,
 }
 
-/// One run in progress (see the [module documentation](self)).
+/// One run in progress (see the module documentation of `sim::run`).
 ///
 /// It borrows the [`Simulation`] it runs and owns its observer `O`, which
 /// receives the samples, events and steps as they are reported.
@@ -284,7 +284,7 @@ impl<'s, O: Observer> Run<'s, O> {
     /// then [`Run::time_s`] is that end and [`Run::is_finished`] is true.
     ///
     /// The integrator's steps are not shortened to land on `t_s` (see the
-    /// [module documentation](self)): the results are those of an
+    /// module documentation of `sim::run`): the results are those of an
     /// uninterrupted run.
     pub fn step_to(&mut self, t_s: f64) -> Result<(), SimError> {
         let wall = Instant::now();
@@ -479,8 +479,8 @@ impl<'s, O: Observer> Run<'s, O> {
         })
     }
 
-    /// Replaces the reel's resistance law by a resistance force, N (finite,
-    /// >= 0), from the run's time on; `None` goes back to the configured
+    /// Replaces the reel's resistance law by a resistance force, N (finite
+    /// and at least 0), from the run's time on; `None` goes back to the configured
     /// law. A stalled reel whose exit tension now exceeds the resistance
     /// starts turning (event `reel-restart`).
     pub fn set_reel_resistance(&mut self, resistance_n: Option<f64>) -> Result<(), SimError> {
