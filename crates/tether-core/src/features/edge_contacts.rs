@@ -11,7 +11,8 @@
 //! - `EdgeCross { element, piece, quad, edge }`, for every free piece of
 //!   every element in the air and every quad edge it does not already
 //!   touch: the Note's triple product "Dir" of the edge and the piece,
-//!   g = E·(a × b) form [`side`], either direction. At a sign change the
+//!   g = ((E₁ − a) × (E₀ − a))·(b − a) for the edge E₀E₁ and the piece ab
+//!   ([`side`]), either direction. At a sign change the
 //!   contact is made if the lines meet within both the piece and the edge
 //!   (eqs. 8–9, [`TetherOde::try_make_contact`]); a crossing at an end node
 //!   held by a neighbour's contact on the same edge is put off (a deferred
