@@ -39,7 +39,8 @@ use tether_core::{RunOptions, Simulation, SystemConfig};
 
 #[path = "support/stability.rs"]
 mod stability;
-use stability::{AxialChain, Dopri5Stability};
+use stability::{radius_at, AxialChain};
+use tether_core::integrator::tableau::{StabilityPolynomial, DOPRI5};
 
 type C64 = Complex<f64>;
 
@@ -158,7 +159,7 @@ impl Mode {
 /// Integrates `|λ(t)| / r(θ(t))` over the run from its samples.
 struct BoundObserver<'a> {
     p: &'a Params,
-    stab: &'a Dopri5Stability,
+    stab: &'a StabilityPolynomial,
     cache: HashMap<(usize, i64, u64, u64), Mode>,
     last: Option<(f64, f64)>,
     /// ∫ |λ|/r dt.
@@ -206,7 +207,7 @@ impl BoundObserver<'_> {
         let radius = if lambda.norm() == 0.0 {
             1.0
         } else {
-            self.stab.radius(lambda.arg())
+            radius_at(self.stab, lambda.arg())
         };
         let m = Mode { lambda, radius };
         self.cache.insert(key, m);
@@ -251,7 +252,7 @@ struct Row {
     bound: f64,
 }
 
-fn measure(method: Method, beads: usize, stab: &Dopri5Stability) -> Row {
+fn measure(method: Method, beads: usize, stab: &StabilityPolynomial) -> Row {
     let cfg = config(method, beads);
     let sim = Simulation::new(&cfg).expect("valid configuration");
     let summary = sim.run_summary().expect("nominal run");
@@ -300,9 +301,9 @@ fn measure(method: Method, beads: usize, stab: &Dopri5Stability) -> Row {
 }
 
 /// Checks of the two halves of the bound, printed before the table.
-fn self_checks(stab: &Dopri5Stability) -> String {
+fn self_checks(stab: &StabilityPolynomial) -> String {
     let mut out = String::new();
-    let c = &stab.coef;
+    let c = stab.coefficients();
     let _ = writeln!(
         out,
         "DOPRI5 stability polynomial (5th-order weights): R(z) = 1 + z + z^2/{:.0} + z^3/{:.0} + z^4/{:.0} + z^5/{:.0} + z^6/{:.0}",
@@ -320,7 +321,7 @@ fn self_checks(stab: &Dopri5Stability) -> String {
         (107.46, 0.3),
         (95.74, 0.1),
     ] {
-        let r = stab.radius(f64::to_radians(deg));
+        let r = radius_at(stab, f64::to_radians(deg));
         let _ = write!(out, "  {deg:.1}° (ζ {zeta}) {r:.4};");
     }
     let _ = writeln!(out);
@@ -374,7 +375,7 @@ fn self_checks(stab: &Dopri5Stability) -> String {
         let binding = all
             .iter()
             .filter(|z| z.norm() > 1e-6 * dense_top.norm())
-            .map(|z| z.norm() / stab.radius(z.arg().abs()))
+            .map(|z| z.norm() / radius_at(stab, z.arg().abs()))
             .fold(0.0, f64::max);
         let _ = writeln!(
             out,
@@ -386,7 +387,7 @@ fn self_checks(stab: &Dopri5Stability) -> String {
             -dense_top.re / dense_top.norm(),
             (top.norm() - dense_top.norm()).abs() / dense_top.norm(),
             binding,
-            top.norm() / stab.radius(top.arg())
+            top.norm() / radius_at(stab, top.arg())
         );
     }
 
@@ -479,7 +480,7 @@ fn axial_chain_fully_deployed(p: &Params, s: &Sample) -> AxialChain {
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
-    let stab = Dopri5Stability::new();
+    let stab = DOPRI5.stability_polynomial();
     let checks = self_checks(&stab);
     print!("{checks}");
     let beads: &[usize] = if quick {

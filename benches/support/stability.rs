@@ -7,11 +7,13 @@
 //! `R(z) = 1 + Σ_j z^j bᵀ A^{j−1} 1` (Hairer & Wanner, *Solving ODEs II*,
 //! §IV.2). For DOPRI5's 5th-order weights (the ones that advance the
 //! solution) this is
-//! `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 + z⁵/120 + z⁶/600`;
-//! [`Dopri5Stability::new`] computes the coefficients from the tableau and
-//! checks them. The step is stable for a mode λ when `|R(hλ)| <= 1`. Along a
-//! ray `z = r e^{iθ}` the *stability radius* `r(θ)` is the first r > 0 at
-//! which `|R| = 1`; on the negative real axis r(π) ≈ 3.307, along the ray of
+//! `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 + z⁵/120 + z⁶/600`; the engine
+//! computes it exactly from the published tableau
+//! (`tether_core::integrator::tableau::DOPRI5.stability_polynomial()`,
+//! checked against these values by `tests/val_tableau.rs`). The step is
+//! stable for a mode λ when `|R(hλ)| <= 1`. Along a ray `z = r e^{iθ}` the
+//! *stability radius* `r(θ)` ([`radius_at`]) is the first r > 0 at which
+//! `|R| = 1`; on the negative real axis r(π) ≈ 3.307, along the ray of
 //! a mode with damping ratio 0.6 (θ = π − acos 0.6 ≈ 126.9°) r ≈ 3.365, and
 //! it collapses towards the imaginary axis (r(90°) ≈ 1).
 //!
@@ -36,117 +38,15 @@
 //! snatch peak) and the drag's damping (≈ 1.5 % of `c`) are left out.
 
 use nalgebra::{Complex, DMatrix};
+use tether_core::integrator::tableau::StabilityPolynomial;
 
 type C64 = Complex<f64>;
 
-/// DOPRI5's stability polynomial.
-pub struct Dopri5Stability {
-    /// `coef[j]` multiplies `z^j`, j = 0..=7.
-    pub coef: [f64; 8],
-}
-
-impl Dopri5Stability {
-    /// Coefficients `bᵀ A^{j−1} 1` from the Dormand–Prince tableau (Hairer,
-    /// Nørsett & Wanner, *Solving ODEs I*, Table II.5.2).
-    pub fn new() -> Self {
-        let a: [[f64; 7]; 7] = [
-            [0.0; 7],
-            [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0, 0.0],
-            [
-                19372.0 / 6561.0,
-                -25360.0 / 2187.0,
-                64448.0 / 6561.0,
-                -212.0 / 729.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                9017.0 / 3168.0,
-                -355.0 / 33.0,
-                46732.0 / 5247.0,
-                49.0 / 176.0,
-                -5103.0 / 18656.0,
-                0.0,
-                0.0,
-            ],
-            [
-                35.0 / 384.0,
-                0.0,
-                500.0 / 1113.0,
-                125.0 / 192.0,
-                -2187.0 / 6784.0,
-                11.0 / 84.0,
-                0.0,
-            ],
-        ];
-        let b = [
-            35.0 / 384.0,
-            0.0,
-            500.0 / 1113.0,
-            125.0 / 192.0,
-            -2187.0 / 6784.0,
-            11.0 / 84.0,
-            0.0,
-        ];
-        let mut coef = [0.0; 8];
-        coef[0] = 1.0;
-        let mut v = [1.0; 7];
-        for c in coef.iter_mut().skip(1) {
-            *c = b.iter().zip(&v).map(|(x, y)| x * y).sum();
-            let mut w = [0.0; 7];
-            for (i, wi) in w.iter_mut().enumerate() {
-                *wi = (0..7).map(|k| a[i][k] * v[k]).sum();
-            }
-            v = w;
-        }
-        let expected = [
-            1.0,
-            1.0,
-            0.5,
-            1.0 / 6.0,
-            1.0 / 24.0,
-            1.0 / 120.0,
-            1.0 / 600.0,
-            0.0,
-        ];
-        for (j, (c, e)) in coef.iter().zip(&expected).enumerate() {
-            assert!((c - e).abs() < 1e-14, "R(z) coefficient {j}: {c} vs {e}");
-        }
-        Dopri5Stability { coef }
-    }
-
-    /// `R(z)`.
-    pub fn r(&self, z: C64) -> C64 {
-        self.coef
-            .iter()
-            .rev()
-            .fold(C64::new(0.0, 0.0), |acc, &c| acc * z + c)
-    }
-
-    /// Stability radius along the ray at angle `theta` (rad) from the
-    /// positive real axis, `theta` in [π/2, π]: the first `r > 0` with
-    /// `|R(r e^{iθ})| = 1` (marched in steps of 1e-3, then bisected).
-    pub fn radius(&self, theta: f64) -> f64 {
-        let d = C64::new(theta.cos(), theta.sin());
-        let inside = |r: f64| self.r(d * r).norm() <= 1.0;
-        let mut r = 1e-3;
-        while inside(r) && r < 10.0 {
-            r += 1e-3;
-        }
-        let (mut lo, mut hi) = (r - 1e-3, r);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if inside(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
-    }
+/// Stability radius of `p` along the ray at angle `theta` (rad) from the
+/// positive real axis, `theta` in [π/2, π]
+/// ([`StabilityPolynomial::radius_along`] the unit direction `e^{iθ}`).
+pub fn radius_at(p: &StabilityPolynomial, theta: f64) -> f64 {
+    p.radius_along(C64::new(theta.cos(), theta.sin()))
 }
 
 /// The axial vibration model of a chain: node masses (∞ for a node that

@@ -8,7 +8,7 @@ use crate::drag_table::DragTable;
 use crate::environment::EnvironmentModel;
 use crate::error::SimError;
 use crate::forces::projectile_drag::projectile_drag;
-use crate::integrator::{Direction, Dopri5, OdeSystem, StepOutcome, Stepper};
+use crate::integrator::{Direction, Method, OdeSystem, StepOutcome, Stepper};
 
 /// A single point-mass body under the field and its own drag.
 #[derive(Debug, Clone)]
@@ -69,12 +69,16 @@ impl OdeSystem for FreeBody<'_> {
 /// Integrates `body` from state `y0` at t = 0 until it reaches the ground or
 /// `t_end_s`; returns the final time, s, and position, m, and whether it hit
 /// the ground.
-pub fn fly_to_ground(
+pub fn fly_to_ground<M>(
     body: &mut FreeBody<'_>,
-    method: &Dopri5,
+    method: &M,
     y0: &[f64; 6],
     t_end_s: f64,
-) -> Result<(f64, Vector3<f64>, bool), SimError> {
+) -> Result<(f64, Vector3<f64>, bool), SimError>
+where
+    M: Method,
+    M::Stepper: Into<Stepper>,
+{
     let mut st = Stepper::new(method, body, 0.0, y0, t_end_s)?;
     loop {
         match st.step(body)? {

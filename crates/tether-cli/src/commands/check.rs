@@ -17,7 +17,8 @@
 //!   origin to the boundary of DOPRI5's stability region along the
 //!   direction of the top mode's eigenvalue `ω(−ζ_top ± i sqrt(1−ζ_top²))`,
 //!   computed from DOPRI5's stability polynomial
-//!   `1 + z + z²/2 + z³/6 + z⁴/24 + z⁵/120 + z⁶/600`. It is ≈ 3.3 for the
+//!   `1 + z + z²/2 + z³/6 + z⁴/24 + z⁵/120 + z⁶/600` (from the engine's
+//!   tableau, `tether_core::integrator::tableau::DOPRI5`). It is ≈ 3.3 for the
 //!   damped modes of a Voigt line (3.31 on the negative real axis, 3.2–3.4
 //!   for ζ between 0.3 and 1), but only ≈ 1.0 on the imaginary axis, i.e. for
 //!   an undamped line;
@@ -33,56 +34,18 @@
 use serde::Serialize;
 use tether_core::chain::Chain;
 use tether_core::config::{Damping, Deployment, SystemConfig};
+use tether_core::integrator::tableau::DOPRI5;
 
 use super::{load_scenario, shows_us, simulation_of, Dim, QuantityTable};
 use crate::cli::CheckArgs;
 use crate::exit::CliError;
 
-/// Coefficients of DOPRI5's stability polynomial R(z) = Σ c_k z^k.
-const DOPRI5_STABILITY: [f64; 7] = [
-    1.0,
-    1.0,
-    0.5,
-    1.0 / 6.0,
-    1.0 / 24.0,
-    1.0 / 120.0,
-    1.0 / 600.0,
-];
-
-/// |R(z)| of DOPRI5 at z = re + i im.
-fn dopri5_amplification(re: f64, im: f64) -> f64 {
-    // Horner in complex arithmetic.
-    let (mut pr, mut pi) = (0.0, 0.0);
-    for &c in DOPRI5_STABILITY.iter().rev() {
-        let (nr, ni) = (pr * re - pi * im + c, pr * im + pi * re);
-        pr = nr;
-        pi = ni;
-    }
-    (pr * pr + pi * pi).sqrt()
-}
-
 /// Distance from the origin to the boundary of DOPRI5's stability region
 /// along the eigenvalue direction of a mode with damping ratio `zeta`
-/// (0 = the imaginary axis; >= 1 = the negative real axis).
+/// (0 = the imaginary axis; >= 1 = the negative real axis), from the
+/// engine's tableau.
 pub fn dopri5_stability_radius(zeta: f64) -> f64 {
-    let z = zeta.clamp(0.0, 1.0);
-    let (dr, di) = (-z, (1.0 - z * z).sqrt());
-    let stable = |r: f64| dopri5_amplification(r * dr, r * di) <= 1.0 + 1e-12;
-    let step = 1e-3;
-    let mut r = step;
-    while r < 10.0 && stable(r) {
-        r += step;
-    }
-    let (mut lo, mut hi) = (r - step, r);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if stable(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    lo
+    DOPRI5.stability_polynomial().radius_for_damping_ratio(zeta)
 }
 
 /// Stability step of a mode of natural frequency `omega` (rad/s) and damping

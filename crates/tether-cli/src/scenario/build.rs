@@ -14,6 +14,7 @@ use tether_core::config::{
     SteadyStateConfig, TetherConfig, Vec3,
 };
 use tether_core::drag_table::DragTable;
+use tether_core::integrator::MethodKind;
 use tether_core::reel::ResistanceLaw;
 use tether_core::units::STANDARD_GRAVITY_M_S2;
 use tether_core::{ConfigError, Simulation, SystemConfig};
@@ -306,6 +307,14 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
             .number("exit_min_length_fraction")?
             .unwrap_or(defaults.exit_min_length_fraction),
         max_steps: sim.whole("max_steps")?.unwrap_or(defaults.max_steps),
+        method: {
+            let names: Vec<&str> = MethodKind::ALL.iter().map(|k| k.as_str()).collect();
+            let name = sim.choice("method", &names, defaults.method.as_str())?;
+            MethodKind::from_name(name).unwrap_or(defaults.method)
+        },
+        controller_beta: sim
+            .number("controller_beta")?
+            .unwrap_or(defaults.controller_beta),
     };
 
     // [environment]

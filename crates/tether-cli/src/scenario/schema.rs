@@ -127,6 +127,8 @@ const SIMULATION: &[KeySpec] = &[
     num("max_step", Q::Time, None),
     num("exit_min_length_fraction", Q::Dimensionless, None),
     key("max_steps", Kind::Int, None, None),
+    text("method"),
+    num("controller_beta", Q::Dimensionless, None),
 ];
 
 const ENVIRONMENT: &[KeySpec] = &[
@@ -297,6 +299,7 @@ pub(crate) fn default_si(table: &str, key: &str) -> Option<f64> {
         ("simulation", "atol") => Some(solver.atol),
         ("simulation", "exit_min_length_fraction") => Some(solver.exit_min_length_fraction),
         ("simulation", "max_steps") => Some(solver.max_steps as f64),
+        ("simulation", "controller_beta") => Some(solver.controller_beta),
         ("steady_state", "band") => Some(SteadyStateConfig::default().relative_speed_band_m_s),
         _ => spec(table, key)?.default_si,
     }

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::atmosphere::Atmosphere;
 use crate::drag_table::DragTable;
 use crate::error::ConfigError;
+use crate::integrator::{AnyMethod, Dopri5, IntegrationError, MethodKind, PiController};
 use crate::reel::ResistanceLaw;
 use crate::units::{mass_from_weight_lbf, FOOT_M, POUND_FORCE_N, STANDARD_GRAVITY_M_S2};
 
@@ -201,6 +202,101 @@ pub struct SolverConfig {
     pub exit_min_length_fraction: f64,
     /// Largest number of steps before the run fails (default 10⁷).
     pub max_steps: u64,
+    /// Integration method (`simulation.method`; default `"dopri5"`, the
+    /// only one so far; see [`MethodKind`]).
+    #[serde(default)]
+    pub method: MethodKind,
+    /// Weight β of the previous step's error in the PI step-size
+    /// controller (`simulation.controller_beta`), dimensionless, in
+    /// `[0, 0.2]`; default 0.04 (Hairer's DOPRI5). 0 gives the classical I
+    /// controller. The exponent of the current error is `α = 0.2 − 0.75 β`
+    /// (see [`PiController`]).
+    #[serde(default = "default_controller_beta")]
+    pub controller_beta: f64,
+}
+
+fn default_controller_beta() -> f64 {
+    PiController::default().beta
+}
+
+impl SolverConfig {
+    /// The integration method these settings describe (tolerances, largest
+    /// step, step budget, controller), after the checks of
+    /// [`SystemConfig::validate`]; the error names the scenario key.
+    pub fn build_method(&self) -> Result<AnyMethod, ConfigError> {
+        self.validate()?;
+        let map = |e: IntegrationError| {
+            let key = match &e {
+                IntegrationError::InvalidParameter { name, .. } => match *name {
+                    "h_max" => "simulation.max_step",
+                    "beta" => "simulation.controller_beta",
+                    "rtol" => "simulation.rtol",
+                    "atol" => "simulation.atol",
+                    "max_steps" => "simulation.max_steps",
+                    _ => "simulation",
+                },
+                _ => "simulation",
+            };
+            ConfigError::new(key, e.to_string(), "valid integrator settings")
+        };
+        let controller = PiController {
+            beta: self.controller_beta,
+            ..PiController::default()
+        };
+        match self.method {
+            MethodKind::Dopri5 => {
+                let mut m = Dopri5::new(self.rtol, self.atol)
+                    .and_then(|m| m.with_max_steps(self.max_steps))
+                    .and_then(|m| m.with_controller(controller))
+                    .map_err(map)?;
+                if let Some(h) = self.max_step_s {
+                    m = m.with_h_max(h).map_err(map)?;
+                }
+                Ok(AnyMethod::Dopri5(m))
+            }
+        }
+    }
+
+    /// Checks every field against its documented range; the error names
+    /// the scenario key (`simulation.*`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let s = self;
+        positive("simulation.end_time", s.end_time_s, "s")?;
+        check(
+            s.rtol.is_finite() && s.rtol >= 1e-14 && s.rtol <= 1.0,
+            "simulation.rtol",
+            s.rtol,
+            "",
+            "a relative tolerance from 1e-14 to 1",
+        )?;
+        positive("simulation.atol", s.atol, "")?;
+        if let Some(h) = s.max_step_s {
+            positive("simulation.max_step", h, "s")?;
+        }
+        check(
+            s.exit_min_length_fraction.is_finite()
+                && s.exit_min_length_fraction > 0.0
+                && s.exit_min_length_fraction < 0.5,
+            "simulation.exit_min_length_fraction",
+            s.exit_min_length_fraction,
+            "",
+            "a fraction of the element length in (0, 0.5)",
+        )?;
+        check(
+            s.max_steps >= 1,
+            "simulation.max_steps",
+            s.max_steps as f64,
+            "",
+            "at least 1",
+        )?;
+        check(
+            (0.0..=0.2).contains(&s.controller_beta),
+            "simulation.controller_beta",
+            s.controller_beta,
+            "",
+            "a PI step-size controller weight from 0 to 0.2 (0: the plain I controller; default 0.04)",
+        )
+    }
 }
 
 /// Definition of steady state after the line is fully out.
@@ -409,35 +505,7 @@ impl SystemConfig {
         }
         e.atmosphere.validate()?;
         finite_vec("environment.wind", &e.wind_m_s, "m/s")?;
-        let s = &self.solver;
-        positive("simulation.end_time", s.end_time_s, "s")?;
-        check(
-            s.rtol.is_finite() && s.rtol >= 1e-14 && s.rtol <= 1.0,
-            "simulation.rtol",
-            s.rtol,
-            "",
-            "a relative tolerance from 1e-14 to 1",
-        )?;
-        positive("simulation.atol", s.atol, "")?;
-        if let Some(h) = s.max_step_s {
-            positive("simulation.max_step", h, "s")?;
-        }
-        check(
-            s.exit_min_length_fraction.is_finite()
-                && s.exit_min_length_fraction > 0.0
-                && s.exit_min_length_fraction < 0.5,
-            "simulation.exit_min_length_fraction",
-            s.exit_min_length_fraction,
-            "",
-            "a fraction of the element length in (0, 0.5)",
-        )?;
-        check(
-            s.max_steps >= 1,
-            "simulation.max_steps",
-            s.max_steps as f64,
-            "",
-            "at least 1",
-        )?;
+        self.solver.validate()?;
         positive(
             "steady_state.band",
             self.steady_state.relative_speed_band_m_s,
@@ -530,6 +598,8 @@ impl Default for SolverConfig {
             max_step_s: None,
             exit_min_length_fraction: 0.25,
             max_steps: 10_000_000,
+            method: MethodKind::Dopri5,
+            controller_beta: default_controller_beta(),
         }
     }
 }
@@ -565,6 +635,34 @@ mod tests {
         let mut c = SystemConfig::frost1999_nominal();
         c.tether.beads = 0;
         assert_eq!(c.validate().unwrap_err().key, "tether.beads");
+    }
+
+    #[test]
+    fn controller_beta_is_checked_and_reaches_the_method() {
+        let mut c = SystemConfig::frost1999_nominal();
+        assert_eq!(c.solver.controller_beta, 0.04);
+        for bad in [-0.01, 0.25, f64::NAN] {
+            c.solver.controller_beta = bad;
+            let e = c.validate().unwrap_err();
+            assert_eq!(e.key, "simulation.controller_beta");
+            assert!(e.expected.contains("from 0 to 0.2"), "{e}");
+        }
+        c.solver.controller_beta = 0.0;
+        c.validate().unwrap();
+        let AnyMethod::Dopri5(m) = c.solver.build_method().unwrap();
+        assert_eq!(m.controller().beta, 0.0);
+        assert_eq!(m.max_steps(), 10_000_000);
+    }
+
+    #[test]
+    fn method_defaults_when_absent_from_serialised_config() {
+        let mut v = serde_json::to_value(SolverConfig::default()).unwrap();
+        let o = v.as_object_mut().unwrap();
+        assert_eq!(o["method"], "dopri5");
+        o.remove("method");
+        o.remove("controller_beta");
+        let s: SolverConfig = serde_json::from_value(v).unwrap();
+        assert_eq!(s, SolverConfig::default());
     }
 
     #[test]

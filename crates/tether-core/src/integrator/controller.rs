@@ -5,6 +5,8 @@
 //! (automatic step size control, starting step size) and the Fortran code
 //! `DOPRI5` (PI stabilisation after Gustafsson, §IV.2 of volume II).
 
+use serde::{Deserialize, Serialize};
+
 use super::{IntegrationError, OdeSystem, Stats};
 
 /// Error memory before the first accepted step (Hairer's `FACOLD = 1e-4`).
@@ -19,7 +21,7 @@ pub(crate) const ERR_OLD_INIT: f64 = 1e-4;
 /// `[fac_min, fac_max]`. A rejected step uses the plain (I) controller,
 /// `h_new = h * max(fac_min, safety / err^alpha)`, and the step after a
 /// rejection may not grow.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PiController {
     /// Safety factor on the optimal step, in `(0, 1]` (default 0.9).
     pub safety: f64,

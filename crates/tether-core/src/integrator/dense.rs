@@ -13,10 +13,13 @@
 //! `y1` and the slopes `k1`, `k7` at both ends (so the piecewise dense output
 //! is C¹).
 
-use super::tableau::{D1, D3, D4, D5, D6, D7};
+use serde::{Deserialize, Serialize};
+
+use super::dopri5::coef::{D1, D3, D4, D5, D6, D7};
+use super::events::Interpolant;
 
 /// Coefficients of the dense output of the last accepted step.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub(crate) struct DenseOutput {
     n: usize,
     t_old: f64,
@@ -46,8 +49,23 @@ impl DenseOutput {
         self.rcont[n..].iter_mut().for_each(|r| *r = 0.0);
     }
 
+    /// Checks that the buffers fit a system of dimension `n` (after
+    /// deserialising).
+    pub(crate) fn check_dim(&self, n: usize) -> Result<(), String> {
+        if self.n == n && self.rcont.len() == 5 * n {
+            Ok(())
+        } else {
+            Err(format!(
+                "DOPRI5 dense output: dimension {} with {} coefficients, expected {n} and {}",
+                self.n,
+                self.rcont.len(),
+                5 * n
+            ))
+        }
+    }
+
     /// Builds the interpolant of the step `(t_old, y0) -> (t_old + h, y1)`
-    /// from its stages `k[0..7]` (`k[1]` is not used).
+    /// from its stages `k1` and `k[0..6] = k2..k7` (`k2` is not used).
     #[allow(clippy::needless_range_loop)] // eleven arrays indexed in step
     pub(crate) fn prepare(
         &mut self,
@@ -55,7 +73,8 @@ impl DenseOutput {
         h: f64,
         y0: &[f64],
         y1: &[f64],
-        k: &[Vec<f64>; 7],
+        k1: &[f64],
+        k: &[Vec<f64>; 6],
     ) {
         let n = self.n;
         self.t_old = t_old;
@@ -65,8 +84,8 @@ impl DenseOutput {
         let (r3, rest) = rest.split_at_mut(n);
         let (r4, r5) = rest.split_at_mut(n);
         let (y0, y1) = (&y0[..n], &y1[..n]);
-        let (k1, k3, k4, k5) = (&k[0][..n], &k[2][..n], &k[3][..n], &k[4][..n]);
-        let (k6, k7) = (&k[5][..n], &k[6][..n]);
+        let (k1, k3, k4, k5) = (&k1[..n], &k[1][..n], &k[2][..n], &k[3][..n]);
+        let (k6, k7) = (&k[4][..n], &k[5][..n]);
         for i in 0..n {
             let ydiff = y1[i] - y0[i];
             let bspl = h * k1[i] - ydiff;
@@ -121,9 +140,15 @@ impl DenseOutput {
     }
 }
 
+impl Interpolant for DenseOutput {
+    fn eval(&self, t: f64, out: &mut [f64]) {
+        DenseOutput::eval(self, t, out);
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::super::tableau::*;
+    use super::super::dopri5::coef::*;
     use super::*;
 
     /// One DOPRI5 step of the scalar ODE `y' = f(t, y)`; returns `(y1, k)`.
@@ -156,7 +181,21 @@ mod tests {
         let y0 = exact(t0);
         let (y1, k) = one_step(f, t0, y0, h);
         let mut d = DenseOutput::new(1);
-        d.prepare(t0, h, &[y0], &[y1], &k);
+        d.prepare(
+            t0,
+            h,
+            &[y0],
+            &[y1],
+            &k[0],
+            &[
+                k[1].clone(),
+                k[2].clone(),
+                k[3].clone(),
+                k[4].clone(),
+                k[5].clone(),
+                k[6].clone(),
+            ],
+        );
         let mut out = [0.0];
         (1..50)
             .map(|j| {
@@ -186,7 +225,21 @@ mod tests {
         let (t0, y0, h) = (0.3, 0.3f64.sin().exp(), 0.2);
         let (y1, k) = one_step(f, t0, y0, h);
         let mut d = DenseOutput::new(1);
-        d.prepare(t0, h, &[y0], &[y1], &k);
+        d.prepare(
+            t0,
+            h,
+            &[y0],
+            &[y1],
+            &k[0],
+            &[
+                k[1].clone(),
+                k[2].clone(),
+                k[3].clone(),
+                k[4].clone(),
+                k[5].clone(),
+                k[6].clone(),
+            ],
+        );
         let mut a = [0.0];
         d.eval(t0, &mut a);
         assert_eq!(a[0], y0);

@@ -1,11 +1,18 @@
 //! Event functions: sign-change detection and root location on the dense
 //! output.
 
-use super::dense::DenseOutput;
+use serde::{Deserialize, Serialize};
+
 use super::{IntegrationError, OdeSystem, Stats};
 
+/// The dense output of a method's last step, as the event search needs it.
+pub(crate) trait Interpolant {
+    /// Writes the interpolated state at `t` (s) into `out`.
+    fn eval(&self, t: f64, out: &mut [f64]);
+}
+
 /// Which sign changes of an event function `g` fire the event.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Direction {
     /// `g` goes from `< 0` to `>= 0`.
     Rising,
@@ -88,9 +95,10 @@ pub(crate) fn locate_root(
     t_b
 }
 
-/// Event bookkeeping of a [`Stepper`](super::Stepper): reference signs,
-/// scratch buffers (all sized once) and events found but not yet reported.
-#[derive(Clone, Debug)]
+/// Event bookkeeping of a stepper: reference signs, scratch buffers (all
+/// sized once) and events found but not yet reported. The scratch is not
+/// serialised ([`EventState::restore_scratch`] allocates it again).
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub(crate) struct EventState {
     /// Active event functions now.
     n: usize,
@@ -99,13 +107,17 @@ pub(crate) struct EventState {
     /// Values at the start of the current step (the reference signs).
     g_prev: Vec<f64>,
     /// Values at the right end of the current search interval.
+    #[serde(skip)]
     g_hi: Vec<f64>,
     /// Values just after the start of the step, for events that start
     /// exactly on `g = 0`.
+    #[serde(skip)]
     g_probe: Vec<f64>,
     /// Scratch for trial evaluations.
+    #[serde(skip)]
     g_tmp: Vec<f64>,
     /// Interpolated state at trial times.
+    #[serde(skip)]
     y_ev: Vec<f64>,
     /// Events that crossed at the reported event time but were not reported.
     pending: Vec<bool>,
@@ -129,6 +141,25 @@ impl EventState {
             y_ev: vec![0.0; dim],
             pending: vec![false; max],
         }
+    }
+
+    /// Checks a deserialised state and allocates its scratch for a system
+    /// of dimension `dim`.
+    pub(crate) fn restore_scratch(&mut self, dim: usize) -> Result<(), String> {
+        let max = self.max;
+        if self.n > max || self.g_prev.len() != max || self.pending.len() != max {
+            return Err(format!(
+                "event state: {} active of {max}, with {} reference values and {} pending flags",
+                self.n,
+                self.g_prev.len(),
+                self.pending.len()
+            ));
+        }
+        self.g_hi = vec![0.0; max];
+        self.g_probe = vec![0.0; max];
+        self.g_tmp = vec![0.0; max];
+        self.y_ev = vec![0.0; dim];
+        Ok(())
     }
 
     /// Re-reads the number of active events and takes the values at `(t, y)`
@@ -186,10 +217,10 @@ impl EventState {
     /// ground) is not a crossing but coming back to it is. Events within the
     /// root tolerance of the earliest one count as simultaneous: the lowest
     /// index is returned, the others stay pending.
-    pub(crate) fn detect<S: OdeSystem + ?Sized>(
+    pub(crate) fn detect<S: OdeSystem + ?Sized, D: Interpolant>(
         &mut self,
         sys: &mut S,
-        dense: &DenseOutput,
+        dense: &D,
         t_prev: f64,
         t_new: f64,
         y_new: &[f64],

@@ -8,7 +8,7 @@
 /// FSAL) and one after every [`Stepper::restart`](super::Stepper::restart) or
 /// continuation from an event. Event-function calls are counted separately in
 /// `event_evals`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Stats {
     /// Accepted steps (including steps later truncated at an event).
     pub accepted: u64,

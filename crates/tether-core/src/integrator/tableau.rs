@@ -1,245 +1,454 @@
-//! Butcher tableau of the Dormand–Prince 5(4) pair (DOPRI5).
+//! Explicit Runge–Kutta tableaux, in one place, with their linear stability.
 //!
-//! Sources:
-//! - J. R. Dormand and P. J. Prince, "A family of embedded Runge–Kutta
-//!   formulae", J. Comp. Appl. Math. 6(1), 19–26 (1980);
-//! - E. Hairer, S. P. Nørsett and G. Wanner, *Solving Ordinary Differential
-//!   Equations I*, 2nd ed., Springer (1993), Table 5.2 (p. 178), and the
-//!   dense output `CONTD5` of their Fortran code `DOPRI5`.
+//! A [`ButcherTableau`] holds an embedded explicit Runge–Kutta pair exactly
+//! as published, as exact rationals ([`Ratio`]): nodes `c`, matrix `a`,
+//! weights `b`, embedded weights `b̂`, dense-output coefficients, and what
+//! the method is (name, orders, FSAL, source). The integrators take their
+//! floating-point coefficients from here (a `Ratio` converts to the
+//! correctly rounded `f64`, the same value as the literal `num.0 / den.0`),
+//! and `tether check` and the benches take the stability polynomial from
+//! here.
 //!
-//! The method has 7 stages; the 7th is evaluated at the new point with the
-//! 5th-order weights (`A7j == Bj`), so it is reused as the first stage of the
-//! next step (FSAL). The solution advances with the 5th-order weights `B*`
-//! (local extrapolation); `E* = b - b̂` are the differences to the embedded
-//! 4th-order weights and give the local error estimate.
+//! # Stability
+//! Applied to the test equation `y' = λ y`, one step of size `h` multiplies
+//! `y` by the stability polynomial `R(z) = Σ_k c_k z^k`, `z = hλ`, with
+//! `c_0 = 1` and `c_k = bᵀ A^{k−1} 𝟙` (Hairer & Wanner, *Solving ODEs II*,
+//! §IV.2, eq. 2.9). [`ButcherTableau::stability_polynomial`] computes these
+//! in exact arithmetic; [`StabilityPolynomial`] evaluates `|R|` on the
+//! complex plane and the stability radius along a ray (the distance from
+//! the origin to the boundary `|R| = 1` of the stability region).
+//!
+//! The one instance today is [`DOPRI5`]. A new explicit pair is a new
+//! `const` here (and a stepper for it, see the module docs of
+//! [`integrator`](super)).
 
-// Nodes.
-/// Node `c2`.
-pub const C2: f64 = 1.0 / 5.0;
-/// Node `c3`.
-pub const C3: f64 = 3.0 / 10.0;
-/// Node `c4`.
-pub const C4: f64 = 4.0 / 5.0;
-/// Node `c5`.
-pub const C5: f64 = 8.0 / 9.0;
-// c6 = c7 = 1.
+use nalgebra::Complex;
 
-// Coupling coefficients a_ij.
-/// `a21`.
-pub const A21: f64 = 1.0 / 5.0;
-/// `a31`.
-pub const A31: f64 = 3.0 / 40.0;
-/// `a32`.
-pub const A32: f64 = 9.0 / 40.0;
-/// `a41`.
-pub const A41: f64 = 44.0 / 45.0;
-/// `a42`.
-pub const A42: f64 = -56.0 / 15.0;
-/// `a43`.
-pub const A43: f64 = 32.0 / 9.0;
-/// `a51`.
-pub const A51: f64 = 19372.0 / 6561.0;
-/// `a52`.
-pub const A52: f64 = -25360.0 / 2187.0;
-/// `a53`.
-pub const A53: f64 = 64448.0 / 6561.0;
-/// `a54`.
-pub const A54: f64 = -212.0 / 729.0;
-/// `a61`.
-pub const A61: f64 = 9017.0 / 3168.0;
-/// `a62`.
-pub const A62: f64 = -355.0 / 33.0;
-/// `a63`.
-pub const A63: f64 = 46732.0 / 5247.0;
-/// `a64`.
-pub const A64: f64 = 49.0 / 176.0;
-/// `a65`.
-pub const A65: f64 = -5103.0 / 18656.0;
+/// An exact rational number `num / den` (`den > 0`, reduced), for tableau
+/// coefficients as they are published.
+///
+/// The arithmetic is exact; it panics on overflow of the 128-bit numerator
+/// or denominator (far beyond what the tableaux here need: the largest
+/// intermediate denominator of DOPRI5's stability polynomial is below
+/// 10¹⁸).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Ratio {
+    num: i128,
+    den: i128,
+}
 
-// 5th-order weights b_i (= a_7i; b2 = b7 = 0).
-/// `b1`.
-pub const B1: f64 = 35.0 / 384.0;
-/// `b3`.
-pub const B3: f64 = 500.0 / 1113.0;
-/// `b4`.
-pub const B4: f64 = 125.0 / 192.0;
-/// `b5`.
-pub const B5: f64 = -2187.0 / 6784.0;
-/// `b6`.
-pub const B6: f64 = 11.0 / 84.0;
+const fn gcd(mut a: i128, mut b: i128) -> i128 {
+    if a < 0 {
+        a = -a;
+    }
+    if b < 0 {
+        b = -b;
+    }
+    while b != 0 {
+        let t = a % b;
+        a = b;
+        b = t;
+    }
+    a
+}
 
-// Error coefficients e_i = b_i - b̂_i (e2 = 0).
-/// `e1 = b1 - b̂1`.
-pub const E1: f64 = 71.0 / 57600.0;
-/// `e3 = b3 - b̂3`.
-pub const E3: f64 = -71.0 / 16695.0;
-/// `e4 = b4 - b̂4`.
-pub const E4: f64 = 71.0 / 1920.0;
-/// `e5 = b5 - b̂5`.
-pub const E5: f64 = -17253.0 / 339200.0;
-/// `e6 = b6 - b̂6`.
-pub const E6: f64 = 22.0 / 525.0;
-/// `e7 = b7 - b̂7`.
-pub const E7: f64 = -1.0 / 40.0;
+const fn mul_checked(a: i128, b: i128) -> i128 {
+    match a.checked_mul(b) {
+        Some(v) => v,
+        None => panic!("Ratio arithmetic overflowed i128"),
+    }
+}
 
-// Dense output (Hairer's CONTD5, 4th-order continuous extension; d2 = 0).
-/// Dense-output coefficient `d1`.
-pub const D1: f64 = -12715105075.0 / 11282082432.0;
-/// Dense-output coefficient `d3`.
-pub const D3: f64 = 87487479700.0 / 32700410799.0;
-/// Dense-output coefficient `d4`.
-pub const D4: f64 = -10690763975.0 / 1880347072.0;
-/// Dense-output coefficient `d5`.
-pub const D5: f64 = 701980252875.0 / 199316789632.0;
-/// Dense-output coefficient `d6`.
-pub const D6: f64 = -1453857185.0 / 822651844.0;
-/// Dense-output coefficient `d7`.
-pub const D7: f64 = 69997945.0 / 29380423.0;
+const fn add_checked(a: i128, b: i128) -> i128 {
+    match a.checked_add(b) {
+        Some(v) => v,
+        None => panic!("Ratio arithmetic overflowed i128"),
+    }
+}
+
+impl Ratio {
+    /// 0.
+    pub const ZERO: Ratio = Ratio { num: 0, den: 1 };
+    /// 1.
+    pub const ONE: Ratio = Ratio { num: 1, den: 1 };
+
+    /// `num / den`, reduced. Panics if `den == 0`.
+    pub const fn new(num: i128, den: i128) -> Ratio {
+        assert!(den != 0, "Ratio with a zero denominator");
+        let g = gcd(num, den);
+        let (mut num, mut den) = if g == 0 { (0, 1) } else { (num / g, den / g) };
+        if den < 0 {
+            num = -num;
+            den = -den;
+        }
+        Ratio { num, den }
+    }
+
+    /// The integer `n`.
+    pub const fn int(n: i128) -> Ratio {
+        Ratio { num: n, den: 1 }
+    }
+
+    /// Numerator (of the reduced fraction; carries the sign).
+    pub const fn num(self) -> i128 {
+        self.num
+    }
+
+    /// Denominator (of the reduced fraction; `> 0`).
+    pub const fn den(self) -> i128 {
+        self.den
+    }
+
+    /// `self + o`, exact.
+    pub const fn add(self, o: Ratio) -> Ratio {
+        let g = gcd(self.den, o.den);
+        let l = mul_checked(self.den / g, o.den);
+        Ratio::new(
+            add_checked(
+                mul_checked(self.num, l / self.den),
+                mul_checked(o.num, l / o.den),
+            ),
+            l,
+        )
+    }
+
+    /// `self − o`, exact.
+    pub const fn sub(self, o: Ratio) -> Ratio {
+        self.add(o.neg())
+    }
+
+    /// `−self`.
+    pub const fn neg(self) -> Ratio {
+        Ratio {
+            num: -self.num,
+            den: self.den,
+        }
+    }
+
+    /// `self · o`, exact.
+    pub const fn mul(self, o: Ratio) -> Ratio {
+        let g1 = gcd(self.num, o.den);
+        let g2 = gcd(o.num, self.den);
+        let (g1, g2) = (if g1 == 0 { 1 } else { g1 }, if g2 == 0 { 1 } else { g2 });
+        Ratio::new(
+            mul_checked(self.num / g1, o.num / g2),
+            mul_checked(self.den / g2, o.den / g1),
+        )
+    }
+
+    /// `self / o`, exact. Panics if `o` is zero.
+    pub const fn div(self, o: Ratio) -> Ratio {
+        assert!(o.num != 0, "Ratio division by zero");
+        self.mul(Ratio::new(o.den, o.num))
+    }
+
+    /// The nearest `f64` when numerator and denominator are at most 2⁵³ in
+    /// magnitude (then both convert exactly and the one division rounds
+    /// correctly: the same value as the literal `num.0 / den.0`); otherwise
+    /// within a few units in the last place.
+    pub const fn to_f64(self) -> f64 {
+        self.num as f64 / self.den as f64
+    }
+}
+
+impl std::fmt::Display for Ratio {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.den == 1 {
+            write!(f, "{}", self.num)
+        } else {
+            write!(f, "{}/{}", self.num, self.den)
+        }
+    }
+}
+
+/// An embedded explicit Runge–Kutta pair with `S` stages.
+///
+/// One step of size `h` from `(t, y)` evaluates the stages
+/// `k_i = f(t + c_i h, y + h Σ_{j<i} a_ij k_j)`, advances with
+/// `y_new = y + h Σ b_i k_i` and estimates the local error by
+/// `h Σ (b_i − b̂_i) k_i` ([`ButcherTableau::error_weights`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ButcherTableau<const S: usize> {
+    /// Short name, e.g. `"DOPRI5"`.
+    pub name: &'static str,
+    /// Where the coefficients are published.
+    pub source: &'static str,
+    /// Order of the solution that advances the step (weights `b`).
+    pub order: u32,
+    /// Order of the embedded solution (weights `b̂`).
+    pub embedded_order: u32,
+    /// Nodes `c_i` (fractions of the step).
+    pub c: [Ratio; S],
+    /// Coupling coefficients `a_ij`, strictly lower triangular (explicit).
+    pub a: [[Ratio; S]; S],
+    /// Weights `b_i` of the solution that advances the step.
+    pub b: [Ratio; S],
+    /// Weights `b̂_i` of the embedded solution (for the error estimate).
+    pub b_hat: [Ratio; S],
+    /// Dense-output coefficients `d_i` of the continuous extension, in the
+    /// form of Hairer's `CONTD5` (see `integrator/dense.rs`): with
+    /// `θ = (t − t_n)/h`,
+    /// `u(θ) = y_n + θ (Δ + (1−θ)(h k_1 − Δ + θ (2Δ − h(k_1 + k_S) + (1−θ) h Σ d_i k_i)))`,
+    /// `Δ = y_{n+1} − y_n`.
+    pub dense: [Ratio; S],
+    /// First same as last: `c_S = 1` and `a_Sj = b_j`, so the last stage is
+    /// `f(t + h, y_new)` and serves as the first stage of the next step.
+    pub fsal: bool,
+}
+
+const fn r(num: i128, den: i128) -> Ratio {
+    Ratio::new(num, den)
+}
+
+const Z: Ratio = Ratio::ZERO;
+
+/// The Dormand–Prince 5(4) pair, `DOPRI5`: 7 stages, FSAL, local
+/// extrapolation (advances with the 5th-order weights), 4th-order dense
+/// output.
+pub const DOPRI5: ButcherTableau<7> = ButcherTableau {
+    name: "DOPRI5",
+    source: "J. R. Dormand and P. J. Prince, \"A family of embedded Runge-Kutta formulae\", \
+             J. Comp. Appl. Math. 6(1), 19-26 (1980); E. Hairer, S. P. Norsett and G. Wanner, \
+             Solving Ordinary Differential Equations I, 2nd ed., Springer (1993), Table II.5.2, \
+             and the dense output CONTD5 of their Fortran code DOPRI5",
+    order: 5,
+    embedded_order: 4,
+    c: [
+        r(0, 1),
+        r(1, 5),
+        r(3, 10),
+        r(4, 5),
+        r(8, 9),
+        r(1, 1),
+        r(1, 1),
+    ],
+    a: [
+        [Z; 7],
+        [r(1, 5), Z, Z, Z, Z, Z, Z],
+        [r(3, 40), r(9, 40), Z, Z, Z, Z, Z],
+        [r(44, 45), r(-56, 15), r(32, 9), Z, Z, Z, Z],
+        [
+            r(19372, 6561),
+            r(-25360, 2187),
+            r(64448, 6561),
+            r(-212, 729),
+            Z,
+            Z,
+            Z,
+        ],
+        [
+            r(9017, 3168),
+            r(-355, 33),
+            r(46732, 5247),
+            r(49, 176),
+            r(-5103, 18656),
+            Z,
+            Z,
+        ],
+        [
+            r(35, 384),
+            Z,
+            r(500, 1113),
+            r(125, 192),
+            r(-2187, 6784),
+            r(11, 84),
+            Z,
+        ],
+    ],
+    b: [
+        r(35, 384),
+        Z,
+        r(500, 1113),
+        r(125, 192),
+        r(-2187, 6784),
+        r(11, 84),
+        Z,
+    ],
+    b_hat: [
+        r(5179, 57600),
+        Z,
+        r(7571, 16695),
+        r(393, 640),
+        r(-92097, 339200),
+        r(187, 2100),
+        r(1, 40),
+    ],
+    dense: [
+        r(-12715105075, 11282082432),
+        Z,
+        r(87487479700, 32700410799),
+        r(-10690763975, 1880347072),
+        r(701980252875, 199316789632),
+        r(-1453857185, 822651844),
+        r(69997945, 29380423),
+    ],
+    fsal: true,
+};
+
+impl<const S: usize> ButcherTableau<S> {
+    /// Number of stages.
+    pub const fn stages(&self) -> usize {
+        S
+    }
+
+    /// Error weights `e_i = b_i − b̂_i`, exact (the local error estimate is
+    /// `h Σ e_i k_i`).
+    pub const fn error_weights(&self) -> [Ratio; S] {
+        let mut e = [Ratio::ZERO; S];
+        let mut i = 0;
+        while i < S {
+            e[i] = self.b[i].sub(self.b_hat[i]);
+            i += 1;
+        }
+        e
+    }
+
+    /// The stability polynomial `R(z) = Σ_k c_k z^k` of the weights `b`,
+    /// `c_0 = 1`, `c_k = bᵀ A^{k−1} 𝟙`, computed exactly (trailing zero
+    /// coefficients dropped).
+    pub fn stability_polynomial(&self) -> StabilityPolynomial {
+        let mut exact = vec![Ratio::ONE];
+        let mut v = [Ratio::ONE; S]; // A^{k-1} 1
+        for _ in 0..S {
+            let mut ck = Ratio::ZERO;
+            for (b, x) in self.b.iter().zip(&v) {
+                ck = ck.add(b.mul(*x));
+            }
+            exact.push(ck);
+            let mut w = [Ratio::ZERO; S];
+            for (i, wi) in w.iter_mut().enumerate() {
+                for (a, x) in self.a[i].iter().zip(&v) {
+                    *wi = wi.add(a.mul(*x));
+                }
+            }
+            v = w;
+        }
+        while exact.len() > 1 && exact.last() == Some(&Ratio::ZERO) {
+            exact.pop();
+        }
+        StabilityPolynomial::from_exact(exact)
+    }
+}
+
+/// The linear stability polynomial `R(z) = Σ_k c_k z^k` of a Runge–Kutta
+/// method: one step of `y' = λ y` with `z = hλ` multiplies `y` by `R(z)`,
+/// and the step is stable for that mode when `|R(z)| <= 1`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StabilityPolynomial {
+    exact: Vec<Ratio>,
+    coefficients: Vec<f64>,
+}
+
+/// Step of the outward march of [`StabilityPolynomial::radius_along`].
+const RADIUS_MARCH: f64 = 1e-3;
+/// Largest radius [`StabilityPolynomial::radius_along`] looks at.
+const RADIUS_MAX: f64 = 10.0;
+/// Slack on `|R| <= 1` in [`StabilityPolynomial::radius_along`] (so that
+/// round-off at `|R| = 1`, e.g. near the origin on the imaginary axis,
+/// does not end the march).
+const RADIUS_SLACK: f64 = 1e-12;
+
+impl StabilityPolynomial {
+    /// The polynomial with exact coefficients `exact[k]` of `z^k`.
+    pub fn from_exact(exact: Vec<Ratio>) -> Self {
+        let coefficients = exact.iter().map(|c| c.to_f64()).collect();
+        Self {
+            exact,
+            coefficients,
+        }
+    }
+
+    /// Exact coefficients, `[c_0, c_1, …]`.
+    pub fn exact_coefficients(&self) -> &[Ratio] {
+        &self.exact
+    }
+
+    /// Coefficients as `f64` (each the nearest double to the exact value).
+    pub fn coefficients(&self) -> &[f64] {
+        &self.coefficients
+    }
+
+    /// Degree of the polynomial.
+    pub fn degree(&self) -> usize {
+        self.coefficients.len() - 1
+    }
+
+    /// `R(z)` by Horner's rule in complex arithmetic.
+    pub fn eval(&self, z: Complex<f64>) -> Complex<f64> {
+        let (re, im) = (z.re, z.im);
+        let (mut pr, mut pi) = (0.0, 0.0);
+        for &c in self.coefficients.iter().rev() {
+            let (nr, ni) = (pr * re - pi * im + c, pr * im + pi * re);
+            pr = nr;
+            pi = ni;
+        }
+        Complex::new(pr, pi)
+    }
+
+    /// The amplification factor `|R(z)|`.
+    pub fn abs(&self, z: Complex<f64>) -> f64 {
+        let w = self.eval(z);
+        (w.re * w.re + w.im * w.im).sqrt()
+    }
+
+    /// Stability radius along the ray `z = r d`, `r > 0`: the first `r` at
+    /// which `|R(r d)|` exceeds 1 (`+1e-12` for round-off), found by a march
+    /// in steps of `1e-3` and 60 bisections; at most 10. Pass a unit
+    /// direction `d` to get the distance from the origin to the boundary of
+    /// the stability region.
+    pub fn radius_along(&self, d: Complex<f64>) -> f64 {
+        let stable = |r: f64| self.abs(Complex::new(r * d.re, r * d.im)) <= 1.0 + RADIUS_SLACK;
+        let mut r = RADIUS_MARCH;
+        while r < RADIUS_MAX && stable(r) {
+            r += RADIUS_MARCH;
+        }
+        let (mut lo, mut hi) = (r - RADIUS_MARCH, r);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if stable(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    /// Stability radius along the eigenvalue direction of a damped mode with
+    /// damping ratio `zeta`, `λ ∝ −ζ + i √(1 − ζ²)` (ζ clamped to `[0, 1]`:
+    /// 0 is the imaginary axis, 1 and above the negative real axis, where an
+    /// overdamped mode's eigenvalues lie).
+    pub fn radius_for_damping_ratio(&self, zeta: f64) -> f64 {
+        let z = zeta.clamp(0.0, 1.0);
+        self.radius_along(Complex::new(-z, (1.0 - z * z).sqrt()))
+    }
+}
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const C: [f64; 7] = [0.0, C2, C3, C4, C5, 1.0, 1.0];
-    const A: [[f64; 7]; 7] = [
-        [0.0; 7],
-        [A21, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [A31, A32, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [A41, A42, A43, 0.0, 0.0, 0.0, 0.0],
-        [A51, A52, A53, A54, 0.0, 0.0, 0.0],
-        [A61, A62, A63, A64, A65, 0.0, 0.0],
-        [B1, 0.0, B3, B4, B5, B6, 0.0],
-    ];
-    const B: [f64; 7] = [B1, 0.0, B3, B4, B5, B6, 0.0];
-    const E: [f64; 7] = [E1, 0.0, E3, E4, E5, E6, E7];
-    const TOL: f64 = 1e-14;
-
-    fn dot(u: &[f64; 7], v: &[f64; 7]) -> f64 {
-        u.iter().zip(v).map(|(a, b)| a * b).sum()
-    }
-
-    fn map(v: &[f64; 7], f: impl Fn(usize, f64) -> f64) -> [f64; 7] {
-        let mut out = [0.0; 7];
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = f(i, v[i]);
-        }
-        out
-    }
-
-    /// `(A v)_i`.
-    fn a_times(v: &[f64; 7]) -> [f64; 7] {
-        map(v, |i, _| dot(&A[i], v))
+    #[test]
+    fn ratio_arithmetic_is_exact_and_reduced() {
+        let a = Ratio::new(6, -8);
+        assert_eq!((a.num(), a.den()), (-3, 4));
+        assert_eq!(a.add(Ratio::new(1, 4)), Ratio::new(-1, 2));
+        assert_eq!(a.mul(Ratio::new(-8, 3)), Ratio::int(2));
+        assert_eq!(a.sub(a), Ratio::ZERO);
+        assert_eq!(a.div(a), Ratio::ONE);
+        assert_eq!(Ratio::new(0, -5), Ratio::ZERO);
+        assert_eq!(Ratio::new(1, 3).to_f64(), 1.0 / 3.0);
+        assert_eq!(Ratio::new(-17253, 339200).to_string(), "-17253/339200");
     }
 
     #[test]
-    fn row_sums_equal_nodes() {
-        for i in 0..7 {
-            let s: f64 = A[i].iter().sum();
-            assert!((s - C[i]).abs() < TOL, "row {i}: {s} vs {}", C[i]);
-        }
-    }
-
-    #[test]
-    fn weights_sum_to_one_and_error_weights_to_zero() {
-        assert!((B.iter().sum::<f64>() - 1.0).abs() < TOL);
-        assert!(E.iter().sum::<f64>().abs() < TOL);
-        // The embedded weights b̂ = b - e also sum to one.
-        let bhat: f64 = B.iter().zip(&E).map(|(b, e)| b - e).sum();
-        assert!((bhat - 1.0).abs() < TOL);
-    }
-
-    #[test]
-    fn embedded_weights_match_hairer_table() {
-        // b̂ as printed in HNW Table 5.2.
-        let bhat = [
-            5179.0 / 57600.0,
-            0.0,
-            7571.0 / 16695.0,
-            393.0 / 640.0,
-            -92097.0 / 339200.0,
-            187.0 / 2100.0,
-            1.0 / 40.0,
-        ];
-        for i in 0..7 {
-            assert!((B[i] - E[i] - bhat[i]).abs() < TOL, "i = {i}");
-        }
-    }
-
-    /// All 17 order conditions up to order 5 (Butcher trees), written with
-    /// the row-sum simplification c = A·1.
-    #[test]
-    fn order_conditions_up_to_five() {
-        let c = C;
-        let c2 = map(&c, |_, x| x * x);
-        let c3 = map(&c, |_, x| x * x * x);
-        let c4 = map(&c, |_, x| x.powi(4));
-        let ac = a_times(&c);
-        let ac2 = a_times(&c2);
-        let ac3 = a_times(&c3);
-        let aac = a_times(&ac);
-        let aac2 = a_times(&ac2);
-        let aaac = a_times(&aac);
-        let c_ac = map(&c, |i, x| x * ac[i]);
-        let a_c_ac = a_times(&c_ac);
-        let ac_sq = map(&ac, |_, x| x * x);
-        let conds: [(f64, f64); 17] = [
-            // order 1
-            (B.iter().sum(), 1.0),
-            // order 2
-            (dot(&B, &c), 1.0 / 2.0),
-            // order 3
-            (dot(&B, &c2), 1.0 / 3.0),
-            (dot(&B, &ac), 1.0 / 6.0),
-            // order 4
-            (dot(&B, &c3), 1.0 / 4.0),
-            (dot(&B, &c_ac), 1.0 / 8.0),
-            (dot(&B, &ac2), 1.0 / 12.0),
-            (dot(&B, &aac), 1.0 / 24.0),
-            // order 5
-            (dot(&B, &c4), 1.0 / 5.0),
-            (dot(&B, &map(&c2, |i, x| x * ac[i])), 1.0 / 10.0),
-            (dot(&B, &map(&c, |i, x| x * ac2[i])), 1.0 / 15.0),
-            (dot(&B, &map(&c, |i, x| x * aac[i])), 1.0 / 30.0),
-            (dot(&B, &ac_sq), 1.0 / 20.0),
-            (dot(&B, &ac3), 1.0 / 20.0),
-            (dot(&B, &a_c_ac), 1.0 / 40.0),
-            (dot(&B, &aac2), 1.0 / 60.0),
-            (dot(&B, &aaac), 1.0 / 120.0),
-        ];
-        for (k, (got, want)) in conds.iter().enumerate() {
-            assert!((got - want).abs() < TOL, "condition {k}: {got} vs {want}");
-        }
-    }
-
-    /// The embedded solution is of order 4 but not 5 (otherwise the error
-    /// estimate would be useless).
-    #[test]
-    fn embedded_weights_are_order_four_only() {
-        let bhat = map(&B, |i, b| b - E[i]);
-        let c = C;
-        let ac = a_times(&c);
-        let c2 = map(&c, |_, x| x * x);
-        let ac2 = a_times(&c2);
-        let four = [
-            (dot(&bhat, &c), 0.5),
-            (dot(&bhat, &c2), 1.0 / 3.0),
-            (dot(&bhat, &ac), 1.0 / 6.0),
-            (dot(&bhat, &map(&c, |_, x| x.powi(3))), 0.25),
-            (dot(&bhat, &map(&c, |i, x| x * ac[i])), 0.125),
-            (dot(&bhat, &ac2), 1.0 / 12.0),
-            (dot(&bhat, &a_times(&ac)), 1.0 / 24.0),
-        ];
-        for (k, (got, want)) in four.iter().enumerate() {
-            assert!((got - want).abs() < TOL, "condition {k}");
-        }
-        let fifth = dot(&bhat, &map(&c, |_, x| x.powi(4)));
-        assert!((fifth - 0.2).abs() > 1e-6);
-    }
-
-    #[test]
-    fn seventh_stage_is_fsal() {
-        // c7 = 1 and a_7j = b_j: the last stage is f at the new solution.
-        assert_eq!(A[6], B);
-        assert_eq!(C[6], 1.0);
+    fn coefficients_convert_to_the_literal_quotients() {
+        // The values the unrolled DOPRI5 step used as literals before the
+        // tableau was public.
+        assert_eq!(DOPRI5.a[4][1].to_f64(), -25360.0 / 2187.0);
+        assert_eq!(DOPRI5.error_weights()[0].to_f64(), 71.0 / 57600.0);
+        assert_eq!(DOPRI5.error_weights()[4].to_f64(), -17253.0 / 339200.0);
+        assert_eq!(DOPRI5.error_weights()[6].to_f64(), -1.0 / 40.0);
+        assert_eq!(DOPRI5.dense[4].to_f64(), 701980252875.0 / 199316789632.0);
     }
 }

@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use crate::config::{EndMotion, SystemConfig};
 use crate::deployment::{initial_state, release_bead, to_vec3};
 use crate::error::{ConfigError, SimError};
-use crate::integrator::{Dopri5, OdeSystem, StepOutcome, Stepper};
+use crate::integrator::{AnyMethod, OdeSystem, StepOutcome, Stepper};
 use crate::model::{node_name, pos, vel, EventKind, Method, Params, TetherOde};
 use crate::output::{Event, EventName, NoOutput, Observer, Recorder, RunInfo, Sample};
 use crate::reel::ReelMode;
@@ -70,24 +70,14 @@ impl RunOptions {
 #[derive(Debug, Clone)]
 pub struct Simulation {
     params: Params,
-    method: Dopri5,
+    method: AnyMethod,
 }
 
 impl Simulation {
     /// Validates `config` and derives what the runs share.
     pub fn new(config: &SystemConfig) -> Result<Self, ConfigError> {
         let params = Params::new(config)?;
-        let s = &config.solver;
-        let map = |e: crate::integrator::IntegrationError| {
-            ConfigError::new("simulation", e.to_string(), "valid integrator settings")
-        };
-        let mut method = Dopri5::new(s.rtol, s.atol)
-            .map_err(map)?
-            .with_max_steps(s.max_steps)
-            .map_err(map)?;
-        if let Some(h) = s.max_step_s {
-            method = method.with_h_max(h).map_err(map)?;
-        }
+        let method = config.solver.build_method()?;
         // Check the initial geometry now, so a bad direction is a config error.
         initial_state(&params)?;
         Ok(Simulation { params, method })
