@@ -1013,3 +1013,42 @@ fn orbital_frame_needs_mean_motion_and_no_us1976() {
     let e = err(&ORBITAL.replace("atmosphere = \"vacuum\"\n", ""));
     assert!(e.to_string().contains("environment.atmosphere"), "{e}");
 }
+
+#[test]
+fn controller_beta_and_method_are_checked_and_used() {
+    // Out of range: the key, its position, the value and the range.
+    let e = err(&format!("{BASE}[simulation]\ncontroller_beta = 0.3\n"));
+    assert_eq!(e.kind, ErrorKind::Invalid);
+    assert_at(&e, "t.toml", 20, 19, "simulation.controller_beta");
+    assert!(
+        e.message
+            .starts_with("0.3: expected a PI step-size controller weight from 0 to 0.2"),
+        "{e}"
+    );
+    let e = err(&format!("{BASE}[simulation]\ncontroller_beta = -0.01\n"));
+    assert_at(&e, "t.toml", 20, 19, "simulation.controller_beta");
+    // An unknown method is named with the choices.
+    let e = err(&format!("{BASE}[simulation]\nmethod = \"rk4\"\n"));
+    assert_at(&e, "t.toml", 20, 10, "simulation.method");
+    assert!(e.to_string().contains("dopri5"), "{e}");
+    // Used: it reaches the engine's configuration and changes the steps.
+    let run = |extra: &str| {
+        let text = format!("{BASE}[simulation]\nend_time = 3\n{extra}");
+        let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+        let sim = tether_core::Simulation::new(s.config()).unwrap();
+        (s.config().solver.clone(), sim.run_summary().unwrap())
+    };
+    let (default, a) = run("");
+    assert_eq!(default.controller_beta, 0.04);
+    assert_eq!(default.method, tether_core::integrator::MethodKind::Dopri5);
+    let (zero, b) = run("method = \"dopri5\"\ncontroller_beta = 0\n");
+    assert_eq!(zero.controller_beta, 0.0);
+    assert_ne!(
+        (a.steps_accepted, a.steps_rejected),
+        (b.steps_accepted, b.steps_rejected)
+    );
+    // --set reaches it too.
+    let mut s = nominal();
+    apply_sets(&mut s, &["simulation.controller_beta=0.1".to_string()]).unwrap();
+    assert_eq!(s.config().solver.controller_beta, 0.1);
+}
