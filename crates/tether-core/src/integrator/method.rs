@@ -468,6 +468,38 @@ mod tests {
         assert_eq!(MethodKind::Dopri5.to_string(), "dopri5");
     }
 
+    /// The enum the driver checkpoints goes through serde tagged with the
+    /// method's name and continues bit for bit.
+    #[test]
+    fn stepper_enum_round_trips_tagged() {
+        use super::super::problems::Arenstorf;
+        let m = AnyMethod::from(Dopri5::new(1e-8, 1e-8).unwrap());
+        assert_eq!((m.kind(), m.name()), (MethodKind::Dopri5, "DOPRI5"));
+        let mut sys = Arenstorf;
+        let mut a = Stepper::new(&m, &mut sys, 0.0, &Arenstorf::Y0, 2.0).unwrap();
+        for _ in 0..20 {
+            a.step(&mut sys).unwrap();
+        }
+        let json = serde_json::to_string(&a).unwrap();
+        assert!(json.starts_with("{\"dopri5\":{"), "{}", &json[..40]);
+        let mut b: Stepper = serde_json::from_str(&json).unwrap();
+        assert_eq!(b.kind(), MethodKind::Dopri5);
+        loop {
+            let (oa, ob) = (a.step(&mut sys).unwrap(), b.step(&mut sys).unwrap());
+            assert_eq!(oa, ob);
+            assert_eq!(a.t().to_bits(), b.t().to_bits());
+            assert!(a
+                .y()
+                .iter()
+                .zip(b.y())
+                .all(|(x, y)| x.to_bits() == y.to_bits()));
+            if oa == StepOutcome::Finished {
+                break;
+            }
+        }
+        assert_eq!(a.stats(), b.stats());
+    }
+
     #[test]
     fn driver_types_are_send_and_methods_sync() {
         fn send<T: Send>() {}
