@@ -1,13 +1,20 @@
-//! Command-line definitions of `tether` (clap derive).
+//! The command line of `tether` (clap derive): the subcommands, parsing and
+//! dispatch.
 //!
-//! Each subcommand is one variant of [`Command`] holding its own argument
-//! struct, and is implemented by one module under [`crate::commands`]. Adding
-//! a subcommand is: a variant here, an `XxxArgs` struct, a module in
-//! `commands/` and one arm in [`crate::commands::dispatch`].
+//! Each subcommand is one variant of [`Command`] holding the argument
+//! struct that its module under [`crate::commands`] defines (the module owns
+//! its arguments and its implementation; this file only names them). Adding a
+//! subcommand is: a module in `commands/` with its `XxxArgs` struct and
+//! function, a variant here and one arm in [`dispatch`]. The dependency is
+//! one way: `commands` never refers to this module.
 
-use std::path::PathBuf;
+use std::ffi::OsString;
+use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Parser, Subcommand};
+
+use crate::commands::{atmosphere, check, converge, envelope, optimize, plot, run};
+use crate::exit::{exit_code, CliError};
 
 /// Simulator of two bodies joined by a tether paying out from a reel,
 /// dropped in the atmosphere (after Frost 1999).
@@ -24,100 +31,67 @@ pub struct Cli {
 #[derive(Debug, Clone, Subcommand)]
 pub enum Command {
     /// Run a scenario and write summary.json, timeseries.csv and run.mcap.
-    Run(RunArgs),
+    Run(run::RunArgs),
     /// Validate a scenario without running it and print derived quantities
     /// (element count, bead mass, stiffness, wave speed, stable step size).
-    Check(CheckArgs),
+    Check(crate::commands::CheckArgs),
     /// Print the U.S. Standard Atmosphere 1976 at one or more altitudes.
-    Atmosphere(AtmosphereArgs),
+    Atmosphere(atmosphere::AtmosphereArgs),
     /// Sweep one parameter: envelope.csv and a figure per headline metric
     /// (optionally with reel laws optimised at design values).
-    Envelope(crate::commands::envelope::EnvelopeArgs),
+    Envelope(envelope::EnvelopeArgs),
     /// Optimise the reel resistance law's R1, R2 (Nelder–Mead).
-    Optimize(crate::commands::optimize::OptimizeArgs),
+    Optimize(optimize::OptimizeArgs),
     /// Bead-count convergence study: converge.csv and figures.
-    Converge(crate::commands::converge::ConvergeArgs),
+    Converge(converge::ConvergeArgs),
     /// Draw the figures of a run from its run.mcap.
-    Plot(crate::commands::plot::PlotArgs),
+    Plot(plot::PlotArgs),
 }
 
-/// The scenario file and its command-line overrides, shared by the commands
-/// that load a scenario.
-#[derive(Debug, Clone, Args)]
-pub struct ScenarioArgs {
-    /// Scenario file (TOML).
-    #[arg(value_name = "SCENARIO")]
-    pub scenario: PathBuf,
-    /// Override a scenario value, e.g. `--set tether.beads=50` (repeatable;
-    /// values in the scenario's units, TOML syntax).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+/// Parses `args` (program name first), runs the command, prints any error
+/// as `error: <message>` on standard error and returns the exit status
+/// (see [`crate::exit`]).
+pub fn main<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout with status 0; usage errors to
+            // stderr with status 2.
+            let _ = e.print();
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
+    match dispatch(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(exit_code(&e))
+        }
+    }
 }
 
-/// Arguments of `tether run`.
-#[derive(Debug, Clone, Args)]
-pub struct RunArgs {
-    /// Scenario and overrides.
-    #[command(flatten)]
-    pub scenario: ScenarioArgs,
-    /// Output directory (created if missing). Default: `./<scenario name>/`
-    /// in the current directory.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Print summary.json to standard output instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Print no table and no progress bar.
-    #[arg(long, short)]
-    pub quiet: bool,
-}
-
-/// Arguments of `tether check`.
-#[derive(Debug, Clone, Args)]
-pub struct CheckArgs {
-    /// Scenario and overrides.
-    #[command(flatten)]
-    pub scenario: ScenarioArgs,
-    /// Print the derived quantities as JSON (SI units).
-    #[arg(long)]
-    pub json: bool,
-}
-
-/// Unit system of a command's input and table output.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum UnitSystem {
-    /// SI: m, kg/m³, Pa, K, m/s.
-    Si,
-    /// US customary: ft, slug/ft³, lbf/ft², °R, ft/s.
-    Us,
-}
-
-/// Arguments of `tether atmosphere`.
-#[derive(Debug, Clone, Args)]
-pub struct AtmosphereArgs {
-    /// Geometric altitude(s), comma-separated, in m (or ft with `--units us`),
-    /// from -5 km to 86 km.
-    #[arg(
-        long,
-        required = true,
-        value_name = "H[,H...]",
-        value_delimiter = ',',
-        allow_hyphen_values = true
-    )]
-    pub altitude: Vec<f64>,
-    /// Units of the altitude input and of the table.
-    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
-    pub units: UnitSystem,
-    /// Print a JSON list of objects (always SI: altitude_m, density_kg_m3,
-    /// pressure_pa, temperature_k, speed_of_sound_m_s).
-    #[arg(long)]
-    pub json: bool,
+/// Runs the parsed command.
+pub fn dispatch(cli: &Cli) -> Result<(), CliError> {
+    match &cli.command {
+        Command::Run(a) => run::run(a),
+        Command::Check(a) => check::check(a),
+        Command::Atmosphere(a) => atmosphere::atmosphere(a),
+        Command::Envelope(a) => envelope::envelope(a),
+        Command::Optimize(a) => optimize::optimize(a),
+        Command::Converge(a) => converge::converge(a),
+        Command::Plot(a) => plot::plot(a),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use clap::CommandFactory;
+    use std::path::PathBuf;
 
     #[test]
     fn definitions_are_consistent() {

@@ -1,14 +1,12 @@
-//! Library behind the `tether` command (also used by the Python package):
-//! scenario files, output writers, sweeps and optimisation.
+//! The `tether` command: its command line (clap), one module per
+//! subcommand, progress bars, figures (plotters), signal handling and the
+//! exit statuses. The work itself — scenario files, runs and their output
+//! files, sweeps, optimisation, convergence studies — is done by the
+//! `tether_app` library, which the Python package uses as well.
 #![deny(missing_docs)]
 
 pub mod cli;
 pub mod commands;
 pub mod exit;
-pub mod output;
-pub mod scenario;
-
-pub mod converge;
-pub mod optimize;
 pub mod plot;
-pub mod sweep;
+pub mod signal;

@@ -2,6 +2,6 @@
 
 fn main() -> std::process::ExitCode {
     // An interrupted run removes its temporary files (no partial output).
-    tether_cli::output::atomic::install_interrupt_handler();
-    tether_cli::commands::main(std::env::args_os())
+    tether_cli::signal::install_interrupt_handler();
+    tether_cli::cli::main(std::env::args_os())
 }

@@ -33,11 +33,11 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 use serde_json::{json, Value};
-use tether_cli::output::foxglove::SceneStyle;
-use tether_cli::output::mcap_writer::McapInfo;
-use tether_cli::output::summary_json::summary_document;
-use tether_cli::output::timeseries_csv::{COLUMNS, CONTACTS_COLUMNS, CONTACT_COLUMNS};
-use tether_cli::output::RunOutput;
+use tether_app::output::foxglove::SceneStyle;
+use tether_app::output::mcap_writer::McapInfo;
+use tether_app::output::summary_json::summary_document;
+use tether_app::output::timeseries_csv::{COLUMNS, CONTACTS_COLUMNS, CONTACT_COLUMNS};
+use tether_app::output::RunOutput;
 use tether_core::atmosphere::Atmosphere;
 use tether_core::config::{Damping, Deployment, EndMotion, QuadConfig};
 use tether_core::{RunOptions, Simulation, SystemConfig};

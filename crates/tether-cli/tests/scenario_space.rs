@@ -7,7 +7,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use tether_cli::scenario::{ErrorKind, Scenario, ScenarioError};
+use tether_app::scenario::{ErrorKind, Scenario, ScenarioError};
 use tether_core::config::{
     AppliedForceConfig, ElectrodynamicConfig, ForceTarget, QuadConfig, RetrievalConfig,
     RetrievalLaw, SeveranceConfig, SkipRopeConfig, SpaceConfig,
@@ -954,10 +954,10 @@ fn set_adds_space_tables() {
         "retrieval.law=torque".to_string(),
         "retrieval.torque=2".to_string(),
     ];
-    tether_cli::scenario::apply_sets(&mut s, &sets).unwrap();
+    tether_app::scenario::apply_sets(&mut s, &sets).unwrap();
     assert!(s.config().space.retrieval.is_some());
     sets = vec!["severance.element=3".to_string()];
-    let e = tether_cli::scenario::apply_sets(&mut s, &sets).unwrap_err();
+    let e = tether_app::scenario::apply_sets(&mut s, &sets).unwrap_err();
     assert_eq!(e.key.as_deref(), Some("severance.time"), "{e}");
 }
 

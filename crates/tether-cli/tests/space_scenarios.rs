@@ -29,7 +29,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use serde_json::Value;
-use tether_cli::scenario::Scenario;
+use tether_app::scenario::Scenario;
 use tether_core::Simulation;
 
 const BIN: &str = env!("CARGO_BIN_EXE_tether");

@@ -4,12 +4,12 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use tether_cli::optimize::{
+use tether_app::optimize::{
     cost::barrier, initial_simplex, nelder_mead, optimize_config, FnCost, Law, Limits,
     NelderMeadOptions, OptimizeOptions,
 };
-use tether_cli::scenario::{apply_sets, Scenario};
-use tether_cli::sweep::{metric_values, run_sweep, SweepParam, SweepRow, METRIC_COLUMNS};
+use tether_app::scenario::{apply_sets, Scenario};
+use tether_app::sweep::{metric_values, run_sweep, SweepParam, SweepRow, METRIC_COLUMNS};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")

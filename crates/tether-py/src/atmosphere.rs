@@ -5,7 +5,7 @@
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{IntoPyArray, PyArrayDyn, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
-use tether_cli::exit::CliError;
+use tether_app::AppError;
 use tether_core::atmosphere::us1976;
 
 use crate::errors;
@@ -34,15 +34,15 @@ pub fn _atmosphere<'py>(
             Vec::with_capacity(n),
         ];
         for &x in &h {
-            let s = us1976(x).map_err(|e| CliError::Usage(e.to_string()))?;
+            let s = us1976(x).map_err(|e| AppError::Settings(e.to_string()))?;
             c[0].push(s.density_kg_m3);
             c[1].push(s.pressure_pa);
             c[2].push(s.temperature_k);
             c[3].push(s.speed_of_sound_m_s);
         }
-        Ok::<_, CliError>(c)
+        Ok::<_, AppError>(c)
     });
-    let [d, p, t, a] = columns.map_err(errors::from_cli)?;
+    let [d, p, t, a] = columns.map_err(errors::from_app)?;
     let arr = |v: Vec<f64>| -> PyResult<Arr<'py>> {
         let a = ArrayD::from_shape_vec(IxDyn(&shape), v)
             .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;

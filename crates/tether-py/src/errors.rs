@@ -8,14 +8,14 @@
 //! ```
 //!
 //! Messages are the command line's (`tether run` prints `error: <message>`),
-//! built by [`CliError`]'s `Display`.
+//! built by [`AppError`]'s `Display`.
 
 use pyo3::exceptions::{PyException, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
-use tether_cli::exit::CliError;
-use tether_cli::scenario::ScenarioError;
+use tether_app::scenario::ScenarioError;
+use tether_app::AppError;
 use tether_core::{ConfigError, SimError};
 
 static TETHER_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
@@ -143,29 +143,29 @@ fn located(message: String, (file, line, column, key): Location) -> PyErr {
 /// The Python exception of a command-line error, with the same message.
 /// A `ScenarioError` also carries `file`, `line`, `column` and `key` (None
 /// where unknown).
-pub fn from_cli(e: CliError) -> PyErr {
+pub fn from_app(e: AppError) -> PyErr {
     let message = e.to_string();
     match e {
-        CliError::Scenario(s) => located(message, (Some(s.file), s.line, s.column, s.key)),
-        CliError::Config(c) => located(message, (None, None, None, Some(c.key))),
-        CliError::Usage(_) => scenario_error(message),
-        CliError::Simulation(_) => simulation_error(message),
-        CliError::Output { .. } => tether_error(message),
+        AppError::Scenario(s) => located(message, (Some(s.file), s.line, s.column, s.key)),
+        AppError::Config(c) => located(message, (None, None, None, Some(c.key))),
+        AppError::Settings(_) => scenario_error(message),
+        AppError::Simulation(_) => simulation_error(message),
+        AppError::Output { .. } => tether_error(message),
     }
 }
 
 /// `ScenarioError` of a scenario mistake.
 pub fn from_scenario(e: ScenarioError) -> PyErr {
-    from_cli(CliError::from(e))
+    from_app(AppError::from(e))
 }
 
 /// `ScenarioError` of an invalid parameter.
 pub fn from_config(e: ConfigError) -> PyErr {
-    from_cli(CliError::from(e))
+    from_app(AppError::from(e))
 }
 
 /// `ScenarioError` (a parameter found invalid while running) or
 /// `SimulationError`.
 pub fn from_sim(e: SimError) -> PyErr {
-    from_cli(CliError::from(e))
+    from_app(AppError::from(e))
 }

@@ -32,18 +32,18 @@ fn _tether(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep_point, m)?)?;
     m.add_function(wrap_pyfunction!(optimize::_optimize, m)?)?;
-    m.add("METRIC_COLUMNS", tether_cli::sweep::METRIC_COLUMNS.to_vec())?;
+    m.add("METRIC_COLUMNS", tether_app::sweep::METRIC_COLUMNS.to_vec())?;
     m.add(
         "TIMESERIES_COLUMNS",
-        tether_cli::output::timeseries_csv::COLUMNS.to_vec(),
+        tether_app::output::timeseries_csv::COLUMNS.to_vec(),
     )?;
     m.add(
         "TIMESERIES_CONTACT_COLUMNS",
-        tether_cli::output::timeseries_csv::CONTACT_COLUMNS.to_vec(),
+        tether_app::output::timeseries_csv::CONTACT_COLUMNS.to_vec(),
     )?;
     m.add(
         "CONTACTS_COLUMNS",
-        tether_cli::output::timeseries_csv::CONTACTS_COLUMNS.to_vec(),
+        tether_app::output::timeseries_csv::CONTACTS_COLUMNS.to_vec(),
     )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -4,21 +4,21 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use tether_cli::commands::envelope::weights_of;
-use tether_cli::commands::optimize::optimum_document;
-use tether_cli::exit::CliError;
-use tether_cli::optimize::limits::limits_from_toml;
-use tether_cli::optimize::{
+use tether_app::optimize::limits::limits_from_toml;
+use tether_app::optimize::optimum_document;
+use tether_app::optimize::weights_of;
+use tether_app::optimize::{
     limits_from_arg, optimize_config, DeviationReference, Law, Limits, NelderMeadOptions,
     OptimizeOptions,
 };
+use tether_app::AppError;
 
 use crate::convert::{json_to_py, py_to_toml};
 use crate::errors;
 use crate::scenario::PyScenario;
 
 fn usage(message: String) -> PyErr {
-    errors::from_cli(CliError::Usage(message))
+    errors::from_app(AppError::Settings(message))
 }
 
 /// Limits from a set name (`maximum`, `conservative`), a limits TOML file,
@@ -66,7 +66,7 @@ pub fn _optimize<'py>(
         Some(l) => limits_of(l, law)?,
         None => limits_from_arg("maximum", law).map_err(|e| usage(e.to_string()))?,
     };
-    let weights = weights_of(&weights.unwrap_or_else(|| vec![1.0; 4])).map_err(errors::from_cli)?;
+    let weights = weights_of(&weights.unwrap_or_else(|| vec![1.0; 4])).map_err(errors::from_app)?;
     if starts == 0 {
         return Err(usage("--starts must be at least 1".into()));
     }
@@ -96,7 +96,7 @@ pub fn _optimize<'py>(
     // The command line reports every optimisation error as a usage error;
     // here a failed reference run or solver is a SimulationError (same text).
     let r = outcome.map_err(|e| match e {
-        tether_cli::optimize::OptimizeError::Settings(m) => usage(m),
+        tether_app::optimize::OptimizeError::Settings(m) => usage(m),
         other => errors::simulation_error(other.to_string()),
     })?;
     let doc = optimum_document(&r, units, &name);

@@ -6,8 +6,8 @@ use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
-use tether_cli::output::summary_json::summary_document;
-use tether_cli::output::timeseries_csv::{columns, CONTACTS_COLUMNS};
+use tether_app::output::summary_json::summary_document;
+use tether_app::output::timeseries_csv::{columns, CONTACTS_COLUMNS};
 use tether_core::output::BodyState;
 use tether_core::{Recorder, RunOptions, Simulation, Summary};
 

@@ -1,11 +1,11 @@
 //! `tether.Scenario`: a scenario file, read and validated by the command
-//! line's loader ([`tether_cli::scenario::Scenario`]).
+//! line's loader ([`tether_app::scenario::Scenario`]).
 
 use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use tether_cli::scenario::{apply_sets, Scenario};
+use tether_app::scenario::{apply_sets, Scenario};
 
 use crate::convert::{json_to_py, py_to_toml};
 use crate::errors;

@@ -9,11 +9,11 @@ use std::path::PathBuf;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use tether_cli::exit::CliError;
-use tether_cli::sweep::{
+use tether_app::sweep::{
     envelope_header_transient, metric_values, run_indexed, run_point_transient, SweepParam,
     METRIC_COLUMNS, TRANSIENT_COLUMN,
 };
+use tether_app::AppError;
 use tether_core::Summary;
 
 use crate::errors;
@@ -26,7 +26,7 @@ type Point = Result<(Summary, f64), String>;
 fn parse_param(param: &str) -> PyResult<SweepParam> {
     param
         .parse::<SweepParam>()
-        .map_err(|e| errors::from_cli(CliError::Usage(e.to_string())))
+        .map_err(|e| errors::from_app(AppError::Settings(e.to_string())))
 }
 
 /// One row as a dict: the parameter (by its name) = `value`, every metric

@@ -7,13 +7,36 @@
 //! `speed_of_sound_m_s`. An altitude out of range is a usage error
 //! (exit 2).
 
+use clap::Args;
 use serde::Serialize;
 use tether_core::atmosphere::us1976;
 use tether_core::units::FOOT_M;
 
-use super::{format_number, Dim};
-use crate::cli::{AtmosphereArgs, UnitSystem};
+use super::UnitSystem;
 use crate::exit::CliError;
+use tether_app::format::{format_number, Dim};
+
+/// Arguments of `tether atmosphere`.
+#[derive(Debug, Clone, Args)]
+pub struct AtmosphereArgs {
+    /// Geometric altitude(s), comma-separated, in m (or ft with `--units us`),
+    /// from -5 km to 86 km.
+    #[arg(
+        long,
+        required = true,
+        value_name = "H[,H...]",
+        value_delimiter = ',',
+        allow_hyphen_values = true
+    )]
+    pub altitude: Vec<f64>,
+    /// Units of the altitude input and of the table.
+    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    pub units: UnitSystem,
+    /// Print a JSON list of objects (always SI: altitude_m, density_kg_m3,
+    /// pressure_pa, temperature_k, speed_of_sound_m_s).
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// One row of the output (SI).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -35,7 +58,7 @@ pub fn rows(altitudes_m: &[f64]) -> Result<Vec<AtmosphereRow>, CliError> {
     altitudes_m
         .iter()
         .map(|&h| {
-            let s = us1976(h).map_err(|e| CliError::Usage(e.to_string()))?;
+            let s = us1976(h).map_err(|e| CliError::Settings(e.to_string()))?;
             Ok(AtmosphereRow {
                 altitude_m: h,
                 density_kg_m3: s.density_kg_m3,
@@ -147,7 +170,7 @@ mod tests {
     #[test]
     fn out_of_range_is_a_usage_error() {
         let e = rows(&[0.0, 90_000.0]).unwrap_err();
-        assert_eq!(e.exit_code(), crate::exit::EXIT_USAGE);
+        assert_eq!(crate::exit::exit_code(&e), crate::exit::EXIT_USAGE);
         assert!(e.to_string().contains("altitude"), "{e}");
     }
 }

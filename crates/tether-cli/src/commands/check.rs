@@ -34,8 +34,8 @@ use serde::Serialize;
 use tether_core::chain::Chain;
 use tether_core::config::{Damping, Deployment, SystemConfig};
 
+use super::CheckArgs;
 use super::{load_scenario, shows_us, simulation_of, Dim, QuantityTable};
-use crate::cli::CheckArgs;
 use crate::exit::CliError;
 
 /// Coefficients of DOPRI5's stability polynomial R(z) = Σ c_k z^k.

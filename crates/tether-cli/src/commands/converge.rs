@@ -17,12 +17,12 @@ use clap::Args;
 
 use super::load_scenario;
 use super::run::default_out_dir;
-use crate::cli::ScenarioArgs;
-use crate::converge::{run_convergence, ConvergeOptions, Method, CONVERGE_COLUMNS};
+use super::ScenarioArgs;
 use crate::exit::CliError;
-use crate::output::atomic::AtomicOutputs;
 use crate::plot::{converge_figures, Display};
-use crate::scenario::Units;
+use tether_app::converge::{run_convergence, ConvergeOptions, Method, CONVERGE_COLUMNS};
+use tether_app::output::atomic::AtomicOutputs;
+use tether_app::scenario::Units;
 
 /// Arguments of `tether converge`.
 #[derive(Debug, Clone, Args)]
@@ -69,10 +69,10 @@ pub struct ConvergeArgs {
 pub fn converge(a: &ConvergeArgs) -> Result<(), CliError> {
     let s = load_scenario(&a.scenario)?;
     if a.beads.is_empty() || a.beads.contains(&0) {
-        return Err(CliError::Usage("--beads needs bead counts >= 1".into()));
+        return Err(CliError::Settings("--beads needs bead counts >= 1".into()));
     }
     if !(a.grid_rate.is_finite() && a.grid_rate > 0.0) {
-        return Err(CliError::Usage("--grid-rate must be > 0".into()));
+        return Err(CliError::Settings("--grid-rate must be > 0".into()));
     }
     let mut beads = a.beads.clone();
     beads.sort_unstable();
@@ -136,7 +136,7 @@ pub fn converge(a: &ConvergeArgs) -> Result<(), CliError> {
     write().map_err(|e| CliError::output(&density_path, io::Error::other(e)))?;
     drop(w);
     let mut paths = files.commit()?;
-    paths.extend(converge_figures(&dir, &study, s.units()).map_err(CliError::Usage)?);
+    paths.extend(converge_figures(&dir, &study, s.units()).map_err(CliError::Settings)?);
     if !a.quiet {
         let d = Display(s.units());
         let stdout = io::stdout();

@@ -7,7 +7,7 @@
 //! with `--limits`).
 //!
 //! With `--optimize-at V1,V2,...` (and `--law`), the reel law is first
-//! optimised at each design value ([`crate::optimize`]), then every design
+//! optimised at each design value ([`tether_app::optimize`]), then every design
 //! is swept over the values off-design: one curve per design value in each
 //! figure (Frost 1999, figs. 38–61). `optima.csv` lists the designs, and
 //! `envelope.csv` gets a `design_value` column.
@@ -26,15 +26,16 @@ use tether_core::SystemConfig;
 
 use super::load_scenario;
 use super::run::default_out_dir;
-use crate::cli::ScenarioArgs;
+use super::ScenarioArgs;
 use crate::exit::CliError;
-use crate::optimize::{
-    limits_from_arg, optimize_config, Law, Limits, OptimizeOptions, OptimizeResult,
-};
-use crate::output::atomic::AtomicOutputs;
 use crate::plot::{envelope_figures, Display, EnvelopeCurve};
-use crate::scenario::{Scenario, Units};
-use crate::sweep::{
+use tether_app::optimize::{
+    law_for_limits, limits_from_arg, optimize_config, weights_of, Law, Limits, OptimizeOptions,
+    OptimizeResult,
+};
+use tether_app::output::atomic::AtomicOutputs;
+use tether_app::scenario::{Scenario, Units};
+use tether_app::sweep::{
     apply_param, linspace, run_indexed, run_point_transient, CsvSink, SweepParam, SweepRow,
     ENVELOPE_FILE,
 };
@@ -128,41 +129,23 @@ pub fn progress_bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
     bar
 }
 
-/// Parses `--weights`.
-pub fn weights_of(w: &[f64]) -> Result<[f64; 4], CliError> {
-    match w {
-        [a, b, c, d] if w.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok([*a, *b, *c, *d]),
-        _ => Err(CliError::Usage(format!(
-            "--weights needs four finite numbers >= 0 (C1,C2,C3,C4), got {w:?}"
-        ))),
-    }
-}
-
-/// The law for limits: the given one, else the scenario's, else
-/// line-out-rate.
-pub fn law_for_limits(given: Option<Law>, config: &SystemConfig) -> Law {
-    given
-        .or_else(|| Law::of(&config.reel.resistance).map(|(l, _, _)| l))
-        .unwrap_or(Law::LineOutRate)
-}
-
 fn values_of(a: &EnvelopeArgs) -> Result<Vec<f64>, CliError> {
     let v = match (a.from, a.to, a.steps) {
         (Some(f), Some(t), Some(n)) => {
             if n == 0 {
-                return Err(CliError::Usage("--steps must be at least 1".into()));
+                return Err(CliError::Settings("--steps must be at least 1".into()));
             }
             linspace(f, t, n)
         }
         _ => a.values.clone(),
     };
     if v.is_empty() {
-        return Err(CliError::Usage(
+        return Err(CliError::Settings(
             "give the values: --from A --to B --steps N, or --values V1,V2,...".into(),
         ));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(CliError::Usage(format!(
+        return Err(CliError::Settings(format!(
             "parameter values must be finite, got {x}"
         )));
     }
@@ -230,7 +213,7 @@ fn optimise_designs(
     weights: [f64; 4],
 ) -> Result<Vec<(f64, OptimizeResult)>, CliError> {
     let opts = OptimizeOptions {
-        nelder_mead: crate::optimize::NelderMeadOptions {
+        nelder_mead: tether_app::optimize::NelderMeadOptions {
             max_iters: a.max_iters,
             ..Default::default()
         },
@@ -244,7 +227,7 @@ fn optimise_designs(
         let mut sd = s.clone();
         apply_param(&mut sd, &a.param, v)?;
         let r = optimize_config(sd.config(), law, limits, weights, a.starts, a.jobs, &opts)
-            .map_err(|e| CliError::Usage(format!("optimisation at {} = {v}: {e}", a.param)))?;
+            .map_err(|e| CliError::Settings(format!("optimisation at {} = {v}: {e}", a.param)))?;
         out.push((v, r));
     }
     Ok(out)
@@ -262,7 +245,7 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
     let law = law_for_limits(a.law, s.config());
     let optimise = !a.optimize_at.is_empty();
     if optimise && a.law.is_none() {
-        return Err(CliError::Usage(
+        return Err(CliError::Settings(
             "--optimize-at needs --law line-out or --law line-out-rate".into(),
         ));
     }
@@ -274,7 +257,7 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
     let limits = limits_arg
         .map(|l| limits_from_arg(l, law))
         .transpose()
-        .map_err(|e| CliError::Usage(e.to_string()))?;
+        .map_err(|e| CliError::Settings(e.to_string()))?;
     let weights = weights_of(&a.weights)?;
     let dir = a
         .out
@@ -365,7 +348,7 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
         String::new()
     };
     let figures = envelope_figures(&dir, &a.param, units, &curves, limits.as_ref(), &note)
-        .map_err(CliError::Usage)?;
+        .map_err(CliError::Settings)?;
 
     let failed = rows.iter().filter(|r| r.result.is_err()).count();
     if !a.quiet {

@@ -3,7 +3,7 @@
 //!
 //! Minimises J = C1·Tg + C2·tss + C3·Tt + C4·|d| + barrier over the reel
 //! law's (R1, R2) with argmin's Nelder–Mead from K starts in parallel (see
-//! [`crate::optimize`] and [`crate::optimize::cost`] for the barrier, the
+//! [`tether_app::optimize`] and [`tether_app::optimize::cost`] for the barrier, the
 //! transform that keeps R ≥ 0, and the starts). Prints R1 and R2 in the
 //! scenario's units and SI, J, and each constrained quantity beside its
 //! limit; writes `optimum.json` (all of that, every start and the optimum
@@ -18,21 +18,19 @@ use std::io::{self, Write};
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use serde_json::json;
 
-use super::envelope::weights_of;
 use super::load_scenario;
 use super::run::default_out_dir;
-use crate::cli::ScenarioArgs;
+use super::ScenarioArgs;
 use crate::exit::CliError;
-use crate::optimize::{
-    limits_from_arg, optimize_config, DeviationReference, Law, NelderMeadOptions, OptimizeOptions,
-    OptimizeResult,
-};
-use crate::output::atomic::AtomicOutputs;
-use crate::output::summary_json::write_json;
 use crate::plot::Display;
-use crate::scenario::Units;
+use tether_app::optimize::{
+    limits_from_arg, optimize_config, optimum_document, weights_of, DeviationReference, Law,
+    NelderMeadOptions, OptimizeOptions, OptimizeResult,
+};
+use tether_app::output::atomic::AtomicOutputs;
+use tether_app::output::summary_json::write_json;
+use tether_app::scenario::Units;
 
 /// Where the impact deviation d is measured from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -133,38 +131,14 @@ pub fn report(r: &OptimizeResult, units: Units) -> String {
     t
 }
 
-/// The `optimum.json` document.
-pub fn optimum_document(
-    r: &OptimizeResult,
-    units: Units,
-    scenario_name: &str,
-) -> serde_json::Value {
-    let (r1, r2) = r.law.to_units(r.r1, r.r2, units);
-    let (u1, u2) = r.law.units(units);
-    json!({
-        "scenario_name": scenario_name,
-        "law": r.law,
-        "units": units.as_str(),
-        "r1": r1, "r1_unit": u1, "r2": r2, "r2_unit": u2,
-        "r1_si": r.r1, "r2_si": r.r2,
-        "cost": r.cost,
-        "feasible": r.feasible(),
-        "weights": r.weights,
-        "limits_si": r.limits,
-        "quantities_si": r.quantities,
-        "deviation_offset_m": r.deviation_offset_m,
-        "starts": r.starts,
-        "summary": r.summary,
-    })
-}
-
 /// Runs `tether optimize`.
 pub fn optimize(a: &OptimizeArgs) -> Result<(), CliError> {
     let s = load_scenario(&a.scenario)?;
-    let limits = limits_from_arg(&a.limits, a.law).map_err(|e| CliError::Usage(e.to_string()))?;
+    let limits =
+        limits_from_arg(&a.limits, a.law).map_err(|e| CliError::Settings(e.to_string()))?;
     let weights = weights_of(&a.weights)?;
     if a.starts == 0 {
-        return Err(CliError::Usage("--starts must be at least 1".into()));
+        return Err(CliError::Settings("--starts must be at least 1".into()));
     }
     let opts = OptimizeOptions {
         nelder_mead: NelderMeadOptions {
@@ -184,7 +158,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), CliError> {
         eprintln!("optimising the {} law from {} starts ...", a.law, a.starts);
     }
     let r = optimize_config(s.config(), a.law, &limits, weights, a.starts, a.jobs, &opts)
-        .map_err(|e| CliError::Usage(e.to_string()))?;
+        .map_err(|e| CliError::Settings(e.to_string()))?;
     let units = s.units();
     let mut files = AtomicOutputs::new(&dir)?;
     let json_path = dir.join("optimum.json");

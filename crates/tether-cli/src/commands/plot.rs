@@ -20,10 +20,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::cli::UnitSystem;
+use super::UnitSystem;
 use crate::exit::CliError;
 use crate::plot::{plot_run, read_run};
-use crate::scenario::Units;
+use tether_app::scenario::Units;
 
 /// Arguments of `tether plot`.
 #[derive(Debug, Clone, Args)]
@@ -38,7 +38,7 @@ pub struct PlotArgs {
     /// For an envelope.csv: the law of the limit set (default
     /// line-out-rate) and of the title.
     #[arg(long, value_name = "LAW")]
-    pub law: Option<crate::optimize::Law>,
+    pub law: Option<tether_app::optimize::Law>,
     /// Output directory (default: the MCAP file's directory).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -55,7 +55,7 @@ pub fn plot(a: &PlotArgs) -> Result<(), CliError> {
     if a.mcap.extension().is_some_and(|e| e == "csv") {
         return plot_envelope(a);
     }
-    let rec = read_run(&a.mcap).map_err(CliError::Usage)?;
+    let rec = read_run(&a.mcap).map_err(CliError::Settings)?;
     let units = match a.units {
         Some(UnitSystem::Si) => Units::Si,
         Some(UnitSystem::Us) => Units::Us,
@@ -80,18 +80,18 @@ pub fn plot(a: &PlotArgs) -> Result<(), CliError> {
 }
 
 fn plot_envelope(a: &PlotArgs) -> Result<(), CliError> {
-    let t = crate::plot::read_envelope_csv(&a.mcap).map_err(CliError::Usage)?;
+    let t = crate::plot::read_envelope_csv(&a.mcap).map_err(CliError::Settings)?;
     let units = match a.units {
         Some(UnitSystem::Us) => Units::Us,
         _ => Units::Si,
     };
-    let law = a.law.unwrap_or(crate::optimize::Law::LineOutRate);
+    let law = a.law.unwrap_or(tether_app::optimize::Law::LineOutRate);
     let limits = a
         .limits
         .as_deref()
-        .map(|l| crate::optimize::limits_from_arg(l, law))
+        .map(|l| tether_app::optimize::limits_from_arg(l, law))
         .transpose()
-        .map_err(|e| CliError::Usage(e.to_string()))?;
+        .map_err(|e| CliError::Settings(e.to_string()))?;
     let dir = a.out.clone().unwrap_or_else(|| {
         a.mcap
             .parent()

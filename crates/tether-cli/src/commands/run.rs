@@ -5,7 +5,7 @@
 //! (default `./<scenario name>/` under the current directory, created if
 //! missing). The files appear only when the run has succeeded: they are
 //! written under temporary names and renamed at the end
-//! ([`crate::output::atomic`]), so a failed or interrupted run leaves no
+//! ([`tether_app::output::atomic`]), so a failed or interrupted run leaves no
 //! file that looks like its complete output.
 //!
 //! Standard output gets a table of the summary metrics (SI, plus US units
@@ -16,17 +16,37 @@
 use std::io::{self, IsTerminal, Write};
 use std::path::PathBuf;
 
+use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tether_core::output::{RunInfo, Tee};
 use tether_core::{Event, EventName, Observer, RunOptions, Summary};
 
-use super::{load_scenario, shows_us, simulation_of, Dim, QuantityTable};
-use crate::cli::RunArgs;
+use super::{load_scenario, shows_us, QuantityTable, ScenarioArgs};
 use crate::exit::CliError;
-use crate::output::foxglove::SceneStyle;
-use crate::output::mcap_writer::McapInfo;
-use crate::output::summary_json::summary_document;
-use crate::output::RunOutput;
+use tether_app::format::Dim;
+use tether_app::output::foxglove::SceneStyle;
+use tether_app::output::mcap_writer::McapInfo;
+use tether_app::output::summary_json::summary_document;
+use tether_app::output::RunOutput;
+use tether_app::simulation_of;
+
+/// Arguments of `tether run`.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// Scenario and overrides.
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Output directory (created if missing). Default: `./<scenario name>/`
+    /// in the current directory.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print summary.json to standard output instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Print no table and no progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
 
 /// The default output directory of a scenario: `./<name>/`, with every
 /// character other than ASCII letters, digits, `-`, `_` and `.` replaced by
@@ -285,7 +305,7 @@ fn is_contact_event(kind: EventName) -> bool {
 /// ([`LISTED_CONTACT_EVENTS`]), else counted by kind with the first time.
 fn events_line(events: &[Event]) -> String {
     let of_bead = |e: &Event| e.kind == EventName::BeadRelease || e.detail.starts_with("bead ");
-    let time = |t: f64| super::format_number(Some(t), Dim::Time);
+    let time = |t: f64| tether_app::format::format_number(Some(t), Dim::Time);
     let contacts = events
         .iter()
         .filter(|e| !of_bead(e) && is_contact_event(e.kind))
@@ -304,7 +324,7 @@ fn events_line(events: &[Event]) -> String {
         })
         .collect();
     if !list_contacts {
-        for kind in crate::output::mcap_writer::EVENT_KINDS {
+        for kind in tether_app::output::mcap_writer::EVENT_KINDS {
             if !is_contact_event(kind) {
                 continue;
             }
@@ -319,7 +339,7 @@ fn events_line(events: &[Event]) -> String {
             }
         }
     }
-    for kind in crate::output::mcap_writer::EVENT_KINDS {
+    for kind in tether_app::output::mcap_writer::EVENT_KINDS {
         let n = events
             .iter()
             .filter(|e| e.kind == kind && of_bead(e))

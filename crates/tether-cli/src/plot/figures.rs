@@ -448,7 +448,7 @@ fn render(
 ) -> Result<(), String> {
     ensure_font()?;
     let tmp = temp_path(path);
-    crate::output::atomic::track(&tmp);
+    tether_app::output::atomic::track(&tmp);
     let result = (|| {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
@@ -464,7 +464,7 @@ fn render(
             Err(format!("cannot draw {}: {e}", path.display()))
         }
     };
-    crate::output::atomic::untrack(&tmp);
+    tether_app::output::atomic::untrack(&tmp);
     outcome
 }
 

@@ -1,5 +1,5 @@
 //! Reads a run back from its `run.mcap` (the topics of
-//! [`crate::output::mcap_writer`]): one record per sample of the bodies,
+//! [`tether_app::output::mcap_writer`]): one record per sample of the bodies,
 //! the reel, the tensions and the beads, the events, and the scenario
 //! metadata.
 

@@ -17,10 +17,10 @@ pub use mcap_read::{read_run, RunRecord};
 
 use tether_core::units::{FOOT_M, POUND_FORCE_N};
 
-use crate::converge::ConvergeStudy;
-use crate::optimize::Limits;
-use crate::scenario::Units;
-use crate::sweep::{metric, SweepParam, SweepRow, TRANSIENT_COLUMN};
+use tether_app::converge::ConvergeStudy;
+use tether_app::optimize::Limits;
+use tether_app::scenario::Units;
+use tether_app::sweep::{metric, SweepParam, SweepRow, TRANSIENT_COLUMN};
 
 /// Conversions from SI to the display units.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -505,16 +505,16 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
         .ok_or_else(|| format!("{shown}: not an envelope.csv (too few columns)"))?
         .parse()
         .map_err(|e| format!("{shown}: {e}"))?;
-    let metric_cols: Vec<Option<usize>> = crate::sweep::METRIC_COLUMNS
+    let metric_cols: Vec<Option<usize>> = tether_app::sweep::METRIC_COLUMNS
         .iter()
         .map(|m| col(m))
         .collect();
     // Files written before the space-tether metrics existed lack only those
     // columns (read as absent: no contacts).
-    let missing = crate::sweep::METRIC_COLUMNS
+    let missing = tether_app::sweep::METRIC_COLUMNS
         .iter()
         .zip(&metric_cols)
-        .any(|(m, c)| c.is_none() && !crate::sweep::SPACE_METRIC_COLUMNS.contains(m));
+        .any(|(m, c)| c.is_none() && !tether_app::sweep::SPACE_METRIC_COLUMNS.contains(m));
     if missing || col("error").is_none() {
         return Err(format!(
             "{shown}: not an envelope.csv (metric columns missing)"
@@ -532,7 +532,7 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
         let err = rec.get(error).unwrap_or("");
         let result = if err.is_empty() {
             let v: Vec<Option<f64>> = metric_cols.iter().map(|c| c.and_then(num)).collect();
-            Ok(crate::sweep::summary_from_metrics(&v))
+            Ok(tether_app::sweep::summary_from_metrics(&v))
         } else {
             Err(err.to_string())
         };
@@ -579,21 +579,22 @@ pub fn converge_figures(
     let d = Display(units);
     let mut out = Vec::new();
     let methods = &study.options.methods;
-    let per_method = |f: &dyn Fn(&crate::converge::ConvergeRow) -> Option<f64>| -> Vec<Series> {
-        methods
-            .iter()
-            .enumerate()
-            .map(|(k, m)| {
-                let pts = study
-                    .runs
-                    .iter()
-                    .filter(|r| r.row.deployment == m.name())
-                    .map(|r| (r.row.beads as f64, f(&r.row).unwrap_or(f64::NAN)))
-                    .collect();
-                Series::line(m.name(), pts, k).with_kind(SeriesKind::LineMarkers)
-            })
-            .collect()
-    };
+    let per_method =
+        |f: &dyn Fn(&tether_app::converge::ConvergeRow) -> Option<f64>| -> Vec<Series> {
+            methods
+                .iter()
+                .enumerate()
+                .map(|(k, m)| {
+                    let pts = study
+                        .runs
+                        .iter()
+                        .filter(|r| r.row.deployment == m.name())
+                        .map(|r| (r.row.beads as f64, f(&r.row).unwrap_or(f64::NAN)))
+                        .collect();
+                    Series::line(m.name(), pts, k).with_kind(SeriesKind::LineMarkers)
+                })
+                .collect()
+        };
     let charts = [
         Chart {
             title: "Maximum position error of the follower (against the finest run)".into(),

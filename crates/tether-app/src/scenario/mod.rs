@@ -6,7 +6,7 @@
 //!
 //! ```
 //! use std::path::Path;
-//! use tether_cli::scenario::Scenario;
+//! use tether_app::scenario::Scenario;
 //!
 //! let text = "units = \"us\"\n[release]\naltitude = 25000\n[lead]\nweight = 1962\narea = 1.77\n\
 //!             [follower]\nweight = 19.62\narea = 1.77\ndrag_ratio = 2\n[tether]\nlength = 1000\n\
@@ -23,7 +23,7 @@
 //! assert_eq!(s.config().tether.beads, 10);
 //! s.set("tether.stiffness=1e4")?;
 //! assert!((s.config().tether.axial_stiffness_n - 1e4 * 4.4482216152605).abs() < 1e-6);
-//! # Ok::<(), tether_cli::scenario::ScenarioError>(())
+//! # Ok::<(), tether_app::scenario::ScenarioError>(())
 //! ```
 
 mod build;

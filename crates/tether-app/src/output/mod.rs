@@ -32,7 +32,7 @@ use tether_core::{Event, Observer, Sample};
 use self::atomic::AtomicOutputs;
 use self::mcap_writer::{McapInfo, McapRun};
 use self::timeseries_csv::{ContactsCsv, TimeseriesCsv};
-use crate::exit::CliError;
+use crate::error::AppError;
 
 /// File name of the summary.
 pub const SUMMARY_FILE: &str = "summary.json";
@@ -66,7 +66,7 @@ pub struct RunOutput {
     contacts: Option<ContactsCsv<BufWriter<File>>>,
     mcap: Option<McapRun<BufWriter<File>>>,
     events: Vec<Event>,
-    error: Option<CliError>,
+    error: Option<AppError>,
     csv_path: PathBuf,
     contacts_path: PathBuf,
     mcap_path: PathBuf,
@@ -76,7 +76,7 @@ pub struct RunOutput {
 impl RunOutput {
     /// Creates `dir` if needed and opens the temporary CSV and MCAP files
     /// (and `contacts.csv` when `info` has a structure).
-    pub fn create(dir: &Path, info: &McapInfo) -> Result<Self, CliError> {
+    pub fn create(dir: &Path, info: &McapInfo) -> Result<Self, AppError> {
         let structure = !info.quads.is_empty();
         let mut files = AtomicOutputs::new(dir)?;
         let csv_path = dir.join(TIMESERIES_FILE);
@@ -84,19 +84,19 @@ impl RunOutput {
         let mcap_path = dir.join(MCAP_FILE);
         let csv_file = files.create(TIMESERIES_FILE)?;
         let csv = TimeseriesCsv::new(BufWriter::new(csv_file), structure)
-            .map_err(|e| CliError::output(&csv_path, e))?;
+            .map_err(|e| AppError::output(&csv_path, e))?;
         let contacts = if structure {
             let f = files.create(CONTACTS_FILE)?;
             Some(
                 ContactsCsv::new(BufWriter::new(f))
-                    .map_err(|e| CliError::output(&contacts_path, e))?,
+                    .map_err(|e| AppError::output(&contacts_path, e))?,
             )
         } else {
             None
         };
         let mcap_file = files.create(MCAP_FILE)?;
         let mcap = McapRun::new(BufWriter::new(mcap_file), info)
-            .map_err(|e| CliError::output(&mcap_path, e))?;
+            .map_err(|e| AppError::output(&mcap_path, e))?;
         Ok(RunOutput {
             csv: Some(csv),
             contacts,
@@ -122,7 +122,7 @@ impl RunOutput {
 
     fn fail(&mut self, path: PathBuf, e: io::Error) {
         if self.error.is_none() {
-            self.error = Some(CliError::output(path, e));
+            self.error = Some(AppError::output(path, e));
         }
     }
 
@@ -134,7 +134,7 @@ impl RunOutput {
     /// Completes the CSV and MCAP files, writes `summary` (the document of
     /// [`summary_json::summary_document`]) and renames all of them to their
     /// final names. Returns the final paths.
-    pub fn finish(self, summary: &Value) -> Result<Vec<PathBuf>, CliError> {
+    pub fn finish(self, summary: &Value) -> Result<Vec<PathBuf>, AppError> {
         let RunOutput {
             csv,
             contacts,
@@ -160,23 +160,23 @@ impl RunOutput {
         if let Some(csv) = csv {
             csv.finish()
                 .and_then(sync)
-                .map_err(|e| CliError::output(&csv_path, e))?;
+                .map_err(|e| AppError::output(&csv_path, e))?;
         }
         if let Some(c) = contacts {
             c.finish()
                 .and_then(sync)
-                .map_err(|e| CliError::output(&contacts_path, e))?;
+                .map_err(|e| AppError::output(&contacts_path, e))?;
         }
         if let Some(m) = mcap {
             m.finish()
                 .and_then(sync)
-                .map_err(|e| CliError::output(&mcap_path, e))?;
+                .map_err(|e| AppError::output(&mcap_path, e))?;
         }
         let summary_path = files.dir().join(SUMMARY_FILE);
         let mut w = BufWriter::new(files.create(SUMMARY_FILE)?);
         summary_json::write_json(&mut w, summary)
             .and_then(|_| sync(w))
-            .map_err(|e| CliError::output(&summary_path, e))?;
+            .map_err(|e| AppError::output(&summary_path, e))?;
         files.commit()
     }
 }

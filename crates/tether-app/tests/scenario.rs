@@ -4,7 +4,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 
-use tether_cli::scenario::{apply_sets, ErrorKind, Scenario, ScenarioError, Units};
+use tether_app::scenario::{apply_sets, ErrorKind, Scenario, ScenarioError, Units};
 use tether_core::units::{FOOT_M, POUND_FORCE_N};
 use tether_core::SystemConfig;
 

@@ -7,8 +7,8 @@
 //! [`commit`](AtomicOutputs::commit)ting removes its temporaries, and the
 //! output directory (and its parents) too if this run created them and
 //! they are empty again. Every live temporary is also recorded in a
-//! process-wide list, and [`install_interrupt_handler`] makes SIGINT and
-//! SIGTERM remove them before the process exits (status 130). Only a
+//! process-wide list, which [`remove_tracked`] empties (the `tether` command
+//! calls it from its SIGINT/SIGTERM handler before exiting with status 130). Only a
 //! process killed outright (SIGKILL) may leave temporaries behind — and never
 //! a file with a final name written by the interrupted run.
 //!
@@ -20,7 +20,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use crate::exit::CliError;
+use crate::error::AppError;
 
 /// Temporaries that exist now, removed on an interrupt.
 static LIVE_TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -43,17 +43,6 @@ pub fn remove_tracked() -> usize {
     let n = live.iter().filter(|p| fs::remove_file(p).is_ok()).count();
     live.clear();
     n
-}
-
-/// Installs a SIGINT/SIGTERM handler that removes the tracked temporaries
-/// and exits with status 130. Call once, at start-up of the command.
-pub fn install_interrupt_handler() {
-    // Failing to install (a handler already set) is not fatal.
-    let _ = ctrlc::set_handler(|| {
-        remove_tracked();
-        eprintln!("interrupted: no output was written");
-        std::process::exit(130);
-    });
 }
 
 /// One file being written: its temporary and final paths.
@@ -82,15 +71,15 @@ pub fn temp_name(name: &str) -> String {
 
 impl AtomicOutputs {
     /// Prepares output into `dir`, creating it (and its parents) if missing.
-    pub fn new(dir: &Path) -> Result<Self, CliError> {
+    pub fn new(dir: &Path) -> Result<Self, AppError> {
         let created_dirs: Vec<PathBuf> = dir
             .ancestors()
             .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
             .map(Path::to_path_buf)
             .collect();
-        fs::create_dir_all(dir).map_err(|e| CliError::output(dir, e))?;
+        fs::create_dir_all(dir).map_err(|e| AppError::output(dir, e))?;
         if !dir.is_dir() {
-            return Err(CliError::output(
+            return Err(AppError::output(
                 dir,
                 io::Error::other("exists and is not a directory"),
             ));
@@ -110,7 +99,7 @@ impl AtomicOutputs {
 
     /// Creates the temporary file for the final name `name` (a plain file
     /// name inside the directory) and returns it open for writing.
-    pub fn create(&mut self, name: &str) -> Result<File, CliError> {
+    pub fn create(&mut self, name: &str) -> Result<File, AppError> {
         let tmp = self.dir.join(temp_name(name));
         let fin = self.dir.join(name);
         let file = OpenOptions::new()
@@ -118,7 +107,7 @@ impl AtomicOutputs {
             .create(true)
             .truncate(true)
             .open(&tmp)
-            .map_err(|e| CliError::output(&tmp, e))?;
+            .map_err(|e| AppError::output(&tmp, e))?;
         track(&tmp);
         self.files.push(Pending { tmp, fin });
         Ok(file)
@@ -127,14 +116,14 @@ impl AtomicOutputs {
     /// Renames every temporary to its final name. If a rename fails, the
     /// files already renamed by this call are removed again, so no partial
     /// set of this run's outputs is left. Returns the final paths.
-    pub fn commit(mut self) -> Result<Vec<PathBuf>, CliError> {
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, AppError> {
         let mut done: Vec<PathBuf> = Vec::with_capacity(self.files.len());
         for f in &self.files {
             if let Err(e) = fs::rename(&f.tmp, &f.fin) {
                 for d in &done {
                     let _ = fs::remove_file(d);
                 }
-                return Err(CliError::output(&f.fin, e));
+                return Err(AppError::output(&f.fin, e));
             }
             untrack(&f.tmp);
             done.push(f.fin.clone());

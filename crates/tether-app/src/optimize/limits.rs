@@ -77,7 +77,7 @@ impl Limits {
 /// A built-in set by name (`maximum` or `conservative`).
 ///
 /// ```
-/// use tether_cli::optimize::{limits_named, Law};
+/// use tether_app::optimize::{limits_named, Law};
 /// let l = limits_named("maximum", Law::LineOutRate).unwrap();
 /// assert!((l.max_tension_n / 4.4482216152605 - 1000.0).abs() < 1e-9);
 /// assert!(limits_named("lenient", Law::LineOut).is_err());

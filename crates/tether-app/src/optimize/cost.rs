@@ -40,7 +40,7 @@ pub const FAILED_COST: f64 = 1.0e6;
 /// The barrier B(r) of the module documentation (`None`: missing metric).
 ///
 /// ```
-/// use tether_cli::optimize::cost::barrier;
+/// use tether_app::optimize::cost::barrier;
 /// assert_eq!(barrier(Some(0.0)), 0.0);
 /// assert!(barrier(Some(0.999)) > barrier(Some(0.9)));
 /// assert!(barrier(Some(1.0)) >= 1e3);

@@ -15,7 +15,7 @@
 use std::path::PathBuf;
 
 use nalgebra::Vector3;
-use tether_cli::scenario::{apply_sets, Scenario};
+use tether_app::scenario::{apply_sets, Scenario};
 use tether_core::config::QuadConfig;
 use tether_core::{EventName, Recorder, Simulation};
 

@@ -47,6 +47,9 @@ pub use limits::{
     limits_from_arg, limits_from_file, limits_named, Limits, LimitsError, LIMIT_SETS,
 };
 
+use serde_json::json;
+
+use crate::error::AppError;
 use crate::scenario::{Scenario, Units};
 use crate::sweep::{run_config, run_indexed};
 
@@ -283,7 +286,7 @@ pub fn initial_simplex(x0: &[f64], step: f64) -> Vec<Vec<f64>> {
 /// points of dimension n), recording every evaluation.
 ///
 /// ```
-/// use tether_cli::optimize::{initial_simplex, nelder_mead, FnCost, NelderMeadOptions};
+/// use tether_app::optimize::{initial_simplex, nelder_mead, FnCost, NelderMeadOptions};
 /// let bowl = FnCost(|x: &[f64]| (x[0] - 1.0).powi(2) + 4.0 * (x[1] + 0.5).powi(2));
 /// let opts = NelderMeadOptions { max_iters: 200, sd_tolerance: 1e-12 };
 /// let r = nelder_mead(&bowl, initial_simplex(&[3.0, 2.0], 0.5), &opts).unwrap();
@@ -608,6 +611,52 @@ pub fn optimize_config(
         history,
         starts: results,
         deviation_offset_m: offset,
+    })
+}
+
+/// Checks the weights C1..C4 of Tg, tss, Tt, |d| (`--weights`, or the
+/// Python `weights`): four finite numbers ≥ 0.
+pub fn weights_of(w: &[f64]) -> Result<[f64; 4], AppError> {
+    match w {
+        [a, b, c, d] if w.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok([*a, *b, *c, *d]),
+        _ => Err(AppError::Settings(format!(
+            "--weights needs four finite numbers >= 0 (C1,C2,C3,C4), got {w:?}"
+        ))),
+    }
+}
+
+/// The law for limits: the given one, else the scenario's, else
+/// line-out-rate.
+pub fn law_for_limits(given: Option<Law>, config: &SystemConfig) -> Law {
+    given
+        .or_else(|| Law::of(&config.reel.resistance).map(|(l, _, _)| l))
+        .unwrap_or(Law::LineOutRate)
+}
+
+/// The `optimum.json` document of an optimum: R1, R2 in the scenario's
+/// units and SI, the cost, limits, quantities, every start and the optimum
+/// run's summary.
+pub fn optimum_document(
+    r: &OptimizeResult,
+    units: Units,
+    scenario_name: &str,
+) -> serde_json::Value {
+    let (r1, r2) = r.law.to_units(r.r1, r.r2, units);
+    let (u1, u2) = r.law.units(units);
+    json!({
+        "scenario_name": scenario_name,
+        "law": r.law,
+        "units": units.as_str(),
+        "r1": r1, "r1_unit": u1, "r2": r2, "r2_unit": u2,
+        "r1_si": r.r1, "r2_si": r.r2,
+        "cost": r.cost,
+        "feasible": r.feasible(),
+        "weights": r.weights,
+        "limits_si": r.limits,
+        "quantities_si": r.quantities,
+        "deviation_offset_m": r.deviation_offset_m,
+        "starts": r.starts,
+        "summary": r.summary,
     })
 }
 

@@ -5,8 +5,8 @@
 //!
 //! ```no_run
 //! # use std::path::Path;
-//! use tether_cli::scenario::Scenario;
-//! use tether_cli::sweep::{run_sweep, SweepParam};
+//! use tether_app::scenario::Scenario;
+//! use tether_app::sweep::{run_sweep, SweepParam};
 //! let base = Scenario::from_path(Path::new("scenarios/frost1999/stiffness.toml"))?;
 //! let rows = run_sweep(&base, &SweepParam::Stiffness, &[1e4, 5e4, 7.5e4], Some(2), &|row| {
 //!     eprintln!("run {} done", row.index);

@@ -14,9 +14,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::SystemTime;
 
-use tether_cli::optimize::{cost::ReelCost, Law, Limits, Transform};
-use tether_cli::scenario::{apply_sets, Scenario};
-use tether_cli::sweep::{
+use tether_app::optimize::{cost::ReelCost, Law, Limits, Transform};
+use tether_app::scenario::{apply_sets, Scenario};
+use tether_app::sweep::{
     metric_values, run_config, run_config_transient, METRIC_COLUMNS, TRANSIENT_COLUMN,
 };
 use tether_core::units::{FOOT_M, POUND_FORCE_N};
@@ -81,6 +81,7 @@ fn fresh_release_binary() -> Result<PathBuf, String> {
         .map_err(|_| format!("{} is not built", bin.display()))?;
     let sources = [
         "crates/tether-core/src",
+        "crates/tether-app/src",
         "crates/tether-cli/src",
         "crates/tether-cli/assets",
     ]

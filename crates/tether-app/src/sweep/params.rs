@@ -211,8 +211,8 @@ fn array3(v: [f64; 3]) -> Value {
 ///
 /// ```
 /// # use std::path::Path;
-/// use tether_cli::scenario::Scenario;
-/// use tether_cli::sweep::{apply_param, SweepParam};
+/// use tether_app::scenario::Scenario;
+/// use tether_app::sweep::{apply_param, SweepParam};
 /// let text = "units = \"us\"\n[release]\naltitude = 25000\nvelocity = [500, 0, 0]\n\
 ///             [lead]\nweight = 1962\narea = 1.77\n[follower]\nweight = 19.62\narea = 1.77\n\
 ///             [tether]\nlength = 1000\nlinear_weight = 0.01\ndiameter = 0.0082\n\
@@ -223,7 +223,7 @@ fn array3(v: [f64; 3]) -> Value {
 /// assert!((c.follower.mass_kg / c.lead.mass_kg - 0.15).abs() < 1e-12);
 /// apply_param(&mut s, &SweepParam::DropSpeed, 650.0)?;
 /// assert!((s.config().initial.lead_velocity_m_s[0] - 650.0 * 0.3048).abs() < 1e-9);
-/// # Ok::<(), tether_cli::scenario::ScenarioError>(())
+/// # Ok::<(), tether_app::scenario::ScenarioError>(())
 /// ```
 pub fn apply_param(s: &mut Scenario, p: &SweepParam, value: f64) -> Result<(), ScenarioError> {
     match p {

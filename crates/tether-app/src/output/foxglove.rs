@@ -531,7 +531,7 @@ pub fn contacts_entity(
             text: format!(
                 "#{} {} N",
                 c.id,
-                crate::commands::format_number(Some(magnitude), crate::commands::Dim::Force)
+                crate::format::format_number(Some(magnitude), crate::format::Dim::Force)
             ),
         });
     }
