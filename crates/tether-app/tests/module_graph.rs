@@ -290,8 +290,7 @@ fn scan(module: &ModPath, src: &str) -> FileScan {
                 let test = cfg_test(i) || (prev == "pub" && cfg_test(i - 1));
                 inline.push((toks[i + 1].text.clone(), depth + 1, test));
             }
-            "struct" | "enum" | "fn" | "const" | "static" | "trait" | "type" | "union"
-            | "mod"
+            "struct" | "enum" | "fn" | "const" | "static" | "trait" | "type" | "union" | "mod"
                 if depth == 0 =>
             {
                 if let Some(n) = toks.get(i + 1).filter(|n| is_ident(&n.text)) {
@@ -453,7 +452,9 @@ impl CrateGraph {
             }
             for f in files {
                 for g in &f.scan.globs {
-                    let Some(abs) = self.absolute(g) else { continue };
+                    let Some(abs) = self.absolute(g) else {
+                        continue;
+                    };
                     let target = self.defining_module(&abs, hops + 1);
                     let has = self.files.get(&target).is_some_and(|fs| {
                         fs.iter().any(|f| {
@@ -484,7 +485,9 @@ impl CrateGraph {
         for (module, files) in &self.files {
             for f in files {
                 for p in &f.scan.paths {
-                    let Some(abs) = self.absolute(p) else { continue };
+                    let Some(abs) = self.absolute(p) else {
+                        continue;
+                    };
                     let target = self.defining_module(&abs, 0);
                     let common = module
                         .iter()
@@ -595,7 +598,11 @@ fn sources(dir: &Path) -> Vec<(String, String)> {
             if p.is_dir() {
                 stack.push(p);
             } else if p.extension().is_some_and(|x| x == "rs") {
-                let rel = p.strip_prefix(dir).unwrap().to_string_lossy().replace('\\', "/");
+                let rel = p
+                    .strip_prefix(dir)
+                    .unwrap()
+                    .to_string_lossy()
+                    .replace('\\', "/");
                 out.push((rel, fs::read_to_string(&p).unwrap()));
             }
         }
@@ -696,7 +703,10 @@ fn checker_finds_sibling_cycles_through_super() {
     let found = cycles_of(&[
         ("lib.rs", "mod scenario;"),
         ("scenario/mod.rs", "mod build; mod schema; mod read;"),
-        ("scenario/build.rs", "use super::read::Tab; pub const D: f64 = 1.0;"),
+        (
+            "scenario/build.rs",
+            "use super::read::Tab; pub const D: f64 = 1.0;",
+        ),
         ("scenario/read.rs", "use super::schema::suggest;"),
         ("scenario/schema.rs", "const X: f64 = super::build::D;"),
     ]);
@@ -715,7 +725,10 @@ fn checker_ignores_parents_comments_strings_and_other_crates() {
     let found = cycles_of(&[
         ("lib.rs", "pub mod a; pub mod b; pub use a::A;"),
         // A parent using its child, the child using the parent's items.
-        ("a/mod.rs", "mod c; pub struct A; fn f() { c::g(); self::c::g(); }"),
+        (
+            "a/mod.rs",
+            "mod c; pub struct A; fn f() { c::g(); self::c::g(); }",
+        ),
         (
             "a/c.rs",
             "use super::A; use super::*; pub fn g() {} \

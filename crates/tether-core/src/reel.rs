@@ -17,6 +17,25 @@ use serde::{Deserialize, Serialize};
 use crate::error::ConfigError;
 use crate::table::Table1D;
 
+/// How the reel hauls line in during retrieval (scenario files:
+/// `retrieval.law = "rate"` with `rate`, or `"torque"` with `torque`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "law", rename_all = "kebab-case")]
+pub enum RetrievalLaw {
+    /// Line comes in at a prescribed speed, m/s (> 0), from the start time
+    /// on, whatever the tension (a speed-controlled winch).
+    Rate {
+        /// Haul-in speed, m/s.
+        rate_m_s: f64,
+    },
+    /// The reel is driven with a constant torque, N·m (> 0), against the
+    /// tension at the exit: `(I_r/r²) s'' = T_exit − torque/r`.
+    Torque {
+        /// Drive torque, N·m.
+        torque_n_m: f64,
+    },
+}
+
 /// Reel resistance F_r, N, as a function of line out s (m) and rate s' (m/s).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "law", rename_all = "kebab-case")]
@@ -143,7 +162,7 @@ pub struct Reel {
     /// Resistance law.
     pub law: ResistanceLaw,
     /// Haul-in law during retrieval (`None`: no retrieval).
-    pub retrieval: Option<crate::config::RetrievalLaw>,
+    pub retrieval: Option<RetrievalLaw>,
     /// Spool radius r, m.
     pub radius_m: f64,
     /// Constant friction while turning, N.
@@ -201,7 +220,7 @@ impl Reel {
         match mode {
             ReelMode::Locked | ReelMode::Stalled => 0.0,
             ReelMode::Retrieving => match self.retrieval {
-                Some(crate::config::RetrievalLaw::Torque { torque_n_m }) => {
+                Some(RetrievalLaw::Torque { torque_n_m }) => {
                     let m = self.effective_mass_kg(s_m).max(1e-9);
                     let friction =
                         self.friction_n * rate_m_s.signum() * (rate_m_s != 0.0) as u8 as f64;

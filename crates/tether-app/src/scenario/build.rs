@@ -18,39 +18,16 @@ use tether_core::reel::ResistanceLaw;
 use tether_core::units::STANDARD_GRAVITY_M_S2;
 use tether_core::{ConfigError, Simulation, SystemConfig};
 
-use super::engine_errors::engine_problem;
+use super::engine_errors::{engine_problem, Info};
 use super::errors::{At, ErrorKind, Problem};
 use super::read::{self, Tab};
 use super::schema;
-use super::tables::{self, CsvTable};
+use super::tables;
 use super::units::{mass_from_weight_n, Quantity as Q, Units};
-
-/// Default of `simulation.output_rate`, Hz.
-pub(crate) const DEFAULT_OUTPUT_RATE_HZ: f64 = 100.0;
-
-/// Default of `structure.quad[i].friction` (μ).
-pub(crate) const DEFAULT_QUAD_FRICTION: f64 = 0.3;
-
-/// Default of `structure.quad[i].restitution`.
-pub(crate) const DEFAULT_QUAD_RESTITUTION: f64 = 0.5;
 
 /// Placeholder spool radius, m, for `fully-deployed` scenarios without a
 /// reel (the engine requires a radius but does not use the reel then).
 const NO_REEL_RADIUS_M: f64 = 0.1;
-
-/// What reading a document learnt besides the configuration: needed to
-/// map later engine errors back to the document.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub(crate) struct Info {
-    /// Engine key → scenario key (`lead.mass` → `lead.weight`, …).
-    pub aliases: Vec<(String, String)>,
-    /// Scenario key → unit symbol in the scenario's units.
-    pub labels: Vec<(String, &'static str)>,
-    /// Tables read from CSV files.
-    pub csv: Vec<CsvTable>,
-    /// Keys that were given but have no effect.
-    pub warnings: Vec<String>,
-}
 
 /// A read and validated scenario document.
 #[derive(Debug, Clone, PartialEq)]
@@ -288,7 +265,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         .unwrap_or(defaults.end_time_s);
     let output_rate_hz = r
         .qty(&sim, "output_rate", Q::Frequency)?
-        .unwrap_or(DEFAULT_OUTPUT_RATE_HZ);
+        .unwrap_or(schema::DEFAULT_OUTPUT_RATE_HZ);
     if output_rate_hz <= 0.0 {
         let e = ConfigError::new(
             "simulation.output_rate",
@@ -627,8 +604,12 @@ fn read_space(
             name,
             corners_m: [corners[0], corners[1], corners[2], corners[3]],
             thickness_m: r.required(&q, "thickness", Q::Length)?,
-            friction: q.number("friction")?.unwrap_or(DEFAULT_QUAD_FRICTION),
-            restitution: q.number("restitution")?.unwrap_or(DEFAULT_QUAD_RESTITUTION),
+            friction: q
+                .number("friction")?
+                .unwrap_or(schema::DEFAULT_QUAD_FRICTION),
+            restitution: q
+                .number("restitution")?
+                .unwrap_or(schema::DEFAULT_QUAD_RESTITUTION),
         });
     }
 

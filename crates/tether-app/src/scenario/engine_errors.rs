@@ -6,11 +6,24 @@ use toml_edit::{Item, Table};
 
 use tether_core::ConfigError;
 
-use super::build::Info;
 use super::errors::{At, Problem};
 use super::read::raw_text;
 use super::spans::{segs, Seg};
-use super::tables::{config_problem, split_index};
+use super::tables::{config_problem, split_index, CsvTable};
+
+/// What reading a document learnt besides the configuration: needed to
+/// map later engine errors back to the document.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Info {
+    /// Engine key → scenario key (`lead.mass` → `lead.weight`, …).
+    pub aliases: Vec<(String, String)>,
+    /// Scenario key → unit symbol in the scenario's units.
+    pub labels: Vec<(String, &'static str)>,
+    /// Tables read from CSV files.
+    pub csv: Vec<CsvTable>,
+    /// Keys that were given but have no effect.
+    pub warnings: Vec<String>,
+}
 
 /// The scenario key an engine key refers to.
 pub(crate) fn scenario_key(engine_key: &str, info: &Info) -> String {

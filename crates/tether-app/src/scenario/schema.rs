@@ -8,6 +8,15 @@ use super::units::Quantity;
 use tether_core::config::{SolverConfig, SteadyStateConfig};
 use tether_core::units::STANDARD_GRAVITY_M_S2;
 
+/// Default of `simulation.output_rate`, Hz.
+pub(crate) const DEFAULT_OUTPUT_RATE_HZ: f64 = 100.0;
+
+/// Default of `structure.quad[i].friction` (μ).
+pub(crate) const DEFAULT_QUAD_FRICTION: f64 = 0.3;
+
+/// Default of `structure.quad[i].restitution`.
+pub(crate) const DEFAULT_QUAD_RESTITUTION: f64 = 0.5;
+
 /// The kind of value a key holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Kind {
@@ -117,11 +126,7 @@ pub(crate) const ROOT: &[KeySpec] = &[
 // [`default_si`].
 const SIMULATION: &[KeySpec] = &[
     num("end_time", Q::Time, None),
-    num(
-        "output_rate",
-        Q::Frequency,
-        Some(super::build::DEFAULT_OUTPUT_RATE_HZ),
-    ),
+    num("output_rate", Q::Frequency, Some(DEFAULT_OUTPUT_RATE_HZ)),
     num("rtol", Q::Dimensionless, None),
     num("atol", Q::Dimensionless, None),
     num("max_step", Q::Time, None),
@@ -209,15 +214,11 @@ const QUAD: &[KeySpec] = &[
     text("name"),
     key("corners", Kind::Points(4), Some(Q::Length), None),
     num("thickness", Q::Length, None),
-    num(
-        "friction",
-        Q::Dimensionless,
-        Some(super::build::DEFAULT_QUAD_FRICTION),
-    ),
+    num("friction", Q::Dimensionless, Some(DEFAULT_QUAD_FRICTION)),
     num(
         "restitution",
         Q::Dimensionless,
-        Some(super::build::DEFAULT_QUAD_RESTITUTION),
+        Some(DEFAULT_QUAD_RESTITUTION),
     ),
 ];
 

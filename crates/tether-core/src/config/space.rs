@@ -6,28 +6,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::{check, finite_vec, non_negative, positive, Vec3};
+pub use crate::contact::QuadConfig;
 use crate::error::ConfigError;
-
-/// One flat quad of the structure (a solar panel, a truss face), fixed in
-/// the frame of the simulation (the station frame in orbit). Scenario
-/// files: one `[[structure.quad]]` each.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct QuadConfig {
-    /// Name used in events and outputs (default `quad <index>`).
-    pub name: String,
-    /// The four corners in order around the quad, m. They must be coplanar
-    /// (within 1e-6 of the largest edge) and form a convex quadrilateral.
-    pub corners_m: [Vec3; 4],
-    /// Thickness, m (> 0): a node closer to the quad's plane than this, over
-    /// the quad, has hit its face (Note eq. 21).
-    pub thickness_m: f64,
-    /// Friction coefficient μ between the tether and the quad's edges (>= 0;
-    /// default 0.3). It sets the capstan ratio e^(μθ) and the sliding limit.
-    pub friction: f64,
-    /// Coefficient of restitution RC of a node hitting the face (0..=1;
-    /// default 0.5), eq. 22.
-    pub restitution: f64,
-}
+pub use crate::reel::RetrievalLaw;
 
 /// Current along the tether in a constant magnetic field: each element
 /// carries the Lorentz force `I ℓ × B`, half on each end node, with ℓ the
@@ -79,25 +60,6 @@ pub struct SeveranceConfig {
     pub time_s: Option<f64>,
     /// Cut when the element's tension exceeds this, N (> 0).
     pub breaking_load_n: Option<f64>,
-}
-
-/// How the reel hauls line in during retrieval (scenario files:
-/// `retrieval.law = "rate"` with `rate`, or `"torque"` with `torque`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "law", rename_all = "kebab-case")]
-pub enum RetrievalLaw {
-    /// Line comes in at a prescribed speed, m/s (> 0), from the start time
-    /// on, whatever the tension (a speed-controlled winch).
-    Rate {
-        /// Haul-in speed, m/s.
-        rate_m_s: f64,
-    },
-    /// The reel is driven with a constant torque, N·m (> 0), against the
-    /// tension at the exit: `(I_r/r²) s'' = T_exit − torque/r`.
-    Torque {
-        /// Drive torque, N·m.
-        torque_n_m: f64,
-    },
 }
 
 /// Retrieval: the reel hauls line in and absorbs beads as they arrive (the

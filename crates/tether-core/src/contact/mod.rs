@@ -16,6 +16,6 @@ pub mod wrap;
 pub use capstan::{capstan_split, piece_tension, wrap_tensions};
 pub use edge::{closest, side, within_bounds, Closest};
 pub use impact::rebound_velocity;
-pub use quad::{Edge, Quad};
+pub use quad::{Edge, Quad, QuadConfig};
 pub use slide::{edge_load, slides, EdgeLoad};
 pub use wrap::{solve_wrap, WrapContact, WrapResult};

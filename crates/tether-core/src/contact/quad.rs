@@ -2,8 +2,28 @@
 //! the contact model asks of it (Note, Fig. 1 and eqs. 20–21).
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
-use crate::config::QuadConfig;
+/// One flat quad of the structure (a solar panel, a truss face), fixed in
+/// the frame of the simulation (the station frame in orbit). Scenario
+/// files: one `[[structure.quad]]` each.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct QuadConfig {
+    /// Name used in events and outputs (default `quad <index>`).
+    pub name: String,
+    /// The four corners in order around the quad, m. They must be coplanar
+    /// (within 1e-6 of the largest edge) and form a convex quadrilateral.
+    pub corners_m: [[f64; 3]; 4],
+    /// Thickness, m (> 0): a node closer to the quad's plane than this, over
+    /// the quad, has hit its face (Note eq. 21).
+    pub thickness_m: f64,
+    /// Friction coefficient μ between the tether and the quad's edges (>= 0;
+    /// default 0.3). It sets the capstan ratio e^(μθ) and the sliding limit.
+    pub friction: f64,
+    /// Coefficient of restitution RC of a node hitting the face (0..=1;
+    /// default 0.5), eq. 22.
+    pub restitution: f64,
+}
 
 /// One edge `Edge(p) = E0 + Ê p`, `0 <= p <= L_E` (Note eq. 1, with the
 /// direction normalised so that p is a distance in metres).
