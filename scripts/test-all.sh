@@ -18,7 +18,7 @@ cargo clippy --release --workspace --all-targets -- -D warnings
 echo "== cargo doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace -q
 
-echo "== cargo test (tether-core, tether-cli)"
+echo "== cargo test (tether-core, tether-app, tether-cli)"
 cargo test --release
 
 echo "== building the tether binary and the Python package"

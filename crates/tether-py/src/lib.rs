@@ -1,8 +1,10 @@
 //! The native module `tether._tether` of the Python package `tether`.
 //!
-//! It wraps the command line's scenario loader, the engine's runs with
-//! their recorded samples, the standard atmosphere, sweeps and the reel
-//! optimisation. The package `tether` (under `python/`) re-exports it and
+//! It wraps the application layer (`tether_app`: the scenario loader, the
+//! output column sets and summary document, sweeps and the reel
+//! optimisation) and the engine (`tether_core`: runs with their recorded
+//! samples, the standard atmosphere), the same code the `tether` command
+//! runs; it does not depend on the command-line crate. The package `tether` (under `python/`) re-exports it and
 //! adds the pandas and Dask layers.
 //!
 //! Every run releases the GIL while it simulates.

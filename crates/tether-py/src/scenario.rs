@@ -1,5 +1,5 @@
-//! `tether.Scenario`: a scenario file, read and validated by the command
-//! line's loader ([`tether_app::scenario::Scenario`]).
+//! `tether.Scenario`: a scenario file, read and validated by the loader the
+//! command line uses ([`tether_app::scenario::Scenario`]).
 
 use std::path::{Path, PathBuf};
 
