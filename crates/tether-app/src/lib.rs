@@ -9,7 +9,7 @@
 //! | [`sweep`] | one-parameter sweeps run in parallel, their metrics and `envelope.csv` |
 //! | [`optimize`] | Nelder–Mead optimisation of the reel resistance law under limits |
 //! | [`converge`] | bead-count convergence studies |
-//! | [`format`] | units of table quantities (SI and US) and the number format of tables and labels |
+//! | [`format`](mod@format) | units of table quantities (SI and US) and the number format of tables and labels |
 //! | [`error`] | [`AppError`], the error of all of the above |
 //!
 //! Nothing here prints or reads the terminal: progress is reported through
