@@ -24,7 +24,11 @@
 //! descendants (a child using its parent's items through `super::`, a parent
 //! using or re-exporting its children, the parent's `mod` declarations) is
 //! not an edge of any graph: a module and its submodules are one unit to
-//! the rest of the crate.
+//! the rest of the crate. References inside a `#[cfg(test)]` module are not
+//! edges either: a unit test may build its fixture from any module of its
+//! crate (`model`'s tests start from `deployment::initial_state`, which
+//! itself uses `model`'s state layout; `contact::quad`'s tests use
+//! `contact::edge::side`, and `edge` uses `quad::Edge`).
 //!
 //! So `config ↔ reel` (two children of the root), `cli → commands::envelope`
 //! with `commands::run → cli` (the root's children `cli` and `commands`), and
@@ -721,7 +725,7 @@ fn checker_finds_sibling_cycles_through_super() {
 }
 
 #[test]
-fn checker_ignores_parents_comments_strings_and_other_crates() {
+fn checker_ignores_parents_comments_strings_tests_and_other_crates() {
     let found = cycles_of(&[
         ("lib.rs", "pub mod a; pub mod b; pub use a::A;"),
         // A parent using its child, the child using the parent's items.
@@ -740,8 +744,12 @@ fn checker_ignores_parents_comments_strings_and_other_crates() {
              const R: &str = r#\"crate::a\"#; use tether_core::crate_name; \
              fn f<'a>(x: &'a str) -> char { let _ = crate::A; 'c' }",
         ),
-        // b -> a (via the root re-export), and a -> b only in comments.
-        ("a/d.rs", "// crate::b::S\n"),
+        // b -> a (via the root re-export), and a -> b only in comments and
+        // in a test module.
+        (
+            "a/d.rs",
+            "// crate::b::S\n#[cfg(test)]\nmod tests { use crate::b::S; fn t() { crate::b::f(); } }",
+        ),
     ]);
     assert!(found.is_empty(), "{found:?}");
 }

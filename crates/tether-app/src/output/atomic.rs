@@ -7,10 +7,11 @@
 //! [`commit`](AtomicOutputs::commit)ting removes its temporaries, and the
 //! output directory (and its parents) too if this run created them and
 //! they are empty again. Every live temporary is also recorded in a
-//! process-wide list, which [`remove_tracked`] empties (the `tether` command
-//! calls it from its SIGINT/SIGTERM handler before exiting with status 130). Only a
-//! process killed outright (SIGKILL) may leave temporaries behind — and never
-//! a file with a final name written by the interrupted run.
+//! process-wide list, which [`remove_tracked`] empties (the `tether`
+//! command calls it from its SIGINT/SIGTERM handler before exiting with
+//! status 130). Only a process killed outright (SIGKILL) may leave
+//! temporaries behind — and never a file with a final name written by the
+//! interrupted run.
 //!
 //! Files of a previous run in the same directory are left alone by a failed
 //! run and replaced, each by one rename, by a successful one.
