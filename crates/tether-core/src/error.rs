@@ -46,10 +46,10 @@ pub enum SimError {
     Config(#[from] ConfigError),
     /// A request to a stepped run it cannot carry out.
     #[error(transparent)]
-    Run(#[from] crate::sim::RunError),
+    Run(#[from] RunError),
     /// A checkpoint that cannot be read or resumed.
     #[error(transparent)]
-    Checkpoint(#[from] crate::sim::CheckpointError),
+    Checkpoint(#[from] CheckpointError),
     /// The integrator failed (step-size underflow, non-finite state, …).
     #[error("integration failed: {0}")]
     Integration(#[from] IntegrationError),
@@ -72,4 +72,67 @@ pub enum SimError {
         /// The line's EA, N.
         ea_n: f64,
     },
+}
+
+/// A request a [`Run`](crate::sim::Run) cannot carry out.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// `step_to` was asked for a time before the run's time, past its end,
+    /// or not finite.
+    #[error("step_to({requested_s} s): expected a finite time from the run's time {now_s} s to simulation.end_time = {end_s} s")]
+    TimeOutOfRange {
+        /// The time asked for, s.
+        requested_s: f64,
+        /// The run's time, s.
+        now_s: f64,
+        /// The run's end time, s.
+        end_s: f64,
+    },
+    /// The run is over (every free end body is down, or the end time was
+    /// reached): its state can be read but not changed.
+    #[error("the run has finished at {time_s} s: its inputs can no longer be changed")]
+    Finished {
+        /// When it finished, s.
+        time_s: f64,
+    },
+    /// A node index out of range.
+    #[error("node {node}: expected a node index from 0 (the lead) to {last} (the follower)")]
+    NoSuchNode {
+        /// The index given.
+        node: usize,
+        /// The follower's index n.
+        last: usize,
+    },
+    /// An input value that is not allowed.
+    #[error("{what} = {value}: expected {expected}")]
+    InvalidInput {
+        /// Which input.
+        what: String,
+        /// The value given.
+        value: String,
+        /// What is allowed.
+        expected: String,
+    },
+}
+
+/// Why a checkpoint cannot be read or resumed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CheckpointError {
+    /// The bytes do not start with the checkpoint magic.
+    #[error("not a tether checkpoint (expected the bytes to start with \"TETHERCK\")")]
+    NotACheckpoint,
+    /// Written by a different format version.
+    #[error("checkpoint format version {found}: this tether reads version {expected}")]
+    Version {
+        /// The version in the file.
+        found: u32,
+        /// The version this build reads.
+        expected: u32,
+    },
+    /// The payload cannot be decoded, or does not fit the configuration.
+    #[error("corrupt checkpoint: {0}")]
+    Corrupt(String),
+    /// Resumed on a simulation of another configuration.
+    #[error("the checkpoint was made for another configuration: build the simulation from Checkpoint::config()")]
+    OtherConfiguration,
 }

@@ -36,8 +36,8 @@ use tether_core::chain::Chain;
 use tether_core::config::{Damping, Deployment, SystemConfig};
 use tether_core::integrator::tableau::DOPRI5;
 
+use super::CheckArgs;
 use super::{load_scenario, shows_us, simulation_of, Dim, QuantityTable};
-use crate::cli::CheckArgs;
 use crate::exit::CliError;
 
 /// Distance from the origin to the boundary of DOPRI5's stability region

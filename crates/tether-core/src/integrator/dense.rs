@@ -15,7 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::dopri5::coef::{D1, D3, D4, D5, D6, D7};
+use super::coef::{D1, D3, D4, D5, D6, D7};
 use super::events::Interpolant;
 
 /// Coefficients of the dense output of the last accepted step.
@@ -148,7 +148,7 @@ impl Interpolant for DenseOutput {
 
 #[cfg(test)]
 mod tests {
-    use super::super::dopri5::coef::*;
+    use super::super::coef::*;
     use super::*;
 
     /// One DOPRI5 step of the scalar ODE `y' = f(t, y)`; returns `(y1, k)`.

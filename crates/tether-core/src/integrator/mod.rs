@@ -41,6 +41,8 @@
 //!
 //! Nothing here allocates after a stepper is created.
 
+mod any;
+mod coef;
 mod controller;
 mod dense;
 mod dopri5;
@@ -53,12 +55,13 @@ pub mod problems;
 mod stats;
 pub mod tableau;
 
+pub use any::{AnyMethod, Stepper};
 pub use controller::PiController;
 pub use dopri5::{Dopri5, Dopri5Stepper};
 pub use error::IntegrationError;
 pub use events::Direction;
 pub use jacobian::{BlockTridiagonal, JacobianUnavailable};
-pub use method::{AnyMethod, Method, MethodKind, MethodStepper, StepOutcome, Stepper};
+pub use method::{Method, MethodKind, MethodStepper, StepOutcome};
 pub use options::Tolerances;
 pub use stats::Stats;
 

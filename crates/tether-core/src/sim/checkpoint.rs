@@ -27,30 +27,9 @@ use serde::{Deserialize, Serialize};
 
 use super::{RunOptions, RunState};
 use crate::config::SystemConfig;
+use crate::error::CheckpointError;
 use crate::integrator::{StepOutcome, Stepper};
 use crate::model::OdeSnapshot;
-
-/// Why a checkpoint cannot be read or resumed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum CheckpointError {
-    /// The bytes do not start with the checkpoint magic.
-    #[error("not a tether checkpoint (expected the bytes to start with \"TETHERCK\")")]
-    NotACheckpoint,
-    /// Written by a different format version.
-    #[error("checkpoint format version {found}: this tether reads version {expected}")]
-    Version {
-        /// The version in the file.
-        found: u32,
-        /// The version this build reads.
-        expected: u32,
-    },
-    /// The payload cannot be decoded, or does not fit the configuration.
-    #[error("corrupt checkpoint: {0}")]
-    Corrupt(String),
-    /// Resumed on a simulation of another configuration.
-    #[error("the checkpoint was made for another configuration: build the simulation from Checkpoint::config()")]
-    OtherConfiguration,
-}
 
 /// What changes during a run (private layout; see the module docs).
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -6,8 +6,9 @@ mod checkpoint;
 mod run;
 mod space;
 
-pub use checkpoint::{Checkpoint, CheckpointError};
-pub use run::{ReelState, Run, RunError};
+pub use crate::error::{CheckpointError, RunError};
+pub use checkpoint::Checkpoint;
+pub use run::{ReelState, Run};
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};

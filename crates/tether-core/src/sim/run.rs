@@ -26,57 +26,16 @@ use std::time::Instant;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::checkpoint::{Checkpoint, CheckpointError, RunSnapshot};
+use super::checkpoint::{Checkpoint, RunSnapshot};
 use super::{reel_mode_at_rest, space, RunOptions, RunState, Simulation, MAX_SAMPLES};
 use crate::config::EndMotion;
 use crate::deployment::initial_state;
-use crate::error::{ConfigError, SimError};
+use crate::error::{CheckpointError, ConfigError, RunError, SimError};
 use crate::integrator::{OdeSystem, StepOutcome, Stepper};
 use crate::model::{node_name, pos, vel, EventKind, Method, TetherOde};
 use crate::output::{Event, EventName, Observer, RunInfo, Sample};
 use crate::reel::ReelMode;
 use crate::summary::{Summary, Tracker};
-
-/// A request a [`Run`] cannot carry out.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RunError {
-    /// `step_to` was asked for a time before the run's time, past its end,
-    /// or not finite.
-    #[error("step_to({requested_s} s): expected a finite time from the run's time {now_s} s to simulation.end_time = {end_s} s")]
-    TimeOutOfRange {
-        /// The time asked for, s.
-        requested_s: f64,
-        /// The run's time, s.
-        now_s: f64,
-        /// The run's end time, s.
-        end_s: f64,
-    },
-    /// The run is over (every free end body is down, or the end time was
-    /// reached): its state can be read but not changed.
-    #[error("the run has finished at {time_s} s: its inputs can no longer be changed")]
-    Finished {
-        /// When it finished, s.
-        time_s: f64,
-    },
-    /// A node index out of range.
-    #[error("node {node}: expected a node index from 0 (the lead) to {last} (the follower)")]
-    NoSuchNode {
-        /// The index given.
-        node: usize,
-        /// The follower's index n.
-        last: usize,
-    },
-    /// An input value that is not allowed.
-    #[error("{what} = {value}: expected {expected}")]
-    InvalidInput {
-        /// Which input.
-        what: String,
-        /// The value given.
-        value: String,
-        /// What is allowed.
-        expected: String,
-    },
-}
 
 /// The reel at the run's time.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -462,11 +421,17 @@ impl<'s, O: Observer> Run<'s, O> {
 
     /// Changes the velocity of an end body whose motion is prescribed
     /// (`motion = "prescribed-velocity"`), m/s, from the run's time on.
-    pub fn set_end_velocity(&mut self, node: usize, velocity_m_s: [f64; 3]) -> Result<(), SimError> {
+    pub fn set_end_velocity(
+        &mut self,
+        node: usize,
+        velocity_m_s: [f64; 3],
+    ) -> Result<(), SimError> {
         self.check_node(node)?;
         let n = self.last_node();
-        if !matches!(self.sim.params.motion(node), EndMotion::PrescribedVelocity { .. })
-            || (node != 0 && node != n)
+        if !matches!(
+            self.sim.params.motion(node),
+            EndMotion::PrescribedVelocity { .. }
+        ) || (node != 0 && node != n)
         {
             return Err(RunError::InvalidInput {
                 what: format!("velocity of {}", node_name(node, n)),
@@ -508,8 +473,7 @@ impl<'s, O: Observer> Run<'s, O> {
         let mut restarted = false;
         self.change_inputs(|ode, y| {
             ode.inputs.reel_resistance_override_n = resistance_n;
-            if ode.mode.reel == ReelMode::Stalled
-                && reel_mode_at_rest(ode, y) == ReelMode::Running
+            if ode.mode.reel == ReelMode::Stalled && reel_mode_at_rest(ode, y) == ReelMode::Running
             {
                 ode.mode.reel = ReelMode::Running;
                 restarted = true;
