@@ -29,7 +29,7 @@ use nalgebra::Vector3;
 
 use crate::config::{Deployment, Vec3};
 use crate::error::ConfigError;
-use crate::model::{pos, set_pos, set_vel, vel, Params};
+use crate::model::{set_pos, set_vel, Params};
 
 /// Unit direction in which the line lies initially from the lead: the given
 /// one, or opposite to the lead's initial velocity, or −x.
@@ -117,35 +117,8 @@ pub fn initial_state(p: &Params) -> Result<Vec<f64>, ConfigError> {
     Ok(y)
 }
 
-/// Releases bead `j` (pop-out), whose node m = j + 1 is the last released
-/// node: sets the bead's position and velocity in `y` as described in the
-/// module documentation.
-pub fn release_bead(p: &Params, y: &mut [f64], j: usize) {
-    let m = j + 1;
-    let r = p.reel_index();
-    let s = y[r];
-    let rate = y[r + 1];
-    let exit_rest = s - p.chain.suffix_length_m[m];
-    let new_exit_rest = exit_rest - p.chain.rest_length_m[j];
-    let p0 = pos(y, 0);
-    let v0 = vel(y, 0);
-    let pm = pos(y, m);
-    let vm = vel(y, m);
-    let delta = pm - p0;
-    let d = delta.norm();
-    if exit_rest <= 0.0 || d == 0.0 {
-        set_pos(y, j, &p0);
-        set_vel(y, j, &v0);
-        return;
-    }
-    let f = (new_exit_rest / exit_rest).clamp(0.0, 1.0);
-    let u = delta / d;
-    let pb = p0 + delta * f;
-    let v_lin = v0 + (vm - v0) * f;
-    let vb = v_lin + u * ((1.0 - f) * rate);
-    set_pos(y, j, &pb);
-    set_vel(y, j, &vb);
-}
+/// Releases bead `j` (pop-out): see the bead-release feature.
+pub use crate::model::features::bead_release::release_bead;
 
 /// A 3-vector from a slice position.
 pub(crate) fn to_vec3(v: &Vector3<f64>) -> Vec3 {

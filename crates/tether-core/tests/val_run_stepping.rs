@@ -52,7 +52,10 @@ fn straight(sim: &Simulation) -> (Summary, Recorder) {
 /// Beads released at the run's time (released beads have finite positions).
 fn released_beads<O: tether_core::Observer>(run: &Run<'_, O>) -> usize {
     let p = run.positions_m();
-    p[1..p.len() - 1].iter().filter(|x| x[0].is_finite()).count()
+    p[1..p.len() - 1]
+        .iter()
+        .filter(|x| x[0].is_finite())
+        .count()
 }
 
 #[test]
@@ -264,7 +267,9 @@ fn val_prescribed_end_moves_at_the_velocity_set() {
 fn val_reel_brake_set_between_steps_stops_the_reel() {
     let c = drop_config();
     let sim = Simulation::new(&c).unwrap();
-    let mut run = sim.start(&RunOptions::default(), Recorder::default()).unwrap();
+    let mut run = sim
+        .start(&RunOptions::default(), Recorder::default())
+        .unwrap();
     run.step_to(1.5).unwrap();
     let before = run.reel();
     assert_eq!(before.mode, ReelMode::Running);
@@ -283,7 +288,11 @@ fn val_reel_brake_set_between_steps_stops_the_reel() {
         .expect("a reel-stall event");
     assert!(stall_t > 1.5 && stall_t < 2.5, "stalled at {stall_t} s");
     run.step_to(3.0).unwrap();
-    assert_eq!(run.reel().line_out_m, held.line_out_m, "held line does not move");
+    assert_eq!(
+        run.reel().line_out_m,
+        held.line_out_m,
+        "held line does not move"
+    );
     run.set_reel_resistance(None).unwrap();
     assert!(run
         .observer()
@@ -314,7 +323,11 @@ fn val_bad_requests_are_errors() {
     assert!(e.to_string().contains("bead 3"), "{e}");
     let e = run.set_reel_resistance(Some(-1.0)).unwrap_err();
     assert!(e.to_string().contains("reel resistance = -1 N"), "{e}");
-    assert_eq!(run.time_s(), 1.0, "failed requests leave the run where it was");
+    assert_eq!(
+        run.time_s(),
+        1.0,
+        "failed requests leave the run where it was"
+    );
     run.step_to(12.0).unwrap();
     assert!(run.is_finished());
     assert!(matches!(
@@ -342,7 +355,10 @@ fn val_corrupt_or_foreign_checkpoints_are_errors() {
     ));
     // Every truncation is an error, never a panic.
     for len in (0..bytes.len()).step_by(97) {
-        assert!(Checkpoint::from_bytes(&bytes[..len]).is_err(), "truncated at {len}");
+        assert!(
+            Checkpoint::from_bytes(&bytes[..len]).is_err(),
+            "truncated at {len}"
+        );
     }
     let mut long = bytes.clone();
     long.push(0);

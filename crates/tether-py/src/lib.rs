@@ -1,8 +1,10 @@
 //! The native module `tether._tether` of the Python package `tether`.
 //!
-//! It wraps the command line's scenario loader, the engine's runs with
-//! their recorded samples, the standard atmosphere, sweeps and the reel
-//! optimisation. The package `tether` (under `python/`) re-exports it and
+//! It wraps the application layer (`tether_app`: the scenario loader, the
+//! output column sets and summary document, sweeps and the reel
+//! optimisation) and the engine (`tether_core`: runs with their recorded
+//! samples, the standard atmosphere), the same code the `tether` command
+//! runs; it does not depend on the command-line crate. The package `tether` (under `python/`) re-exports it and
 //! adds the pandas and Dask layers.
 //!
 //! Every run releases the GIL while it simulates.
@@ -36,18 +38,18 @@ fn _tether(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep_point, m)?)?;
     m.add_function(wrap_pyfunction!(optimize::_optimize, m)?)?;
-    m.add("METRIC_COLUMNS", tether_cli::sweep::METRIC_COLUMNS.to_vec())?;
+    m.add("METRIC_COLUMNS", tether_app::sweep::METRIC_COLUMNS.to_vec())?;
     m.add(
         "TIMESERIES_COLUMNS",
-        tether_cli::output::timeseries_csv::COLUMNS.to_vec(),
+        tether_app::output::timeseries_csv::COLUMNS.to_vec(),
     )?;
     m.add(
         "TIMESERIES_CONTACT_COLUMNS",
-        tether_cli::output::timeseries_csv::CONTACT_COLUMNS.to_vec(),
+        tether_app::output::timeseries_csv::CONTACT_COLUMNS.to_vec(),
     )?;
     m.add(
         "CONTACTS_COLUMNS",
-        tether_cli::output::timeseries_csv::CONTACTS_COLUMNS.to_vec(),
+        tether_app::output::timeseries_csv::CONTACTS_COLUMNS.to_vec(),
     )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -8,7 +8,7 @@ use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use serde::{Deserialize, Serialize};
-use tether_cli::output::summary_json::summary_document;
+use tether_app::output::summary_json::summary_document;
 use tether_core::sim::{Checkpoint, Run, RunError};
 use tether_core::{Recorder, RunOptions, SimError, Simulation};
 
@@ -298,9 +298,7 @@ pub fn restore(py: Python<'_>, data: &[u8]) -> PyResult<PyRun> {
     let sim = Simulation::new(engine.config()).map_err(errors::from_config)?;
     let recorder = ck.recorder;
     let live = py
-        .detach(move || {
-            LiveRun::try_new(Box::new(sim), |sim| Run::resume(sim, &engine, recorder))
-        })
+        .detach(move || LiveRun::try_new(Box::new(sim), |sim| Run::resume(sim, &engine, recorder)))
         .map_err(run_error)?;
     Ok(PyRun {
         live: Some(live),

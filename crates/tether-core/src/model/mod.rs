@@ -26,6 +26,7 @@
 
 use nalgebra::Vector3;
 
+pub(crate) mod features;
 pub mod inputs;
 pub mod space;
 
@@ -89,8 +90,8 @@ pub struct Params {
     /// with every bead released and all line out, so beads can be absorbed.
     pub retrieve_from_full: bool,
     /// The discrete features active for this configuration (their events
-    /// and discrete changes: the crate's `features` module).
-    pub(crate) features: crate::features::FeatureSet,
+    /// and discrete changes: `model::features`).
+    pub(crate) features: crate::model::features::FeatureSet,
 }
 
 /// Kinds of event the model monitors.
@@ -319,7 +320,7 @@ impl Params {
             has_air,
             config: config.clone(),
         };
-        params.features = crate::features::FeatureSet::for_params(&params);
+        params.features = crate::model::features::FeatureSet::for_params(&params);
         Ok(params)
     }
 
@@ -634,7 +635,7 @@ impl<'a> TetherOde<'a> {
 
     /// Rebuilds the list of monitored events from the discrete state (call
     /// after every change of mode): every feature's, in the order of the
-    /// feature set (the crate's `features` module).
+    /// feature set (`model::features`).
     pub fn rebuild_events(&mut self) {
         let mut events = std::mem::take(&mut self.events);
         let mut owners = std::mem::take(&mut self.owners);

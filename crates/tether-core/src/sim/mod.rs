@@ -5,8 +5,9 @@
 mod checkpoint;
 mod run;
 
-pub use checkpoint::{Checkpoint, CheckpointError};
-pub use run::{ReelState, Run, RunError};
+pub use crate::error::{CheckpointError, RunError};
+pub use checkpoint::Checkpoint;
+pub use run::{ReelState, Run};
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -14,12 +15,13 @@ use serde::{Deserialize, Serialize};
 use crate::config::{EndMotion, SystemConfig};
 use crate::deployment::{initial_state, to_vec3};
 use crate::error::{ConfigError, SimError};
-use crate::integrator::{Dopri5, OdeSystem, Stepper};
+use crate::integrator::{AnyMethod, OdeSystem, Stepper};
+use crate::model::features::RunState;
 use crate::model::{pos, vel, EventKind, Method, Params, TetherOde};
-use crate::output::{NoOutput, Observer, Recorder, Sample};
+use crate::output::{NoOutput, Observer, Recorder};
 use crate::reel::ReelMode;
 use crate::reference::{fly_to_ground, FreeBody};
-use crate::summary::{Summary, Tracker};
+use crate::summary::Summary;
 
 /// Options of one run that do not change the physics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -73,24 +75,14 @@ impl RunOptions {
 #[derive(Debug, Clone)]
 pub struct Simulation {
     params: Params,
-    method: Dopri5,
+    method: AnyMethod,
 }
 
 impl Simulation {
     /// Validates `config` and derives what the runs share.
     pub fn new(config: &SystemConfig) -> Result<Self, ConfigError> {
         let params = Params::new(config)?;
-        let s = &config.solver;
-        let map = |e: crate::integrator::IntegrationError| {
-            ConfigError::new("simulation", e.to_string(), "valid integrator settings")
-        };
-        let mut method = Dopri5::new(s.rtol, s.atol)
-            .map_err(map)?
-            .with_max_steps(s.max_steps)
-            .map_err(map)?;
-        if let Some(h) = s.max_step_s {
-            method = method.with_h_max(h).map_err(map)?;
-        }
+        let method = config.solver.build_method()?;
         // Check the initial geometry now, so a bad direction is a config error.
         initial_state(&params)?;
         Ok(Simulation { params, method })
@@ -178,28 +170,6 @@ impl Simulation {
 
 /// Largest number of output samples a run may produce.
 pub const MAX_SAMPLES: f64 = 1e8;
-
-/// Per-run bookkeeping of the driver.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub(crate) struct RunState {
-    pub(crate) tracker: Tracker,
-    pub(crate) sample: Sample,
-    /// The state at the current point (events are applied to it).
-    pub(crate) ybuf: Vec<f64>,
-    /// The state at an output time (dense output), kept apart from `ybuf`.
-    pub(crate) sbuf: Vec<f64>,
-    pub(crate) dbuf: Vec<f64>,
-    pub(crate) next_sample: u64,
-    pub(crate) dt_out: Option<f64>,
-    /// Impact time and point of the lead and the follower.
-    pub(crate) impacts: [Option<(f64, Vector3<f64>)>; 2],
-    /// The state at the start of the step that ended in an event.
-    pub(crate) pbuf: Vec<f64>,
-    /// Time of the last point observed, s.
-    pub(crate) last_point_s: f64,
-    /// Whether a piece of the line passed through a panel at the last point.
-    pub(crate) through_panel: bool,
-}
 
 impl RunState {
     /// Updates the extremes at an accepted point.
@@ -355,7 +325,7 @@ impl RunState {
 
     /// After an event at `t` (the step began at `t_prev`, state
     /// `self.pbuf`): applies every other event of a feature whose events
-    /// may coincide ([`crate::features::Feature::coincident`]) that crossed
+    /// may coincide ([`crate::model::features::Feature::coincident`]) that crossed
     /// at the same time. The integrator returns simultaneous events one by
     /// one, but the restart after the first would forget the others (e.g.
     /// all the collinear elements of a straight line crossing an edge's line

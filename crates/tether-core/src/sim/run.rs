@@ -26,57 +26,16 @@ use std::time::Instant;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::checkpoint::{Checkpoint, CheckpointError, RunSnapshot};
+use super::checkpoint::{Checkpoint, RunSnapshot};
 use super::{RunOptions, RunState, Simulation, MAX_SAMPLES};
 use crate::config::EndMotion;
 use crate::deployment::initial_state;
-use crate::error::{ConfigError, SimError};
+use crate::error::{CheckpointError, ConfigError, RunError, SimError};
 use crate::integrator::{OdeSystem, StepOutcome, Stepper};
 use crate::model::{node_name, pos, vel, Method, TetherOde};
 use crate::output::{Event, EventName, Observer, RunInfo, Sample};
 use crate::reel::ReelMode;
 use crate::summary::{Summary, Tracker};
-
-/// A request a [`Run`] cannot carry out.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RunError {
-    /// `step_to` was asked for a time before the run's time, past its end,
-    /// or not finite.
-    #[error("step_to({requested_s} s): expected a finite time from the run's time {now_s} s to simulation.end_time = {end_s} s")]
-    TimeOutOfRange {
-        /// The time asked for, s.
-        requested_s: f64,
-        /// The run's time, s.
-        now_s: f64,
-        /// The run's end time, s.
-        end_s: f64,
-    },
-    /// The run is over (every free end body is down, or the end time was
-    /// reached): its state can be read but not changed.
-    #[error("the run has finished at {time_s} s: its inputs can no longer be changed")]
-    Finished {
-        /// When it finished, s.
-        time_s: f64,
-    },
-    /// A node index out of range.
-    #[error("node {node}: expected a node index from 0 (the lead) to {last} (the follower)")]
-    NoSuchNode {
-        /// The index given.
-        node: usize,
-        /// The follower's index n.
-        last: usize,
-    },
-    /// An input value that is not allowed.
-    #[error("{what} = {value}: expected {expected}")]
-    InvalidInput {
-        /// Which input.
-        what: String,
-        /// The value given.
-        value: String,
-        /// What is allowed.
-        expected: String,
-    },
-}
 
 /// The reel at the run's time.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -499,7 +458,7 @@ impl<'s, O: Observer> Run<'s, O> {
         self.change_inputs(|ode, y| {
             ode.inputs.reel_resistance_override_n = resistance_n;
             if ode.mode.reel == ReelMode::Stalled
-                && crate::features::reel::mode_at_rest(ode, y) == ReelMode::Running
+                && crate::model::features::reel::mode_at_rest(ode, y) == ReelMode::Running
             {
                 ode.mode.reel = ReelMode::Running;
                 restarted = true;

@@ -1,0 +1,789 @@
+//! Conversion of a scenario document to the engine's [`SystemConfig`]
+//! (values in the scenario's units to SI), and the mapping of the engine's
+//! [`ConfigError`]s back to scenario keys.
+
+use std::path::Path;
+
+use toml_edit::{Item, Table};
+
+use tether_core::atmosphere::Atmosphere;
+use tether_core::config::{
+    unit_vector, AppliedForceConfig, BodyConfig, Damping, Deployment, ElectrodynamicConfig,
+    EndMotion, Environment, ForceTarget, InitialConditions, QuadConfig, ReelConfig,
+    RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SolverConfig, SpaceConfig,
+    SteadyStateConfig, TetherConfig, Vec3,
+};
+use tether_core::drag_table::DragTable;
+use tether_core::integrator::MethodKind;
+use tether_core::reel::ResistanceLaw;
+use tether_core::units::STANDARD_GRAVITY_M_S2;
+use tether_core::{ConfigError, Simulation, SystemConfig};
+
+use super::engine_errors::{engine_problem, Info};
+use super::errors::{At, ErrorKind, Problem};
+use super::read::{self, Tab};
+use super::schema;
+use super::tables;
+use super::units::{mass_from_weight_n, Quantity as Q, Units};
+
+/// Placeholder spool radius, m, for `fully-deployed` scenarios without a
+/// reel (the engine requires a radius but does not use the reel then).
+const NO_REEL_RADIUS_M: f64 = 0.1;
+
+/// A read and validated scenario document.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Built {
+    /// The engine configuration, SI, validated.
+    pub config: SystemConfig,
+    /// `name` or the default.
+    pub name: String,
+    /// `description`, if any.
+    pub description: Option<String>,
+    /// `units`.
+    pub units: Units,
+    /// `simulation.output_rate`, Hz.
+    pub output_rate_hz: f64,
+    /// For error mapping.
+    pub info: Info,
+}
+
+struct Reader<'b> {
+    units: Units,
+    base_dir: &'b Path,
+    info: Info,
+}
+
+/// The keys of the schema table `name`.
+fn keys_of(name: &str) -> Vec<&'static str> {
+    schema::table_keys(name)
+        .unwrap_or_default()
+        .iter()
+        .map(|k| k.name)
+        .collect()
+}
+
+fn table<'a>(root: &Tab<'a>, name: &str) -> Result<Tab<'a>, Problem> {
+    let t = root.child(name)?;
+    t.check_keys(&keys_of(name))?;
+    Ok(t)
+}
+
+fn vec3(v: Vec<f64>) -> Vec3 {
+    [v[0], v[1], v[2]]
+}
+
+impl Reader<'_> {
+    /// A number in quantity `q` at `key`, converted to SI.
+    fn qty(&mut self, tab: &Tab, key: &str, q: Q) -> Result<Option<f64>, Problem> {
+        let v = tab.number(key)?;
+        if v.is_some() {
+            self.info.labels.push((tab.key(key), q.unit(self.units)));
+        }
+        Ok(v.map(|x| x * q.to_si(self.units)))
+    }
+
+    fn required(&mut self, tab: &Tab, key: &str, q: Q) -> Result<f64, Problem> {
+        self.qty(tab, key, q)?.ok_or_else(|| tab.missing(key, ""))
+    }
+
+    /// An array of `n` numbers in quantity `q`, converted to SI.
+    fn vector(
+        &mut self,
+        tab: &Tab,
+        key: &str,
+        n: usize,
+        q: Q,
+    ) -> Result<Option<Vec<f64>>, Problem> {
+        let v = tab.numbers(key, n)?;
+        if v.is_some() {
+            self.info.labels.push((tab.key(key), q.unit(self.units)));
+        }
+        let f = q.to_si(self.units);
+        Ok(v.map(|v| v.into_iter().map(|x| x * f).collect()))
+    }
+
+    /// An array of `n` points `[x, y, z]` in quantity `q`, converted to SI.
+    fn points(
+        &mut self,
+        tab: &Tab,
+        key: &str,
+        n: usize,
+        q: Q,
+    ) -> Result<Option<Vec<Vec3>>, Problem> {
+        let v = tab.points(key, n)?;
+        if v.is_some() {
+            self.info.labels.push((tab.key(key), q.unit(self.units)));
+        }
+        let f = q.to_si(self.units);
+        Ok(v.map(|v| v.into_iter().map(|p| p.map(|x| x * f)).collect()))
+    }
+
+    /// At most one of two keys; `Some((true, v))` for the first.
+    fn either(
+        &mut self,
+        tab: &Tab,
+        a: (&str, Q),
+        b: (&str, Q),
+    ) -> Result<Option<(bool, f64)>, Problem> {
+        match (tab.has(a.0), tab.has(b.0)) {
+            (true, true) => Err(Problem::named(
+                ErrorKind::Conflict,
+                &tab.key(b.0),
+                format!(
+                    "give either `{}` or `{}` in [{}], not both",
+                    a.0, b.0, tab.path
+                ),
+                At::Key(tab.key(b.0)),
+            )),
+            (true, false) => Ok(self.qty(tab, a.0, a.1)?.map(|v| (true, v))),
+            (false, true) => Ok(self.qty(tab, b.0, b.1)?.map(|v| (false, v))),
+            (false, false) => Ok(None),
+        }
+    }
+
+    fn neither(tab: &Tab, a: &str, b: &str) -> Problem {
+        let mut p = tab.missing(a, "");
+        p.message = format!(
+            "missing: give exactly one of `{a}` or `{b}` {}",
+            if tab.table.is_some() {
+                format!("in [{}]", tab.path)
+            } else {
+                format!("(the scenario has no [{}] table)", tab.path)
+            }
+        );
+        p
+    }
+
+    fn alias(&mut self, engine: &str, scenario: String) {
+        self.info.aliases.push((engine.to_string(), scenario));
+    }
+
+    fn warn_unused(&mut self, tab: &Tab, key: &str, why: &str) {
+        if tab.has(key) {
+            self.info
+                .warnings
+                .push(format!("{} is ignored: {why}", tab.key(key)));
+        }
+    }
+
+    /// A mass given as `mass` or `weight` (standard gravity).
+    fn mass(&mut self, tab: &Tab) -> Result<Option<f64>, Problem> {
+        Ok(
+            match self.either(tab, ("mass", Q::Mass), ("weight", Q::Force))? {
+                None => None,
+                Some((true, m)) => Some(m),
+                Some((false, w)) => {
+                    self.alias(&tab.key("mass"), tab.key("weight"));
+                    Some(mass_from_weight_n(w))
+                }
+            },
+        )
+    }
+
+    fn body(
+        &mut self,
+        root: &Tab,
+        name: &str,
+        default_drag: Option<&DragTable>,
+    ) -> Result<Body, Problem> {
+        let t = table(root, name)?;
+        let mass_kg = self
+            .mass(&t)?
+            .ok_or_else(|| Self::neither(&t, "mass", "weight"))?;
+        let reference_area_m2 = self.required(&t, "area", Q::Area)?;
+        let drag_ratio = t.number("drag_ratio")?.unwrap_or(1.0);
+        let drag = tables::drag(&t, &t.key("drag"), self.base_dir, &mut self.info.csv)?;
+        let drag = match (drag, default_drag) {
+            (Some(d), _) => d,
+            (None, Some(d)) => d.clone(),
+            (None, None) => DragTable::generic_low_drag_bomb(),
+        };
+        let motion_name = t.choice("motion", &["free", "fixed", "prescribed"], "free")?;
+        let velocity = self.vector(&t, "velocity", 3, Q::Speed)?.map(vec3);
+        let motion = match motion_name {
+            "prescribed" => EndMotion::PrescribedVelocity {
+                velocity_m_s: velocity.ok_or_else(|| {
+                    t.missing("velocity", " (required when motion = \"prescribed\")")
+                })?,
+            },
+            "fixed" => EndMotion::Fixed,
+            _ => EndMotion::Free,
+        };
+        Ok(Body {
+            config: BodyConfig {
+                mass_kg,
+                reference_area_m2,
+                drag,
+                drag_ratio,
+                motion,
+            },
+            velocity,
+            tab_has_velocity: t.has("velocity"),
+            motion: motion_name,
+        })
+    }
+}
+
+struct Body {
+    config: BodyConfig,
+    velocity: Option<Vec3>,
+    tab_has_velocity: bool,
+    motion: &'static str,
+}
+
+/// The `units` of a document (SI when absent or invalid).
+pub(crate) fn units_of(doc: &Table) -> Units {
+    doc.get("units")
+        .and_then(Item::as_str)
+        .and_then(Units::parse)
+        .unwrap_or(Units::Si)
+}
+
+/// Reads and validates a scenario document. `default_name` is the name
+/// when the document has no `name`; CSV tables are read relative to
+/// `base_dir`.
+pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<Built, Problem> {
+    let root = Tab {
+        path: String::new(),
+        table: Some(doc),
+    };
+    let root_keys: Vec<&str> = schema::ROOT.iter().map(|k| k.name).collect();
+    root.check_keys(&root_keys)?;
+    let units = Units::parse(root.choice("units", &["si", "us"], "si")?).unwrap_or(Units::Si);
+    let name = root.string("name")?.unwrap_or(default_name).to_string();
+    let description = root.string("description")?.map(str::to_string);
+    let mut r = Reader {
+        units,
+        base_dir,
+        info: Info::default(),
+    };
+
+    // [simulation]
+    let sim = table(&root, "simulation")?;
+    let defaults = SolverConfig::default();
+    let end_time_s = r
+        .qty(&sim, "end_time", Q::Time)?
+        .unwrap_or(defaults.end_time_s);
+    let output_rate_hz = r
+        .qty(&sim, "output_rate", Q::Frequency)?
+        .unwrap_or(schema::DEFAULT_OUTPUT_RATE_HZ);
+    if output_rate_hz <= 0.0 {
+        let e = ConfigError::new(
+            "simulation.output_rate",
+            format!("{output_rate_hz} Hz"),
+            "a sample rate > 0",
+        );
+        return Err(engine_problem(&e, doc, &r.info));
+    }
+    let solver = SolverConfig {
+        end_time_s,
+        rtol: sim.number("rtol")?.unwrap_or(defaults.rtol),
+        atol: sim.number("atol")?.unwrap_or(defaults.atol),
+        max_step_s: r.qty(&sim, "max_step", Q::Time)?,
+        exit_min_length_fraction: sim
+            .number("exit_min_length_fraction")?
+            .unwrap_or(defaults.exit_min_length_fraction),
+        max_steps: sim.whole("max_steps")?.unwrap_or(defaults.max_steps),
+        method: {
+            let names: Vec<&str> = MethodKind::ALL.iter().map(|k| k.as_str()).collect();
+            let name = sim.choice("method", &names, defaults.method.as_str())?;
+            MethodKind::from_name(name).unwrap_or(defaults.method)
+        },
+        controller_beta: sim
+            .number("controller_beta")?
+            .unwrap_or(defaults.controller_beta),
+    };
+
+    // [environment]
+    let env = table(&root, "environment")?;
+    let frame = match env.choice("frame", &["flat-earth", "orbital"], "flat-earth")? {
+        "orbital" => tether_core::config::Frame::Orbital {
+            mean_motion_rad_s: env.number("mean_motion")?.ok_or_else(|| {
+                env.missing("mean_motion", " (required when frame = \"orbital\")")
+            })?,
+        },
+        _ => {
+            r.warn_unused(&env, "mean_motion", "only used when frame = \"orbital\"");
+            tether_core::config::Frame::FlatEarth
+        }
+    };
+    let flat = frame == tether_core::config::Frame::FlatEarth;
+    let gravity_m_s2 = r
+        .qty(&env, "gravity", Q::Acceleration)?
+        .unwrap_or(STANDARD_GRAVITY_M_S2);
+    let model = env.choice("atmosphere", &["us1976", "constant", "vacuum"], "us1976")?;
+    let density = r.qty(&env, "density", Q::Density)?;
+    let speed_of_sound = r.qty(&env, "speed_of_sound", Q::Speed)?;
+    let atmosphere = match model {
+        "constant" => {
+            let why = " (required when atmosphere = \"constant\")";
+            Atmosphere::Constant {
+                density_kg_m3: density.ok_or_else(|| env.missing("density", why))?,
+                speed_of_sound_m_s: speed_of_sound
+                    .ok_or_else(|| env.missing("speed_of_sound", why))?,
+            }
+        }
+        other => {
+            let why = "only used when atmosphere = \"constant\"";
+            r.warn_unused(&env, "density", why);
+            r.warn_unused(&env, "speed_of_sound", why);
+            if other == "vacuum" {
+                Atmosphere::Vacuum
+            } else {
+                Atmosphere::Us1976
+            }
+        }
+    };
+    let environment = Environment {
+        frame,
+        gravity_m_s2,
+        atmosphere,
+        wind_m_s: r.vector(&env, "wind", 3, Q::Speed)?.map_or([0.0; 3], vec3),
+        // The orbital frame has no ground plane.
+        ground: env.boolean("ground")?.unwrap_or(flat),
+    };
+
+    // [release]
+    let rel = table(&root, "release")?;
+    let altitude = r.required(&rel, "altitude", Q::Length)?;
+    let position = r
+        .vector(&rel, "position", 2, Q::Length)?
+        .unwrap_or(vec![0.0, 0.0]);
+    let release_velocity = r.vector(&rel, "velocity", 3, Q::Speed)?.map(vec3);
+    let separation_time_s = r.qty(&rel, "separation_time", Q::Time)?.unwrap_or(0.0);
+
+    // [lead], [follower]
+    let lead = r.body(&root, "lead", None)?;
+    let follower = r.body(&root, "follower", Some(&lead.config.drag))?;
+    let lead_velocity = match lead.motion {
+        "prescribed" => {
+            let v = lead.velocity.unwrap_or([0.0; 3]);
+            match release_velocity {
+                Some(rv) if rv != v => {
+                    return Err(Problem::value(
+                        ErrorKind::Conflict,
+                        "release.velocity",
+                        "differs from lead.velocity: a prescribed lead starts at its prescribed \
+                         velocity (give only lead.velocity)",
+                    ))
+                }
+                Some(_) => {}
+                None => r.alias("release.velocity", "lead.velocity".to_string()),
+            }
+            v
+        }
+        motion => {
+            if lead.tab_has_velocity {
+                r.info.warnings.push(format!(
+                    "lead.velocity is ignored: a {motion} lead starts with release.velocity \
+                     (lead.velocity is the prescribed velocity of motion = \"prescribed\")"
+                ));
+            }
+            let v = release_velocity.unwrap_or([0.0; 3]);
+            if motion == "fixed" && v != [0.0; 3] {
+                return Err(Problem::value(
+                    ErrorKind::Conflict,
+                    "release.velocity",
+                    "a fixed lead stays where it is: release.velocity must be [0, 0, 0] (or absent)",
+                ));
+            }
+            v
+        }
+    };
+    let follower_velocity = match follower.motion {
+        "fixed" => {
+            if follower.tab_has_velocity {
+                r.info.warnings.push(
+                    "follower.velocity is ignored: a fixed follower stays at rest".to_string(),
+                );
+            }
+            Some([0.0; 3])
+        }
+        _ => follower.velocity,
+    };
+
+    // [tether]
+    let t = table(&root, "tether")?;
+    let length_m = r.required(&t, "length", Q::Length)?;
+    let linear_density_kg_m = match r.either(
+        &t,
+        ("linear_density", Q::LinearDensity),
+        ("linear_weight", Q::ForcePerLength),
+    )? {
+        Some((true, m)) => m,
+        Some((false, w)) => {
+            r.alias("tether.linear_density", "tether.linear_weight".to_string());
+            mass_from_weight_n(w)
+        }
+        None => return Err(Reader::neither(&t, "linear_density", "linear_weight")),
+    };
+    let diameter_m = r.required(&t, "diameter", Q::Length)?;
+    let axial_stiffness_n = r.required(&t, "stiffness", Q::Force)?;
+    let damping = match r.either(
+        &t,
+        ("damping_ratio", Q::Dimensionless),
+        ("damping_coefficient", Q::ForceTime),
+    )? {
+        None => Damping::Ratio { ratio: 0.30 },
+        Some((true, ratio)) => Damping::Ratio { ratio },
+        Some((false, coefficient_n_s)) => Damping::Viscous { coefficient_n_s },
+    };
+    let beads = t.whole("beads")?.unwrap_or(100);
+    let tether = TetherConfig {
+        length_m,
+        linear_density_kg_m,
+        diameter_m,
+        axial_stiffness_n,
+        damping,
+        skin_friction_cd: t.number("skin_friction_coefficient")?.unwrap_or(0.007),
+        flat_plate_cd: t.number("flat_plate_coefficient")?.unwrap_or(1.1),
+        beads: usize::try_from(beads).unwrap_or(usize::MAX),
+    };
+
+    // [deployment]
+    let d = table(&root, "deployment")?;
+    let method = d.choice(
+        "method",
+        &["pop-out", "all-out", "fully-deployed"],
+        "pop-out",
+    )?;
+    let initial_line_out = r.qty(&d, "initial_line_out", Q::Length)?;
+    let direction = r.vector(&d, "direction", 3, Q::Dimensionless)?.map(vec3);
+    let deployment = match method {
+        "all-out" => Deployment::AllOut {
+            initial_line_out_m: initial_line_out.unwrap_or(0.0),
+            direction,
+        },
+        "fully-deployed" => {
+            r.warn_unused(
+                &d,
+                "initial_line_out",
+                "only used with method = \"all-out\"",
+            );
+            Deployment::FullyDeployed { direction }
+        }
+        _ => {
+            let why = "not used with method = \"pop-out\"";
+            r.warn_unused(&d, "initial_line_out", why);
+            r.warn_unused(&d, "direction", why);
+            Deployment::PopOut
+        }
+    };
+
+    // [reel]
+    let reel = read_reel(&mut r, &root, method == "fully-deployed")?;
+
+    // [steady_state]
+    let ss = table(&root, "steady_state")?;
+    let steady_state = SteadyStateConfig {
+        relative_speed_band_m_s: r
+            .qty(&ss, "band", Q::Speed)?
+            .unwrap_or(SteadyStateConfig::default().relative_speed_band_m_s),
+    };
+
+    // The space-tether tables, and the skip rope of [deployment].
+    let space = read_space(&mut r, &root, &d, tether.beads)?;
+
+    let config = SystemConfig {
+        lead: lead.config,
+        follower: follower.config,
+        tether,
+        reel,
+        deployment,
+        initial: InitialConditions {
+            lead_position_m: [position[0], position[1], altitude],
+            lead_velocity_m_s: lead_velocity,
+            follower_velocity_m_s: follower_velocity,
+            separation_time_s,
+        },
+        environment,
+        solver,
+        steady_state,
+        space,
+    };
+    config
+        .validate()
+        .map_err(|e| engine_problem(&e, doc, &r.info))?;
+    Simulation::new(&config).map_err(|e| engine_problem(&e, doc, &r.info))?;
+    Ok(Built {
+        config,
+        name,
+        description,
+        units,
+        output_rate_hz,
+        info: r.info,
+    })
+}
+
+fn read_reel(r: &mut Reader, root: &Tab, fully_deployed: bool) -> Result<ReelConfig, Problem> {
+    let t = table(root, "reel")?;
+    let radius_m = match r.qty(&t, "radius", Q::Length)? {
+        Some(v) => v,
+        None if fully_deployed => NO_REEL_RADIUS_M,
+        None => {
+            return Err(t.missing(
+                "radius",
+                " (the reel's radius is required unless method = \"fully-deployed\")",
+            ))
+        }
+    };
+    let mass_kg = r.mass(&t)?.unwrap_or(0.0);
+    let law = t.choice(
+        "law",
+        &["none", "line-out", "line-out-rate", "table"],
+        "none",
+    )?;
+    let gains = match law {
+        "line-out" => Some((Q::ForcePerLength, Q::Length)),
+        "line-out-rate" => Some((Q::ForcePerSpeedSquared, Q::Speed)),
+        _ => None,
+    };
+    let resistance = match gains {
+        Some((q1, q2)) => {
+            let why = format!(" (required when law = \"{law}\")");
+            let r1 = r.qty(&t, "r1", q1)?.ok_or_else(|| t.missing("r1", &why))?;
+            let r2 = r.qty(&t, "r2", q2)?.ok_or_else(|| t.missing("r2", &why))?;
+            if law == "line-out" {
+                ResistanceLaw::LineOut {
+                    gain_n_per_m: r1,
+                    threshold_m: r2,
+                }
+            } else {
+                ResistanceLaw::LineOutRate {
+                    gain_n_s2_per_m2: r1,
+                    threshold_m_s: r2,
+                }
+            }
+        }
+        None => {
+            let why =
+                format!("only used with law = \"line-out\" or \"line-out-rate\" (law = \"{law}\")");
+            // Still type-checked, so that a typo'd value is not silently kept.
+            t.number("r1")?;
+            t.number("r2")?;
+            r.warn_unused(&t, "r1", &why);
+            r.warn_unused(&t, "r2", &why);
+            if law == "table" {
+                tables::reel_table(&t, r.units, r.base_dir, &mut r.info.csv, &mut r.info.labels)?
+                    .ok_or_else(|| t.missing("table", " (required when law = \"table\")"))?
+            } else {
+                r.warn_unused(&t, "table", "only used with law = \"table\"");
+                r.warn_unused(&t, "table_against", "only used with law = \"table\"");
+                ResistanceLaw::None
+            }
+        }
+    };
+    if law != "table" && law != "none" {
+        r.warn_unused(&t, "table", "only used with law = \"table\"");
+        r.warn_unused(&t, "table_against", "only used with law = \"table\"");
+    }
+    Ok(ReelConfig {
+        radius_m,
+        mass_kg,
+        resistance,
+        friction_n: r.qty(&t, "friction", Q::Force)?.unwrap_or(0.0),
+    })
+}
+
+/// Reads the space-tether tables (`[[structure.quad]]`, `[electrodynamic]`,
+/// `[[applied_force]]`, `[severance]`, `[retrieval]`) and the skip rope of
+/// `[deployment]`. Ranges are left to `SpaceConfig::validate`, whose keys
+/// are these tables' key paths.
+fn read_space(
+    r: &mut Reader,
+    root: &Tab,
+    deployment: &Tab,
+    beads: usize,
+) -> Result<SpaceConfig, Problem> {
+    // [[structure.quad]]
+    let structure = table(root, "structure")?;
+    let mut quads = Vec::new();
+    for (i, q) in structure.tables("quad")?.into_iter().enumerate() {
+        q.check_keys(&keys_of("structure.quad"))?;
+        let name = q
+            .string("name")?
+            .map_or_else(|| format!("quad {i}"), str::to_string);
+        let corners = r.points(&q, "corners", 4, Q::Length)?.ok_or_else(|| {
+            q.missing(
+                "corners",
+                " (four points [x, y, z] in order around the quad)",
+            )
+        })?;
+        quads.push(QuadConfig {
+            name,
+            corners_m: [corners[0], corners[1], corners[2], corners[3]],
+            thickness_m: r.required(&q, "thickness", Q::Length)?,
+            friction: q
+                .number("friction")?
+                .unwrap_or(schema::DEFAULT_QUAD_FRICTION),
+            restitution: q
+                .number("restitution")?
+                .unwrap_or(schema::DEFAULT_QUAD_RESTITUTION),
+        });
+    }
+
+    // [electrodynamic]
+    let ed = table(root, "electrodynamic")?;
+    let electrodynamic = match ed.table {
+        None => None,
+        Some(_) => Some(ElectrodynamicConfig {
+            current_a: r.required(&ed, "current", Q::Current)?,
+            magnetic_field_t: r
+                .vector(&ed, "magnetic_field", 3, Q::MagneticField)?
+                .map(vec3)
+                .ok_or_else(|| ed.missing("magnetic_field", " ([Bx, By, Bz], T)"))?,
+        }),
+    };
+
+    // [[applied_force]]
+    let mut applied_forces = Vec::new();
+    for f in root.tables("applied_force")? {
+        f.check_keys(&keys_of("applied_force"))?;
+        let target = force_target(&f, beads)?;
+        let force_n = r
+            .vector(&f, "force", 3, Q::Force)?
+            .map(vec3)
+            .ok_or_else(|| f.missing("force", " ([Fx, Fy, Fz])"))?;
+        applied_forces.push(AppliedForceConfig {
+            target,
+            force_n,
+            start_s: r.required(&f, "start", Q::Time)?,
+            end_s: r.required(&f, "end", Q::Time)?,
+        });
+    }
+
+    // [severance]
+    let sv = table(root, "severance")?;
+    let severance = match sv.table {
+        None => None,
+        Some(_) => {
+            let element = sv
+                .whole("element")?
+                .map(|e| usize::try_from(e).unwrap_or(usize::MAX));
+            let time_s = r.qty(&sv, "time", Q::Time)?;
+            let breaking_load_n = r.qty(&sv, "breaking_load", Q::Force)?;
+            if time_s.is_none() && breaking_load_n.is_none() {
+                let mut p = sv.missing("time", "");
+                p.message = "missing: give `time` (when to cut), `breaking_load` (the tension \
+                             at which the line breaks) or both in [severance]"
+                    .to_string();
+                return Err(p);
+            }
+            if element.is_none() && breaking_load_n.is_none() {
+                return Err(sv.missing(
+                    "element",
+                    " (the element to cut at `time`; without it give a `breaking_load`, \
+                     which lets whichever element first exceeds it break)",
+                ));
+            }
+            Some(SeveranceConfig {
+                element,
+                time_s,
+                breaking_load_n,
+            })
+        }
+    };
+
+    // [retrieval]
+    let rt = table(root, "retrieval")?;
+    let retrieval = match rt.table {
+        None => None,
+        Some(_) => {
+            if !rt.has("law") {
+                return Err(rt.missing("law", " (\"rate\" or \"torque\")"));
+            }
+            let law = rt.choice("law", &["rate", "torque"], "rate")?;
+            let start_time_s = r.qty(&rt, "start_time", Q::Time)?.unwrap_or(0.0);
+            let rate = r.qty(&rt, "rate", Q::Speed)?;
+            let torque = r.qty(&rt, "torque", Q::Torque)?;
+            let why = format!(" (required when law = \"{law}\")");
+            let law = if law == "rate" {
+                r.warn_unused(&rt, "torque", "only used with law = \"torque\"");
+                RetrievalLaw::Rate {
+                    rate_m_s: rate.ok_or_else(|| rt.missing("rate", &why))?,
+                }
+            } else {
+                r.warn_unused(&rt, "rate", "only used with law = \"rate\"");
+                RetrievalLaw::Torque {
+                    torque_n_m: torque.ok_or_else(|| rt.missing("torque", &why))?,
+                }
+            };
+            Some(RetrievalConfig {
+                start_time_s,
+                law,
+                stop_line_out_m: r.qty(&rt, "stop_line_out", Q::Length)?.unwrap_or(0.0),
+            })
+        }
+    };
+
+    // [deployment] skip_rope_speed, skip_rope_direction
+    let speed = r.qty(deployment, "skip_rope_speed", Q::Speed)?;
+    let direction = r
+        .vector(deployment, "skip_rope_direction", 3, Q::Dimensionless)?
+        .map(vec3);
+    let skip_rope = match (speed, direction) {
+        (None, None) => None,
+        (Some(speed_m_s), Some(d)) => Some(SkipRopeConfig {
+            speed_m_s,
+            // Normalised; a zero vector is left for validation to reject.
+            direction: unit_vector(&d).map_or(d, |u| [u.x, u.y, u.z]),
+        }),
+        (Some(_), None) => {
+            return Err(deployment.missing(
+                "skip_rope_direction",
+                " (required with skip_rope_speed: the direction of the motion)",
+            ))
+        }
+        (None, Some(_)) => {
+            return Err(deployment.missing(
+                "skip_rope_speed",
+                " (required with skip_rope_direction: the peak speed at mid-line)",
+            ))
+        }
+    };
+
+    Ok(SpaceConfig {
+        quads,
+        electrodynamic,
+        applied_forces,
+        severance,
+        retrieval,
+        skip_rope,
+        contact: Default::default(),
+    })
+}
+
+/// The `target` of an applied force: `"lead"`, `"follower"` or `"bead N"`
+/// (the range of N is checked by the engine's validation).
+fn force_target(f: &Tab, beads: usize) -> Result<ForceTarget, Problem> {
+    let key = f.key("target");
+    let Some(item) = f.get("target") else {
+        return Err(f.missing(
+            "target",
+            &format!(" (\"lead\", \"follower\" or \"bead N\" with N from 1 to {beads})"),
+        ));
+    };
+    let s = read::string(item, &key)?;
+    match s {
+        "lead" => return Ok(ForceTarget::Lead),
+        "follower" => return Ok(ForceTarget::Follower),
+        _ => {}
+    }
+    if let Some(n) = s
+        .strip_prefix("bead ")
+        .and_then(|n| n.trim().parse::<usize>().ok())
+    {
+        return Ok(ForceTarget::Bead(n));
+    }
+    let hint = schema::suggest(s, ["lead", "follower"])
+        .map(|c| format!(" (did you mean \"{c}\"?)"))
+        .unwrap_or_default();
+    Err(Problem::value(
+        ErrorKind::Invalid,
+        &key,
+        format!(
+            "expected \"lead\", \"follower\" or \"bead N\" with N from 1 to {beads}, found {}{hint}",
+            read::describe(item)
+        ),
+    ))
+}
