@@ -2,8 +2,8 @@
 //! run (validated parameters); [`Simulation::run`] creates the per-run state,
 //! advances it event by event and reports to an [`Observer`].
 
-mod checkpoint;
-mod run;
+pub mod checkpoint;
+pub mod run;
 mod space;
 
 pub use crate::error::{CheckpointError, RunError};

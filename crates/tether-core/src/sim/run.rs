@@ -454,9 +454,9 @@ impl<'s, O: Observer> Run<'s, O> {
         })
     }
 
-    /// Replaces the reel's resistance law by a resistance force, N (finite,
-    /// >= 0), from the run's time on; `None` goes back to the configured
-    /// law. A stalled reel whose exit tension now exceeds the resistance
+    /// Replaces the reel's resistance law by a resistance force, N (finite
+    /// and at least 0), from the run's time on; `None` goes back to the
+    /// configured law. A stalled reel whose exit tension now exceeds the resistance
     /// starts turning (event `reel-restart`).
     pub fn set_reel_resistance(&mut self, resistance_n: Option<f64>) -> Result<(), SimError> {
         if let Some(f) = resistance_n {
