@@ -11,6 +11,7 @@ use nalgebra::Vector3;
 
 use crate::atmosphere::{us1976_table, Atmosphere, Us1976Table};
 use crate::config::{Environment, Frame};
+use crate::forces::field::Field;
 
 /// Air at a point: density, speed of sound and wind.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,24 +70,28 @@ impl EnvironmentModel {
         }
     }
 
+    /// The field model of this environment (gravity, or the Hill-frame
+    /// terms).
+    #[inline]
+    pub fn field(&self) -> Field {
+        match self {
+            EnvironmentModel::FlatEarth { gravity_m_s2, .. } => Field::Uniform {
+                acceleration_m_s2: [0.0, 0.0, -gravity_m_s2],
+            },
+            EnvironmentModel::Hill {
+                mean_motion_rad_s, ..
+            } => Field::Hill {
+                mean_motion_rad_s: *mean_motion_rad_s,
+            },
+        }
+    }
+
     /// Acceleration of the field on any mass at position `p_m` moving at
     /// `v_m_s`, m/s²: gravity, and in the orbital frame the gravity-gradient,
-    /// centrifugal and Coriolis terms.
+    /// centrifugal and Coriolis terms ([`Field::acceleration`]).
     #[inline]
     pub fn field_acceleration(&self, p_m: &Vector3<f64>, v_m_s: &Vector3<f64>) -> Vector3<f64> {
-        match self {
-            EnvironmentModel::FlatEarth { gravity_m_s2, .. } => {
-                Vector3::new(0.0, 0.0, -gravity_m_s2)
-            }
-            EnvironmentModel::Hill {
-                mean_motion_rad_s: n,
-                ..
-            } => Vector3::new(
-                -2.0 * n * v_m_s.z,
-                -n * n * p_m.y,
-                3.0 * n * n * p_m.z + 2.0 * n * v_m_s.x,
-            ),
-        }
+        self.field().acceleration(p_m, v_m_s)
     }
 
     /// Air at position `p_m`.

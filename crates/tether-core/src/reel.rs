@@ -198,6 +198,21 @@ impl Reel {
         rate_m_s: f64,
         tension_n: f64,
     ) -> f64 {
+        self.acceleration_against_m_s2(mode, s_m, rate_m_s, tension_n, None)
+    }
+
+    /// As [`Reel::acceleration_m_s2`], with the resistance while paying out
+    /// replaced by `resistance_override_n`, N, when given (a host's or a
+    /// controller's input instead of the law plus friction).
+    #[inline]
+    pub fn acceleration_against_m_s2(
+        &self,
+        mode: ReelMode,
+        s_m: f64,
+        rate_m_s: f64,
+        tension_n: f64,
+        resistance_override_n: Option<f64>,
+    ) -> f64 {
         match mode {
             ReelMode::Locked | ReelMode::Stalled => 0.0,
             ReelMode::Retrieving => match self.retrieval {
@@ -210,7 +225,8 @@ impl Reel {
                 _ => 0.0,
             },
             ReelMode::Running => {
-                let resistance = self.resistance_n(s_m, rate_m_s);
+                let resistance =
+                    resistance_override_n.unwrap_or_else(|| self.resistance_n(s_m, rate_m_s));
                 if rate_m_s <= 0.0 && tension_n <= resistance {
                     // At rest, a brake holds; it never winds line back in.
                     return 0.0;

@@ -1,8 +1,9 @@
-//! Drag of an end body: `D = −½ ρ S C_d(M) |v| v`, with `v` the air-relative
-//! velocity and `M = |v| / a` the Mach number.
+//! Body drag: the drag of an end body, `D = −½ ρ S C_d(M) |v| v`, with `v`
+//! the air-relative velocity and `M = |v| / a` the Mach number.
 
 use nalgebra::Vector3;
 
+use super::ForceModel;
 use crate::drag_table::DragTable;
 
 /// Drag force, N, on a body of reference area `area_m2` and drag table
@@ -31,4 +32,42 @@ pub fn projectile_drag(
     }
     let cd = ratio * table.cd(speed / sound_m_s);
     v_air_m_s * (-0.5 * density_kg_m3 * area_m2 * cd * speed)
+}
+
+/// The body-drag model: the drag of the lead (node 0) and of the follower
+/// (node n), each with its drag table (already scaled by its drag ratio) and
+/// reference area.
+#[derive(Debug, Clone)]
+pub struct BodyDrag {
+    /// Lead: drag table and reference area, m².
+    pub lead: (DragTable, f64),
+    /// Follower: drag table and reference area, m².
+    pub follower: (DragTable, f64),
+}
+
+impl BodyDrag {
+    /// Drag, N, on the lead (`follower` false) or the follower moving at
+    /// `v_air_m_s` relative to air of density `density_kg_m3` and speed of
+    /// sound `sound_m_s`.
+    #[inline]
+    pub fn on_end(
+        &self,
+        follower: bool,
+        density_kg_m3: f64,
+        sound_m_s: f64,
+        v_air_m_s: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let (table, area) = if follower {
+            (&self.follower.0, self.follower.1)
+        } else {
+            (&self.lead.0, self.lead.1)
+        };
+        projectile_drag(table, 1.0, area, density_kg_m3, sound_m_s, v_air_m_s)
+    }
+}
+
+impl ForceModel for BodyDrag {
+    fn name(&self) -> &'static str {
+        "body drag"
+    }
 }

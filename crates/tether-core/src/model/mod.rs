@@ -27,18 +27,26 @@
 use nalgebra::Vector3;
 
 pub mod space;
+mod sweep;
 
-use crate::atmosphere::{Atmosphere, Us1976Table};
 use crate::chain::Chain;
 use crate::config::{Damping, Deployment, EndMotion, SystemConfig};
 use crate::drag_table::DragTable;
 use crate::environment::EnvironmentModel;
-use crate::forces::line_drag::LineDrag;
-use crate::forces::projectile_drag::projectile_drag;
+use crate::forces::applied::AppliedForces;
+use crate::forces::edge_contact::{ContactElement, EdgeContacts};
+use crate::forces::electrodynamic::Electrodynamic;
+use crate::forces::external::RunInputs;
+use crate::forces::face_contact::FaceContacts;
+use crate::forces::line_drag::{LineDrag, LineDragCoefficients};
+use crate::forces::projectile_drag::BodyDrag;
+use crate::forces::tension::Tension;
+use crate::forces::ForceModels;
 use crate::geometry::ElementGeometry;
 use crate::integrator::{Direction, OdeSystem};
 use crate::reel::{Reel, ReelMode};
 use crate::tension::voigt_tension;
+use sweep::{ModelAir, NoAir, Sweep, TableAir};
 
 /// All-out: masses and stiffness use at least this fraction of L as line out,
 /// so a run may start with no line out without dividing by zero.
@@ -87,6 +95,8 @@ pub struct Params {
     /// Retrieval from a fully deployed line: the line is modelled as pop-out
     /// with every bead released and all line out, so beads can be absorbed.
     pub retrieve_from_full: bool,
+    /// The force models the configuration switches on.
+    pub forces: ForceModels,
 }
 
 /// Kinds of event the model monitors.
@@ -180,9 +190,13 @@ pub struct Mode {
 /// Scratch memory of the right-hand side (sized once).
 #[derive(Debug, Clone)]
 struct Scratch {
-    /// Forces on the nodes that wait for the general pass (the end bodies,
-    /// and every node while joined), N.
+    /// Forces on the nodes that wait for the node pass (the end bodies,
+    /// and the beads unless the field is uniform and the bodies apart), N.
     force: Vec<Vector3<f64>>,
+    /// Applied and external forces per node of this evaluation, N.
+    extra: Vec<[f64; 3]>,
+    /// Elements handed to the contact solver or cut, by element.
+    special: Vec<sweep::Special>,
     /// Element tensions, N.
     tension: Vec<f64>,
     /// What the last evaluation solved for each contact.
@@ -199,6 +213,9 @@ pub struct TetherOde<'a> {
     pub p: &'a Params,
     /// Discrete state.
     pub mode: Mode,
+    /// Inputs a host changes between steps (external forces, reel
+    /// resistance); zero / none by default.
+    pub inputs: RunInputs,
     events: Vec<EventKind>,
     scratch: Scratch,
 }
@@ -234,6 +251,80 @@ pub(crate) struct ElementSpec {
     pub stiffness_length_m: f64,
 }
 
+/// The `k`-th element in the air (k = 0 is the exit element from the lead)
+/// in discrete state `mode` with line out `s` (m) and rate `rate` (m/s), or
+/// None past the last.
+#[inline]
+pub(crate) fn element_spec(
+    p: &Params,
+    mode: &Mode,
+    k: usize,
+    s: f64,
+    rate: f64,
+) -> Option<ElementSpec> {
+    let n = p.chain.elements;
+    let m = p.chain.elements - mode.released;
+    let rate = if matches!(mode.reel, ReelMode::Running | ReelMode::Retrieving) {
+        rate
+    } else {
+        0.0
+    };
+    match p.method {
+        Method::PopOut => {
+            if k == 0 {
+                let rest = (s - p.chain.suffix_length_m[m]).max(0.0);
+                Some(ElementSpec {
+                    a: 0,
+                    b: m,
+                    rest_m: rest,
+                    rest_rate_m_s: rate,
+                    stiffness_length_m: rest.max(p.exit_min_length_m),
+                })
+            } else {
+                let e = m + k - 1;
+                (e < n).then(|| ElementSpec {
+                    a: e,
+                    b: e + 1,
+                    rest_m: p.chain.rest_length_m[e],
+                    rest_rate_m_s: 0.0,
+                    stiffness_length_m: p.chain.rest_length_m[e],
+                })
+            }
+        }
+        Method::AllOut => (k < n).then(|| {
+            let l = p.config.tether.length_m;
+            let full = p.chain.rest_length_m[k];
+            ElementSpec {
+                a: k,
+                b: k + 1,
+                rest_m: full * s / l,
+                rest_rate_m_s: full * rate / l,
+                stiffness_length_m: full * s.max(ALL_OUT_LINE_FLOOR_FRACTION * l) / l,
+            }
+        }),
+        Method::FullyDeployed => (k < n).then(|| ElementSpec {
+            a: k,
+            b: k + 1,
+            rest_m: p.chain.rest_length_m[k],
+            rest_rate_m_s: 0.0,
+            stiffness_length_m: p.chain.rest_length_m[k],
+        }),
+    }
+}
+
+/// Stiffness, N/m, and damping, N·s/m, of element `spec` with beads of mass
+/// `bead_mass` (kg).
+#[inline]
+pub(crate) fn stiffness_and_damping(p: &Params, spec: &ElementSpec, bead_mass: f64) -> (f64, f64) {
+    let t = &p.config.tether;
+    let k = t.axial_stiffness_n / spec.stiffness_length_m;
+    let c = match t.damping {
+        Damping::Ratio { ratio } => 2.0 * ratio * (k * bead_mass).sqrt(),
+        Damping::Viscous { coefficient_n_s } => coefficient_n_s / spec.stiffness_length_m,
+    };
+    (k, c)
+}
+
 impl Params {
     /// Derives the parameters of a configuration (validated first).
     pub fn new(config: &SystemConfig) -> Result<Self, crate::error::ConfigError> {
@@ -265,7 +356,42 @@ impl Params {
                 Damping::Viscous { coefficient_n_s } => coefficient_n_s / l,
             })
             .collect();
+        let lead_drag = config
+            .lead
+            .drag
+            .scaled(config.lead.drag_ratio)
+            .map_err(|e| e.within("lead"))?;
+        let follower_drag = config
+            .follower
+            .drag
+            .scaled(config.follower.drag_ratio)
+            .map_err(|e| e.within("follower"))?;
+        let line_drag = LineDrag {
+            diameter_m: t.diameter_m,
+            skin_friction_cd: t.skin_friction_cd,
+            flat_plate_cd: t.flat_plate_cd,
+        };
+        let structure = !config.space.quads.is_empty();
+        let forces = ForceModels {
+            field: env.field(),
+            body_drag: has_air.then(|| BodyDrag {
+                lead: (lead_drag.clone(), config.lead.reference_area_m2),
+                follower: (follower_drag.clone(), config.follower.reference_area_m2),
+            }),
+            line_drag: has_air.then_some(line_drag),
+            tension: Tension {
+                axial_stiffness_n: t.axial_stiffness_n,
+            },
+            applied: AppliedForces::new(&config.space.applied_forces, chain.elements),
+            electrodynamic: config.space.electrodynamic.map(|e| Electrodynamic {
+                current_a: e.current_a,
+                field_t: nalgebra::Vector3::from(e.magnetic_field_t),
+            }),
+            edge_contacts: structure.then_some(EdgeContacts),
+            face_contacts: structure.then_some(FaceContacts),
+        };
         Ok(Params {
+            forces,
             element_k,
             element_c,
             space,
@@ -279,21 +405,9 @@ impl Params {
                 line_density_kg_m: t.linear_density_kg_m,
                 length_m: t.length_m,
             },
-            lead_drag: config
-                .lead
-                .drag
-                .scaled(config.lead.drag_ratio)
-                .map_err(|e| e.within("lead"))?,
-            follower_drag: config
-                .follower
-                .drag
-                .scaled(config.follower.drag_ratio)
-                .map_err(|e| e.within("follower"))?,
-            line_drag: LineDrag {
-                diameter_m: t.diameter_m,
-                skin_friction_cd: t.skin_friction_cd,
-                flat_plate_cd: t.flat_plate_cd,
-            },
+            lead_drag,
+            follower_drag,
+            line_drag,
             exit_min_length_m: config.solver.exit_min_length_fraction * chain.interior_length_m,
             chain,
             env,
@@ -355,9 +469,12 @@ impl<'a> TetherOde<'a> {
                 snatch_pending: false,
                 space: space::SpaceMode::new(p, None),
             },
+            inputs: RunInputs::new(nodes),
             events: Vec::with_capacity(nodes + 8),
             scratch: Scratch {
                 force: vec![Vector3::zeros(); nodes],
+                extra: vec![[0.0; 3]; nodes],
+                special: Vec::new(),
                 tension: vec![0.0; n],
                 contacts: Vec::new(),
                 pushing: vec![false; nodes],
@@ -432,55 +549,7 @@ impl<'a> TetherOde<'a> {
     /// lead), or None past the last.
     #[inline]
     pub(crate) fn element(&self, k: usize, s: f64, rate: f64) -> Option<ElementSpec> {
-        let p = self.p;
-        let n = p.chain.elements;
-        let m = self.first_airborne();
-        let rate = if matches!(self.mode.reel, ReelMode::Running | ReelMode::Retrieving) {
-            rate
-        } else {
-            0.0
-        };
-        match p.method {
-            Method::PopOut => {
-                if k == 0 {
-                    let rest = (s - p.chain.suffix_length_m[m]).max(0.0);
-                    Some(ElementSpec {
-                        a: 0,
-                        b: m,
-                        rest_m: rest,
-                        rest_rate_m_s: rate,
-                        stiffness_length_m: rest.max(p.exit_min_length_m),
-                    })
-                } else {
-                    let e = m + k - 1;
-                    (e < n).then(|| ElementSpec {
-                        a: e,
-                        b: e + 1,
-                        rest_m: p.chain.rest_length_m[e],
-                        rest_rate_m_s: 0.0,
-                        stiffness_length_m: p.chain.rest_length_m[e],
-                    })
-                }
-            }
-            Method::AllOut => (k < n).then(|| {
-                let l = p.config.tether.length_m;
-                let full = p.chain.rest_length_m[k];
-                ElementSpec {
-                    a: k,
-                    b: k + 1,
-                    rest_m: full * s / l,
-                    rest_rate_m_s: full * rate / l,
-                    stiffness_length_m: full * s.max(ALL_OUT_LINE_FLOOR_FRACTION * l) / l,
-                }
-            }),
-            Method::FullyDeployed => (k < n).then(|| ElementSpec {
-                a: k,
-                b: k + 1,
-                rest_m: p.chain.rest_length_m[k],
-                rest_rate_m_s: 0.0,
-                stiffness_length_m: p.chain.rest_length_m[k],
-            }),
-        }
+        element_spec(self.p, &self.mode, k, s, rate)
     }
 
     /// Number of elements in the air now.
@@ -510,14 +579,8 @@ impl<'a> TetherOde<'a> {
     }
 
     #[inline]
-    fn stiffness_and_damping(&self, spec: &ElementSpec, bead_mass: f64) -> (f64, f64) {
-        let t = &self.p.config.tether;
-        let k = t.axial_stiffness_n / spec.stiffness_length_m;
-        let c = match t.damping {
-            Damping::Ratio { ratio } => 2.0 * ratio * (k * bead_mass).sqrt(),
-            Damping::Viscous { coefficient_n_s } => coefficient_n_s / spec.stiffness_length_m,
-        };
-        (k, c)
+    pub(crate) fn stiffness_and_damping(&self, spec: &ElementSpec, bead_mass: f64) -> (f64, f64) {
+        stiffness_and_damping(self.p, spec, bead_mass)
     }
 
     /// Tension, N, and geometry of one element spec at state `y`.
@@ -654,12 +717,9 @@ impl OdeSystem for TetherOde<'_> {
             .expect("there is always an exit element");
         let (k_exit, c_exit) = self.stiffness_and_damping(&exit, bead_mass);
         let end_mass = [self.node_mass(0, s), self.node_mass(n, s)];
-        let space_exit = p
-            .space
-            .active
-            .then(|| self.general_element_forces(y, s, rate));
         let mode = &self.mode;
         let sc = &mut self.scratch;
+        let forces = &p.forces;
 
         // Released elements' stiffness, damping and rest length scale with
         // line out in all-out deployment only.
@@ -679,56 +739,120 @@ impl OdeSystem for TetherOde<'_> {
             Damping::Ratio { .. } => 1.0,
             Damping::Viscous { .. } => k_scale,
         };
-        // Beads that fly freely get their acceleration as soon as both their
-        // elements are done; everything else waits for the general pass.
-        let fast_beads = !mode.joined;
         if mode.joined {
             dydt.fill(0.0);
         } else if m > 1 {
             // Pop-out beads still on the lead do not move.
             dydt[6..6 * m].fill(0.0);
+            // Elements still on the reel carry nothing.
+            sc.tension[1..m].fill(0.0);
         }
 
-        // The environment, resolved once per evaluation. The sweep assumes a
-        // uniform field and wind (flat Earth); in a frame whose field varies
-        // in space (the orbital frame) the beads take the general pass below,
-        // which asks the environment at each node.
-        let (field, wind_m_s, atmosphere, us1976, uniform_field) = match &p.env {
+        // The field: in a uniform one (flat Earth) free beads get their
+        // acceleration in the sweep; a field that varies from node to node
+        // (the orbital frame) is added in the node pass below.
+        let uniform_field = forces.field.uniform();
+        let fast_beads = !mode.joined && uniform_field.is_some();
+        if !fast_beads && !mode.joined {
+            dydt[6 * m..6 * n].fill(0.0);
+        }
+        let (wind_m_s, atmosphere, us1976) = match &p.env {
             EnvironmentModel::FlatEarth {
-                gravity_m_s2,
                 wind_m_s,
                 atmosphere,
                 us1976,
-            } => (
-                [0.0, 0.0, -gravity_m_s2],
-                wind_m_s,
-                atmosphere,
-                *us1976,
-                true,
-            ),
+                ..
+            } => (wind_m_s, atmosphere, *us1976),
             EnvironmentModel::Hill {
                 wind_m_s,
                 atmosphere,
                 ..
-            } => ([0.0; 3], wind_m_s, atmosphere, None, false),
+            } => (wind_m_s, atmosphere, None),
         };
-        let fast_beads = fast_beads && uniform_field && space_exit.is_none();
-        if !fast_beads && !mode.joined {
-            dydt[6 * m..6 * n].fill(0.0);
+
+        // Node forces of this evaluation: applied forces in their windows
+        // and a host's external forces (nothing to add while all are off).
+        let node_extra = forces.applied.any_at(t) || self.inputs.any_external_force();
+        if node_extra {
+            sc.extra.iter_mut().for_each(|f| *f = [0.0; 3]);
+            forces.applied.add_at(t, &mut sc.extra);
+            self.inputs.add_to(&mut sc.extra);
         }
+
+        // Elements the sweep hands to the contact solver, or that are cut.
+        sc.special.clear();
+        let contacts = &mode.space.contacts;
+        sc.contacts.clear();
+        if !contacts.is_empty() || mode.space.severed {
+            sc.contacts
+                .resize(contacts.len(), space::ContactTrial::default());
+            let mut i = 0;
+            while i < contacts.len() {
+                let e = contacts[i].element;
+                let start = i;
+                while i < contacts.len() && contacts[i].element == e {
+                    i += 1;
+                }
+                sc.special.push(sweep::Special {
+                    element: e,
+                    contacts: (start, i),
+                    cut: false,
+                });
+            }
+            for (e, _) in mode.space.cut.iter().enumerate().filter(|(_, c)| **c) {
+                match sc.special.iter_mut().find(|sp| sp.element == e) {
+                    Some(sp) => sp.cut = true,
+                    None => sc.special.push(sweep::Special {
+                        element: e,
+                        contacts: (0, 0),
+                        cut: true,
+                    }),
+                }
+            }
+            sc.special
+                .retain(|sp| sp.element == 0 || (sp.element >= first && sp.element < n));
+            sc.special.sort_by_key(|sp| sp.element);
+        }
+        let w_scale = match p.method {
+            Method::AllOut => s.max(ALL_OUT_LINE_FLOOR_FRACTION * l) / l,
+            _ => 1.0,
+        };
+        let contact_element = |e: usize, y: &[f64]| {
+            let k = match p.method {
+                Method::PopOut if e > 0 => e + 1 - m,
+                _ => e,
+            };
+            let spec = element_spec(p, mode, k, s, rate)?;
+            let (k_n_m, c_n_s_m) = stiffness_and_damping(p, &spec, bead_mass);
+            Some(ContactElement {
+                pa: pos(y, spec.a),
+                va: vel(y, spec.a),
+                pb: pos(y, spec.b),
+                vb: vel(y, spec.b),
+                rest_m: spec.rest_m,
+                rest_rate_m_s: spec.rest_rate_m_s,
+                k_n_m,
+                c_n_s_m,
+                w_scale,
+            })
+        };
+
         let sweep = Sweep {
             wind: [wind_m_s.x, wind_m_s.y, wind_m_s.z],
-            field,
+            field: uniform_field.unwrap_or([0.0; 3]),
             drag: LineDragCoefficients::new(&p.line_drag),
             k_scale,
             c_scale,
             rest_scale,
             rate_scale,
             inv_bead_mass: 1.0 / bead_mass,
+            divide: uniform_field.is_none(),
+            ed: forces.electrodynamic.as_ref(),
+            node_extra,
+            contact_element: &contact_element,
         };
         let exit_spec = (k_exit, c_exit, exit.rest_m, exit.rest_rate_m_s);
         let exit_tension = match (p.has_air, us1976) {
-            _ if space_exit.is_some() => space_exit.unwrap_or(0.0),
             (false, _) => {
                 sweep.run::<NoAir>(NoAir, p, y, dydt, sc, mode, first, exit_spec, fast_beads)
             }
@@ -756,8 +880,9 @@ impl OdeSystem for TetherOde<'_> {
             ),
         };
 
-        // The end bodies (and, while joined, everything): field, projectile
-        // drag, acceleration.
+        // The node pass: the end bodies (and, unless the beads had theirs in
+        // the sweep, every bead): field, node forces, body drag,
+        // acceleration; while joined, the rigid motion of everything.
         let mut total_force = Vector3::zeros();
         let mut total_mass = 0.0;
         let beads_here = if fast_beads { 0..0 } else { m..n };
@@ -775,21 +900,14 @@ impl OdeSystem for TetherOde<'_> {
             } else {
                 bead_mass
             };
-            let mut f = sc.force[i] + p.env.field_acceleration(&pi, &vi) * mass;
-            if p.space.active {
-                f += p.space.applied_force(t, i);
+            let mut f = sc.force[i] + forces.field.acceleration(&pi, &vi) * mass;
+            if node_extra {
+                f += Vector3::from(sc.extra[i]);
             }
-            if p.has_air && is_end {
-                let (table, body) = if i == 0 {
-                    (&p.lead_drag, &p.config.lead)
-                } else {
-                    (&p.follower_drag, &p.config.follower)
-                };
-                let air = air_at(p, &pi);
-                f += projectile_drag(
-                    table,
-                    1.0,
-                    body.reference_area_m2,
+            if let (Some(body), true) = (&forces.body_drag, is_end) {
+                let air = p.env.air(&pi);
+                f += body.on_end(
+                    i == n,
                     air.density_kg_m3,
                     air.speed_of_sound_m_s,
                     &(vi - p.env.wind(&pi)),
@@ -813,18 +931,7 @@ impl OdeSystem for TetherOde<'_> {
             match motion {
                 EndMotion::Free => {
                     out[..3].copy_from_slice(vi.as_slice());
-                    let mut a = f / mass;
-                    if let Some(Some(q)) = mode.space.resting.get(i) {
-                        // Resting on a face: the face takes the push into it.
-                        let k = i * p.space.quads.len() + q;
-                        let n_out = p.space.quads[*q].normal * mode.space.face_side[k];
-                        let a_n = a.dot(&n_out);
-                        sc.pushing[i] = a_n < 0.0;
-                        if a_n < 0.0 {
-                            a -= n_out * a_n;
-                        }
-                    }
-                    out[3..].copy_from_slice(a.as_slice());
+                    out[3..].copy_from_slice((f / mass).as_slice());
                 }
                 EndMotion::Fixed => out.fill(0.0),
                 EndMotion::PrescribedVelocity { .. } => {
@@ -844,13 +951,33 @@ impl OdeSystem for TetherOde<'_> {
                 dydt[6 * i..6 * i + 3].copy_from_slice(vi.as_slice());
                 dydt[6 * i + 3..6 * i + 6].copy_from_slice(a.as_slice());
             }
+        } else if let Some(face) = &forces.face_contacts {
+            // Nodes resting on a face: the face takes the push into it.
+            let nq = p.space.quads.len();
+            for (i, q) in mode.space.resting.iter().enumerate() {
+                let Some(q) = *q else { continue };
+                if mode.down[i] || !self_is_free(p, i, m) {
+                    continue;
+                }
+                let n_out = p.space.quads[q].normal * mode.space.face_side[i * nq + q];
+                let a = Vector3::new(dydt[6 * i + 3], dydt[6 * i + 4], dydt[6 * i + 5]);
+                let (a, pushing) = face.constrain(a, &n_out);
+                sc.pushing[i] = pushing;
+                dydt[6 * i + 3..6 * i + 6].copy_from_slice(a.as_slice());
+            }
         }
 
         // Reel.
         let r = p.reel_index();
         if p.method != Method::FullyDeployed {
             dydt[r] = if running { rate } else { 0.0 };
-            dydt[r + 1] = p.reel.acceleration_m_s2(mode.reel, s, rate, exit_tension);
+            dydt[r + 1] = p.reel.acceleration_against_m_s2(
+                mode.reel,
+                s,
+                rate,
+                exit_tension,
+                self.inputs.reel_resistance_override_n,
+            );
         } else {
             dydt[r] = 0.0;
             dydt[r + 1] = 0.0;
@@ -909,304 +1036,11 @@ impl OdeSystem for TetherOde<'_> {
     }
 }
 
-/// Air at the position `p_m` of an end body (density and speed of sound).
+/// Whether node `i` is free to move (not fixed or prescribed) and in the
+/// air (`m`: the first airborne node after the lead).
 #[inline]
-fn air_at(p: &Params, p_m: &Vector3<f64>) -> crate::environment::Air {
-    p.env.air(p_m)
-}
-
-/// How the element sweep gets the air density at a node: one
-/// implementation per atmosphere, so that the sweep is compiled once for
-/// each (no air, the US 1976 table, any other model) with no per-node
-/// branch on the model.
-trait AirModel: Copy {
-    /// Whether there is air at all (false: no drag is computed).
-    const HAS_AIR: bool;
-    /// Density, kg/m³, at geometric altitude `z_m`.
-    fn density(self, z_m: f64) -> f64;
-}
-
-/// No air: drag is skipped entirely.
-#[derive(Clone, Copy)]
-struct NoAir;
-
-impl AirModel for NoAir {
-    const HAS_AIR: bool = false;
-    #[inline(always)]
-    fn density(self, _z_m: f64) -> f64 {
-        0.0
-    }
-}
-
-/// The shared US 1976 table (the fast path).
-#[derive(Clone, Copy)]
-struct TableAir(&'static Us1976Table);
-
-impl AirModel for TableAir {
-    const HAS_AIR: bool = true;
-    #[inline(always)]
-    fn density(self, z_m: f64) -> f64 {
-        self.0.density(z_m)
-    }
-}
-
-/// Any other atmosphere model, through its own lookup.
-#[derive(Clone, Copy)]
-struct ModelAir<'a>(&'a Atmosphere);
-
-impl AirModel for ModelAir<'_> {
-    const HAS_AIR: bool = true;
-    #[inline(always)]
-    fn density(self, z_m: f64) -> f64 {
-        self.0.density_and_sound_speed(z_m).0
-    }
-}
-
-/// What one element hands to the forces on its two end nodes: its unit
-/// vector from its first node to its second (zero when they coincide), its
-/// tension, N, and its rest length, m (the line-drag area). The zero value
-/// stands for "no element" at the ends of the chain.
-#[derive(Clone, Copy)]
-struct ElementForce {
-    u: [f64; 3],
-    tension: f64,
-    rest_m: f64,
-}
-
-impl ElementForce {
-    const NONE: ElementForce = ElementForce {
-        u: [0.0; 3],
-        tension: 0.0,
-        rest_m: 0.0,
-    };
-}
-
-/// One element from node a (position `pa`, velocity `va`) to node b:
-/// geometry as [`ElementGeometry::between`], tension by [`voigt_tension`]
-/// with stiffness `k` (N/m), damping `c` (N·s/m), rest length `rest_m` and
-/// its rate `rest_rate_m_s`.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn apply_element(
-    pa: &[f64; 3],
-    va: &[f64; 3],
-    pb: &[f64; 3],
-    vb: &[f64; 3],
-    k: f64,
-    c: f64,
-    rest_m: f64,
-    rest_rate_m_s: f64,
-) -> ElementForce {
-    let dp = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
-    let d = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
-    let (u, length_rate) = if d > 0.0 {
-        let inv = 1.0 / d;
-        let u = [dp[0] * inv, dp[1] * inv, dp[2] * inv];
-        let dv = [vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]];
-        (u, u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2])
-    } else {
-        ([0.0; 3], 0.0)
-    };
-    ElementForce {
-        u,
-        tension: voigt_tension(k, c, rest_m, rest_rate_m_s, d, length_rate),
-        rest_m,
-    }
-}
-
-/// The line-drag law of [`LineDrag::on_node`] with its constant factors
-/// folded. On a node moving at `w` relative to air of density ρ, an element
-/// of rest length `l` along `u` acts with `a = u·w` (the speed along it) and
-/// `|w⊥| = √(|w|² − a²)` (across it):
-///
-/// ```text
-/// D = A_fp w + a (A_sf − A_fp) u,   A_sf = ρ l sf |a|,   A_fp = ρ l fp |w⊥|
-/// ```
-///
-/// with `sf = −¼ π d C_sf` and `fp = −¼ d C_fp` (half the element's area on
-/// each node): `D_sf + D_fp` of `on_node` regrouped, `a u` being the
-/// parallel part of `w` and `w − a u` the normal part.
-#[derive(Clone, Copy)]
-struct LineDragCoefficients {
-    sf: f64,
-    fp: f64,
-}
-
-impl LineDragCoefficients {
-    fn new(d: &LineDrag) -> Self {
-        LineDragCoefficients {
-            sf: -0.25 * d.diameter_m * std::f64::consts::PI * d.skin_friction_cd,
-            fp: -0.25 * d.diameter_m * d.flat_plate_cd,
-        }
-    }
-
-    /// `(A_fp, a (A_sf − A_fp))` of element `e` on a node with air-relative
-    /// velocity `w` (`w2 = |w|²`) in air of density `rho`.
-    #[inline(always)]
-    fn factors(&self, rho: f64, w: &[f64; 3], w2: f64, e: &ElementForce) -> (f64, f64) {
-        let u = &e.u;
-        let along = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
-        let normal_speed = (w2 - along * along).max(0.0).sqrt();
-        let rl = rho * e.rest_m;
-        let a_sf = rl * self.sf * along.abs();
-        let a_fp = rl * self.fp * normal_speed;
-        (a_fp, along * (a_sf - a_fp))
-    }
-}
-
-/// The constants of one element sweep (one right-hand-side evaluation).
-struct Sweep {
-    wind: [f64; 3],
-    field: [f64; 3],
-    drag: LineDragCoefficients,
-    k_scale: f64,
-    c_scale: f64,
-    rest_scale: f64,
-    rate_scale: f64,
-    inv_bead_mass: f64,
-}
-
-/// Position and velocity of node `i` in the state `y`.
-#[inline(always)]
-fn node_state(y: &[f64], i: usize) -> ([f64; 3], [f64; 3]) {
-    let s = &y[6 * i..6 * i + 6];
-    ([s[0], s[1], s[2]], [s[3], s[4], s[5]])
-}
-
-impl Sweep {
-    /// Tension and line drag on a node at `p` moving at `v` between element
-    /// `prev` (which ends at it) and element `next` (which starts at it), N:
-    ///
-    /// ```text
-    /// F = T_next u_next − T_prev u_prev + D(prev) + D(next)
-    ///   = (A_fp,prev + A_fp,next) w + (g_prev − T_prev) u_prev + (g_next + T_next) u_next
-    /// ```
-    ///
-    /// with the drag factors of [`LineDragCoefficients::factors`].
-    #[inline(always)]
-    fn node_force<A: AirModel>(
-        &self,
-        air: A,
-        p: &[f64; 3],
-        v: &[f64; 3],
-        prev: &ElementForce,
-        next: &ElementForce,
-    ) -> [f64; 3] {
-        let (up, un) = (&prev.u, &next.u);
-        if A::HAS_AIR {
-            let w = [
-                v[0] - self.wind[0],
-                v[1] - self.wind[1],
-                v[2] - self.wind[2],
-            ];
-            let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-            let rho = air.density(p[2]);
-            let (fp_prev, g_prev) = self.drag.factors(rho, &w, w2, prev);
-            let (fp_next, g_next) = self.drag.factors(rho, &w, w2, next);
-            let a = fp_prev + fp_next;
-            let (cp, cn) = (g_prev - prev.tension, g_next + next.tension);
-            std::array::from_fn(|j| a * w[j] + cp * up[j] + cn * un[j])
-        } else {
-            let (tp, tn) = (prev.tension, next.tension);
-            std::array::from_fn(|j| tn * un[j] - tp * up[j])
-        }
-    }
-
-    /// The exit element, then every released element in one pass (element
-    /// e joins nodes e and e + 1; once it is done, bead e has all its
-    /// forces). Free beads get their derivatives at once when `fast`;
-    /// otherwise their forces go to the scratch for the general pass. The
-    /// forces on the lead and the follower always go to the scratch.
-    /// Returns the exit element's tension, N.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn run<A: AirModel>(
-        &self,
-        air: A,
-        p: &Params,
-        y: &[f64],
-        dydt: &mut [f64],
-        sc: &mut Scratch,
-        mode: &Mode,
-        first: usize,
-        exit: (f64, f64, f64, f64),
-        fast: bool,
-    ) -> f64 {
-        if fast {
-            self.elements::<A, true>(air, p, y, dydt, sc, mode, first, exit)
-        } else {
-            self.elements::<A, false>(air, p, y, dydt, sc, mode, first, exit)
-        }
-    }
-
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn elements<A: AirModel, const FAST: bool>(
-        &self,
-        air: A,
-        p: &Params,
-        y: &[f64],
-        dydt: &mut [f64],
-        sc: &mut Scratch,
-        mode: &Mode,
-        first: usize,
-        exit: (f64, f64, f64, f64),
-    ) -> f64 {
-        let n = p.chain.elements;
-        let (p_lead, v_lead) = node_state(y, 0);
-        let (mut pa, mut va) = node_state(y, first);
-        let (k, c, rest, rest_rate) = exit;
-        let exit_force = apply_element(&p_lead, &v_lead, &pa, &va, k, c, rest, rest_rate);
-        sc.tension[0] = exit_force.tension;
-        let f_lead = self.node_force(air, &p_lead, &v_lead, &ElementForce::NONE, &exit_force);
-        sc.force[0] = Vector3::from(f_lead);
-
-        let mut prev = exit_force;
-        let nodes_after = y[6 * (first + 1)..6 * (n + 1)].chunks_exact(6);
-        let derivs = dydt[6 * first..6 * n].chunks_exact_mut(6);
-        let consts = p.element_k[first..n]
-            .iter()
-            .zip(&p.element_c[first..n])
-            .zip(&p.chain.rest_length_m[first..n]);
-        let out = sc.tension[first..n]
-            .iter_mut()
-            .zip(&mut sc.force[first..n])
-            .zip(&mode.down[first..n]);
-        for (((node_b, d), ((&k, &c), &full)), ((tension, force), &down)) in
-            nodes_after.zip(derivs).zip(consts).zip(out)
-        {
-            let pb = [node_b[0], node_b[1], node_b[2]];
-            let vb = [node_b[3], node_b[4], node_b[5]];
-            let next = apply_element(
-                &pa,
-                &va,
-                &pb,
-                &vb,
-                k * self.k_scale,
-                c * self.c_scale,
-                full * self.rest_scale,
-                full * self.rate_scale,
-            );
-            *tension = next.tension;
-            let f = self.node_force(air, &pa, &va, &prev, &next);
-            if FAST {
-                if down {
-                    d.fill(0.0);
-                } else {
-                    d[..3].copy_from_slice(&va);
-                    for j in 0..3 {
-                        d[3 + j] = f[j] * self.inv_bead_mass + self.field[j];
-                    }
-                }
-            } else {
-                *force = Vector3::from(f);
-            }
-            (pa, va, prev) = (pb, vb, next);
-        }
-        let f_follower = self.node_force(air, &pa, &va, &prev, &ElementForce::NONE);
-        sc.force[n] = Vector3::from(f_follower);
-        exit_force.tension
-    }
+fn self_is_free(p: &Params, i: usize, m: usize) -> bool {
+    (i == 0 || i >= m) && matches!(p.motion(i), EndMotion::Free)
 }
 
 /// Human-readable name of node `i` of a chain with `n` elements.

@@ -29,26 +29,24 @@
 use nalgebra::Vector3;
 
 use super::{pos, vel, EventKind, Method, Params, TetherOde};
-use crate::config::{ForceTarget, RetrievalConfig, SeveranceConfig, SpaceConfig};
+use crate::config::{RetrievalConfig, SeveranceConfig, SpaceConfig};
 use crate::contact::wrap::MAX_CONTACTS_PER_ELEMENT;
-use crate::contact::{closest, side, solve_wrap, within_bounds, Closest, Edge, Quad, WrapContact};
+use crate::contact::{closest, side, within_bounds, Closest, Edge, Quad};
+use crate::forces::edge_contact::{solve_element, ContactElement};
 use crate::reel::ReelMode;
 
 /// Fixed space-feature parameters, derived once from the configuration.
 #[derive(Debug, Clone, Default)]
 pub struct SpaceModel {
-    /// Whether any space feature is on (the model then takes the general
-    /// right-hand side).
+    /// Whether any space feature is on (the run loop then watches the
+    /// space events).
     pub active: bool,
     /// The structure's quads.
     pub quads: Vec<Quad>,
     /// Quad names, for events.
     pub quad_names: Vec<String>,
-    /// Current I, A, and field B, T, of the electrodynamic force.
-    pub electrodynamic: Option<(f64, Vector3<f64>)>,
-    /// Applied forces: node index, force N, window start and end, s.
-    pub applied: Vec<(usize, Vector3<f64>, f64, f64)>,
-    /// Times at which an applied force switches, s (sorted, unique).
+    /// Times at which an applied force switches, s (sorted, unique; the
+    /// forces are [`crate::forces::applied`]).
     pub marks: Vec<f64>,
     /// Severance settings.
     pub severance: Option<SeveranceConfig>,
@@ -68,29 +66,12 @@ impl SpaceModel {
             .iter()
             .map(|q| Quad::new(q).expect("validated"))
             .collect();
-        let applied: Vec<_> = c
-            .applied_forces
-            .iter()
-            .map(|f| {
-                let node = match f.target {
-                    ForceTarget::Lead => 0,
-                    ForceTarget::Follower => elements,
-                    ForceTarget::Bead(i) => i,
-                };
-                (node, Vector3::from(f.force_n), f.start_s, f.end_s)
-            })
-            .collect();
-        let mut marks: Vec<f64> = applied.iter().flat_map(|a| [a.2, a.3]).collect();
-        marks.sort_by(f64::total_cmp);
-        marks.dedup();
+        let marks = crate::forces::applied::AppliedForces::new(&c.applied_forces, elements)
+            .switching_times();
         SpaceModel {
             active: c.is_active(),
             quad_names: c.quads.iter().map(|q| q.name.clone()).collect(),
             quads,
-            electrodynamic: c
-                .electrodynamic
-                .map(|e| (e.current_a, Vector3::from(e.magnetic_field_t))),
-            applied,
             marks,
             severance: c.severance,
             retrieval: c.retrieval,
@@ -102,17 +83,6 @@ impl SpaceModel {
                 .skip_rope
                 .and_then(|s| crate::config::unit_vector(&s.direction).map(|d| (s.speed_m_s, d))),
         }
-    }
-
-    /// The applied forces on node `i` at time `t`, N.
-    pub fn applied_force(&self, t: f64, i: usize) -> Vector3<f64> {
-        let mut f = Vector3::zeros();
-        for (node, force, t0, t1) in &self.applied {
-            if *node == i && t >= *t0 && t < *t1 {
-                f += force;
-            }
-        }
-        f
     }
 
     fn edge(&self, quad: usize, edge: usize) -> &Edge {
@@ -309,7 +279,7 @@ pub const CARRIED_REACH_THICKNESSES: f64 = 5.0;
 
 /// `v / sqrt(|v|² + ε²)`: the unit vector of `v`, fading to zero within ε.
 #[inline]
-fn soft_unit(v: Vector3<f64>, eps: f64) -> Vector3<f64> {
+pub(crate) fn soft_unit(v: Vector3<f64>, eps: f64) -> Vector3<f64> {
     v / (v.norm_squared() + eps * eps).sqrt()
 }
 
@@ -371,209 +341,65 @@ impl TetherOde<'_> {
         self.element(k, s, rate)
     }
 
-    /// Solves one element with contacts `range` of the committed list at
-    /// state `y`: returns piece tensions (elastic + damping) into `t_out`,
-    /// the path points into `pts`, and the trials into `trials`.
-    #[allow(clippy::too_many_arguments)]
-    fn solve_element_contacts(
+    /// The contact solver's view of element `spec` with stiffness and
+    /// damping `(k, c)` at state `y` and line out `s`.
+    fn contact_element(
         &self,
         y: &[f64],
         spec: &super::ElementSpec,
-        k: f64,
-        c: f64,
-        range: std::ops::Range<usize>,
-        t_out: &mut [f64; MAX_CONTACTS_PER_ELEMENT + 1],
-        pts: &mut [Vector3<f64>; MAX_CONTACTS_PER_ELEMENT + 2],
-        trials: &mut [ContactTrial],
-        w_scale: f64,
-    ) -> usize {
-        let p = self.p;
-        let list = &self.mode.space.contacts[range];
-        let m = list.len().min(MAX_CONTACTS_PER_ELEMENT);
-        let (pa, va, pb, vb) = (
-            pos(y, spec.a),
-            vel(y, spec.a),
-            pos(y, spec.b),
-            vel(y, spec.b),
-        );
-        let mut wc = [WrapContact {
-            edge: Edge {
-                start_m: Vector3::zeros(),
-                unit: Vector3::x(),
-                length_m: 0.0,
-            },
-            friction: 0.0,
-            p_m: 0.0,
-            off_edge: false,
-            sliding: false,
-            load_n: Vector3::zeros(),
-        }; MAX_CONTACTS_PER_ELEMENT];
-        let mut ul = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
-        let mut sl = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
-        let rest = spec.rest_m;
-        let floor = 1e-9 * rest.max(1e-9);
-        let mut prev_w = rest / w_scale;
-        for (i, ct) in list.iter().take(m).enumerate() {
-            let q = &p.space.quads[ct.quad];
-            wc[i].edge = q.edges[ct.edge];
-            wc[i].friction = q.friction;
-            wc[i].p_m = ct.p_m;
-            ul[i] = ((prev_w - ct.w_m) * w_scale).max(floor);
-            prev_w = ct.w_m;
+        (k, c): (f64, f64),
+        s: f64,
+    ) -> ContactElement {
+        ContactElement {
+            pa: pos(y, spec.a),
+            va: vel(y, spec.a),
+            pb: pos(y, spec.b),
+            vb: vel(y, spec.b),
+            rest_m: spec.rest_m,
+            rest_rate_m_s: spec.rest_rate_m_s,
+            k_n_m: k,
+            c_n_s_m: c,
+            w_scale: self.w_scale(s),
         }
-        ul[m] = (prev_w * w_scale).max(floor);
-        // The pieces share the element's axial stiffness: EA_eff / rest = k.
-        let ea = k * rest.max(floor);
-        // A contact next to a very short piece (a bead just past the edge)
-        // slips freely: sticking there would make that piece's stiffness
-        // EA/UL unbounded.
-        for i in 0..m {
-            if ul[i].min(ul[i + 1]) < SHORT_PIECE_FRACTION * rest {
-                wc[i].friction = 0.0;
-            }
-        }
-        solve_wrap(
-            ea,
-            &pa,
-            &pb,
-            &mut wc[..m],
-            &mut ul[..=m],
-            &mut sl[..=m],
-            &mut t_out[..=m],
-        );
-        pts[0] = pa;
-        for i in 0..m {
-            pts[i + 1] = wc[i].edge.point(wc[i].p_m);
-        }
-        pts[m + 1] = pb;
-        // Damping on the whole path's elongation rate (contacts are fixed).
-        let u0 = unit(pts[1] - pa);
-        let um = unit(pb - pts[m]);
-        let path_rate = um.dot(&vb) - u0.dot(&va);
-        let damp = c * (path_rate - spec.rest_rate_m_s);
-        for t in t_out.iter_mut().take(m + 1) {
-            *t = (*t + damp).max(0.0);
-        }
-        // Trials: positions, unstretched split, loads with the final tensions.
-        let mut w = 0.0;
-        for i in (0..m).rev() {
-            w += ul[i + 1] / w_scale;
-            let x = pts[i + 1];
-            let load = unit(pts[i] - x) * t_out[i] + unit(pts[i + 2] - x) * t_out[i + 1];
-            trials[i] = ContactTrial {
-                p_m: wc[i].p_m,
-                w_m: w,
-                load_n: load,
-                sliding: wc[i].sliding,
-                off_edge: wc[i].off_edge,
-            };
-        }
-        m
     }
 
-    /// Element forces of the general right-hand side (space features on):
-    /// fills the scratch forces of every airborne node and the element
-    /// tensions, and returns the exit element's tension (at the reel).
-    pub(crate) fn general_element_forces(&mut self, y: &[f64], s: f64, rate: f64) -> f64 {
-        let p = self.p;
-        let n = p.chain.elements;
+    /// Solves every element that carries contacts at state `y` (as the
+    /// right-hand side does, [`crate::forces::edge_contact`]) into the
+    /// scratch trials.
+    fn solve_contacts(&mut self, y: &[f64]) {
+        let (s, rate) = self.line_out_at(y);
         let bead_mass = self.bead_mass_at(s);
-        let w_scale = self.w_scale(s);
-        let mut force = std::mem::take(&mut self.scratch.force);
-        let mut tension = std::mem::take(&mut self.scratch.tension);
         let mut trials = std::mem::take(&mut self.scratch.contacts);
-        force.iter_mut().for_each(|f| *f = Vector3::zeros());
-        tension.iter_mut().for_each(|t| *t = 0.0);
         trials.clear();
         trials.resize(self.mode.space.contacts.len(), ContactTrial::default());
-        let mut exit_tension = 0.0;
-        let ed = p.space.electrodynamic;
-        let mut cursor = 0;
         let contacts = &self.mode.space.contacts;
-        for k in 0..self.elements_in_air() {
-            let Some(spec) = self.element(k, s, rate) else {
+        let mut i = 0;
+        while i < contacts.len() {
+            let e = contacts[i].element;
+            let start = i;
+            while i < contacts.len() && contacts[i].element == e {
+                i += 1;
+            }
+            if !self.element_in_air(e) || self.mode.space.cut[e] {
+                continue;
+            }
+            let Some(spec) = self.global_spec(e, s, rate) else {
                 continue;
             };
-            let e = self.element_index(k);
-            let start = cursor;
-            while cursor < contacts.len() && contacts[cursor].element == e {
-                cursor += 1;
-            }
-            if self.mode.space.cut[e] {
-                continue;
-            }
-            let (kk, cc) = self.stiffness_and_damping(&spec, bead_mass);
-            let (pa, pb) = (pos(y, spec.a), pos(y, spec.b));
-            let (u_a, u_b, t_a, t_b, t_max);
+            let kc = self.stiffness_and_damping(&spec, bead_mass);
+            let el = self.contact_element(y, &spec, kc, s);
+            let mut t = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
             let mut pts = [Vector3::zeros(); MAX_CONTACTS_PER_ELEMENT + 2];
-            let mut tp = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
-            let pieces;
-            if cursor == start {
-                let (t, g) = self.element_tension(y, &spec, bead_mass);
-                (u_a, u_b, t_a, t_b, t_max) = (g.unit, -g.unit, t, t, t);
-                pts[0] = pa;
-                pts[1] = pb;
-                pieces = 1;
-            } else {
-                let m = self.solve_element_contacts(
-                    y,
-                    &spec,
-                    kk,
-                    cc,
-                    start..cursor,
-                    &mut tp,
-                    &mut pts,
-                    &mut trials[start..cursor],
-                    w_scale,
-                );
-                // A node at a contact point would see the direction of its
-                // piece flip as it passes: soften it within a thousandth of
-                // the element's length.
-                let eps = SOFT_DIRECTION_FRACTION * spec.rest_m;
-                u_a = soft_unit(pts[1] - pa, eps);
-                u_b = soft_unit(pts[m] - pb, eps);
-                t_a = tp[0];
-                t_b = tp[m];
-                t_max = tp[..=m].iter().cloned().fold(0.0, f64::max);
-                pieces = m + 1;
-            }
-            tension[e] = t_max;
-            if k == 0 {
-                exit_tension = t_a;
-            }
-            force[spec.a] += u_a * t_a;
-            force[spec.b] += u_b * t_b;
-            if p.has_air {
-                for (node, dir) in [(spec.a, u_a), (spec.b, -u_b)] {
-                    let pn = pos(y, node);
-                    let air = p.env.air(&pn);
-                    force[node] += p.line_drag.on_node(
-                        air.density_kg_m3,
-                        spec.rest_m,
-                        &dir,
-                        &(vel(y, node) - p.env.wind(&pn)),
-                    );
-                }
-            }
-            if let Some((current, b)) = ed {
-                // I ℓ × B per piece, half to each end; halves at contact
-                // points go to the structure.
-                for i in 0..pieces {
-                    let f = (pts[i + 1] - pts[i]).cross(&b) * (0.5 * current);
-                    if i == 0 {
-                        force[spec.a] += f;
-                    }
-                    if i + 1 == pieces {
-                        force[spec.b] += f;
-                    }
-                }
-            }
+            solve_element(
+                &self.p.space.quads,
+                &contacts[start..i],
+                &el,
+                &mut t,
+                &mut pts,
+                &mut trials[start..i],
+            );
         }
-        self.scratch.force = force;
-        self.scratch.tension = tension;
         self.scratch.contacts = trials;
-        let _ = n;
-        exit_tension
     }
 
     /// Appends the space events to the active list.
@@ -825,16 +651,14 @@ impl TetherOde<'_> {
                 let mut tp = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
                 let mut pts = [Vector3::zeros(); MAX_CONTACTS_PER_ELEMENT + 2];
                 let mut trials = vec![ContactTrial::default(); end - start];
-                let m = self.solve_element_contacts(
-                    y,
-                    &spec,
-                    kk,
-                    cc,
-                    start..end,
+                let el = self.contact_element(y, &spec, (kk, cc), s);
+                let m = solve_element(
+                    &self.p.space.quads,
+                    &self.mode.space.contacts[start..end],
+                    &el,
                     &mut tp,
                     &mut pts,
                     &mut trials,
-                    self.w_scale(s),
                 );
                 tp[..=m].iter().cloned().fold(0.0, f64::max)
             } else {
@@ -916,8 +740,7 @@ impl TetherOde<'_> {
         if self.mode.space.contacts.is_empty() {
             return Vec::new();
         }
-        let (s, rate) = self.line_out_at(y);
-        self.general_element_forces(y, s, rate);
+        self.solve_contacts(y);
         let mut off = Vec::new();
         for (i, (c, tr)) in self
             .mode

@@ -232,17 +232,15 @@ impl Simulation {
             let y = std::mem::take(&mut run.ybuf);
             run.observe_point(&mut ode, t, &y, accepted_point.then(|| stepper.dydt()));
             run.ybuf = y;
-            // The tensions of the point just observed (before any sample).
-            if p.space.active {
-                let ea = p.config.tether.axial_stiffness_n;
-                if let Some((e, &tt)) = ode.tensions().iter().enumerate().find(|(_, &tt)| tt > ea) {
-                    return Err(SimError::StrainLimit {
-                        time_s: t,
-                        element: e + 1,
-                        tension_n: tt,
-                        ea_n: ea,
-                    });
-                }
+            // The strain limit on the tensions of the point just observed
+            // (before any sample), every run.
+            if let Some((e, tt)) = p.forces.tension.strain_limit(ode.tensions()) {
+                return Err(SimError::StrainLimit {
+                    time_s: t,
+                    element: e + 1,
+                    tension_n: tt,
+                    ea_n: p.forces.tension.axial_stiffness_n,
+                });
             }
             run.emit_samples(&mut ode, &stepper, observer, false);
             if p.space.active && ode.any_resting() && matches!(outcome, StepOutcome::Accepted) {
