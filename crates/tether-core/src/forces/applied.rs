@@ -22,6 +22,14 @@ pub struct AppliedForce {
     pub end_s: f64,
 }
 
+impl AppliedForce {
+    /// Whether it acts at time `t`, s.
+    #[inline]
+    pub fn acts_at(&self, t: f64) -> bool {
+        t >= self.start_s && t < self.end_s
+    }
+}
+
 /// The applied-force model: every applied force of the scenario.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct AppliedForces {
@@ -58,7 +66,7 @@ impl AppliedForces {
     /// Whether any force acts at time `t`, s.
     #[inline]
     pub fn any_at(&self, t: f64) -> bool {
-        self.forces.iter().any(|f| t >= f.start_s && t < f.end_s)
+        self.forces.iter().any(|f| f.acts_at(t))
     }
 
     /// The sum of the forces on node `i` at time `t`, N.
@@ -66,23 +74,11 @@ impl AppliedForces {
     pub fn on_node(&self, t: f64, i: usize) -> Vector3<f64> {
         let mut f = Vector3::zeros();
         for a in &self.forces {
-            if a.node == i && t >= a.start_s && t < a.end_s {
+            if a.node == i && a.acts_at(t) {
                 f += a.force_n;
             }
         }
         f
-    }
-
-    /// Adds the forces acting at time `t` to `per_node` (one entry per
-    /// node), N.
-    pub fn add_at(&self, t: f64, per_node: &mut [[f64; 3]]) {
-        for a in &self.forces {
-            if t >= a.start_s && t < a.end_s {
-                for j in 0..3 {
-                    per_node[a.node][j] += a.force_n[j];
-                }
-            }
-        }
     }
 
     /// The times at which a force switches on or off, s (sorted, unique).

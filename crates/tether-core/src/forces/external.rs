@@ -11,8 +11,9 @@ use serde::{Deserialize, Serialize};
 /// Inputs of one run that a host changes between steps.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct RunInputs {
-    /// External force on each node (0 = lead, n = follower), N; zero by
-    /// default.
+    /// External force on each node (0 = lead, n = follower), N: empty (the
+    /// default: no external force, checked at no cost) or one entry per
+    /// node.
     pub external_force_n: Vec<[f64; 3]>,
     /// Reel resistance, N, used instead of the reel law's resistance plus
     /// friction while the reel pays out (`None`: the law).
@@ -20,29 +21,23 @@ pub struct RunInputs {
 }
 
 impl RunInputs {
-    /// Zero inputs for a chain of `nodes` nodes.
-    pub fn new(nodes: usize) -> Self {
-        RunInputs {
-            external_force_n: vec![[0.0; 3]; nodes],
-            reel_resistance_override_n: None,
+    /// Sets the external force on node `node` of a chain of `nodes` nodes
+    /// to `force_n`, N (the list grows to one entry per node, zeros, at the
+    /// first call).
+    pub fn set_external_force(&mut self, nodes: usize, node: usize, force_n: [f64; 3]) {
+        if self.external_force_n.len() != nodes {
+            self.external_force_n.resize(nodes, [0.0; 3]);
         }
+        self.external_force_n[node] = force_n;
     }
 
     /// Whether any external force is non-zero.
     #[inline]
     pub fn any_external_force(&self) -> bool {
-        self.external_force_n
-            .iter()
-            .any(|f| f[0] != 0.0 || f[1] != 0.0 || f[2] != 0.0)
-    }
-
-    /// Adds the external forces to `per_node`, N.
-    #[inline]
-    pub fn add_to(&self, per_node: &mut [[f64; 3]]) {
-        for (acc, f) in per_node.iter_mut().zip(&self.external_force_n) {
-            for j in 0..3 {
-                acc[j] += f[j];
-            }
-        }
+        !self.external_force_n.is_empty()
+            && self
+                .external_force_n
+                .iter()
+                .any(|f| f[0] != 0.0 || f[1] != 0.0 || f[2] != 0.0)
     }
 }

@@ -193,10 +193,11 @@ struct Scratch {
     /// Forces on the nodes that wait for the node pass (the end bodies,
     /// and the beads unless the field is uniform and the bodies apart), N.
     force: Vec<Vector3<f64>>,
-    /// Applied and external forces per node of this evaluation, N.
-    extra: Vec<[f64; 3]>,
     /// Elements handed to the contact solver or cut, by element.
     special: Vec<sweep::Special>,
+    /// First airborne node of the last evaluation (tensions of the elements
+    /// below it are zero).
+    low_element: usize,
     /// Element tensions, N.
     tension: Vec<f64>,
     /// What the last evaluation solved for each contact.
@@ -469,12 +470,12 @@ impl<'a> TetherOde<'a> {
                 snatch_pending: false,
                 space: space::SpaceMode::new(p, None),
             },
-            inputs: RunInputs::new(nodes),
+            inputs: RunInputs::default(),
             events: Vec::with_capacity(nodes + 8),
             scratch: Scratch {
                 force: vec![Vector3::zeros(); nodes],
-                extra: vec![[0.0; 3]; nodes],
                 special: Vec::new(),
+                low_element: 1,
                 tension: vec![0.0; n],
                 contacts: Vec::new(),
                 pushing: vec![false; nodes],
@@ -744,9 +745,13 @@ impl OdeSystem for TetherOde<'_> {
         } else if m > 1 {
             // Pop-out beads still on the lead do not move.
             dydt[6..6 * m].fill(0.0);
-            // Elements still on the reel carry nothing.
-            sc.tension[1..m].fill(0.0);
         }
+        // Elements back on the reel (absorbed since the last evaluation)
+        // carry nothing.
+        if m > sc.low_element {
+            sc.tension[sc.low_element.max(1)..m].fill(0.0);
+        }
+        sc.low_element = m;
 
         // The field: in a uniform one (flat Earth) free beads get their
         // acceleration in the sweep; a field that varies from node to node
@@ -771,14 +776,9 @@ impl OdeSystem for TetherOde<'_> {
         };
 
         // Node forces of this evaluation: applied forces in their windows
-        // and a host's external forces (nothing to add while all are off).
-        let node_extra = forces.applied.any_at(t) || self.inputs.any_external_force();
-        if node_extra {
-            sc.extra.iter_mut().for_each(|f| *f = [0.0; 3]);
-            forces.applied.add_at(t, &mut sc.extra);
-            self.inputs.add_to(&mut sc.extra);
-        }
-
+        // and a host's external forces (nothing to do while all are off).
+        let applied = forces.applied.any_at(t);
+        let external = self.inputs.any_external_force();
         // Elements the sweep hands to the contact solver, or that are cut.
         sc.special.clear();
         let contacts = &mode.space.contacts;
@@ -848,7 +848,6 @@ impl OdeSystem for TetherOde<'_> {
             inv_bead_mass: 1.0 / bead_mass,
             divide: uniform_field.is_none(),
             ed: forces.electrodynamic.as_ref(),
-            node_extra,
             contact_element: &contact_element,
         };
         let exit_spec = (k_exit, c_exit, exit.rest_m, exit.rest_rate_m_s);
@@ -880,6 +879,27 @@ impl OdeSystem for TetherOde<'_> {
             ),
         };
 
+        // Free beads that had their acceleration in the sweep: node forces
+        // as F/m.
+        if fast_beads && (applied || external) {
+            let inv = 1.0 / bead_mass;
+            let mut add = |i: usize, f: &[f64; 3]| {
+                if i >= m && i < n && !mode.down[i] {
+                    for j in 0..3 {
+                        dydt[6 * i + 3 + j] += f[j] * inv;
+                    }
+                }
+            };
+            for a in forces.applied.forces.iter().filter(|a| a.acts_at(t)) {
+                add(a.node, &a.force_n.into());
+            }
+            if external {
+                for (i, f) in self.inputs.external_force_n.iter().enumerate() {
+                    add(i, f);
+                }
+            }
+        }
+
         // The node pass: the end bodies (and, unless the beads had theirs in
         // the sweep, every bead): field, node forces, body drag,
         // acceleration; while joined, the rigid motion of everything.
@@ -901,8 +921,11 @@ impl OdeSystem for TetherOde<'_> {
                 bead_mass
             };
             let mut f = sc.force[i] + forces.field.acceleration(&pi, &vi) * mass;
-            if node_extra {
-                f += Vector3::from(sc.extra[i]);
+            if applied {
+                f += forces.applied.on_node(t, i);
+            }
+            if external {
+                f += Vector3::from(self.inputs.external_force_n[i]);
             }
             if let (Some(body), true) = (&forces.body_drag, is_end) {
                 let air = p.env.air(&pi);

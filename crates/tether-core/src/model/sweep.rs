@@ -8,18 +8,20 @@
 //! the forces on its lead-side node: tension and line drag folded
 //! ([`LineDragCoefficients::with_tension`]), the electrodynamic halves. After
 //! element e, bead e has all its line forces; in a uniform field a free
-//! bead gets its acceleration at once, `(F + F_ext)/m + g` (`F_ext` the
-//! applied and external forces on it); otherwise its force waits for the
-//! node pass of the right-hand side (field per node, joined rigid motion).
+//! bead gets its acceleration at once, `F/m + g`; otherwise its force
+//! waits for the node pass of the right-hand side (field per node, joined
+//! rigid motion). Node forces (applied, external) are added by the
+//! right-hand side after the sweep.
 //!
 //! The sweep works on plain `f64` triples read straight from the state
 //! slice, carries each node's accumulated force from one element to the
 //! next, and is compiled once per atmosphere kind (no air, the US 1976
 //! table, any other model) and per pass kind (free beads, or forces kept
 //! for the node pass), so the inner loop has no model branches; the models
-//! that may be off (electrodynamic force, node forces) are one predictable
-//! branch each, and an element handed to the contact solver one comparison
-//! per element.
+//! that may be off are compiled out too (`GENERAL`: the electrodynamic
+//! force, unit vectors by division, or an element handed to the contact
+//! solver or cut this evaluation); with `GENERAL` each is one predictable
+//! branch.
 
 use nalgebra::Vector3;
 
@@ -112,8 +114,6 @@ pub(super) struct Sweep<'a> {
     pub divide: bool,
     /// The electrodynamic model, when on.
     pub ed: Option<&'a Electrodynamic>,
-    /// Applied and external forces per node are present this evaluation.
-    pub node_extra: bool,
     /// The contact solver's view of a special element `(global index,
     /// k-th in the air)`: stiffness, damping, rest length and rate.
     pub contact_element: &'a dyn Fn(usize, &[f64]) -> Option<ContactElement>,
@@ -131,7 +131,7 @@ impl Sweep<'_> {
     /// moving at `v` between element `prev` (which ends at it) and element
     /// `next` (which starts at it), N.
     #[inline(always)]
-    fn node_force<A: AirModel>(
+    fn node_force<A: AirModel, const GENERAL: bool>(
         &self,
         air: A,
         p: &[f64; 3],
@@ -146,13 +146,13 @@ impl Sweep<'_> {
                 v[2] - self.wind[2],
             ];
             let mut f = self.drag.with_tension(air.density(p[2]), &w, prev, next);
-            if self.ed.is_some() {
+            if GENERAL && self.ed.is_some() {
                 for j in 0..3 {
                     f[j] = f[j] + prev.extra_b[j] + next.extra_a[j];
                 }
             }
             f
-        } else if self.ed.is_some() {
+        } else if GENERAL && self.ed.is_some() {
             // In the order tension → I ℓ × B of each element in turn.
             std::array::from_fn(|j| {
                 prev.tb * prev.ub[j] + prev.extra_b[j] + next.ta * next.ua[j] + next.extra_a[j]
@@ -167,7 +167,7 @@ impl Sweep<'_> {
     /// Returns what it hands to its nodes and its largest tension, N.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn element(
+    fn element<const GENERAL: bool>(
         &self,
         p: &Params,
         mode: &Mode,
@@ -181,6 +181,10 @@ impl Sweep<'_> {
         rest_rate: f64,
     ) -> (ElementForce, f64) {
         let (pa, va, pb, vb) = ends;
+        if !GENERAL {
+            let f = tension::element::<false>(pa, va, pb, vb, k, c, rest, rest_rate);
+            return (f, f.ta);
+        }
         if let Some(sp) = sp {
             if sp.cut {
                 return (ElementForce::NONE, 0.0);
@@ -229,16 +233,24 @@ impl Sweep<'_> {
         exit: (f64, f64, f64, f64),
         fast: bool,
     ) -> f64 {
-        if fast {
-            self.elements::<A, true>(air, p, y, dydt, sc, mode, first, exit)
-        } else {
-            self.elements::<A, false>(air, p, y, dydt, sc, mode, first, exit)
+        let general = self.divide || self.ed.is_some() || !sc.special.is_empty();
+        match (fast, general) {
+            (true, false) => {
+                self.elements::<A, true, false>(air, p, y, dydt, sc, mode, first, exit)
+            }
+            (true, true) => self.elements::<A, true, true>(air, p, y, dydt, sc, mode, first, exit),
+            (false, false) => {
+                self.elements::<A, false, false>(air, p, y, dydt, sc, mode, first, exit)
+            }
+            (false, true) => {
+                self.elements::<A, false, true>(air, p, y, dydt, sc, mode, first, exit)
+            }
         }
     }
 
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn elements<A: AirModel, const FAST: bool>(
+    fn elements<A: AirModel, const FAST: bool, const GENERAL: bool>(
         &self,
         air: A,
         p: &Params,
@@ -252,11 +264,17 @@ impl Sweep<'_> {
         let n = p.chain.elements;
         let specials = std::mem::take(&mut sc.special);
         let mut special = specials.iter().peekable();
-        let mut special_at = |e: usize| -> Option<&Special> { special.next_if(|s| s.element == e) };
+        let mut special_at = |e: usize| -> Option<&Special> {
+            if GENERAL {
+                special.next_if(|s| s.element == e)
+            } else {
+                None
+            }
+        };
         let (p_lead, v_lead) = node_state(y, 0);
         let (mut pa, mut va) = node_state(y, first);
         let (k, c, rest, rest_rate) = exit;
-        let (exit_force, exit_max) = self.element(
+        let (exit_force, exit_max) = self.element::<GENERAL>(
             p,
             mode,
             &mut sc.contacts,
@@ -269,7 +287,8 @@ impl Sweep<'_> {
             rest_rate,
         );
         sc.tension[0] = exit_max;
-        let f_lead = self.node_force(air, &p_lead, &v_lead, &ElementForce::NONE, &exit_force);
+        let f_lead =
+            self.node_force::<A, GENERAL>(air, &p_lead, &v_lead, &ElementForce::NONE, &exit_force);
         sc.force[0] = Vector3::from(f_lead);
 
         let mut prev = exit_force;
@@ -282,15 +301,14 @@ impl Sweep<'_> {
         let out = sc.tension[first..n]
             .iter_mut()
             .zip(&mut sc.force[first..n])
-            .zip(&mode.down[first..n])
-            .zip(&sc.extra[first..n]);
+            .zip(&mode.down[first..n]);
         let mut e = first;
-        for (((node_b, d), ((&k, &c), &full)), (((tension, force), &down), extra)) in
+        for (((node_b, d), ((&k, &c), &full)), ((tension, force), &down)) in
             nodes_after.zip(derivs).zip(consts).zip(out)
         {
             let pb = [node_b[0], node_b[1], node_b[2]];
             let vb = [node_b[3], node_b[4], node_b[5]];
-            let (next, t_max) = self.element(
+            let (next, t_max) = self.element::<GENERAL>(
                 p,
                 mode,
                 &mut sc.contacts,
@@ -303,16 +321,11 @@ impl Sweep<'_> {
                 full * self.rate_scale,
             );
             *tension = t_max;
-            let mut f = self.node_force(air, &pa, &va, &prev, &next);
+            let f = self.node_force::<A, GENERAL>(air, &pa, &va, &prev, &next);
             if FAST {
                 if down {
                     d.fill(0.0);
                 } else {
-                    if self.node_extra {
-                        for j in 0..3 {
-                            f[j] += extra[j];
-                        }
-                    }
                     d[..3].copy_from_slice(&va);
                     for j in 0..3 {
                         d[3 + j] = f[j] * self.inv_bead_mass + self.field[j];
@@ -322,9 +335,11 @@ impl Sweep<'_> {
                 *force = Vector3::from(f);
             }
             (pa, va, prev) = (pb, vb, next);
-            e += 1;
+            if GENERAL {
+                e += 1;
+            }
         }
-        let f_follower = self.node_force(air, &pa, &va, &prev, &ElementForce::NONE);
+        let f_follower = self.node_force::<A, GENERAL>(air, &pa, &va, &prev, &ElementForce::NONE);
         sc.force[n] = Vector3::from(f_follower);
         sc.special = specials;
         exit_force.ta
