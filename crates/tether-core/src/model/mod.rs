@@ -1080,16 +1080,111 @@ pub fn node_name(i: usize, n: usize) -> String {
 #[cfg(test)]
 mod tests {
     //! The fused right-hand side against a plain composition of the force
-    //! models (element by element with [`ElementGeometry::between`],
-    //! [`voigt_tension`] and [`LineDrag::on_node`], node by node with the
-    //! field and [`projectile_drag`]): the equations the optimised sweep must
-    //! reproduce up to floating-point reassociation.
+    //! laws, written out here without the sweep's kernels: element by
+    //! element with [`ElementGeometry::between`], [`voigt_tension`],
+    //! [`LineDrag::on_node`], the contact law [`solve_wrap`] on an element
+    //! over edge contacts and `I ℓ × B` per piece; node by node with the
+    //! field (gravity or the Hill-frame terms, written out), the applied
+    //! and external forces and [`projectile_drag`]: the equations the
+    //! optimised sweep must reproduce up to floating-point reassociation.
     use super::*;
-    use crate::config::{Damping, Deployment, EndMotion};
+    use crate::atmosphere::Atmosphere;
+    use crate::config::{
+        AppliedForceConfig, Damping, Deployment, ElectrodynamicConfig, EndMotion, ForceTarget,
+        Frame, QuadConfig,
+    };
+    use crate::contact::{solve_wrap, WrapContact};
     use crate::deployment::initial_state;
+    use crate::forces::projectile_drag::projectile_drag;
+    use space::ActiveContact;
+
+    fn unit_or_zero(v: Vector3<f64>) -> Vector3<f64> {
+        let n = v.norm();
+        if n > 0.0 {
+            v / n
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// An element over edge contacts `on` (committed state): the contact
+    /// law on its pieces, damping on the path's elongation rate. Returns
+    /// the path points and the piece tensions, N.
+    fn wrapped(
+        ode: &TetherOde<'_>,
+        y: &[f64],
+        spec: &ElementSpec,
+        bead_mass: f64,
+        on: &[ActiveContact],
+        s: f64,
+    ) -> (Vec<Vector3<f64>>, Vec<f64>) {
+        let p = ode.p;
+        let t = &p.config.tether;
+        let k = t.axial_stiffness_n / spec.stiffness_length_m;
+        let c = match t.damping {
+            Damping::Ratio { ratio } => 2.0 * ratio * (k * bead_mass).sqrt(),
+            Damping::Viscous { coefficient_n_s } => coefficient_n_s / spec.stiffness_length_m,
+        };
+        let l = t.length_m;
+        let scale = if p.method == Method::AllOut {
+            s.max(ALL_OUT_LINE_FLOOR_FRACTION * l) / l
+        } else {
+            1.0
+        };
+        let m = on.len();
+        let rest = spec.rest_m;
+        let floor = 1e-9 * rest.max(1e-9);
+        // Unstretched pieces from the committed splits (w from node b).
+        let mut ws: Vec<f64> = vec![rest / scale];
+        ws.extend(on.iter().map(|c| c.w_m));
+        ws.push(0.0);
+        let mut ul: Vec<f64> = (0..=m)
+            .map(|i| ((ws[i] - ws[i + 1]) * scale).max(floor))
+            .collect();
+        let mut wc: Vec<WrapContact> = on
+            .iter()
+            .map(|ct| {
+                let q = &p.space.quads[ct.quad];
+                WrapContact {
+                    edge: q.edges[ct.edge],
+                    friction: q.friction,
+                    p_m: ct.p_m,
+                    off_edge: false,
+                    sliding: false,
+                    load_n: Vector3::zeros(),
+                }
+            })
+            .collect();
+        for i in 0..m {
+            if ul[i].min(ul[i + 1]) < space::SHORT_PIECE_FRACTION * rest {
+                wc[i].friction = 0.0;
+            }
+        }
+        let (pa, pb) = (pos(y, spec.a), pos(y, spec.b));
+        let mut sl = vec![0.0; m + 1];
+        let mut tension = vec![0.0; m + 1];
+        solve_wrap(
+            k * rest.max(floor),
+            &pa,
+            &pb,
+            &mut wc,
+            &mut ul,
+            &mut sl,
+            &mut tension,
+        );
+        let mut pts = vec![pa];
+        pts.extend(wc.iter().map(|w| w.edge.point(w.p_m)));
+        pts.push(pb);
+        let rate = unit_or_zero(pb - pts[m]).dot(&vel(y, spec.b))
+            - unit_or_zero(pts[1] - pa).dot(&vel(y, spec.a));
+        for t in &mut tension {
+            *t = (*t + c * (rate - spec.rest_rate_m_s)).max(0.0);
+        }
+        (pts, tension)
+    }
 
     /// The right-hand side as the straightforward composition.
-    fn reference_rhs(ode: &TetherOde<'_>, y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    fn reference_rhs(ode: &TetherOde<'_>, t_s: f64, y: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let p = ode.p;
         let n = p.chain.elements;
         let m = ode.first_airborne();
@@ -1100,35 +1195,91 @@ mod tests {
         let mut tension = vec![0.0; n];
         let air = |i: usize| p.env.air(&pos(y, i));
         let v_air = |i: usize| vel(y, i) - p.env.wind(&pos(y, i));
+        let ed = p.config.space.electrodynamic;
         let mut exit_tension = 0.0;
         for k in 0..ode.elements_in_air() {
             let spec = ode.element(k, s, rate).unwrap();
-            let (t, g) = ode.element_tension(y, &spec, bead_mass);
             let idx = ode.element_index(k);
-            tension[idx] = t;
-            if k == 0 {
-                exit_tension = t;
+            if ode.mode.space.cut[idx] {
+                continue;
             }
-            force[spec.a] += g.unit * t;
-            force[spec.b] -= g.unit * t;
+            let on: Vec<ActiveContact> = ode
+                .mode
+                .space
+                .contacts
+                .iter()
+                .filter(|c| c.element == idx)
+                .copied()
+                .collect();
+            let (pts, piece_t) = if on.is_empty() {
+                let (t, _) = ode.element_tension(y, &spec, bead_mass);
+                (vec![pos(y, spec.a), pos(y, spec.b)], vec![t])
+            } else {
+                wrapped(ode, y, &spec, bead_mass, &on, s)
+            };
+            let last = pts.len() - 1;
+            let (ua, ub) = (
+                unit_or_zero(pts[1] - pts[0]),
+                unit_or_zero(pts[last - 1] - pts[last]),
+            );
+            let (ta, tb) = (piece_t[0], piece_t[last - 1]);
+            tension[idx] = piece_t.iter().cloned().fold(0.0, f64::max);
+            if k == 0 {
+                exit_tension = ta;
+            }
+            force[spec.a] += ua * ta;
+            force[spec.b] += ub * tb;
             if p.has_air {
-                for node in [spec.a, spec.b] {
+                for (node, dir) in [(spec.a, ua), (spec.b, ub)] {
                     force[node] += p.line_drag.on_node(
                         air(node).density_kg_m3,
                         spec.rest_m,
-                        &g.unit,
+                        &dir,
                         &v_air(node),
                     );
                 }
             }
+            if let Some(e) = ed {
+                let b = Vector3::from(e.magnetic_field_t);
+                force[spec.a] += (pts[1] - pts[0]).cross(&b) * (0.5 * e.current_a);
+                force[spec.b] += (pts[last] - pts[last - 1]).cross(&b) * (0.5 * e.current_a);
+            }
         }
+        // Node forces: the applied forces in their windows, the external
+        // input.
+        for f in &p.config.space.applied_forces {
+            let node = match f.target {
+                ForceTarget::Lead => 0,
+                ForceTarget::Follower => n,
+                ForceTarget::Bead(i) => i,
+            };
+            if t_s >= f.start_s && t_s < f.end_s {
+                force[node] += Vector3::from(f.force_n);
+            }
+        }
+        for (i, f) in ode.inputs.external_force_n.iter().enumerate() {
+            force[i] += Vector3::from(*f);
+        }
+        let field = |i: usize| match p.config.environment.frame {
+            Frame::Orbital {
+                mean_motion_rad_s: w,
+            } => {
+                let (x, v) = (pos(y, i), vel(y, i));
+                Vector3::new(
+                    -2.0 * w * v.z,
+                    -w * w * x.y,
+                    3.0 * w * w * x.z + 2.0 * w * v.x,
+                )
+            }
+            _ => Vector3::new(0.0, 0.0, -p.config.environment.gravity_m_s2),
+        };
         let mut dydt = vec![0.0; y.len()];
         let mut total_force = Vector3::zeros();
         let mut total_mass = 0.0;
         let airborne: Vec<usize> = std::iter::once(0).chain(m..=n).collect();
         for &i in &airborne {
             let mass = ode.node_mass(i, s);
-            let mut f = force[i] + p.env.field_acceleration(&pos(y, i), &vel(y, i)) * mass;
+            let mut f = force[i] + field(i) * mass;
             if p.has_air && (i == 0 || i == n) {
                 let (table, body) = if i == 0 {
                     (&p.lead_drag, &p.config.lead)
@@ -1235,7 +1386,7 @@ mod tests {
             setup(&mut ode, &mut y);
             perturb(&mut y, params.nodes(), 0.5, 20.0, &mut noise);
             after(&mut y);
-            let (want, want_t) = reference_rhs(&ode, &y);
+            let (want, want_t) = reference_rhs(&ode, 0.5, &y);
             let mut got = vec![f64::NAN; y.len()];
             ode.rhs(0.5, &y, &mut got);
             assert_close(&format!("{label} trial {trial} dydt"), &got, &want);
@@ -1335,5 +1486,169 @@ mod tests {
             },
             "coincident",
         );
+        // Applied forces (one not yet on) and a host's external forces, on
+        // beads and both bodies, flat Earth and pop-out mid-way (a force on
+        // a bead still on the reel moves nothing).
+        let mut c = nominal(8, Deployment::FullyDeployed { direction: None });
+        c.space.applied_forces = vec![
+            applied(ForceTarget::Bead(3), [40.0, -25.0, 300.0], 0.0, 2.0),
+            applied(ForceTarget::Lead, [-500.0, 10.0, 20.0], 0.25, 1.0),
+            applied(ForceTarget::Follower, [5.0, 6.0, -7.0], 0.0, 1.0),
+            applied(ForceTarget::Bead(5), [1e3, 0.0, 0.0], 1.0, 2.0),
+        ];
+        check(&c, |_, _| {}, "applied");
+        check(&c, with_external, "applied and external");
+        check(
+            &nominal(12, Deployment::PopOut),
+            |o, y| {
+                mid_pop_out(o, y, 5);
+                with_external(o, y);
+            },
+            "pop-out mid, external",
+        );
+        // The electrodynamic force, in air and in vacuum.
+        let mut c = nominal(8, Deployment::FullyDeployed { direction: None });
+        c.space.electrodynamic = Some(ElectrodynamicConfig {
+            current_a: 3.5,
+            magnetic_field_t: [2e-5, -1e-5, 4e-5],
+        });
+        check(&c, |_, _| {}, "electrodynamic, air");
+        let mut v = c.clone();
+        v.environment.atmosphere = Atmosphere::Vacuum;
+        check(&v, |_, _| {}, "electrodynamic, vacuum");
+        // The Hill frame, in vacuum and in a residual atmosphere, with
+        // applied and electrodynamic forces and a cut element.
+        let hill = |atmosphere: Atmosphere| {
+            let mut c = nominal(8, Deployment::FullyDeployed { direction: None });
+            c.environment.frame = Frame::Orbital {
+                mean_motion_rad_s: 0.05,
+            };
+            c.environment.atmosphere = atmosphere;
+            c.environment.ground = false;
+            c
+        };
+        check(&hill(Atmosphere::Vacuum), |_, _| {}, "Hill, vacuum");
+        let constant = Atmosphere::Constant {
+            density_kg_m3: 0.3,
+            speed_of_sound_m_s: 300.0,
+        };
+        check(&hill(constant.clone()), |_, _| {}, "Hill, air");
+        let mut c = hill(Atmosphere::Vacuum);
+        c.space.applied_forces = vec![applied(ForceTarget::Bead(2), [3.0, 2.0, 1.0], 0.0, 1.0)];
+        c.space.electrodynamic = Some(ElectrodynamicConfig {
+            current_a: -2.0,
+            magnetic_field_t: [1e-5, 3e-5, -2e-5],
+        });
+        check(&c, with_external, "Hill, applied, electrodynamic, external");
+        check(
+            &c,
+            |o, _| {
+                o.mode.space.cut[2] = true;
+                o.mode.space.severed = true;
+            },
+            "Hill, cut element",
+        );
+        // Edge contacts: element 3 over one edge, element 5 over two (one
+        // frictionless, one with capstan friction), in the Hill frame and in
+        // air, with the electrodynamic force on the contact elements' end
+        // pieces.
+        for (label, mut c) in [
+            ("contacts, Hill", hill(Atmosphere::Vacuum)),
+            ("contacts, Hill, air", hill(constant.clone())),
+            (
+                "contacts, flat Earth",
+                nominal(8, Deployment::FullyDeployed { direction: None }),
+            ),
+        ] {
+            let base = Params::new(&c).unwrap();
+            let y0 = initial_state(&base).unwrap();
+            let rest = base.chain.rest_length_m.clone();
+            c.space.quads = vec![
+                edge_quad(&y0, 3, 0.5, 0.0),
+                edge_quad(&y0, 5, 1.0 / 3.0, 0.0),
+                edge_quad(&y0, 5, 2.0 / 3.0, 0.3),
+            ];
+            c.space.electrodynamic = Some(ElectrodynamicConfig {
+                current_a: 1.5,
+                magnetic_field_t: [0.0, 2e-5, 1e-5],
+            });
+            let width = |q: &QuadConfig| {
+                (Vector3::from(q.corners_m[1]) - Vector3::from(q.corners_m[0])).norm()
+            };
+            let w = [
+                width(&c.space.quads[0]),
+                width(&c.space.quads[1]),
+                width(&c.space.quads[2]),
+            ];
+            check(
+                &c,
+                |o, _| {
+                    let contact = |id, quad, element, w_m| ActiveContact {
+                        id,
+                        quad,
+                        edge: 0,
+                        element,
+                        side: 1.0,
+                        p_m: 0.5 * w[quad],
+                        w_m,
+                        made_s: 0.0,
+                        superseded: false,
+                    };
+                    o.mode.space.contacts = vec![
+                        contact(1, 0, 3, 0.5 * rest[3]),
+                        contact(2, 1, 5, 2.0 / 3.0 * rest[5]),
+                        contact(3, 2, 5, 1.0 / 3.0 * rest[5]),
+                    ];
+                },
+                label,
+            );
+        }
+    }
+
+    fn applied(
+        target: ForceTarget,
+        force_n: [f64; 3],
+        start_s: f64,
+        end_s: f64,
+    ) -> AppliedForceConfig {
+        AppliedForceConfig {
+            target,
+            force_n,
+            start_s,
+            end_s,
+        }
+    }
+
+    /// External forces of a host on bead 2 and the follower.
+    fn with_external(o: &mut TetherOde<'_>, _: &mut [f64]) {
+        let nodes = o.p.nodes();
+        o.inputs.set_external_force(nodes, 2, [120.0, -30.0, 45.0]);
+        o.inputs
+            .set_external_force(nodes, nodes - 1, [-8.0, 0.0, 3.0]);
+    }
+
+    /// A rectangular quad whose edge 0 crosses element `e` (as laid out in
+    /// `y0`) at the fraction `at` of its length, 15 % of the element's
+    /// length to one side of it, across it: the line over it wraps that
+    /// edge.
+    fn edge_quad(y0: &[f64], e: usize, at: f64, friction: f64) -> QuadConfig {
+        let (a, b) = (pos(y0, e), pos(y0, e + 1));
+        let l = (b - a).norm();
+        let d = (b - a) / l;
+        let side = d
+            .cross(&Vector3::z())
+            .try_normalize(1e-9)
+            .unwrap_or(Vector3::x());
+        let across = d.cross(&side);
+        let x0 = a + d * (at * l) + side * (0.15 * l);
+        let (c0, c1) = (x0 - across * (0.5 * l), x0 + across * (0.5 * l));
+        let corners = [c0, c1, c1 + side * l, c0 + side * l].map(|c| [c.x, c.y, c.z]);
+        QuadConfig {
+            name: String::new(),
+            corners_m: corners,
+            thickness_m: 0.01,
+            friction,
+            restitution: 0.5,
+        }
     }
 }
