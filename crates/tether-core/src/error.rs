@@ -49,8 +49,9 @@ pub enum SimError {
     Integration(#[from] IntegrationError),
     /// An element was stretched beyond twice its rest length (tension above
     /// EA), where the linear elastic line model no longer means anything;
-    /// the run stops rather than report such loads. Checked when space
-    /// features are on (see docs/space.md, "Known limitations").
+    /// the run stops rather than report such loads. Checked in every run
+    /// ([`Tension::strain_limit`](crate::forces::tension::Tension::strain_limit);
+    /// docs/model.md, "Force models").
     #[error(
         "element {element} stretched beyond twice its rest length at t = {time_s} s \
          (tension {tension_n:.6e} N > EA = {ea_n} N): the linear elastic line has left its range \

@@ -8,21 +8,28 @@
 //! the lead, a node on the ground, a fixed anchor) have zero derivatives.
 //!
 //! # Right-hand side
-//! One sweep along the chain, O(n) and allocation-free: the exit element
-//! first, then every released element e (nodes e and e + 1): the air at
-//! its new node, its geometry (as [`ElementGeometry::between`]), its Voigt
-//! tension ([`voigt_tension`]) and its line drag on both end nodes
-//! ([`LineDrag::on_node`], constants folded). After element e, bead e has
-//! all its forces and gets its acceleration F/m + field at once. Then the
-//! end bodies: field, projectile drag and F/m (and, while the bodies are
-//! joined, the rigid motion of everything). The reel's s'' comes from the
-//! exit element's tension ([`Reel`]).
+//! One right-hand side for every run, O(n) and allocation-free, built from
+//! the force models of [`crate::forces`] (the list a configuration switches
+//! on is [`Params::forces`]):
 //!
-//! The sweep works on plain `f64` triples read straight from the state
-//! slice, carries each node's air and accumulated force from one element
-//! to the next, and is compiled once per atmosphere kind (no air, the US
-//! 1976 table, any other model) and per pass kind (free beads, or forces
-//! kept for the joined pass), so the inner loop has no model branches.
+//! 1. the fused sweep along the chain (`sweep.rs`): the exit element, then
+//!    every released element e (nodes e and e + 1) — its tension, or, when
+//!    it carries edge contacts, the contact solver on that element alone;
+//!    a cut element carries nothing — and the line forces on its lead-side
+//!    node (tension and line drag folded, the electrodynamic halves). In a
+//!    uniform field a free bead gets its acceleration F/m + g at once;
+//! 2. applied and external forces ([`TetherOde::inputs`]) on the free beads
+//!    that had theirs in the sweep, as F/m;
+//! 3. the node pass: the end bodies (and, in the orbital frame, every
+//!    bead): the field per node, applied and external forces, body drag,
+//!    F/m; while the bodies are joined, the rigid motion of everything;
+//! 4. the face constraint of the nodes resting on a face;
+//! 5. the reel's s'' from the exit element's tension ([`Reel`]; the
+//!    resistance overridden by [`RunInputs::reel_resistance_override_n`]
+//!    when set).
+//!
+//! There is no second right-hand side and no whole-run switch: what a model
+//! that is off would add is skipped (compiled out in the sweep).
 
 use nalgebra::Vector3;
 
@@ -1649,6 +1656,76 @@ mod tests {
             thickness_m: 0.01,
             friction,
             restitution: 0.5,
+        }
+    }
+
+    /// A slack chain in vacuum (every element shorter than its rest length
+    /// carries nothing): each free node's acceleration is the external
+    /// force on it over its mass plus gravity, `a = F/m + g`.
+    #[test]
+    fn val_external_force_on_a_free_body_in_vacuum() {
+        let mut c = nominal(6, Deployment::FullyDeployed { direction: None });
+        c.environment.atmosphere = Atmosphere::Vacuum;
+        let params = Params::new(&c).unwrap();
+        let mut ode = TetherOde::new(&params);
+        let mut y = initial_state(&params).unwrap();
+        let n = params.chain.elements;
+        for i in 0..=n {
+            let x = Vector3::new(0.3 * params.chain.rest_length_m[1] * i as f64, 0.0, 1e3);
+            set_pos(&mut y, i, &x);
+            set_vel(&mut y, i, &Vector3::new(1.0, -2.0, 0.5));
+        }
+        let f_follower = [120.0, -40.0, 900.0];
+        let f_bead = [-3.0, 7.0, 0.25];
+        ode.inputs.set_external_force(params.nodes(), n, f_follower);
+        ode.inputs.set_external_force(params.nodes(), 2, f_bead);
+        let mut d = vec![0.0; y.len()];
+        ode.rhs(0.0, &y, &mut d);
+        let g = c.environment.gravity_m_s2;
+        let want = |f: [f64; 3], m: f64| [f[0] / m, f[1] / m, f[2] / m - g];
+        let cases = [
+            (n, want(f_follower, c.follower.mass_kg)),
+            (2, want(f_bead, params.chain.bead_mass_kg)),
+            (1, want([0.0; 3], params.chain.bead_mass_kg)),
+            (0, want([0.0; 3], c.lead.mass_kg)),
+        ];
+        for (i, a) in cases {
+            for j in 0..3 {
+                let got = d[6 * i + 3 + j];
+                assert!(
+                    (got - a[j]).abs() <= 1e-12 * a[j].abs().max(1.0),
+                    "node {i} component {j}: {got}, F/m + g = {}",
+                    a[j]
+                );
+            }
+        }
+        assert!(ode.tensions().iter().all(|&t| t == 0.0));
+    }
+
+    /// The reel-resistance override replaces the law while the reel pays
+    /// out: `s'' = (T_exit − R) / (½ (m_spool + m_l (L − s)))`.
+    #[test]
+    fn val_reel_resistance_override_sets_the_reel_acceleration() {
+        let c = nominal(12, Deployment::PopOut);
+        let params = Params::new(&c).unwrap();
+        let mut ode = TetherOde::new(&params);
+        let mut y = initial_state(&params).unwrap();
+        mid_pop_out(&mut ode, &mut y, 5);
+        ode.mode.reel = ReelMode::Running;
+        let r = params.reel_index();
+        let mut d = vec![0.0; y.len()];
+        for resistance in [0.0, 150.0, 2.5e3] {
+            ode.inputs.reel_resistance_override_n = Some(resistance);
+            ode.rhs(0.0, &y, &mut d);
+            let s = y[r];
+            let m_eff =
+                0.5 * (c.reel.mass_kg + c.tether.linear_density_kg_m * (c.tether.length_m - s));
+            let want = (ode.tensions()[0] - resistance) / m_eff;
+            assert!(
+                (d[r + 1] - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "resistance {resistance} N: s'' = {}, expected {want}",
+                d[r + 1]
+            );
         }
     }
 }
