@@ -697,7 +697,11 @@ impl<'a> TetherOde<'a> {
             EventKind::ReelStall => y[p.reel_index() + 1],
             EventKind::ReelRestart => {
                 let (s, _) = self.line_out(y);
-                self.exit_tension(y) - p.reel.resistance_n(s, 0.0)
+                let resistance = self
+                    .inputs
+                    .reel_resistance_override_n
+                    .unwrap_or_else(|| p.reel.resistance_n(s, 0.0));
+                self.exit_tension(y) - resistance
             }
             EventKind::Snatch => {
                 let n = p.chain.elements;
@@ -1727,5 +1731,42 @@ mod tests {
                 d[r + 1]
             );
         }
+    }
+
+    /// The list of force models follows the configuration: drag only with
+    /// air, contacts only with a structure, applied and electrodynamic
+    /// forces only when given.
+    #[test]
+    fn val_force_models_follow_the_configuration() {
+        let names = |c: &SystemConfig| -> Vec<&'static str> {
+            let p = Params::new(c).unwrap();
+            p.forces.list().iter().map(|m| m.name()).collect()
+        };
+        let c = nominal(6, Deployment::PopOut);
+        assert_eq!(names(&c), ["tension", "line drag", "gravity", "body drag"]);
+        let mut v = nominal(6, Deployment::FullyDeployed { direction: None });
+        v.environment.atmosphere = Atmosphere::Vacuum;
+        v.environment.frame = Frame::Orbital {
+            mean_motion_rad_s: 1e-3,
+        };
+        v.environment.ground = false;
+        v.space.applied_forces = vec![applied(ForceTarget::Lead, [0.0; 3], 0.0, 1.0)];
+        v.space.electrodynamic = Some(ElectrodynamicConfig {
+            current_a: 1.0,
+            magnetic_field_t: [0.0, 0.0, 1e-5],
+        });
+        let y0 = initial_state(&Params::new(&v).unwrap()).unwrap();
+        v.space.quads = vec![edge_quad(&y0, 3, 0.5, 0.0)];
+        assert_eq!(
+            names(&v),
+            [
+                "tension",
+                "edge contacts",
+                "electrodynamic",
+                "Hill-frame field",
+                "applied forces",
+                "face contacts"
+            ]
+        );
     }
 }
