@@ -8,7 +8,7 @@
 //! steps, its position `p` along its edge and `w`, the unstretched line
 //! between the contact and the element's follower-side node. An element
 //! with contacts is a chain of pieces node → contact → … → node; each
-//! right-hand-side evaluation solves it with [`solve_wrap`] (sliding and
+//! right-hand-side evaluation solves it with [`solve_wrap`](crate::contact::solve_wrap) (sliding and
 //! capstan slip, quasi-static as in the Note) starting from the committed
 //! state, and after each accepted step the solved state is committed. With
 //! μ = 0 the solve does not depend on the committed state at all, so the

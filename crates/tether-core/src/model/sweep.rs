@@ -145,13 +145,12 @@ impl Sweep<'_> {
                 v[1] - self.wind[1],
                 v[2] - self.wind[2],
             ];
-            let mut f = self.drag.with_tension(air.density(p[2]), &w, prev, next);
+            let f = self.drag.with_tension(air.density(p[2]), &w, prev, next);
             if GENERAL && self.ed.is_some() {
-                for j in 0..3 {
-                    f[j] = f[j] + prev.extra_b[j] + next.extra_a[j];
-                }
+                std::array::from_fn(|j| f[j] + prev.extra_b[j] + next.extra_a[j])
+            } else {
+                f
             }
-            f
         } else if GENERAL && self.ed.is_some() {
             // In the order tension → I ℓ × B of each element in turn.
             std::array::from_fn(|j| {
