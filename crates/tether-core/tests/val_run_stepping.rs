@@ -207,7 +207,7 @@ fn val_external_force_changes_momentum_by_its_impulse() {
     let mut run = sim.start(&RunOptions::default(), NoOutput).unwrap();
     run.step_to(0.3).unwrap();
     let p0 = momentum(&run.velocities_m_s());
-    let f = [120.0, -40.0, 75.0];
+    let f = [-120.0, -40.0, 75.0];
     run.set_external_force(n, f).unwrap();
     assert_eq!(run.external_force_n(n).unwrap(), f);
     run.step_to(0.8).unwrap();
@@ -224,9 +224,10 @@ fn val_external_force_changes_momentum_by_its_impulse() {
             f[k] * 0.5
         );
     }
-    // The follower was pulled: the line carried the pull to the lead.
+    // The follower was pulled away from the lead (it trails at −x): the
+    // line stretched and carried the pull to the lead.
     let v = run.velocities_m_s();
-    assert!(v[0][0] > 0.0, "lead pulled forward by the line: {:?}", v[0]);
+    assert!(v[0][0] < 0.0, "lead pulled back by the line: {:?}", v[0]);
 }
 
 /// A prescribed end moves at the velocity set, from the time it is set.

@@ -391,7 +391,13 @@ impl<'s, O: Observer> Run<'s, O> {
     /// The external force on node `node` (0 = lead, n = follower), N.
     pub fn external_force_n(&self, node: usize) -> Result<[f64; 3], SimError> {
         self.check_node(node)?;
-        Ok(self.ode.inputs.external_force_n[node])
+        Ok(self
+            .ode
+            .inputs
+            .external_force_n
+            .get(node)
+            .copied()
+            .unwrap_or([0.0; 3]))
     }
 
     /// Sets an external force on node `node` (0 = lead, n = follower), N in
@@ -408,13 +414,9 @@ impl<'s, O: Observer> Run<'s, O> {
             }
             .into());
         }
+        let nodes = self.sim.params.nodes();
         self.change_inputs(|ode, _| {
-            ode.inputs.external_force_n[node] = force_n;
-            ode.inputs.any_external = ode
-                .inputs
-                .external_force_n
-                .iter()
-                .any(|f| f.iter().any(|&c| c != 0.0));
+            ode.inputs.set_external_force(nodes, node, force_n);
             Ok(())
         })
     }
@@ -556,17 +558,15 @@ impl<'s, O: Observer> Run<'s, O> {
         let y = std::mem::take(&mut run.ybuf);
         run.observe_point(ode, t, &y, accepted_point.then(|| stepper.dydt()));
         run.ybuf = y;
-        // The tensions of the point just observed (before any sample).
-        if p.space.active {
-            let ea = p.config.tether.axial_stiffness_n;
-            if let Some((e, &tt)) = ode.tensions().iter().enumerate().find(|(_, &tt)| tt > ea) {
-                return Err(SimError::StrainLimit {
-                    time_s: t,
-                    element: e + 1,
-                    tension_n: tt,
-                    ea_n: ea,
-                });
-            }
+        // The strain limit on the tensions of the point just observed
+        // (before any sample), every run.
+        if let Some((e, tt)) = p.forces.tension.strain_limit(ode.tensions()) {
+            return Err(SimError::StrainLimit {
+                time_s: t,
+                element: e + 1,
+                tension_n: tt,
+                ea_n: p.forces.tension.axial_stiffness_n,
+            });
         }
         run.emit_samples(ode, stepper, observer, false);
         if p.space.active && ode.any_resting() && matches!(outcome, StepOutcome::Accepted) {
