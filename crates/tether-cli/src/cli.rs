@@ -34,7 +34,7 @@ pub enum Command {
     Run(run::RunArgs),
     /// Validate a scenario without running it and print derived quantities
     /// (element count, bead mass, stiffness, wave speed, stable step size).
-    Check(crate::commands::CheckArgs),
+    Check(crate::commands::check::CheckArgs),
     /// Print the U.S. Standard Atmosphere 1976 at one or more altitudes.
     Atmosphere(atmosphere::AtmosphereArgs),
     /// Sweep one parameter: envelope.csv and a figure per headline metric

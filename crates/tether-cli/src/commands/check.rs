@@ -36,7 +36,6 @@ use tether_core::chain::Chain;
 use tether_core::config::{Damping, Deployment, SystemConfig};
 use tether_core::integrator::tableau::DOPRI5;
 
-use super::CheckArgs;
 use super::{load_scenario, shows_us, simulation_of, Dim, QuantityTable};
 use crate::exit::CliError;
 
@@ -248,6 +247,17 @@ pub fn derived_table(d: &Derived, us: bool) -> QuantityTable {
         Dim::Count,
     );
     t
+}
+
+/// Arguments of `tether check`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CheckArgs {
+    /// Scenario and overrides.
+    #[command(flatten)]
+    pub scenario: super::ScenarioArgs,
+    /// Print the derived quantities as JSON (SI units).
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs `tether check`.

@@ -43,18 +43,6 @@ pub enum UnitSystem {
     Us,
 }
 
-/// Arguments of `tether check` (here rather than in `check.rs` while that
-/// file's stability code is being reworked).
-#[derive(Debug, Clone, Args)]
-pub struct CheckArgs {
-    /// Scenario and overrides.
-    #[command(flatten)]
-    pub scenario: ScenarioArgs,
-    /// Print the derived quantities as JSON (SI units).
-    #[arg(long)]
-    pub json: bool,
-}
-
 /// Loads the scenario file, applies the `--set` overrides and prints the
 /// scenario's warnings (keys without effect) as `warning: …` on standard
 /// error.
