@@ -11,6 +11,7 @@ pub mod edge;
 pub mod impact;
 pub mod quad;
 pub mod slide;
+pub mod state;
 pub mod wrap;
 
 pub use capstan::{capstan_split, piece_tension, wrap_tensions};

@@ -8,39 +8,53 @@
 //! the lead, a node on the ground, a fixed anchor) have zero derivatives.
 //!
 //! # Right-hand side
-//! One sweep along the chain, O(n) and allocation-free: the exit element
-//! first, then every released element e (nodes e and e + 1): the air at
-//! its new node, its geometry (as [`ElementGeometry::between`]), its Voigt
-//! tension ([`voigt_tension`]) and its line drag on both end nodes
-//! ([`LineDrag::on_node`], constants folded). After element e, bead e has
-//! all its forces and gets its acceleration F/m + field at once. Then the
-//! end bodies: field, projectile drag and F/m (and, while the bodies are
-//! joined, the rigid motion of everything). The reel's s'' comes from the
-//! exit element's tension ([`Reel`]).
+//! One right-hand side for every run, O(n) and allocation-free, built from
+//! the force models of [`crate::forces`] (the list a configuration switches
+//! on is [`Params::forces`]):
 //!
-//! The sweep works on plain `f64` triples read straight from the state
-//! slice, carries each node's air and accumulated force from one element
-//! to the next, and is compiled once per atmosphere kind (no air, the US
-//! 1976 table, any other model) and per pass kind (free beads, or forces
-//! kept for the joined pass), so the inner loop has no model branches.
+//! 1. the fused sweep along the chain (`sweep.rs`): the exit element, then
+//!    every released element e (nodes e and e + 1) — its tension, or, when
+//!    it carries edge contacts, the contact solver on that element alone;
+//!    a cut element carries nothing — and the line forces on its lead-side
+//!    node (tension and line drag folded, the electrodynamic halves). In a
+//!    uniform field a free bead gets its acceleration F/m + g at once;
+//! 2. applied and external forces ([`TetherOde::inputs`]) on the free beads
+//!    that had theirs in the sweep, as F/m;
+//! 3. the node pass: the end bodies (and, in the orbital frame, every
+//!    bead): the field per node, applied and external forces, body drag,
+//!    F/m; while the bodies are joined, the rigid motion of everything;
+//! 4. the face constraint of the nodes resting on a face;
+//! 5. the reel's s'' from the exit element's tension ([`Reel`]; the
+//!    resistance overridden by [`RunInputs::reel_resistance_override_n`]
+//!    when set).
+//!
+//! There is no second right-hand side and no whole-run switch: what a model
+//! that is off would add is skipped (compiled out in the sweep).
 
 use nalgebra::Vector3;
 
 pub(crate) mod features;
-pub mod inputs;
 pub mod space;
+mod sweep;
 
-use crate::atmosphere::{Atmosphere, Us1976Table};
 use crate::chain::Chain;
 use crate::config::{Damping, Deployment, EndMotion, SystemConfig};
 use crate::drag_table::DragTable;
 use crate::environment::EnvironmentModel;
-use crate::forces::line_drag::LineDrag;
-use crate::forces::projectile_drag::projectile_drag;
+use crate::forces::applied::AppliedForces;
+use crate::forces::edge_contact::{ContactElement, EdgeContacts};
+use crate::forces::electrodynamic::Electrodynamic;
+use crate::forces::external::RunInputs;
+use crate::forces::face_contact::FaceContacts;
+use crate::forces::line_drag::{LineDrag, LineDragCoefficients};
+use crate::forces::projectile_drag::BodyDrag;
+use crate::forces::tension::Tension;
+use crate::forces::ForceModels;
 use crate::geometry::ElementGeometry;
 use crate::integrator::{Direction, OdeSystem};
 use crate::reel::{Reel, ReelMode};
 use crate::tension::voigt_tension;
+use sweep::{ModelAir, NoAir, Sweep, TableAir};
 
 /// All-out: masses and stiffness use at least this fraction of L as line out,
 /// so a run may start with no line out without dividing by zero.
@@ -92,6 +106,8 @@ pub struct Params {
     /// The discrete features active for this configuration (their events
     /// and discrete changes: `model::features`).
     pub(crate) features: crate::model::features::FeatureSet,
+    /// The force models the configuration switches on.
+    pub forces: ForceModels,
 }
 
 /// Kinds of event the model monitors.
@@ -186,7 +202,7 @@ pub struct Mode {
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub(crate) struct OdeSnapshot {
     mode: Mode,
-    inputs: inputs::RunInputs,
+    inputs: RunInputs,
     events: Vec<EventKind>,
     scratch: Scratch,
 }
@@ -194,9 +210,14 @@ pub(crate) struct OdeSnapshot {
 /// Scratch memory of the right-hand side (sized once).
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Scratch {
-    /// Forces on the nodes that wait for the general pass (the end bodies,
-    /// and every node while joined), N.
+    /// Forces on the nodes that wait for the node pass (the end bodies,
+    /// and the beads unless the field is uniform and the bodies apart), N.
     force: Vec<Vector3<f64>>,
+    /// Elements handed to the contact solver or cut, by element.
+    special: Vec<sweep::Special>,
+    /// First airborne node of the last evaluation (tensions of the elements
+    /// below it are zero).
+    low_element: usize,
     /// Element tensions, N.
     tension: Vec<f64>,
     /// What the last evaluation solved for each contact.
@@ -213,8 +234,9 @@ pub struct TetherOde<'a> {
     pub p: &'a Params,
     /// Discrete state.
     pub mode: Mode,
-    /// Inputs set between steps by a host (external forces, reel override).
-    pub inputs: inputs::RunInputs,
+    /// Inputs a host changes between steps (external forces, reel
+    /// resistance); zero / none by default.
+    pub inputs: RunInputs,
     events: Vec<EventKind>,
     /// The feature (index in `p.features`) of each event in `events`.
     owners: Vec<usize>,
@@ -252,6 +274,80 @@ pub(crate) struct ElementSpec {
     pub stiffness_length_m: f64,
 }
 
+/// The `k`-th element in the air (k = 0 is the exit element from the lead)
+/// in discrete state `mode` with line out `s` (m) and rate `rate` (m/s), or
+/// None past the last.
+#[inline]
+pub(crate) fn element_spec(
+    p: &Params,
+    mode: &Mode,
+    k: usize,
+    s: f64,
+    rate: f64,
+) -> Option<ElementSpec> {
+    let n = p.chain.elements;
+    let m = p.chain.elements - mode.released;
+    let rate = if matches!(mode.reel, ReelMode::Running | ReelMode::Retrieving) {
+        rate
+    } else {
+        0.0
+    };
+    match p.method {
+        Method::PopOut => {
+            if k == 0 {
+                let rest = (s - p.chain.suffix_length_m[m]).max(0.0);
+                Some(ElementSpec {
+                    a: 0,
+                    b: m,
+                    rest_m: rest,
+                    rest_rate_m_s: rate,
+                    stiffness_length_m: rest.max(p.exit_min_length_m),
+                })
+            } else {
+                let e = m + k - 1;
+                (e < n).then(|| ElementSpec {
+                    a: e,
+                    b: e + 1,
+                    rest_m: p.chain.rest_length_m[e],
+                    rest_rate_m_s: 0.0,
+                    stiffness_length_m: p.chain.rest_length_m[e],
+                })
+            }
+        }
+        Method::AllOut => (k < n).then(|| {
+            let l = p.config.tether.length_m;
+            let full = p.chain.rest_length_m[k];
+            ElementSpec {
+                a: k,
+                b: k + 1,
+                rest_m: full * s / l,
+                rest_rate_m_s: full * rate / l,
+                stiffness_length_m: full * s.max(ALL_OUT_LINE_FLOOR_FRACTION * l) / l,
+            }
+        }),
+        Method::FullyDeployed => (k < n).then(|| ElementSpec {
+            a: k,
+            b: k + 1,
+            rest_m: p.chain.rest_length_m[k],
+            rest_rate_m_s: 0.0,
+            stiffness_length_m: p.chain.rest_length_m[k],
+        }),
+    }
+}
+
+/// Stiffness, N/m, and damping, N·s/m, of element `spec` with beads of mass
+/// `bead_mass` (kg).
+#[inline]
+pub(crate) fn stiffness_and_damping(p: &Params, spec: &ElementSpec, bead_mass: f64) -> (f64, f64) {
+    let t = &p.config.tether;
+    let k = t.axial_stiffness_n / spec.stiffness_length_m;
+    let c = match t.damping {
+        Damping::Ratio { ratio } => 2.0 * ratio * (k * bead_mass).sqrt(),
+        Damping::Viscous { coefficient_n_s } => coefficient_n_s / spec.stiffness_length_m,
+    };
+    (k, c)
+}
+
 impl Params {
     /// Derives the parameters of a configuration (validated first).
     pub fn new(config: &SystemConfig) -> Result<Self, crate::error::ConfigError> {
@@ -283,8 +379,43 @@ impl Params {
                 Damping::Viscous { coefficient_n_s } => coefficient_n_s / l,
             })
             .collect();
+        let lead_drag = config
+            .lead
+            .drag
+            .scaled(config.lead.drag_ratio)
+            .map_err(|e| e.within("lead"))?;
+        let follower_drag = config
+            .follower
+            .drag
+            .scaled(config.follower.drag_ratio)
+            .map_err(|e| e.within("follower"))?;
+        let line_drag = LineDrag {
+            diameter_m: t.diameter_m,
+            skin_friction_cd: t.skin_friction_cd,
+            flat_plate_cd: t.flat_plate_cd,
+        };
+        let structure = !config.space.quads.is_empty();
+        let forces = ForceModels {
+            field: env.field(),
+            body_drag: has_air.then(|| BodyDrag {
+                lead: (lead_drag.clone(), config.lead.reference_area_m2),
+                follower: (follower_drag.clone(), config.follower.reference_area_m2),
+            }),
+            line_drag: has_air.then_some(line_drag),
+            tension: Tension {
+                axial_stiffness_n: t.axial_stiffness_n,
+            },
+            applied: AppliedForces::new(&config.space.applied_forces, chain.elements),
+            electrodynamic: config.space.electrodynamic.map(|e| Electrodynamic {
+                current_a: e.current_a,
+                field_t: nalgebra::Vector3::from(e.magnetic_field_t),
+            }),
+            edge_contacts: structure.then_some(EdgeContacts),
+            face_contacts: structure.then_some(FaceContacts),
+        };
         let mut params = Params {
             features: Default::default(),
+            forces,
             element_k,
             element_c,
             space,
@@ -298,21 +429,9 @@ impl Params {
                 line_density_kg_m: t.linear_density_kg_m,
                 length_m: t.length_m,
             },
-            lead_drag: config
-                .lead
-                .drag
-                .scaled(config.lead.drag_ratio)
-                .map_err(|e| e.within("lead"))?,
-            follower_drag: config
-                .follower
-                .drag
-                .scaled(config.follower.drag_ratio)
-                .map_err(|e| e.within("follower"))?,
-            line_drag: LineDrag {
-                diameter_m: t.diameter_m,
-                skin_friction_cd: t.skin_friction_cd,
-                flat_plate_cd: t.flat_plate_cd,
-            },
+            lead_drag,
+            follower_drag,
+            line_drag,
             exit_min_length_m: config.solver.exit_min_length_fraction * chain.interior_length_m,
             chain,
             env,
@@ -376,11 +495,13 @@ impl<'a> TetherOde<'a> {
                 snatch_pending: false,
                 space: space::SpaceMode::new(p, None),
             },
-            inputs: inputs::RunInputs::new(nodes),
+            inputs: RunInputs::default(),
             events: Vec::with_capacity(nodes + 8),
             owners: Vec::with_capacity(nodes + 8),
             scratch: Scratch {
                 force: vec![Vector3::zeros(); nodes],
+                special: Vec::new(),
+                low_element: 1,
                 tension: vec![0.0; n],
                 contacts: Vec::new(),
                 pushing: vec![false; nodes],
@@ -455,55 +576,7 @@ impl<'a> TetherOde<'a> {
     /// lead), or None past the last.
     #[inline]
     pub(crate) fn element(&self, k: usize, s: f64, rate: f64) -> Option<ElementSpec> {
-        let p = self.p;
-        let n = p.chain.elements;
-        let m = self.first_airborne();
-        let rate = if matches!(self.mode.reel, ReelMode::Running | ReelMode::Retrieving) {
-            rate
-        } else {
-            0.0
-        };
-        match p.method {
-            Method::PopOut => {
-                if k == 0 {
-                    let rest = (s - p.chain.suffix_length_m[m]).max(0.0);
-                    Some(ElementSpec {
-                        a: 0,
-                        b: m,
-                        rest_m: rest,
-                        rest_rate_m_s: rate,
-                        stiffness_length_m: rest.max(p.exit_min_length_m),
-                    })
-                } else {
-                    let e = m + k - 1;
-                    (e < n).then(|| ElementSpec {
-                        a: e,
-                        b: e + 1,
-                        rest_m: p.chain.rest_length_m[e],
-                        rest_rate_m_s: 0.0,
-                        stiffness_length_m: p.chain.rest_length_m[e],
-                    })
-                }
-            }
-            Method::AllOut => (k < n).then(|| {
-                let l = p.config.tether.length_m;
-                let full = p.chain.rest_length_m[k];
-                ElementSpec {
-                    a: k,
-                    b: k + 1,
-                    rest_m: full * s / l,
-                    rest_rate_m_s: full * rate / l,
-                    stiffness_length_m: full * s.max(ALL_OUT_LINE_FLOOR_FRACTION * l) / l,
-                }
-            }),
-            Method::FullyDeployed => (k < n).then(|| ElementSpec {
-                a: k,
-                b: k + 1,
-                rest_m: p.chain.rest_length_m[k],
-                rest_rate_m_s: 0.0,
-                stiffness_length_m: p.chain.rest_length_m[k],
-            }),
-        }
+        element_spec(self.p, &self.mode, k, s, rate)
     }
 
     /// Number of elements in the air now.
@@ -534,13 +607,7 @@ impl<'a> TetherOde<'a> {
 
     #[inline]
     pub(crate) fn stiffness_and_damping(&self, spec: &ElementSpec, bead_mass: f64) -> (f64, f64) {
-        let t = &self.p.config.tether;
-        let k = t.axial_stiffness_n / spec.stiffness_length_m;
-        let c = match t.damping {
-            Damping::Ratio { ratio } => 2.0 * ratio * (k * bead_mass).sqrt(),
-            Damping::Viscous { coefficient_n_s } => coefficient_n_s / spec.stiffness_length_m,
-        };
-        (k, c)
+        stiffness_and_damping(self.p, spec, bead_mass)
     }
 
     /// Tension, N, and geometry of one element spec at state `y`.
@@ -672,12 +739,9 @@ impl OdeSystem for TetherOde<'_> {
             .expect("there is always an exit element");
         let (k_exit, c_exit) = self.stiffness_and_damping(&exit, bead_mass);
         let end_mass = [self.node_mass(0, s), self.node_mass(n, s)];
-        let space_exit = p
-            .space
-            .active
-            .then(|| self.general_element_forces(y, s, rate));
         let mode = &self.mode;
         let sc = &mut self.scratch;
+        let forces = &p.forces;
 
         // Released elements' stiffness, damping and rest length scale with
         // line out in all-out deployment only.
@@ -697,56 +761,120 @@ impl OdeSystem for TetherOde<'_> {
             Damping::Ratio { .. } => 1.0,
             Damping::Viscous { .. } => k_scale,
         };
-        // Beads that fly freely get their acceleration as soon as both their
-        // elements are done; everything else waits for the general pass.
-        let fast_beads = !mode.joined;
         if mode.joined {
             dydt.fill(0.0);
         } else if m > 1 {
             // Pop-out beads still on the lead do not move.
             dydt[6..6 * m].fill(0.0);
         }
+        // Elements back on the reel (absorbed since the last evaluation)
+        // carry nothing.
+        if m > sc.low_element {
+            sc.tension[sc.low_element.max(1)..m].fill(0.0);
+        }
+        sc.low_element = m;
 
-        // The environment, resolved once per evaluation. The sweep assumes a
-        // uniform field and wind (flat Earth); in a frame whose field varies
-        // in space (the orbital frame) the beads take the general pass below,
-        // which asks the environment at each node.
-        let (field, wind_m_s, atmosphere, us1976, uniform_field) = match &p.env {
+        // The field: in a uniform one (flat Earth) free beads get their
+        // acceleration in the sweep; a field that varies from node to node
+        // (the orbital frame) is added in the node pass below.
+        let uniform_field = forces.field.uniform();
+        let fast_beads = !mode.joined && uniform_field.is_some();
+        if !fast_beads && !mode.joined {
+            dydt[6 * m..6 * n].fill(0.0);
+        }
+        let (wind_m_s, atmosphere, us1976) = match &p.env {
             EnvironmentModel::FlatEarth {
-                gravity_m_s2,
                 wind_m_s,
                 atmosphere,
                 us1976,
-            } => (
-                [0.0, 0.0, -gravity_m_s2],
-                wind_m_s,
-                atmosphere,
-                *us1976,
-                true,
-            ),
+                ..
+            } => (wind_m_s, atmosphere, *us1976),
             EnvironmentModel::Hill {
                 wind_m_s,
                 atmosphere,
                 ..
-            } => ([0.0; 3], wind_m_s, atmosphere, None, false),
+            } => (wind_m_s, atmosphere, None),
         };
-        let fast_beads = fast_beads && uniform_field && space_exit.is_none();
-        if !fast_beads && !mode.joined {
-            dydt[6 * m..6 * n].fill(0.0);
+
+        // Node forces of this evaluation: applied forces in their windows
+        // and a host's external forces (nothing to do while all are off).
+        let applied = forces.applied.any_at(t);
+        let external = self.inputs.any_external_force();
+        // Elements the sweep hands to the contact solver, or that are cut.
+        sc.special.clear();
+        let contacts = &mode.space.contacts;
+        sc.contacts.clear();
+        if !contacts.is_empty() || mode.space.severed {
+            sc.contacts
+                .resize(contacts.len(), space::ContactTrial::default());
+            let mut i = 0;
+            while i < contacts.len() {
+                let e = contacts[i].element;
+                let start = i;
+                while i < contacts.len() && contacts[i].element == e {
+                    i += 1;
+                }
+                sc.special.push(sweep::Special {
+                    element: e,
+                    contacts: (start, i),
+                    cut: false,
+                });
+            }
+            for (e, _) in mode.space.cut.iter().enumerate().filter(|(_, c)| **c) {
+                match sc.special.iter_mut().find(|sp| sp.element == e) {
+                    Some(sp) => sp.cut = true,
+                    None => sc.special.push(sweep::Special {
+                        element: e,
+                        contacts: (0, 0),
+                        cut: true,
+                    }),
+                }
+            }
+            sc.special
+                .retain(|sp| sp.element == 0 || (sp.element >= first && sp.element < n));
+            sc.special.sort_by_key(|sp| sp.element);
         }
+        let w_scale = match p.method {
+            Method::AllOut => s.max(ALL_OUT_LINE_FLOOR_FRACTION * l) / l,
+            _ => 1.0,
+        };
+        let contact_element = |e: usize, y: &[f64]| {
+            let k = match p.method {
+                Method::PopOut if e > 0 => e + 1 - m,
+                _ => e,
+            };
+            let spec = element_spec(p, mode, k, s, rate)?;
+            let (k_n_m, c_n_s_m) = stiffness_and_damping(p, &spec, bead_mass);
+            Some(ContactElement {
+                pa: pos(y, spec.a),
+                va: vel(y, spec.a),
+                pb: pos(y, spec.b),
+                vb: vel(y, spec.b),
+                rest_m: spec.rest_m,
+                rest_rate_m_s: spec.rest_rate_m_s,
+                k_n_m,
+                c_n_s_m,
+                w_scale,
+                short_piece_fraction: p.space.contact.short_piece_fraction,
+                soft_direction_fraction: p.space.contact.soft_direction_fraction,
+            })
+        };
+
         let sweep = Sweep {
             wind: [wind_m_s.x, wind_m_s.y, wind_m_s.z],
-            field,
+            field: uniform_field.unwrap_or([0.0; 3]),
             drag: LineDragCoefficients::new(&p.line_drag),
             k_scale,
             c_scale,
             rest_scale,
             rate_scale,
             inv_bead_mass: 1.0 / bead_mass,
+            divide: uniform_field.is_none(),
+            ed: forces.electrodynamic.as_ref(),
+            contact_element: &contact_element,
         };
         let exit_spec = (k_exit, c_exit, exit.rest_m, exit.rest_rate_m_s);
         let exit_tension = match (p.has_air, us1976) {
-            _ if space_exit.is_some() => space_exit.unwrap_or(0.0),
             (false, _) => {
                 sweep.run::<NoAir>(NoAir, p, y, dydt, sc, mode, first, exit_spec, fast_beads)
             }
@@ -774,8 +902,30 @@ impl OdeSystem for TetherOde<'_> {
             ),
         };
 
-        // The end bodies (and, while joined, everything): field, projectile
-        // drag, acceleration.
+        // Free beads that had their acceleration in the sweep: node forces
+        // as F/m.
+        if fast_beads && (applied || external) {
+            let inv = 1.0 / bead_mass;
+            let mut add = |i: usize, f: &[f64; 3]| {
+                if i >= m && i < n && !mode.down[i] {
+                    for j in 0..3 {
+                        dydt[6 * i + 3 + j] += f[j] * inv;
+                    }
+                }
+            };
+            for a in forces.applied.forces.iter().filter(|a| a.acts_at(t)) {
+                add(a.node, &a.force_n.into());
+            }
+            if external {
+                for (i, f) in self.inputs.external_force_n.iter().enumerate() {
+                    add(i, f);
+                }
+            }
+        }
+
+        // The node pass: the end bodies (and, unless the beads had theirs in
+        // the sweep, every bead): field, node forces, body drag,
+        // acceleration; while joined, the rigid motion of everything.
         let mut total_force = Vector3::zeros();
         let mut total_mass = 0.0;
         let beads_here = if fast_beads { 0..0 } else { m..n };
@@ -793,21 +943,17 @@ impl OdeSystem for TetherOde<'_> {
             } else {
                 bead_mass
             };
-            let mut f = sc.force[i] + p.env.field_acceleration(&pi, &vi) * mass;
-            if p.space.active {
-                f += p.space.applied_force(t, i);
+            let mut f = sc.force[i] + forces.field.acceleration(&pi, &vi) * mass;
+            if applied {
+                f += forces.applied.on_node(t, i);
             }
-            if p.has_air && is_end {
-                let (table, body) = if i == 0 {
-                    (&p.lead_drag, &p.config.lead)
-                } else {
-                    (&p.follower_drag, &p.config.follower)
-                };
-                let air = air_at(p, &pi);
-                f += projectile_drag(
-                    table,
-                    1.0,
-                    body.reference_area_m2,
+            if external {
+                f += Vector3::from(self.inputs.external_force_n[i]);
+            }
+            if let (Some(body), true) = (&forces.body_drag, is_end) {
+                let air = p.env.air(&pi);
+                f += body.on_end(
+                    i == n,
                     air.density_kg_m3,
                     air.speed_of_sound_m_s,
                     &(vi - p.env.wind(&pi)),
@@ -831,18 +977,7 @@ impl OdeSystem for TetherOde<'_> {
             match motion {
                 EndMotion::Free => {
                     out[..3].copy_from_slice(vi.as_slice());
-                    let mut a = f / mass;
-                    if let Some(Some(q)) = mode.space.resting.get(i) {
-                        // Resting on a face: the face takes the push into it.
-                        let k = i * p.space.quads.len() + q;
-                        let n_out = p.space.quads[*q].normal * mode.space.face_side[k];
-                        let a_n = a.dot(&n_out);
-                        sc.pushing[i] = a_n < 0.0;
-                        if a_n < 0.0 {
-                            a -= n_out * a_n;
-                        }
-                    }
-                    out[3..].copy_from_slice(a.as_slice());
+                    out[3..].copy_from_slice((f / mass).as_slice());
                 }
                 EndMotion::Fixed => out.fill(0.0),
                 EndMotion::PrescribedVelocity { .. } => {
@@ -862,13 +997,33 @@ impl OdeSystem for TetherOde<'_> {
                 dydt[6 * i..6 * i + 3].copy_from_slice(vi.as_slice());
                 dydt[6 * i + 3..6 * i + 6].copy_from_slice(a.as_slice());
             }
+        } else if let Some(face) = &forces.face_contacts {
+            // Nodes resting on a face: the face takes the push into it.
+            let nq = p.space.quads.len();
+            for (i, q) in mode.space.resting.iter().enumerate() {
+                let Some(q) = *q else { continue };
+                if mode.down[i] || !self_is_free(p, i, m) {
+                    continue;
+                }
+                let n_out = p.space.quads[q].normal * mode.space.face_side[i * nq + q];
+                let a = Vector3::new(dydt[6 * i + 3], dydt[6 * i + 4], dydt[6 * i + 5]);
+                let (a, pushing) = face.constrain(a, &n_out);
+                sc.pushing[i] = pushing;
+                dydt[6 * i + 3..6 * i + 6].copy_from_slice(a.as_slice());
+            }
         }
 
         // Reel.
         let r = p.reel_index();
         if p.method != Method::FullyDeployed {
             dydt[r] = if running { rate } else { 0.0 };
-            dydt[r + 1] = p.reel.acceleration_m_s2(mode.reel, s, rate, exit_tension);
+            dydt[r + 1] = p.reel.acceleration_against_m_s2(
+                mode.reel,
+                s,
+                rate,
+                exit_tension,
+                self.inputs.reel_resistance_override_n,
+            );
         } else {
             dydt[r] = 0.0;
             dydt[r + 1] = 0.0;
@@ -923,304 +1078,11 @@ impl OdeSystem for TetherOde<'_> {
     }
 }
 
-/// Air at the position `p_m` of an end body (density and speed of sound).
+/// Whether node `i` is free to move (not fixed or prescribed) and in the
+/// air (`m`: the first airborne node after the lead).
 #[inline]
-fn air_at(p: &Params, p_m: &Vector3<f64>) -> crate::environment::Air {
-    p.env.air(p_m)
-}
-
-/// How the element sweep gets the air density at a node: one
-/// implementation per atmosphere, so that the sweep is compiled once for
-/// each (no air, the US 1976 table, any other model) with no per-node
-/// branch on the model.
-trait AirModel: Copy {
-    /// Whether there is air at all (false: no drag is computed).
-    const HAS_AIR: bool;
-    /// Density, kg/m³, at geometric altitude `z_m`.
-    fn density(self, z_m: f64) -> f64;
-}
-
-/// No air: drag is skipped entirely.
-#[derive(Clone, Copy)]
-struct NoAir;
-
-impl AirModel for NoAir {
-    const HAS_AIR: bool = false;
-    #[inline(always)]
-    fn density(self, _z_m: f64) -> f64 {
-        0.0
-    }
-}
-
-/// The shared US 1976 table (the fast path).
-#[derive(Clone, Copy)]
-struct TableAir(&'static Us1976Table);
-
-impl AirModel for TableAir {
-    const HAS_AIR: bool = true;
-    #[inline(always)]
-    fn density(self, z_m: f64) -> f64 {
-        self.0.density(z_m)
-    }
-}
-
-/// Any other atmosphere model, through its own lookup.
-#[derive(Clone, Copy)]
-struct ModelAir<'a>(&'a Atmosphere);
-
-impl AirModel for ModelAir<'_> {
-    const HAS_AIR: bool = true;
-    #[inline(always)]
-    fn density(self, z_m: f64) -> f64 {
-        self.0.density_and_sound_speed(z_m).0
-    }
-}
-
-/// What one element hands to the forces on its two end nodes: its unit
-/// vector from its first node to its second (zero when they coincide), its
-/// tension, N, and its rest length, m (the line-drag area). The zero value
-/// stands for "no element" at the ends of the chain.
-#[derive(Clone, Copy)]
-struct ElementForce {
-    u: [f64; 3],
-    tension: f64,
-    rest_m: f64,
-}
-
-impl ElementForce {
-    const NONE: ElementForce = ElementForce {
-        u: [0.0; 3],
-        tension: 0.0,
-        rest_m: 0.0,
-    };
-}
-
-/// One element from node a (position `pa`, velocity `va`) to node b:
-/// geometry as [`ElementGeometry::between`], tension by [`voigt_tension`]
-/// with stiffness `k` (N/m), damping `c` (N·s/m), rest length `rest_m` and
-/// its rate `rest_rate_m_s`.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn apply_element(
-    pa: &[f64; 3],
-    va: &[f64; 3],
-    pb: &[f64; 3],
-    vb: &[f64; 3],
-    k: f64,
-    c: f64,
-    rest_m: f64,
-    rest_rate_m_s: f64,
-) -> ElementForce {
-    let dp = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
-    let d = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
-    let (u, length_rate) = if d > 0.0 {
-        let inv = 1.0 / d;
-        let u = [dp[0] * inv, dp[1] * inv, dp[2] * inv];
-        let dv = [vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]];
-        (u, u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2])
-    } else {
-        ([0.0; 3], 0.0)
-    };
-    ElementForce {
-        u,
-        tension: voigt_tension(k, c, rest_m, rest_rate_m_s, d, length_rate),
-        rest_m,
-    }
-}
-
-/// The line-drag law of [`LineDrag::on_node`] with its constant factors
-/// folded. On a node moving at `w` relative to air of density ρ, an element
-/// of rest length `l` along `u` acts with `a = u·w` (the speed along it) and
-/// `|w⊥| = √(|w|² − a²)` (across it):
-///
-/// ```text
-/// D = A_fp w + a (A_sf − A_fp) u,   A_sf = ρ l sf |a|,   A_fp = ρ l fp |w⊥|
-/// ```
-///
-/// with `sf = −¼ π d C_sf` and `fp = −¼ d C_fp` (half the element's area on
-/// each node): `D_sf + D_fp` of `on_node` regrouped, `a u` being the
-/// parallel part of `w` and `w − a u` the normal part.
-#[derive(Clone, Copy)]
-struct LineDragCoefficients {
-    sf: f64,
-    fp: f64,
-}
-
-impl LineDragCoefficients {
-    fn new(d: &LineDrag) -> Self {
-        LineDragCoefficients {
-            sf: -0.25 * d.diameter_m * std::f64::consts::PI * d.skin_friction_cd,
-            fp: -0.25 * d.diameter_m * d.flat_plate_cd,
-        }
-    }
-
-    /// `(A_fp, a (A_sf − A_fp))` of element `e` on a node with air-relative
-    /// velocity `w` (`w2 = |w|²`) in air of density `rho`.
-    #[inline(always)]
-    fn factors(&self, rho: f64, w: &[f64; 3], w2: f64, e: &ElementForce) -> (f64, f64) {
-        let u = &e.u;
-        let along = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
-        let normal_speed = (w2 - along * along).max(0.0).sqrt();
-        let rl = rho * e.rest_m;
-        let a_sf = rl * self.sf * along.abs();
-        let a_fp = rl * self.fp * normal_speed;
-        (a_fp, along * (a_sf - a_fp))
-    }
-}
-
-/// The constants of one element sweep (one right-hand-side evaluation).
-struct Sweep {
-    wind: [f64; 3],
-    field: [f64; 3],
-    drag: LineDragCoefficients,
-    k_scale: f64,
-    c_scale: f64,
-    rest_scale: f64,
-    rate_scale: f64,
-    inv_bead_mass: f64,
-}
-
-/// Position and velocity of node `i` in the state `y`.
-#[inline(always)]
-fn node_state(y: &[f64], i: usize) -> ([f64; 3], [f64; 3]) {
-    let s = &y[6 * i..6 * i + 6];
-    ([s[0], s[1], s[2]], [s[3], s[4], s[5]])
-}
-
-impl Sweep {
-    /// Tension and line drag on a node at `p` moving at `v` between element
-    /// `prev` (which ends at it) and element `next` (which starts at it), N:
-    ///
-    /// ```text
-    /// F = T_next u_next − T_prev u_prev + D(prev) + D(next)
-    ///   = (A_fp,prev + A_fp,next) w + (g_prev − T_prev) u_prev + (g_next + T_next) u_next
-    /// ```
-    ///
-    /// with the drag factors of [`LineDragCoefficients::factors`].
-    #[inline(always)]
-    fn node_force<A: AirModel>(
-        &self,
-        air: A,
-        p: &[f64; 3],
-        v: &[f64; 3],
-        prev: &ElementForce,
-        next: &ElementForce,
-    ) -> [f64; 3] {
-        let (up, un) = (&prev.u, &next.u);
-        if A::HAS_AIR {
-            let w = [
-                v[0] - self.wind[0],
-                v[1] - self.wind[1],
-                v[2] - self.wind[2],
-            ];
-            let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-            let rho = air.density(p[2]);
-            let (fp_prev, g_prev) = self.drag.factors(rho, &w, w2, prev);
-            let (fp_next, g_next) = self.drag.factors(rho, &w, w2, next);
-            let a = fp_prev + fp_next;
-            let (cp, cn) = (g_prev - prev.tension, g_next + next.tension);
-            std::array::from_fn(|j| a * w[j] + cp * up[j] + cn * un[j])
-        } else {
-            let (tp, tn) = (prev.tension, next.tension);
-            std::array::from_fn(|j| tn * un[j] - tp * up[j])
-        }
-    }
-
-    /// The exit element, then every released element in one pass (element
-    /// e joins nodes e and e + 1; once it is done, bead e has all its
-    /// forces). Free beads get their derivatives at once when `fast`;
-    /// otherwise their forces go to the scratch for the general pass. The
-    /// forces on the lead and the follower always go to the scratch.
-    /// Returns the exit element's tension, N.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn run<A: AirModel>(
-        &self,
-        air: A,
-        p: &Params,
-        y: &[f64],
-        dydt: &mut [f64],
-        sc: &mut Scratch,
-        mode: &Mode,
-        first: usize,
-        exit: (f64, f64, f64, f64),
-        fast: bool,
-    ) -> f64 {
-        if fast {
-            self.elements::<A, true>(air, p, y, dydt, sc, mode, first, exit)
-        } else {
-            self.elements::<A, false>(air, p, y, dydt, sc, mode, first, exit)
-        }
-    }
-
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn elements<A: AirModel, const FAST: bool>(
-        &self,
-        air: A,
-        p: &Params,
-        y: &[f64],
-        dydt: &mut [f64],
-        sc: &mut Scratch,
-        mode: &Mode,
-        first: usize,
-        exit: (f64, f64, f64, f64),
-    ) -> f64 {
-        let n = p.chain.elements;
-        let (p_lead, v_lead) = node_state(y, 0);
-        let (mut pa, mut va) = node_state(y, first);
-        let (k, c, rest, rest_rate) = exit;
-        let exit_force = apply_element(&p_lead, &v_lead, &pa, &va, k, c, rest, rest_rate);
-        sc.tension[0] = exit_force.tension;
-        let f_lead = self.node_force(air, &p_lead, &v_lead, &ElementForce::NONE, &exit_force);
-        sc.force[0] = Vector3::from(f_lead);
-
-        let mut prev = exit_force;
-        let nodes_after = y[6 * (first + 1)..6 * (n + 1)].chunks_exact(6);
-        let derivs = dydt[6 * first..6 * n].chunks_exact_mut(6);
-        let consts = p.element_k[first..n]
-            .iter()
-            .zip(&p.element_c[first..n])
-            .zip(&p.chain.rest_length_m[first..n]);
-        let out = sc.tension[first..n]
-            .iter_mut()
-            .zip(&mut sc.force[first..n])
-            .zip(&mode.down[first..n]);
-        for (((node_b, d), ((&k, &c), &full)), ((tension, force), &down)) in
-            nodes_after.zip(derivs).zip(consts).zip(out)
-        {
-            let pb = [node_b[0], node_b[1], node_b[2]];
-            let vb = [node_b[3], node_b[4], node_b[5]];
-            let next = apply_element(
-                &pa,
-                &va,
-                &pb,
-                &vb,
-                k * self.k_scale,
-                c * self.c_scale,
-                full * self.rest_scale,
-                full * self.rate_scale,
-            );
-            *tension = next.tension;
-            let f = self.node_force(air, &pa, &va, &prev, &next);
-            if FAST {
-                if down {
-                    d.fill(0.0);
-                } else {
-                    d[..3].copy_from_slice(&va);
-                    for j in 0..3 {
-                        d[3 + j] = f[j] * self.inv_bead_mass + self.field[j];
-                    }
-                }
-            } else {
-                *force = Vector3::from(f);
-            }
-            (pa, va, prev) = (pb, vb, next);
-        }
-        let f_follower = self.node_force(air, &pa, &va, &prev, &ElementForce::NONE);
-        sc.force[n] = Vector3::from(f_follower);
-        exit_force.tension
-    }
+fn self_is_free(p: &Params, i: usize, m: usize) -> bool {
+    (i == 0 || i >= m) && matches!(p.motion(i), EndMotion::Free)
 }
 
 /// Human-readable name of node `i` of a chain with `n` elements.
@@ -1237,16 +1099,113 @@ pub fn node_name(i: usize, n: usize) -> String {
 #[cfg(test)]
 mod tests {
     //! The fused right-hand side against a plain composition of the force
-    //! models (element by element with [`ElementGeometry::between`],
-    //! [`voigt_tension`] and [`LineDrag::on_node`], node by node with the
-    //! field and [`projectile_drag`]): the equations the optimised sweep must
-    //! reproduce up to floating-point reassociation.
+    //! laws, written out here without the sweep's kernels: element by
+    //! element with [`ElementGeometry::between`], [`voigt_tension`],
+    //! [`LineDrag::on_node`], the contact law [`solve_wrap`] on an element
+    //! over edge contacts and `I ℓ × B` per piece; node by node with the
+    //! field (gravity or the Hill-frame terms, written out), the applied
+    //! and external forces and [`projectile_drag`]: the equations the
+    //! optimised sweep must reproduce up to floating-point reassociation.
     use super::*;
-    use crate::config::{Damping, Deployment, EndMotion};
+    use crate::atmosphere::Atmosphere;
+    use crate::config::{
+        AppliedForceConfig, Damping, Deployment, ElectrodynamicConfig, EndMotion, ForceTarget,
+        Frame, QuadConfig,
+    };
+    use crate::contact::{solve_wrap, WrapContact};
     use crate::deployment::initial_state;
+    use crate::forces::projectile_drag::projectile_drag;
+    use space::ActiveContact;
+
+    fn unit_or_zero(v: Vector3<f64>) -> Vector3<f64> {
+        let n = v.norm();
+        if n > 0.0 {
+            v / n
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// An element over edge contacts `on` (committed state): the contact
+    /// law on its pieces, damping on the path's elongation rate. Returns
+    /// the path points and the piece tensions, N.
+    fn wrapped(
+        ode: &TetherOde<'_>,
+        y: &[f64],
+        spec: &ElementSpec,
+        bead_mass: f64,
+        on: &[ActiveContact],
+        s: f64,
+    ) -> (Vec<Vector3<f64>>, Vec<f64>) {
+        let p = ode.p;
+        let t = &p.config.tether;
+        let k = t.axial_stiffness_n / spec.stiffness_length_m;
+        let c = match t.damping {
+            Damping::Ratio { ratio } => 2.0 * ratio * (k * bead_mass).sqrt(),
+            Damping::Viscous { coefficient_n_s } => coefficient_n_s / spec.stiffness_length_m,
+        };
+        let l = t.length_m;
+        let scale = if p.method == Method::AllOut {
+            s.max(ALL_OUT_LINE_FLOOR_FRACTION * l) / l
+        } else {
+            1.0
+        };
+        let m = on.len();
+        let rest = spec.rest_m;
+        let floor = 1e-9 * rest.max(1e-9);
+        // Unstretched pieces from the committed splits (w from node b).
+        let mut ws: Vec<f64> = vec![rest / scale];
+        ws.extend(on.iter().map(|c| c.w_m));
+        ws.push(0.0);
+        let mut ul: Vec<f64> = (0..=m)
+            .map(|i| ((ws[i] - ws[i + 1]) * scale).max(floor))
+            .collect();
+        let mut wc: Vec<WrapContact> = on
+            .iter()
+            .map(|ct| {
+                let q = &p.space.quads[ct.quad];
+                WrapContact {
+                    edge: q.edges[ct.edge],
+                    friction: q.friction,
+                    p_m: ct.p_m,
+                    off_edge: false,
+                    sliding: false,
+                    load_n: Vector3::zeros(),
+                }
+            })
+            .collect();
+        for i in 0..m {
+            if ul[i].min(ul[i + 1])
+                < crate::config::ContactParameters::DEFAULT.short_piece_fraction * rest
+            {
+                wc[i].friction = 0.0;
+            }
+        }
+        let (pa, pb) = (pos(y, spec.a), pos(y, spec.b));
+        let mut sl = vec![0.0; m + 1];
+        let mut tension = vec![0.0; m + 1];
+        solve_wrap(
+            k * rest.max(floor),
+            &pa,
+            &pb,
+            &mut wc,
+            &mut ul,
+            &mut sl,
+            &mut tension,
+        );
+        let mut pts = vec![pa];
+        pts.extend(wc.iter().map(|w| w.edge.point(w.p_m)));
+        pts.push(pb);
+        let rate = unit_or_zero(pb - pts[m]).dot(&vel(y, spec.b))
+            - unit_or_zero(pts[1] - pa).dot(&vel(y, spec.a));
+        for t in &mut tension {
+            *t = (*t + c * (rate - spec.rest_rate_m_s)).max(0.0);
+        }
+        (pts, tension)
+    }
 
     /// The right-hand side as the straightforward composition.
-    fn reference_rhs(ode: &TetherOde<'_>, y: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    fn reference_rhs(ode: &TetherOde<'_>, t_s: f64, y: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let p = ode.p;
         let n = p.chain.elements;
         let m = ode.first_airborne();
@@ -1257,35 +1216,91 @@ mod tests {
         let mut tension = vec![0.0; n];
         let air = |i: usize| p.env.air(&pos(y, i));
         let v_air = |i: usize| vel(y, i) - p.env.wind(&pos(y, i));
+        let ed = p.config.space.electrodynamic;
         let mut exit_tension = 0.0;
         for k in 0..ode.elements_in_air() {
             let spec = ode.element(k, s, rate).unwrap();
-            let (t, g) = ode.element_tension(y, &spec, bead_mass);
             let idx = ode.element_index(k);
-            tension[idx] = t;
-            if k == 0 {
-                exit_tension = t;
+            if ode.mode.space.cut[idx] {
+                continue;
             }
-            force[spec.a] += g.unit * t;
-            force[spec.b] -= g.unit * t;
+            let on: Vec<ActiveContact> = ode
+                .mode
+                .space
+                .contacts
+                .iter()
+                .filter(|c| c.element == idx)
+                .copied()
+                .collect();
+            let (pts, piece_t) = if on.is_empty() {
+                let (t, _) = ode.element_tension(y, &spec, bead_mass);
+                (vec![pos(y, spec.a), pos(y, spec.b)], vec![t])
+            } else {
+                wrapped(ode, y, &spec, bead_mass, &on, s)
+            };
+            let last = pts.len() - 1;
+            let (ua, ub) = (
+                unit_or_zero(pts[1] - pts[0]),
+                unit_or_zero(pts[last - 1] - pts[last]),
+            );
+            let (ta, tb) = (piece_t[0], piece_t[last - 1]);
+            tension[idx] = piece_t.iter().cloned().fold(0.0, f64::max);
+            if k == 0 {
+                exit_tension = ta;
+            }
+            force[spec.a] += ua * ta;
+            force[spec.b] += ub * tb;
             if p.has_air {
-                for node in [spec.a, spec.b] {
+                for (node, dir) in [(spec.a, ua), (spec.b, ub)] {
                     force[node] += p.line_drag.on_node(
                         air(node).density_kg_m3,
                         spec.rest_m,
-                        &g.unit,
+                        &dir,
                         &v_air(node),
                     );
                 }
             }
+            if let Some(e) = ed {
+                let b = Vector3::from(e.magnetic_field_t);
+                force[spec.a] += (pts[1] - pts[0]).cross(&b) * (0.5 * e.current_a);
+                force[spec.b] += (pts[last] - pts[last - 1]).cross(&b) * (0.5 * e.current_a);
+            }
         }
+        // Node forces: the applied forces in their windows, the external
+        // input.
+        for f in &p.config.space.applied_forces {
+            let node = match f.target {
+                ForceTarget::Lead => 0,
+                ForceTarget::Follower => n,
+                ForceTarget::Bead(i) => i,
+            };
+            if t_s >= f.start_s && t_s < f.end_s {
+                force[node] += Vector3::from(f.force_n);
+            }
+        }
+        for (i, f) in ode.inputs.external_force_n.iter().enumerate() {
+            force[i] += Vector3::from(*f);
+        }
+        let field = |i: usize| match p.config.environment.frame {
+            Frame::Orbital {
+                mean_motion_rad_s: w,
+            } => {
+                let (x, v) = (pos(y, i), vel(y, i));
+                Vector3::new(
+                    -2.0 * w * v.z,
+                    -w * w * x.y,
+                    3.0 * w * w * x.z + 2.0 * w * v.x,
+                )
+            }
+            _ => Vector3::new(0.0, 0.0, -p.config.environment.gravity_m_s2),
+        };
         let mut dydt = vec![0.0; y.len()];
         let mut total_force = Vector3::zeros();
         let mut total_mass = 0.0;
         let airborne: Vec<usize> = std::iter::once(0).chain(m..=n).collect();
         for &i in &airborne {
             let mass = ode.node_mass(i, s);
-            let mut f = force[i] + p.env.field_acceleration(&pos(y, i), &vel(y, i)) * mass;
+            let mut f = force[i] + field(i) * mass;
             if p.has_air && (i == 0 || i == n) {
                 let (table, body) = if i == 0 {
                     (&p.lead_drag, &p.config.lead)
@@ -1392,7 +1407,7 @@ mod tests {
             setup(&mut ode, &mut y);
             perturb(&mut y, params.nodes(), 0.5, 20.0, &mut noise);
             after(&mut y);
-            let (want, want_t) = reference_rhs(&ode, &y);
+            let (want, want_t) = reference_rhs(&ode, 0.5, &y);
             let mut got = vec![f64::NAN; y.len()];
             ode.rhs(0.5, &y, &mut got);
             assert_close(&format!("{label} trial {trial} dydt"), &got, &want);
@@ -1491,6 +1506,277 @@ mod tests {
                 set_pos(y, 3, &q);
             },
             "coincident",
+        );
+        // Applied forces (one not yet on) and a host's external forces, on
+        // beads and both bodies, flat Earth and pop-out mid-way (a force on
+        // a bead still on the reel moves nothing).
+        let mut c = nominal(8, Deployment::FullyDeployed { direction: None });
+        c.space.applied_forces = vec![
+            applied(ForceTarget::Bead(3), [40.0, -25.0, 300.0], 0.0, 2.0),
+            applied(ForceTarget::Lead, [-500.0, 10.0, 20.0], 0.25, 1.0),
+            applied(ForceTarget::Follower, [5.0, 6.0, -7.0], 0.0, 1.0),
+            applied(ForceTarget::Bead(5), [1e3, 0.0, 0.0], 1.0, 2.0),
+        ];
+        check(&c, |_, _| {}, "applied");
+        check(&c, with_external, "applied and external");
+        check(
+            &nominal(12, Deployment::PopOut),
+            |o, y| {
+                mid_pop_out(o, y, 5);
+                with_external(o, y);
+            },
+            "pop-out mid, external",
+        );
+        // The electrodynamic force, in air and in vacuum.
+        let mut c = nominal(8, Deployment::FullyDeployed { direction: None });
+        c.space.electrodynamic = Some(ElectrodynamicConfig {
+            current_a: 3.5,
+            magnetic_field_t: [2e-5, -1e-5, 4e-5],
+        });
+        check(&c, |_, _| {}, "electrodynamic, air");
+        let mut v = c.clone();
+        v.environment.atmosphere = Atmosphere::Vacuum;
+        check(&v, |_, _| {}, "electrodynamic, vacuum");
+        // The Hill frame, in vacuum and in a residual atmosphere, with
+        // applied and electrodynamic forces and a cut element.
+        let hill = |atmosphere: Atmosphere| {
+            let mut c = nominal(8, Deployment::FullyDeployed { direction: None });
+            c.environment.frame = Frame::Orbital {
+                mean_motion_rad_s: 0.05,
+            };
+            c.environment.atmosphere = atmosphere;
+            c.environment.ground = false;
+            c
+        };
+        check(&hill(Atmosphere::Vacuum), |_, _| {}, "Hill, vacuum");
+        let constant = Atmosphere::Constant {
+            density_kg_m3: 0.3,
+            speed_of_sound_m_s: 300.0,
+        };
+        check(&hill(constant.clone()), |_, _| {}, "Hill, air");
+        let mut c = hill(Atmosphere::Vacuum);
+        c.space.applied_forces = vec![applied(ForceTarget::Bead(2), [3.0, 2.0, 1.0], 0.0, 1.0)];
+        c.space.electrodynamic = Some(ElectrodynamicConfig {
+            current_a: -2.0,
+            magnetic_field_t: [1e-5, 3e-5, -2e-5],
+        });
+        check(&c, with_external, "Hill, applied, electrodynamic, external");
+        check(
+            &c,
+            |o, _| {
+                o.mode.space.cut[2] = true;
+                o.mode.space.severed = true;
+            },
+            "Hill, cut element",
+        );
+        // Edge contacts: element 3 over one edge, element 5 over two (one
+        // frictionless, one with capstan friction), in the Hill frame and in
+        // air, with the electrodynamic force on the contact elements' end
+        // pieces.
+        for (label, mut c) in [
+            ("contacts, Hill", hill(Atmosphere::Vacuum)),
+            ("contacts, Hill, air", hill(constant.clone())),
+            (
+                "contacts, flat Earth",
+                nominal(8, Deployment::FullyDeployed { direction: None }),
+            ),
+        ] {
+            let base = Params::new(&c).unwrap();
+            let y0 = initial_state(&base).unwrap();
+            let rest = base.chain.rest_length_m.clone();
+            c.space.quads = vec![
+                edge_quad(&y0, 3, 0.5, 0.0),
+                edge_quad(&y0, 5, 1.0 / 3.0, 0.0),
+                edge_quad(&y0, 5, 2.0 / 3.0, 0.3),
+            ];
+            c.space.electrodynamic = Some(ElectrodynamicConfig {
+                current_a: 1.5,
+                magnetic_field_t: [0.0, 2e-5, 1e-5],
+            });
+            let width = |q: &QuadConfig| {
+                (Vector3::from(q.corners_m[1]) - Vector3::from(q.corners_m[0])).norm()
+            };
+            let w = [
+                width(&c.space.quads[0]),
+                width(&c.space.quads[1]),
+                width(&c.space.quads[2]),
+            ];
+            check(
+                &c,
+                |o, _| {
+                    let contact = |id, quad, element, w_m| ActiveContact {
+                        id,
+                        quad,
+                        edge: 0,
+                        element,
+                        side: 1.0,
+                        p_m: 0.5 * w[quad],
+                        w_m,
+                        made_s: 0.0,
+                        superseded: false,
+                    };
+                    o.mode.space.contacts = vec![
+                        contact(1, 0, 3, 0.5 * rest[3]),
+                        contact(2, 1, 5, 2.0 / 3.0 * rest[5]),
+                        contact(3, 2, 5, 1.0 / 3.0 * rest[5]),
+                    ];
+                },
+                label,
+            );
+        }
+    }
+
+    fn applied(
+        target: ForceTarget,
+        force_n: [f64; 3],
+        start_s: f64,
+        end_s: f64,
+    ) -> AppliedForceConfig {
+        AppliedForceConfig {
+            target,
+            force_n,
+            start_s,
+            end_s,
+        }
+    }
+
+    /// External forces of a host on bead 2 and the follower.
+    fn with_external(o: &mut TetherOde<'_>, _: &mut [f64]) {
+        let nodes = o.p.nodes();
+        o.inputs.set_external_force(nodes, 2, [120.0, -30.0, 45.0]);
+        o.inputs
+            .set_external_force(nodes, nodes - 1, [-8.0, 0.0, 3.0]);
+    }
+
+    /// A rectangular quad whose edge 0 crosses element `e` (as laid out in
+    /// `y0`) at the fraction `at` of its length, 15 % of the element's
+    /// length to one side of it, across it: the line over it wraps that
+    /// edge.
+    fn edge_quad(y0: &[f64], e: usize, at: f64, friction: f64) -> QuadConfig {
+        let (a, b) = (pos(y0, e), pos(y0, e + 1));
+        let l = (b - a).norm();
+        let d = (b - a) / l;
+        let side = d
+            .cross(&Vector3::z())
+            .try_normalize(1e-9)
+            .unwrap_or(Vector3::x());
+        let across = d.cross(&side);
+        let x0 = a + d * (at * l) + side * (0.15 * l);
+        let (c0, c1) = (x0 - across * (0.5 * l), x0 + across * (0.5 * l));
+        let corners = [c0, c1, c1 + side * l, c0 + side * l].map(|c| [c.x, c.y, c.z]);
+        QuadConfig {
+            name: String::new(),
+            corners_m: corners,
+            thickness_m: 0.01,
+            friction,
+            restitution: 0.5,
+        }
+    }
+
+    /// A slack chain in vacuum (every element shorter than its rest length
+    /// carries nothing): each free node's acceleration is the external
+    /// force on it over its mass plus gravity, `a = F/m + g`.
+    #[test]
+    fn val_external_force_on_a_free_body_in_vacuum() {
+        let mut c = nominal(6, Deployment::FullyDeployed { direction: None });
+        c.environment.atmosphere = Atmosphere::Vacuum;
+        let params = Params::new(&c).unwrap();
+        let mut ode = TetherOde::new(&params);
+        let mut y = initial_state(&params).unwrap();
+        let n = params.chain.elements;
+        for i in 0..=n {
+            let x = Vector3::new(0.3 * params.chain.rest_length_m[1] * i as f64, 0.0, 1e3);
+            set_pos(&mut y, i, &x);
+            set_vel(&mut y, i, &Vector3::new(1.0, -2.0, 0.5));
+        }
+        let f_follower = [120.0, -40.0, 900.0];
+        let f_bead = [-3.0, 7.0, 0.25];
+        ode.inputs.set_external_force(params.nodes(), n, f_follower);
+        ode.inputs.set_external_force(params.nodes(), 2, f_bead);
+        let mut d = vec![0.0; y.len()];
+        ode.rhs(0.0, &y, &mut d);
+        let g = c.environment.gravity_m_s2;
+        let want = |f: [f64; 3], m: f64| [f[0] / m, f[1] / m, f[2] / m - g];
+        let cases = [
+            (n, want(f_follower, c.follower.mass_kg)),
+            (2, want(f_bead, params.chain.bead_mass_kg)),
+            (1, want([0.0; 3], params.chain.bead_mass_kg)),
+            (0, want([0.0; 3], c.lead.mass_kg)),
+        ];
+        for (i, a) in cases {
+            for j in 0..3 {
+                let got = d[6 * i + 3 + j];
+                assert!(
+                    (got - a[j]).abs() <= 1e-12 * a[j].abs().max(1.0),
+                    "node {i} component {j}: {got}, F/m + g = {}",
+                    a[j]
+                );
+            }
+        }
+        assert!(ode.tensions().iter().all(|&t| t == 0.0));
+    }
+
+    /// The reel-resistance override replaces the law while the reel pays
+    /// out: `s'' = (T_exit − R) / (½ (m_spool + m_l (L − s)))`.
+    #[test]
+    fn val_reel_resistance_override_sets_the_reel_acceleration() {
+        let c = nominal(12, Deployment::PopOut);
+        let params = Params::new(&c).unwrap();
+        let mut ode = TetherOde::new(&params);
+        let mut y = initial_state(&params).unwrap();
+        mid_pop_out(&mut ode, &mut y, 5);
+        ode.mode.reel = ReelMode::Running;
+        let r = params.reel_index();
+        let mut d = vec![0.0; y.len()];
+        for resistance in [0.0, 150.0, 2.5e3] {
+            ode.inputs.reel_resistance_override_n = Some(resistance);
+            ode.rhs(0.0, &y, &mut d);
+            let s = y[r];
+            let m_eff =
+                0.5 * (c.reel.mass_kg + c.tether.linear_density_kg_m * (c.tether.length_m - s));
+            let want = (ode.tensions()[0] - resistance) / m_eff;
+            assert!(
+                (d[r + 1] - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "resistance {resistance} N: s'' = {}, expected {want}",
+                d[r + 1]
+            );
+        }
+    }
+
+    /// The list of force models follows the configuration: drag only with
+    /// air, contacts only with a structure, applied and electrodynamic
+    /// forces only when given.
+    #[test]
+    fn val_force_models_follow_the_configuration() {
+        let names = |c: &SystemConfig| -> Vec<&'static str> {
+            let p = Params::new(c).unwrap();
+            p.forces.list().iter().map(|m| m.name()).collect()
+        };
+        let c = nominal(6, Deployment::PopOut);
+        assert_eq!(names(&c), ["tension", "line drag", "gravity", "body drag"]);
+        let mut v = nominal(6, Deployment::FullyDeployed { direction: None });
+        v.environment.atmosphere = Atmosphere::Vacuum;
+        v.environment.frame = Frame::Orbital {
+            mean_motion_rad_s: 1e-3,
+        };
+        v.environment.ground = false;
+        v.space.applied_forces = vec![applied(ForceTarget::Lead, [0.0; 3], 0.0, 1.0)];
+        v.space.electrodynamic = Some(ElectrodynamicConfig {
+            current_a: 1.0,
+            magnetic_field_t: [0.0, 0.0, 1e-5],
+        });
+        let y0 = initial_state(&Params::new(&v).unwrap()).unwrap();
+        v.space.quads = vec![edge_quad(&y0, 3, 0.5, 0.0)];
+        assert_eq!(
+            names(&v),
+            [
+                "tension",
+                "edge contacts",
+                "electrodynamic",
+                "Hill-frame field",
+                "applied forces",
+                "face contacts"
+            ]
         );
     }
 }

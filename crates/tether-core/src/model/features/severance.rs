@@ -18,6 +18,7 @@ use nalgebra::Vector3;
 use super::Feature;
 use super::RunState;
 use crate::contact::wrap::MAX_CONTACTS_PER_ELEMENT;
+use crate::forces::edge_contact::solve_element;
 use crate::model::space::ContactTrial;
 use crate::model::{EventKind, TetherOde};
 use crate::output::{Event, EventName, Observer};
@@ -159,16 +160,14 @@ impl TetherOde<'_> {
                 let mut tp = [0.0; MAX_CONTACTS_PER_ELEMENT + 1];
                 let mut pts = [Vector3::zeros(); MAX_CONTACTS_PER_ELEMENT + 2];
                 let mut trials = vec![ContactTrial::default(); end - start];
-                let m = self.solve_element_contacts(
-                    y,
-                    &spec,
-                    kk,
-                    cc,
-                    start..end,
+                let el = self.contact_element(y, &spec, (kk, cc), s);
+                let m = solve_element(
+                    &self.p.space.quads,
+                    &self.mode.space.contacts[start..end],
+                    &el,
                     &mut tp,
                     &mut pts,
                     &mut trials,
-                    self.w_scale(s),
                 );
                 tp[..=m].iter().cloned().fold(0.0, f64::max)
             } else {
