@@ -44,8 +44,8 @@ pub(crate) struct RunSnapshot {
     pub finished: bool,
 }
 
-/// The saved state of a [`Run`](super::Run) (see the module
-/// documentation of `sim::run` for the format).
+/// The saved state of a [`Run`](super::Run) (see the [module
+/// documentation](self) for the format).
 #[derive(Debug, Clone)]
 pub struct Checkpoint {
     config: SystemConfig,

@@ -50,7 +50,7 @@ pub struct ReelState {
     pub resistance_n: f64,
 }
 
-/// One run in progress (see the module documentation of `sim::run`).
+/// One run in progress (see the [module documentation](self)).
 ///
 /// It borrows the [`Simulation`] it runs and owns its observer `O`, which
 /// receives the samples, events and steps as they are reported.
@@ -243,7 +243,7 @@ impl<'s, O: Observer> Run<'s, O> {
     /// then [`Run::time_s`] is that end and [`Run::is_finished`] is true.
     ///
     /// The integrator's steps are not shortened to land on `t_s` (see the
-    /// module documentation of `sim::run`): the results are those of an
+    /// [module documentation](self)): the results are those of an
     /// uninterrupted run.
     pub fn step_to(&mut self, t_s: f64) -> Result<(), SimError> {
         let wall = Instant::now();
