@@ -355,17 +355,22 @@ pub(crate) fn build(
     })
 }
 
-/// Runs a scenario and records it.
-///
-/// `output_rate` is the sample rate in Hz (None: the scenario's
-/// `simulation.output_rate`). The simulation runs without the GIL.
-#[pyfunction]
-#[pyo3(signature = (scenario, output_rate = None))]
-pub fn run(
-    py: Python<'_>,
+/// What a run of a scenario needs from it: the configuration, the name,
+/// the resolved document, whether it has a structure, and the run options
+/// (samples at `output_rate` Hz, default the scenario's).
+pub(crate) struct RunSetup {
+    pub config: tether_core::SystemConfig,
+    pub name: String,
+    pub scenario_json: serde_json::Value,
+    pub structure: bool,
+    pub opts: RunOptions,
+}
+
+/// The [`RunSetup`] of `scenario`.
+pub(crate) fn run_setup(
     scenario: &Bound<'_, PyScenario>,
     output_rate: Option<f64>,
-) -> PyResult<PyRunResult> {
+) -> PyResult<RunSetup> {
     let (config, name, scenario_json, rate) = {
         let s = scenario.borrow();
         let s = s.inner();
@@ -381,6 +386,33 @@ pub fn run(
         reference_lead: true,
         ..RunOptions::with_output_rate(rate).map_err(errors::from_config)?
     };
+    Ok(RunSetup {
+        config,
+        name,
+        scenario_json,
+        structure,
+        opts,
+    })
+}
+
+/// Runs a scenario and records it.
+///
+/// `output_rate` is the sample rate in Hz (None: the scenario's
+/// `simulation.output_rate`). The simulation runs without the GIL.
+#[pyfunction]
+#[pyo3(signature = (scenario, output_rate = None))]
+pub fn run(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyScenario>,
+    output_rate: Option<f64>,
+) -> PyResult<PyRunResult> {
+    let RunSetup {
+        config,
+        name,
+        scenario_json,
+        structure,
+        opts,
+    } = run_setup(scenario, output_rate)?;
     let outcome = py.detach(
         move || -> Result<(Summary, Recorder), tether_core::SimError> {
             let sim = Simulation::new(&config)?;

@@ -10,10 +10,10 @@ use pyo3::types::{PyBytes, PyDict};
 use serde::{Deserialize, Serialize};
 use tether_app::output::summary_json::summary_document;
 use tether_core::sim::{Checkpoint, Run, RunError};
-use tether_core::{Recorder, RunOptions, SimError, Simulation};
+use tether_core::{Recorder, SimError, Simulation};
 
 use crate::errors;
-use crate::run::{build, PyRunResult};
+use crate::run::{build, run_setup, PyRunResult, RunSetup};
 use crate::scenario::PyScenario;
 
 type RecordedRun<'a> = Run<'a, Recorder>;
@@ -247,21 +247,13 @@ pub fn start(
     scenario: &Bound<'_, PyScenario>,
     output_rate: Option<f64>,
 ) -> PyResult<PyRun> {
-    let (config, name, scenario_json, rate) = {
-        let s = scenario.borrow();
-        let s = s.inner();
-        (
-            s.config().clone(),
-            s.name().to_string(),
-            s.to_json(),
-            output_rate.unwrap_or_else(|| s.output_rate_hz()),
-        )
-    };
-    let structure = !config.space.quads.is_empty();
-    let opts = RunOptions {
-        reference_lead: true,
-        ..RunOptions::with_output_rate(rate).map_err(errors::from_config)?
-    };
+    let RunSetup {
+        config,
+        name,
+        scenario_json,
+        structure,
+        opts,
+    } = run_setup(scenario, output_rate)?;
     let sim = Simulation::new(&config).map_err(errors::from_config)?;
     let live = py
         .detach(move || {
