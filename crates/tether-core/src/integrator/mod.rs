@@ -23,11 +23,13 @@
 //! |---|---|
 //! | `method.rs` | the [`Method`] and [`MethodStepper`] traits, [`MethodKind`], [`AnyMethod`], [`Stepper`], [`StepOutcome`] |
 //! | `dopri5.rs` | Dormand–Prince 5(4): [`Dopri5`] and [`Dopri5Stepper`] |
-//! | `tableau.rs` | the published Butcher tableaux ([`tableau::DOPRI5`]) as exact rationals, with their stability polynomials and radii |
+//! | `tableau.rs` | the published tableaux: Butcher ([`tableau::DOPRI5`], exact rationals, with stability polynomials and radii) and Rosenbrock-W ([`tableau::ROS34PW2`]) |
 //! | `controller.rs` | Hairer's PI step-size controller ([`PiController`]) and the initial step `HINIT` |
 //! | `dense.rs` | DOPRI5's continuous extension (`CONTD5`) |
 //! | `events.rs` | event detection and root location on the dense output ([`Direction`]) |
-//! | `jacobian.rs` | the Jacobian door for stiff methods ([`BlockTridiagonal`], [`JacobianUnavailable`]) |
+//! | `rosenbrock.rs` | Rosenbrock-W methods (ROS34PW2): [`Rosenbrock`] and [`RosenbrockStepper`] |
+//! | `hermite.rs` | the cubic Hermite dense output of the Rosenbrock steps |
+//! | `jacobian.rs` | the Jacobian door for stiff methods ([`WSupport`], [`WUpdate`]), the O(n) block-tridiagonal LU ([`BlockTridiagonal`]) and a dense LU |
 //! | `options.rs`, `stats.rs`, `error.rs` | [`Tolerances`], [`Stats`], [`IntegrationError`] |
 //! | `problems.rs` | standard test problems |
 //!
@@ -36,8 +38,7 @@
 //! [`AnyMethod`] and [`Stepper`]; the driver (`sim`) does not change. An
 //! explicit Runge–Kutta pair puts its tableau in `tableau.rs`; an implicit
 //! or Rosenbrock method gets the Jacobian through
-//! [`OdeSystem::block_tridiagonal_jacobian`] or
-//! [`OdeSystem::jacobian_vector_product`].
+//! [`OdeSystem::w_support`] and its companions.
 //!
 //! Nothing here allocates after a stepper is created.
 
@@ -50,7 +51,9 @@ mod error;
 mod events;
 mod jacobian;
 mod method;
+mod hermite;
 mod options;
+mod rosenbrock;
 pub mod problems;
 mod stats;
 pub mod tableau;
@@ -60,7 +63,8 @@ pub use controller::PiController;
 pub use dopri5::{Dopri5, Dopri5Stepper};
 pub use error::IntegrationError;
 pub use events::Direction;
-pub use jacobian::{BlockTridiagonal, JacobianUnavailable};
+pub use jacobian::{BlockTridiagonal, DenseLu, JacobianUnavailable, Singular, WSupport, WUpdate};
+pub use rosenbrock::{Rosenbrock, RosenbrockStepper};
 pub use method::{Method, MethodKind, MethodStepper, StepOutcome};
 pub use options::Tolerances;
 pub use stats::Stats;
@@ -105,37 +109,50 @@ pub trait OdeSystem {
         format!("component {i}")
     }
 
-    /// The Jacobian `J = ∂f/∂y` at `(t, y)` times `v`, into `jv` (all of
-    /// length `dim()`): the matrix-free door for implicit and Rosenbrock
-    /// methods (the explicit ones never call it). Default:
+    /// How the system provides the matrix `W ≈ J = ∂f/∂y` that linearly
+    /// implicit methods ([`Rosenbrock`]) factor as `σ I − W` once per step
+    /// attempt: not at all (the default; such methods refuse the system),
+    /// as a dense matrix ([`OdeSystem::dense_jacobian`]) that the method
+    /// factors itself, or with its own structure-exploiting factorisation
+    /// ([`OdeSystem::w_update`], [`OdeSystem::w_factor`],
+    /// [`OdeSystem::w_solve`]; the bead chain's O(n) block-tridiagonal one).
+    fn w_support(&self) -> WSupport {
+        WSupport::None
+    }
+
+    /// For [`WSupport::Dense`]: writes `J = ∂f/∂y` at `(t, y)` (`f` =
+    /// `f(t, y)`) row-major into `jac` (`dim()²` entries). Default:
     /// [`JacobianUnavailable`].
-    fn jacobian_vector_product(
+    fn dense_jacobian(
         &mut self,
         _t: f64,
         _y: &[f64],
-        _v: &[f64],
-        _jv: &mut [f64],
+        _f: &[f64],
+        _jac: &mut [f64],
     ) -> Result<(), JacobianUnavailable> {
         Err(JacobianUnavailable)
     }
 
-    /// Block size of the block-tridiagonal Jacobian that
-    /// [`OdeSystem::block_tridiagonal_jacobian`] fills (`dim()` must be a
-    /// multiple of it), or `None` if the system does not provide one
-    /// (default).
-    fn jacobian_block_size(&self) -> Option<usize> {
-        None
-    }
-
-    /// Writes the Jacobian `J = ∂f/∂y` at `(t, y)` into `jac` (sized by
-    /// [`OdeSystem::jacobian_block_size`]): the door for stiff methods that
-    /// factor `I − h γ J` block by block. Default: [`JacobianUnavailable`].
-    fn block_tridiagonal_jacobian(
+    /// For [`WSupport::Own`]: evaluates and keeps `W` at `(t, y)` (`f` =
+    /// `f(t, y)`), for the next [`OdeSystem::w_factor`] calls. Returns what
+    /// it cost and a bound on `W`'s spectral radius. Default:
+    /// [`JacobianUnavailable`].
+    fn w_update(
         &mut self,
         _t: f64,
         _y: &[f64],
-        _jac: &mut BlockTridiagonal,
-    ) -> Result<(), JacobianUnavailable> {
+        _f: &[f64],
+    ) -> Result<WUpdate, JacobianUnavailable> {
         Err(JacobianUnavailable)
     }
+
+    /// For [`WSupport::Own`]: factors `σ I − W` (`σ > 0`, 1/s) of the last
+    /// [`OdeSystem::w_update`]. Default: [`JacobianUnavailable`].
+    fn w_factor(&mut self, _sigma: f64) -> Result<(), JacobianUnavailable> {
+        Err(JacobianUnavailable)
+    }
+
+    /// For [`WSupport::Own`]: overwrites `x` with `(σ I − W)⁻¹ x`, using the
+    /// last [`OdeSystem::w_factor`]. Must not allocate.
+    fn w_solve(&mut self, _x: &mut [f64]) {}
 }

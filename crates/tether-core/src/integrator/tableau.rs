@@ -452,3 +452,207 @@ mod tests {
         assert_eq!(DOPRI5.dense[4].to_f64(), 701980252875.0 / 199316789632.0);
     }
 }
+
+/// A Rosenbrock-W method with `S` stages, as published (Hairer & Wanner,
+/// *Solving ODEs II*, §IV.7, eq. 7.4, with `J` replaced by any matrix `W`
+/// for a W-method):
+///
+/// ```text
+/// (I − h γ W) k_i = h f(t + α_i h, y + Σ_{j<i} α_ij k_j) + h W Σ_{j<i} γ_ij k_j
+/// y_new = y + Σ b_i k_i,      ŷ_new = y + Σ b̂_i k_i (error estimate)
+/// ```
+///
+/// with `α_i = Σ_j α_ij`. The coefficients are the published decimals
+/// (these methods have irrational coefficients). The stepper
+/// ([`Rosenbrock`](super::Rosenbrock)) uses the transformed form of
+/// Hairer & Wanner (eq. 7.4'), computed from these by
+/// [`RosenbrockTableau::transformed`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RosenbrockTableau<const S: usize> {
+    /// Short name, e.g. `"ROS34PW2"`.
+    pub name: &'static str,
+    /// Where the coefficients are published.
+    pub source: &'static str,
+    /// Order of the solution that advances the step (weights `b`), for any
+    /// `W` (a W-method) unless [`RosenbrockTableau::w_method`] is false.
+    pub order: u32,
+    /// Order of the embedded solution (weights `b̂`).
+    pub embedded_order: u32,
+    /// Whether the order holds for any `W` (a W-method) rather than only
+    /// for the exact Jacobian.
+    pub w_method: bool,
+    /// The diagonal `γ = γ_ii`, the same for every stage.
+    pub gamma: f64,
+    /// `α_ij`, strictly lower triangular.
+    pub alpha: [[f64; S]; S],
+    /// `γ_ij` below the diagonal (the diagonal is [`RosenbrockTableau::gamma`]).
+    pub gamma_ij: [[f64; S]; S],
+    /// Weights `b_i`.
+    pub b: [f64; S],
+    /// Embedded weights `b̂_i`.
+    pub b_hat: [f64; S],
+}
+
+/// The transformed coefficients of a [`RosenbrockTableau`] (Hairer &
+/// Wanner II, §IV.7, eq. 7.4'): with `Γ = (γ_ij)` including its diagonal,
+/// `a = A Γ⁻¹`, `c_ij = −(Γ⁻¹)_ij` (j < i), `m = bᵀ Γ⁻¹`, `m̂ = b̂ᵀ Γ⁻¹`, the
+/// stage equations become
+///
+/// ```text
+/// (1/(h γ) I − W) u_i = f(t + α_i h, y + Σ_{j<i} a_ij u_j) + Σ_{j<i} (c_ij / h) u_j
+/// y_new = y + Σ m_i u_i,     error = Σ (m_i − m̂_i) u_i
+/// ```
+///
+/// so that one factorisation of `1/(hγ) I − W` serves every stage and no
+/// product with `W` is needed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RosenbrockCoefficients<const S: usize> {
+    /// `γ`.
+    pub gamma: f64,
+    /// Stage times `α_i = Σ_j α_ij` (fractions of the step).
+    pub alpha_sum: [f64; S],
+    /// `a = A Γ⁻¹`, strictly lower triangular.
+    pub a: [[f64; S]; S],
+    /// `c_ij = −(Γ⁻¹)_ij`, strictly lower triangular.
+    pub c: [[f64; S]; S],
+    /// `m = bᵀ Γ⁻¹`.
+    pub m: [f64; S],
+    /// `m − m̂`, the weights of the error estimate.
+    pub e: [f64; S],
+}
+
+impl<const S: usize> RosenbrockTableau<S> {
+    /// Number of stages.
+    pub const fn stages(&self) -> usize {
+        S
+    }
+
+    /// `Γ` with its diagonal.
+    pub fn gamma_matrix(&self) -> [[f64; S]; S] {
+        let mut g = self.gamma_ij;
+        for (i, row) in g.iter_mut().enumerate() {
+            row[i] = self.gamma;
+        }
+        g
+    }
+
+    /// The transformed coefficients (see [`RosenbrockCoefficients`]).
+    pub fn transformed(&self) -> RosenbrockCoefficients<S> {
+        // Γ⁻¹ of the lower-triangular Γ by forward substitution.
+        let g = self.gamma_matrix();
+        let mut inv = [[0.0; S]; S];
+        for col in 0..S {
+            for i in col..S {
+                let mut s = if i == col { 1.0 } else { 0.0 };
+                for (j, row) in inv.iter().enumerate().take(i).skip(col) {
+                    s -= g[i][j] * row[col];
+                }
+                inv[i][col] = s / g[i][i];
+            }
+        }
+        let mut a = [[0.0; S]; S];
+        let mut c = [[0.0; S]; S];
+        for i in 0..S {
+            for j in 0..i {
+                a[i][j] = (0..S).map(|k| self.alpha[i][k] * inv[k][j]).sum();
+                c[i][j] = -inv[i][j];
+            }
+        }
+        let m: [f64; S] = std::array::from_fn(|j| (0..S).map(|k| self.b[k] * inv[k][j]).sum());
+        let m_hat: [f64; S] =
+            std::array::from_fn(|j| (0..S).map(|k| self.b_hat[k] * inv[k][j]).sum());
+        RosenbrockCoefficients {
+            gamma: self.gamma,
+            alpha_sum: std::array::from_fn(|i| self.alpha[i].iter().sum()),
+            a,
+            c,
+            m,
+            e: std::array::from_fn(|i| m[i] - m_hat[i]),
+        }
+    }
+
+    /// The stability function `R(z) = 1 + z bᵀ (I − z B)⁻¹ 𝟙`, `B = (α_ij +
+    /// γ_ij)` with the diagonal `γ` (Hairer & Wanner II, §IV.7, eq. 7.13),
+    /// at complex `z` (`∞` is `R(∞) = 1 − bᵀ B⁻¹ 𝟙`, which is 0 for an
+    /// L-stable method); with `weights` = `b` or `b̂`.
+    pub fn stability_function(&self, weights: &[f64; S], z: Complex<f64>) -> Complex<f64> {
+        let mut beta = self.gamma_matrix();
+        for (i, row) in beta.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate().take(i) {
+                *v += self.alpha[i][j];
+            }
+        }
+        // Solve (I − z B) x = 𝟙 by forward substitution (B lower triangular).
+        let one = Complex::new(1.0, 0.0);
+        let mut x = [Complex::new(0.0, 0.0); S];
+        for i in 0..S {
+            let mut s = one;
+            for j in 0..i {
+                s += z * beta[i][j] * x[j];
+            }
+            x[i] = s / (one - z * beta[i][i]);
+        }
+        one + z * (0..S).map(|i| weights[i] * x[i]).sum::<Complex<f64>>()
+    }
+
+    /// `R(∞) = 1 − wᵀ B⁻¹ 𝟙` of the weights `w` (0 for an L-stable method).
+    pub fn stability_at_infinity(&self, weights: &[f64; S]) -> f64 {
+        let mut beta = self.gamma_matrix();
+        for (i, row) in beta.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate().take(i) {
+                *v += self.alpha[i][j];
+            }
+        }
+        let mut x = [0.0; S];
+        for i in 0..S {
+            let s: f64 = 1.0 - (0..i).map(|j| beta[i][j] * x[j]).sum::<f64>();
+            x[i] = s / beta[i][i];
+        }
+        1.0 - (0..S).map(|i| weights[i] * x[i]).sum::<f64>()
+    }
+}
+
+/// ROS34PW2 (Rang & Angermann 2005): a 4-stage Rosenbrock-W method of order
+/// 3 with an embedded method of order 2; L-stable, stiffly accurate
+/// (`b_i = α_4i + γ_4i`), and of order 3 for any `W`. The coefficients as
+/// published (Table 3 of the paper, 17 significant digits).
+#[allow(clippy::excessive_precision)]
+pub const ROS34PW2: RosenbrockTableau<4> = RosenbrockTableau {
+    name: "ROS34PW2",
+    source: "J. Rang and L. Angermann, \"New Rosenbrock W-methods of order 3 for partial \
+             differential algebraic equations of index 1\", BIT Numerical Mathematics 45 \
+             (2005) 761-787, Table 3",
+    order: 3,
+    embedded_order: 2,
+    w_method: true,
+    gamma: 4.3586652150845900e-01,
+    alpha: [
+        [0.0, 0.0, 0.0, 0.0],
+        [8.7173304301691801e-01, 0.0, 0.0, 0.0],
+        [8.4457060015369423e-01, -1.1299064236484185e-01, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+    ],
+    gamma_ij: [
+        [0.0, 0.0, 0.0, 0.0],
+        [-8.7173304301691801e-01, 0.0, 0.0, 0.0],
+        [-9.0338057013044082e-01, 5.4180672388095326e-02, 0.0, 0.0],
+        [
+            2.4212380706095346e-01,
+            -1.2232505839045147e+00,
+            5.4526025533510214e-01,
+            0.0,
+        ],
+    ],
+    b: [
+        2.4212380706095346e-01,
+        -1.2232505839045147e+00,
+        1.5452602553351020e+00,
+        4.3586652150845900e-01,
+    ],
+    b_hat: [
+        3.7810903145819369e-01,
+        -9.6042292212423178e-02,
+        5.0000000000000000e-01,
+        2.1793326075422950e-01,
+    ],
+};

@@ -64,7 +64,7 @@ const MAGIC: &[u8; 8] = b"TETHERCK";
 
 impl Checkpoint {
     /// The format version written and read by this build.
-    pub const FORMAT_VERSION: u32 = 1;
+    pub const FORMAT_VERSION: u32 = 2;
 
     pub(crate) fn new(config: SystemConfig, snapshot: RunSnapshot) -> Self {
         Checkpoint { config, snapshot }
