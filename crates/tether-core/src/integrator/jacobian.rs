@@ -61,7 +61,7 @@ pub struct Singular;
 /// Row block `i` couples to column blocks `i − 1` ([`lower`](Self::lower),
 /// for `i >= 1`), `i` ([`diag`](Self::diag)) and `i + 1`
 /// ([`upper`](Self::upper), for `i + 1 < blocks`).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct BlockTridiagonal {
     block: usize,
     blocks: usize,

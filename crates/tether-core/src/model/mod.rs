@@ -35,6 +35,7 @@ use nalgebra::Vector3;
 
 pub(crate) mod features;
 pub mod space;
+mod stiff;
 mod sweep;
 
 use crate::chain::Chain;
@@ -51,7 +52,7 @@ use crate::forces::projectile_drag::BodyDrag;
 use crate::forces::tension::Tension;
 use crate::forces::ForceModels;
 use crate::geometry::ElementGeometry;
-use crate::integrator::{Direction, OdeSystem};
+use crate::integrator::{Direction, JacobianUnavailable, OdeSystem, WSupport, WUpdate};
 use crate::reel::{Reel, ReelMode};
 use crate::tension::voigt_tension;
 use sweep::{ModelAir, NoAir, Sweep, TableAir};
@@ -241,6 +242,8 @@ pub struct TetherOde<'a> {
     /// The feature (index in `p.features`) of each event in `events`.
     owners: Vec<usize>,
     scratch: Scratch,
+    /// The stiff methods' `W` (scratch; see `stiff.rs`).
+    w: stiff::ChainW,
 }
 
 #[inline]
@@ -507,6 +510,7 @@ impl<'a> TetherOde<'a> {
                 pushing: vec![false; nodes],
                 last_t: f64::NAN,
             },
+            w: Default::default(),
         };
         ode.rebuild_events();
         ode
@@ -675,6 +679,7 @@ impl<'a> TetherOde<'a> {
             events: s.events,
             owners,
             scratch: s.scratch,
+            w: Default::default(),
         }
     }
 
@@ -1054,6 +1059,22 @@ impl OdeSystem for TetherOde<'_> {
             .features
             .get(self.owners[i])
             .direction(self.events[i])
+    }
+
+    fn w_support(&self) -> WSupport {
+        WSupport::Own
+    }
+
+    fn w_update(&mut self, t: f64, y: &[f64], f: &[f64]) -> Result<WUpdate, JacobianUnavailable> {
+        self.chain_w_update(t, y, f)
+    }
+
+    fn w_factor(&mut self, sigma: f64) -> Result<(), JacobianUnavailable> {
+        self.chain_w_factor(sigma)
+    }
+
+    fn w_solve(&mut self, x: &mut [f64]) {
+        self.chain_w_solve(x)
     }
 
     fn component_name(&self, i: usize) -> String {

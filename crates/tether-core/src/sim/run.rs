@@ -204,6 +204,13 @@ impl Simulation {
 }
 
 impl<'s, O: Observer> Run<'s, O> {
+    /// The system and its current state (tests of the engine's internals).
+    #[cfg(test)]
+    pub(crate) fn ode_and_state(&mut self) -> (&mut TetherOde<'s>, f64, Vec<f64>) {
+        let y = self.stepper.y().to_vec();
+        (&mut self.ode, self.stepper.t(), y)
+    }
+
     /// The simulation this run belongs to.
     pub fn simulation(&self) -> &'s Simulation {
         self.sim
