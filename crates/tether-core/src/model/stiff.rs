@@ -534,7 +534,7 @@ mod tests {
                 ode.w_solve(&mut x);
                 let xn = x.iter().map(|a| a * a).sum::<f64>().sqrt();
                 let yn = y.iter().map(|a| a * a).sum::<f64>().sqrt();
-                let eps = 1e-9 * yn.max(1.0) / xn.max(1e-300);
+                let eps = 1e-8 * yn.max(1.0) / xn.max(1e-300);
                 let (mut yp, mut ym) = (y.clone(), y.clone());
                 for k in 0..n {
                     yp[k] += eps * x[k];
@@ -552,18 +552,11 @@ mod tests {
                 }
                 let mut num = 0.0;
                 let mut den = 0.0;
-                let mut big = (0.0, 0);
                 for k in 0..n {
                     let jx = (fp[k] - fm[k]) / (2.0 * eps);
                     let r = sigma * x[k] - jx - v[k];
-                    if r.abs() > big.0 {
-                        big = (r.abs(), k);
-                    }
                     num += r * r;
                     den += v[k] * v[k];
-                }
-                if std::env::var("DEBUG_W").is_ok() {
-                    eprintln!("t {t} {:?} trial", &y[y.len()-2..]); eprintln!("trial {trial} res {:e} worst comp {} ({:e}) n {n} mode {:?}", (num / den).sqrt(), big.1, big.0, ode.mode.reel);
                 }
                 worst = worst.max((num / den).sqrt());
                 checked += 1;
