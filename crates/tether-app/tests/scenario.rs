@@ -1040,7 +1040,7 @@ fn controller_beta_and_method_are_checked_and_used() {
     };
     let (default, a) = run("");
     assert_eq!(default.controller_beta, 0.04);
-    assert_eq!(default.method, tether_core::integrator::MethodKind::Dopri5);
+    assert_eq!(default.method, tether_core::integrator::MethodKind::Auto);
     let (zero, b) = run("method = \"dopri5\"\ncontroller_beta = 0\n");
     assert_eq!(zero.controller_beta, 0.0);
     assert_ne!(

@@ -51,4 +51,4 @@ pub use config::SystemConfig;
 pub use error::{ConfigError, SimError};
 pub use output::{Event, EventName, Observer, Recorder, Sample};
 pub use sim::{Checkpoint, Run, RunOptions, Simulation};
-pub use summary::Summary;
+pub use summary::{IntegratorReport, MethodReport, Summary};

@@ -95,9 +95,65 @@ pub struct Summary {
     pub steps_rejected: u64,
     /// Right-hand-side evaluations.
     pub rhs_evals: u64,
+    /// The integrator's work, by method.
+    #[serde(default)]
+    pub integrator: IntegratorReport,
     /// Wall-clock time of the run, s (the only field that is not
     /// deterministic).
     pub wall_time_s: f64,
+}
+
+/// What the integrator did (`integrator` in `summary.json`): the method
+/// chosen (`simulation.integrator`), how often automatic switching changed
+/// method, and each method's work. The totals are the summary's
+/// `steps_accepted`, `steps_rejected` and `rhs_evals`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct IntegratorReport {
+    /// `"auto"`, `"dopri5"` or `"rosenbrock"`.
+    pub method: String,
+    /// Switches between the methods (automatic switching only).
+    pub switches: u64,
+    /// Dormand–Prince 5(4)'s share.
+    pub dopri5: MethodReport,
+    /// The Rosenbrock-W method's (ROS34PW2) share.
+    pub rosenbrock: MethodReport,
+}
+
+/// One method's share of a run's integration work.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct MethodReport {
+    /// Accepted steps.
+    pub steps_accepted: u64,
+    /// Rejected step attempts.
+    pub steps_rejected: u64,
+    /// Right-hand-side evaluations (including the Jacobian's differences).
+    pub rhs_evals: u64,
+    /// Jacobian (`W`) evaluations.
+    pub jacobian_evals: u64,
+    /// Factorisations of `σ I − W`.
+    pub factorizations: u64,
+    /// Linear solves.
+    pub linear_solves: u64,
+    /// Steps the stability guard rejected (DOPRI5).
+    pub stability_limited: u64,
+    /// Simulated time this method integrated, s.
+    pub simulated_time_s: f64,
+}
+
+impl MethodReport {
+    /// The report of `stats` over `simulated_time_s` seconds.
+    pub fn from_stats(stats: &crate::integrator::Stats, simulated_time_s: f64) -> Self {
+        Self {
+            steps_accepted: stats.accepted,
+            steps_rejected: stats.rejected,
+            rhs_evals: stats.rhs_evals,
+            jacobian_evals: stats.jacobian_evals,
+            factorizations: stats.factorizations,
+            linear_solves: stats.linear_solves,
+            stability_limited: stats.stability_limited,
+            simulated_time_s,
+        }
+    }
 }
 
 /// Running extremes and times, updated by the driver.

@@ -42,11 +42,7 @@ fn val_ros34pw2_order_conditions() {
                     sum(&|i| (0..i).map(|j| t.alpha[i][j] * alpha[j]).sum()),
                     1.0 / 6.0,
                 ));
-                c.push((
-                    "Σb α = 1/2",
-                    sum(&|i| alpha[i]),
-                    0.5,
-                ));
+                c.push(("Σb α = 1/2", sum(&|i| alpha[i]), 0.5));
             }
             c
         };
@@ -82,7 +78,11 @@ fn val_ros34pw2_is_l_stable_and_stiffly_accurate() {
     assert!(far < 1e-9, "R(-1e12) = {far}");
     for j in 0..4 {
         let last = t.alpha[3][j] + if j == 3 { t.gamma } else { t.gamma_ij[3][j] };
-        assert!((t.b[j] - last).abs() < 1e-15, "b_{j} = {} vs {last}", t.b[j]);
+        assert!(
+            (t.b[j] - last).abs() < 1e-15,
+            "b_{j} = {} vs {last}",
+            t.b[j]
+        );
     }
 }
 
@@ -200,7 +200,11 @@ fn val_restored_run_continues_bit_for_bit_and_finds_events() {
         let (oa, ob) = (a.step(&mut sys).unwrap(), b.step(&mut sys).unwrap());
         assert_eq!(oa, ob);
         assert_eq!(a.t().to_bits(), b.t().to_bits());
-        assert!(a.y().iter().zip(b.y()).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(a
+            .y()
+            .iter()
+            .zip(b.y())
+            .all(|(x, y)| x.to_bits() == y.to_bits()));
         match oa {
             StepOutcome::Event { t, .. } => {
                 zero.get_or_insert(t);

@@ -285,8 +285,13 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
             .unwrap_or(defaults.exit_min_length_fraction),
         max_steps: sim.whole("max_steps")?.unwrap_or(defaults.max_steps),
         method: {
-            let names: Vec<&str> = MethodKind::ALL.iter().map(|k| k.as_str()).collect();
-            let name = sim.choice("method", &names, defaults.method.as_str())?;
+            let names: Vec<&str> = MethodKind::NAMES.iter().map(|(n, _)| *n).collect();
+            let key = if sim.has("method") && !sim.has("integrator") {
+                "method"
+            } else {
+                "integrator"
+            };
+            let name = sim.choice(key, &names, defaults.method.as_str())?;
             MethodKind::from_name(name).unwrap_or(defaults.method)
         },
         controller_beta: sim

@@ -132,6 +132,7 @@ const SIMULATION: &[KeySpec] = &[
     num("max_step", Q::Time, None),
     num("exit_min_length_fraction", Q::Dimensionless, None),
     key("max_steps", Kind::Int, None, None),
+    text("integrator"),
     text("method"),
     num("controller_beta", Q::Dimensionless, None),
 ];

@@ -169,6 +169,8 @@ pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
         steps_rejected: u(28),
         rhs_evals: u(29),
         wall_time_s: f(30),
+        // Not a metric: the integrator's work is not part of a sweep row.
+        integrator: Default::default(),
     }
 }
 

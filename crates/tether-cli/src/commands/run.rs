@@ -277,8 +277,27 @@ pub fn summary_table(s: &Summary, us: bool, space: bool) -> QuantityTable {
     t.row("end time", Some(s.end_time_s), Dim::Time)
         .row("steps accepted", count(s.steps_accepted), Dim::Count)
         .row("steps rejected", count(s.steps_rejected), Dim::Count)
-        .row("rhs evaluations", count(s.rhs_evals), Dim::Count)
-        .row("wall time", Some(s.wall_time_s), Dim::Time);
+        .row("rhs evaluations", count(s.rhs_evals), Dim::Count);
+    let ig = &s.integrator;
+    if ig.method == "auto" {
+        t.row(
+            "steps DOPRI5 (auto)",
+            count(ig.dopri5.steps_accepted),
+            Dim::Count,
+        )
+        .row(
+            "steps ROS34PW2 (auto)",
+            count(ig.rosenbrock.steps_accepted),
+            Dim::Count,
+        )
+        .row(
+            "time in ROS34PW2 (auto)",
+            Some(ig.rosenbrock.simulated_time_s),
+            Dim::Time,
+        )
+        .row("method switches", count(ig.switches), Dim::Count);
+    }
+    t.row("wall time", Some(s.wall_time_s), Dim::Time);
     t
 }
 

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 use crate::atmosphere::Atmosphere;
 use crate::drag_table::DragTable;
 use crate::error::ConfigError;
-use crate::integrator::{AnyMethod, Dopri5, IntegrationError, MethodKind, PiController};
+use crate::integrator::{
+    AnyMethod, Auto, Dopri5, IntegrationError, MethodKind, PiController, Rosenbrock,
+};
 use crate::reel::ResistanceLaw;
 use crate::units::{mass_from_weight_lbf, FOOT_M, POUND_FORCE_N, STANDARD_GRAVITY_M_S2};
 
@@ -203,8 +205,9 @@ pub struct SolverConfig {
     pub exit_min_length_fraction: f64,
     /// Largest number of steps before the run fails (default 10⁷).
     pub max_steps: u64,
-    /// Integration method (`simulation.method`; default `"dopri5"`, the
-    /// only one so far; see [`MethodKind`]).
+    /// Integration method (`simulation.integrator`: `"auto"`,
+    /// `"dopri5"` or `"rosenbrock"`; default `"auto"`; see
+    /// [`MethodKind`]).
     #[serde(default)]
     pub method: MethodKind,
     /// Weight β of the previous step's error in the PI step-size
@@ -254,6 +257,29 @@ impl SolverConfig {
                     m = m.with_h_max(h).map_err(map)?;
                 }
                 Ok(AnyMethod::Dopri5(m))
+            }
+            MethodKind::Rosenbrock => {
+                let mut m = Rosenbrock::new(self.rtol, self.atol)
+                    .and_then(|m| m.with_max_steps(self.max_steps))
+                    .map_err(map)?;
+                if let Some(h) = self.max_step_s {
+                    m = m.with_h_max(h).map_err(map)?;
+                }
+                Ok(AnyMethod::Rosenbrock(m))
+            }
+            MethodKind::Auto => {
+                let mut a = Auto::new(self.rtol, self.atol).map_err(map)?;
+                a.dopri5 = a
+                    .dopri5
+                    .with_max_steps(self.max_steps)
+                    .and_then(|m| m.with_controller(controller))
+                    .map_err(map)?;
+                a.rosenbrock = a.rosenbrock.with_max_steps(self.max_steps).map_err(map)?;
+                if let Some(h) = self.max_step_s {
+                    a.dopri5 = a.dopri5.with_h_max(h).map_err(map)?;
+                    a.rosenbrock = a.rosenbrock.with_h_max(h).map_err(map)?;
+                }
+                Ok(AnyMethod::Auto(Box::new(a)))
             }
         }
     }
@@ -599,7 +625,7 @@ impl Default for SolverConfig {
             max_step_s: None,
             exit_min_length_fraction: 0.25,
             max_steps: 10_000_000,
-            method: MethodKind::Dopri5,
+            method: MethodKind::Auto,
             controller_beta: default_controller_beta(),
         }
     }

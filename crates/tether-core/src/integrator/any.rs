@@ -6,7 +6,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::method::{Method, MethodKind, MethodStepper, StepOutcome};
-use super::{Dopri5, Dopri5Stepper, IntegrationError, OdeSystem, Stats, Tolerances};
+use super::{
+    Auto, AutoStepper, Dopri5, Dopri5Stepper, IntegrationError, OdeSystem, Rosenbrock,
+    RosenbrockStepper, Stats, Tolerances,
+};
 
 /// Any of this crate's methods (what a driver holds); implements [`Method`]
 /// by delegation, with [`Stepper`] as its per-run state.
@@ -14,6 +17,10 @@ use super::{Dopri5, Dopri5Stepper, IntegrationError, OdeSystem, Stats, Tolerance
 pub enum AnyMethod {
     /// Dormand–Prince 5(4).
     Dopri5(Dopri5),
+    /// A Rosenbrock-W method.
+    Rosenbrock(Rosenbrock),
+    /// Automatic switching between the two.
+    Auto(Box<Auto>),
 }
 
 impl AnyMethod {
@@ -21,6 +28,8 @@ impl AnyMethod {
     pub fn kind(&self) -> MethodKind {
         match self {
             AnyMethod::Dopri5(_) => MethodKind::Dopri5,
+            AnyMethod::Rosenbrock(_) => MethodKind::Rosenbrock,
+            AnyMethod::Auto(_) => MethodKind::Auto,
         }
     }
 }
@@ -37,12 +46,16 @@ impl Method for AnyMethod {
     fn name(&self) -> &'static str {
         match self {
             AnyMethod::Dopri5(m) => m.name(),
+            AnyMethod::Rosenbrock(m) => m.name(),
+            AnyMethod::Auto(m) => m.name(),
         }
     }
 
     fn tolerances(&self) -> Tolerances {
         match self {
             AnyMethod::Dopri5(m) => m.tolerances(),
+            AnyMethod::Rosenbrock(m) => m.tolerances(),
+            AnyMethod::Auto(m) => m.tolerances(),
         }
     }
 
@@ -55,6 +68,10 @@ impl Method for AnyMethod {
     ) -> Result<Stepper, IntegrationError> {
         match self {
             AnyMethod::Dopri5(m) => m.start(sys, t0, y0, t_end).map(Stepper::Dopri5),
+            AnyMethod::Rosenbrock(m) => m.start(sys, t0, y0, t_end).map(Stepper::Rosenbrock),
+            AnyMethod::Auto(m) => m
+                .start(sys, t0, y0, t_end)
+                .map(|s| Stepper::Auto(Box::new(s))),
         }
     }
 }
@@ -94,6 +111,10 @@ impl Method for AnyMethod {
 pub enum Stepper {
     /// A run of [`Dopri5`].
     Dopri5(Dopri5Stepper),
+    /// A run of [`Rosenbrock`].
+    Rosenbrock(RosenbrockStepper),
+    /// A run of [`Auto`].
+    Auto(Box<AutoStepper>),
 }
 
 impl From<Dopri5Stepper> for Stepper {
@@ -107,6 +128,8 @@ macro_rules! delegate {
     ($self:expr, $s:ident => $call:expr) => {
         match $self {
             Stepper::Dopri5($s) => $call,
+            Stepper::Rosenbrock($s) => $call,
+            Stepper::Auto($s) => $call,
         }
     };
 }
@@ -134,6 +157,8 @@ impl Stepper {
     pub fn kind(&self) -> MethodKind {
         match self {
             Stepper::Dopri5(_) => MethodKind::Dopri5,
+            Stepper::Rosenbrock(_) => MethodKind::Rosenbrock,
+            Stepper::Auto(_) => MethodKind::Auto,
         }
     }
 
@@ -273,8 +298,12 @@ mod tests {
         for k in MethodKind::ALL {
             assert_eq!(MethodKind::from_name(k.as_str()), Some(k));
         }
-        assert_eq!(MethodKind::default(), MethodKind::Dopri5);
+        assert_eq!(MethodKind::default(), MethodKind::Auto);
         assert_eq!(MethodKind::from_name("rk4"), None);
+        assert_eq!(
+            MethodKind::from_name("ros34pw2"),
+            Some(MethodKind::Rosenbrock)
+        );
         assert_eq!(MethodKind::Dopri5.to_string(), "dopri5");
     }
 

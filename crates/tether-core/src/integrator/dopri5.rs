@@ -37,7 +37,16 @@ pub struct Dopri5 {
     pub(crate) h_min: f64,
     pub(crate) max_steps: u64,
     pub(crate) controller: PiController,
+    pub(crate) stability_guard: f64,
 }
+
+/// The `h ρ` a step is retried with after the stability guard rejected it:
+/// 0.9 × DOPRI5's stability boundary on the negative real axis (3.307).
+pub const STABLE_H_RHO: f64 = 0.9 * 3.307;
+
+/// Default stability guard: an accepted step whose stiffness estimate `h ρ`
+/// exceeds this is rejected (see [`Dopri5::with_stability_guard`]).
+pub const DEFAULT_STABILITY_GUARD: f64 = 5.0;
 
 impl Dopri5 {
     /// The method with tolerances `rtol` (finite, in `[1e-14, 1]`) and
@@ -58,7 +67,31 @@ impl Dopri5 {
             h_min: 0.0,
             max_steps: 10_000_000,
             controller: PiController::default(),
+            stability_guard: DEFAULT_STABILITY_GUARD,
         })
+    }
+
+    /// The stability guard: an accepted step whose stiffness estimate `h ρ`
+    /// (Hairer's, see [`Dopri5Stepper::h_rho`]) exceeds `limit` is rejected
+    /// and retried with `h ρ` = [`STABLE_H_RHO`], so that a step that left
+    /// the stability region, where the embedded error estimate may not see
+    /// a growing stiff mode, is never kept. `limit > 0`; `+inf` turns the
+    /// guard off. Default [`DEFAULT_STABILITY_GUARD`]: 1.5 × the largest
+    /// radius of DOPRI5's stability region (3.40, at 120° from the positive
+    /// real axis), so the step is outside the region in every direction.
+    /// The estimate jumps for one step where the right-hand side has a kink
+    /// (an element going slack or taut), so the guard acts on the second of
+    /// two consecutive accepted steps beyond the limit.
+    pub fn with_stability_guard(mut self, limit: f64) -> Result<Self, IntegrationError> {
+        if limit.is_nan() || limit <= 0.0 {
+            return Err(IntegrationError::InvalidParameter {
+                name: "stability_guard",
+                value: limit,
+                expected: "> 0 (may be +inf)",
+            });
+        }
+        self.stability_guard = limit;
+        Ok(self)
     }
 
     /// Largest step size, `> 0` (may be `+inf`, the default).
@@ -235,6 +268,12 @@ pub struct Dopri5Stepper {
     dense: DenseOutput,
     events: EventState,
     stats: Stats,
+    /// Hairer's stiffness estimate `h ρ` of the last accepted step
+    /// (`h ‖f(y_new) − f(y₆)‖ / ‖y_new − y₆‖`, y₆ the 6th stage's state),
+    /// 0 when it could not be formed.
+    h_rho: f64,
+    /// `h ρ` above which an accepted step is rejected ([`Dopri5::with_stability_guard`]).
+    stability_guard: f64,
     #[serde(skip)]
     y_new: Vec<f64>,
     #[serde(skip)]
@@ -340,6 +379,8 @@ impl Dopri5Stepper {
             dense: DenseOutput::new(n),
             events: EventState::new(max_events, n),
             stats: Stats::default(),
+            h_rho: 0.0,
+            stability_guard: method.stability_guard,
             y_new: vec![0.0; n],
             y_stage: vec![0.0; n],
             k: std::array::from_fn(|_| vec![0.0; n]),
@@ -486,6 +527,26 @@ impl Dopri5Stepper {
         (sum / n as f64).sqrt()
     }
 
+    /// Hairer's stiffness estimate of the last trial, `h ρ = h ‖k₇ − k₆‖ /
+    /// ‖y_new − y₆‖` (both stages are at `t + h`; Hairer & Wanner II,
+    /// §IV.2, and `DOPRI5`'s `STNUM / STDEN`): an estimate of `|hλ|` for the
+    /// dominant eigenvalue, which leaves the stability region (`|hλ| ≈
+    /// 3.3`) when the step is limited by stability. 0 if not formed.
+    fn stiffness_estimate(&self, h: f64) -> f64 {
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..self.n {
+            let a = self.k[5][i] - self.k[4][i];
+            let b = self.y_new[i] - self.y_stage[i];
+            num += a * a;
+            den += b * b;
+        }
+        if den > 0.0 && num.is_finite() {
+            h * (num / den).sqrt()
+        } else {
+            0.0
+        }
+    }
+
     /// First component that is not finite in the last trial (new state, then
     /// stages), if any.
     fn non_finite_component(&self) -> Option<usize> {
@@ -543,10 +604,20 @@ impl MethodStepper for Dopri5Stepper {
             } else {
                 self.non_finite_component()
             };
-            let (ok, h_next) = self
-                .controller
-                .accept(err, self.err_old, h, self.last_rejected);
+            let (mut ok, mut h_next) =
+                self.controller
+                    .accept(err, self.err_old, h, self.last_rejected);
+            let h_rho = if ok { self.stiffness_estimate(h) } else { 0.0 };
+            if ok && h_rho > self.stability_guard && self.h_rho > self.stability_guard {
+                // Outside the stability region: the error estimate cannot be
+                // trusted (a growing stiff mode), so the step is retried at
+                // the stability limit.
+                ok = false;
+                h_next = h * STABLE_H_RHO / h_rho;
+                self.stats.stability_limited += 1;
+            }
             if ok {
+                self.h_rho = h_rho;
                 self.stats.accepted += 1;
                 self.err_old = err.max(ERR_OLD_INIT);
                 self.last_rejected = false;
@@ -688,6 +759,64 @@ impl MethodStepper for Dopri5Stepper {
 
     fn stats(&self) -> Stats {
         self.stats
+    }
+}
+
+impl Dopri5Stepper {
+    /// The tolerances of the run.
+    pub fn tolerances(&self) -> Tolerances {
+        Tolerances {
+            rtol: self.rtol,
+            atol: self.atol,
+        }
+    }
+
+    /// Largest step size of the run, s.
+    pub fn h_max(&self) -> f64 {
+        self.h_max
+    }
+
+    /// Hairer's stiffness estimate `h ρ` of the last accepted step (0 if it
+    /// could not be formed): near or above DOPRI5's stability boundary
+    /// (≈ 3.3) the step is limited by stability, not accuracy.
+    pub fn h_rho(&self) -> f64 {
+        self.h_rho
+    }
+
+    /// Continues another method's run from its current point without
+    /// evaluating `f` again (automatic switching): `(t, y, f = f(t, y))`,
+    /// the proposed step `h`, the end time and the event bookkeeping.
+    pub(crate) fn adopt(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        f: &[f64],
+        h: f64,
+        t_end: f64,
+        events: &EventState,
+    ) {
+        self.t = t;
+        self.t_prev = t;
+        self.t_end = t_end;
+        self.y.copy_from_slice(y);
+        self.f.copy_from_slice(f);
+        self.f_valid = true;
+        self.h = h.min(self.h_max);
+        self.err_old = ERR_OLD_INIT;
+        self.last_rejected = false;
+        self.h_rho = 0.0;
+        self.dense.set_constant(t, y);
+        self.events.clone_from(events);
+    }
+
+    /// The event bookkeeping (automatic switching).
+    pub(crate) fn events(&self) -> &EventState {
+        &self.events
+    }
+
+    /// Whether `dydt()` is `f(t, y)` (not a dense-output slope).
+    pub(crate) fn f_valid(&self) -> bool {
+        self.f_valid
     }
 }
 

@@ -284,7 +284,12 @@ impl BlockTridiagonal {
         // Forward: z_i = r_i − L_i z_{i−1}.
         for i in 1..self.blocks {
             let (prev, cur) = x.split_at_mut(i * b);
-            block_mul_vec(&self.lower[(i - 1) * bb..i * bb], &prev[(i - 1) * b..], t1, b);
+            block_mul_vec(
+                &self.lower[(i - 1) * bb..i * bb],
+                &prev[(i - 1) * b..],
+                t1,
+                b,
+            );
             for r in 0..b {
                 cur[r] -= t1[r];
             }
@@ -299,7 +304,12 @@ impl BlockTridiagonal {
                 }
             }
             t2.copy_from_slice(&x[i * b..(i + 1) * b]);
-            block_mul_vec(&self.diag[i * bb..(i + 1) * bb], t2, &mut x[i * b..(i + 1) * b], b);
+            block_mul_vec(
+                &self.diag[i * bb..(i + 1) * bb],
+                t2,
+                &mut x[i * b..(i + 1) * b],
+                b,
+            );
         }
     }
 }
@@ -476,6 +486,9 @@ mod tests {
             let ax: f64 = sigma * x[i] - (0..n).map(|j| jac[i * n + j] * x[j]).sum::<f64>();
             assert!((ax - r[i]).abs() < 1e-10, "row {i}: {ax} vs {}", r[i]);
         }
-        assert_eq!(DenseLu::new(2).factor_shifted(0.0, &[0.0; 4]), Err(Singular));
+        assert_eq!(
+            DenseLu::new(2).factor_shifted(0.0, &[0.0; 4]),
+            Err(Singular)
+        );
     }
 }

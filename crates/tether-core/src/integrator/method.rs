@@ -184,32 +184,55 @@ pub trait MethodStepper: Clone + fmt::Debug + Send + Serialize + DeserializeOwne
     fn stats(&self) -> Stats;
 }
 
-/// Which integration method a run uses (`simulation.method` in scenario
-/// files).
+/// Which integration method a run uses (`simulation.integrator` in
+/// scenario files).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MethodKind {
+    /// Automatic switching ([`Auto`](super::Auto)): DOPRI5 while the step
+    /// is set by accuracy, the Rosenbrock-W method while DOPRI5 would sit at
+    /// its stability limit (`"auto"`, the default). Systems without a
+    /// Jacobian run DOPRI5 only.
+    #[default]
+    Auto,
     /// The Dormand–Prince 5(4) explicit Runge–Kutta pair with Hairer's PI
     /// step-size controller and 4th-order dense output ([`Dopri5`](super::Dopri5);
-    /// `"dopri5"`, the default).
-    #[default]
+    /// `"dopri5"`).
     Dopri5,
+    /// The Rosenbrock-W method ROS34PW2 ([`Rosenbrock`](super::Rosenbrock);
+    /// `"rosenbrock"`, also accepted as `"ros34pw2"`).
+    Rosenbrock,
 }
 
 impl MethodKind {
     /// Every method, in the order of their scenario names.
-    pub const ALL: [MethodKind; 1] = [MethodKind::Dopri5];
+    pub const ALL: [MethodKind; 3] = [MethodKind::Auto, MethodKind::Dopri5, MethodKind::Rosenbrock];
+
+    /// Every name accepted in scenario files, with the method it means
+    /// (the methods' own names as aliases).
+    pub const NAMES: [(&'static str, MethodKind); 4] = [
+        ("auto", MethodKind::Auto),
+        ("dopri5", MethodKind::Dopri5),
+        ("rosenbrock", MethodKind::Rosenbrock),
+        ("ros34pw2", MethodKind::Rosenbrock),
+    ];
 
     /// The name used in scenario files, e.g. `"dopri5"`.
     pub fn as_str(self) -> &'static str {
         match self {
+            MethodKind::Auto => "auto",
             MethodKind::Dopri5 => "dopri5",
+            MethodKind::Rosenbrock => "rosenbrock",
         }
     }
 
-    /// The method named `name` in scenario files, if any.
+    /// The method named `name` in scenario files (any of
+    /// [`MethodKind::NAMES`]), if any.
     pub fn from_name(name: &str) -> Option<MethodKind> {
-        Self::ALL.into_iter().find(|k| k.as_str() == name)
+        Self::NAMES
+            .into_iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, k)| k)
     }
 }
 

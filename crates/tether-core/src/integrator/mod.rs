@@ -28,6 +28,7 @@
 //! | `dense.rs` | DOPRI5's continuous extension (`CONTD5`) |
 //! | `events.rs` | event detection and root location on the dense output ([`Direction`]) |
 //! | `rosenbrock.rs` | Rosenbrock-W methods (ROS34PW2): [`Rosenbrock`] and [`RosenbrockStepper`] |
+//! | `auto.rs` | automatic switching between DOPRI5 and the Rosenbrock method: [`Auto`], [`AutoStepper`] |
 //! | `hermite.rs` | the cubic Hermite dense output of the Rosenbrock steps |
 //! | `jacobian.rs` | the Jacobian door for stiff methods ([`WSupport`], [`WUpdate`]), the O(n) block-tridiagonal LU ([`BlockTridiagonal`]) and a dense LU |
 //! | `options.rs`, `stats.rs`, `error.rs` | [`Tolerances`], [`Stats`], [`IntegrationError`] |
@@ -43,30 +44,32 @@
 //! Nothing here allocates after a stepper is created.
 
 mod any;
+mod auto;
 mod coef;
 mod controller;
 mod dense;
 mod dopri5;
 mod error;
 mod events;
+mod hermite;
 mod jacobian;
 mod method;
-mod hermite;
 mod options;
-mod rosenbrock;
 pub mod problems;
+mod rosenbrock;
 mod stats;
 pub mod tableau;
 
 pub use any::{AnyMethod, Stepper};
+pub use auto::{Active, Auto, AutoStepper, Switching};
 pub use controller::PiController;
 pub use dopri5::{Dopri5, Dopri5Stepper};
 pub use error::IntegrationError;
 pub use events::Direction;
 pub use jacobian::{BlockTridiagonal, DenseLu, JacobianUnavailable, Singular, WSupport, WUpdate};
-pub use rosenbrock::{Rosenbrock, RosenbrockStepper};
 pub use method::{Method, MethodKind, MethodStepper, StepOutcome};
 pub use options::Tolerances;
+pub use rosenbrock::{Rosenbrock, RosenbrockKind, RosenbrockStepper};
 pub use stats::Stats;
 
 /// A system of first-order ordinary differential equations `dy/dt = f(t, y)`,

@@ -430,6 +430,35 @@ impl RosenbrockStepper {
         Ok(s)
     }
 
+    /// A stepper for `sys` that has not started: it starts with
+    /// [`RosenbrockStepper::adopt`] (automatic switching).
+    pub(crate) fn idle<S: OdeSystem + ?Sized>(method: &Rosenbrock, sys: &S) -> Self {
+        let n = sys.dim();
+        RosenbrockStepper {
+            kind: method.kind,
+            rtol: method.rtol,
+            atol: method.atol,
+            h_max: method.h_max,
+            h_min: method.h_min,
+            max_steps: method.max_steps,
+            n,
+            t: 0.0,
+            t_prev: 0.0,
+            t_end: 0.0,
+            h: 0.0,
+            err_old: ERR_OLD_INIT,
+            last_rejected: false,
+            f_valid: false,
+            y: vec![0.0; n],
+            f: vec![0.0; n],
+            dense: Hermite::new(n),
+            events: EventState::new(sys.max_events(), n),
+            stats: Stats::default(),
+            rho: 0.0,
+            scratch: Scratch::new(method.kind, n),
+        }
+    }
+
     /// Continues another method's run from its current point without
     /// evaluating `f` again: `(t, y, f = f(t, y))`, the proposed step `h`,
     /// its event bookkeeping and its end time (used by automatic switching).

@@ -41,7 +41,10 @@
 //!
 //! `W`'s spectral radius is bounded by `max_k (Σ_l |Q_kl| + √(Σ_l |P_kl|))`
 //! (for an eigenvector `(x, λx)`, `(λ² − λQ − P) x = 0`; take the row of the
-//! largest `|x_k|`), which the automatic method switching uses.
+//! largest `|x_k|`). The bound reported to the automatic method switching
+//! is the larger of that and the same bound with every element taut (row
+//! sums `2√3 k/m`, `2√3 c/m`): a slack element may go taut within the next
+//! step, and an explicit step must then still be stable.
 
 use crate::config::EndMotion;
 use crate::forces::tension::element_jacobian;
@@ -178,10 +181,16 @@ impl TetherOde<'_> {
         let bead_mass = self.bead_mass(s);
         // Whether node i's acceleration is computed from its forces (free).
         let accelerates = |ode: &TetherOde, i: usize| {
-            !ode.mode.down[i]
-                && (i != 0 && i != n || matches!(p.motion(i), EndMotion::Free))
+            !ode.mode.down[i] && (i != 0 && i != n || matches!(p.motion(i), EndMotion::Free))
         };
         let mut exit_dt: Option<([f64; 3], [f64; 3], usize)> = None;
+        // Bound of the spectral radius with every element taut (a slack
+        // element may go taut within the next step): per node, the sums of
+        // 2√3 k/m and 2√3 c/m over its elements bound the row sums of |P|
+        // and |Q| of straight elements (|u_i| Σ|u_j| ≤ √3), plus T/d.
+        let mut rho_taut: f64 = 0.0;
+        let mut pot = [0.0f64; 2];
+        let mut last_b = usize::MAX;
         for k in 0..self.elements_in_air() {
             let Some(spec) = self.element(k, s, rate) else {
                 break;
@@ -191,6 +200,22 @@ impl TetherOde<'_> {
                 continue;
             }
             let (kk, cc) = self.stiffness_and_damping(&spec, bead_mass);
+            {
+                let r3 = 2.0 * 3f64.sqrt();
+                let inv_a = 1.0 / self.node_mass(spec.a, s);
+                let inv_b = 1.0 / self.node_mass(spec.b, s);
+                // Node a collects this element and the previous one.
+                let (pa_, qa_) = if last_b == spec.a {
+                    (pot[0], pot[1])
+                } else {
+                    (0.0, 0.0)
+                };
+                let (pa_, qa_) = (pa_ + r3 * kk * inv_a, qa_ + r3 * cc * inv_a);
+                rho_taut = rho_taut.max(qa_ + pa_.sqrt());
+                pot = [r3 * kk * inv_b, r3 * cc * inv_b];
+                rho_taut = rho_taut.max(pot[1] + pot[0].sqrt());
+                last_b = spec.b;
+            }
             let (pa, va, pb, vb) = (
                 pos(y, spec.a),
                 vel(y, spec.a),
@@ -245,7 +270,10 @@ impl TetherOde<'_> {
         if w.reel {
             let r = p.reel_index();
             // Columns by forward differences of the whole right-hand side.
-            for (col, (scale, floor)) in [(0usize, (s.abs(), 1e-3 * p.config.tether.length_m)), (1, (rate.abs(), 1.0))] {
+            for (col, (scale, floor)) in [
+                (0usize, (s.abs(), 1e-3 * p.config.tether.length_m)),
+                (1, (rate.abs(), 1.0)),
+            ] {
                 let delta = f64::EPSILON.sqrt() * scale.max(floor);
                 w.y_pert.copy_from_slice(y);
                 w.y_pert[r + col] += delta;
@@ -324,7 +352,7 @@ impl TetherOde<'_> {
         }
         WUpdate {
             rhs_evals,
-            spectral_radius_bound: rho,
+            spectral_radius_bound: rho.max(rho_taut),
         }
     }
 
@@ -494,10 +522,10 @@ impl TetherOde<'_> {
 #[cfg(test)]
 mod tests {
     use crate::atmosphere::Atmosphere;
-    use crate::reel::ReelMode;
     use crate::config::{Deployment, SystemConfig};
     use crate::integrator::OdeSystem;
     use crate::output::NoOutput;
+    use crate::reel::ReelMode;
     use crate::{RunOptions, Simulation};
 
     /// The solve with `W` against `σ I − J`, `J` by central differences of
@@ -592,11 +620,18 @@ mod tests {
         let mut full = base.clone();
         full.deployment = Deployment::FullyDeployed { direction: None };
         let times = [0.3, 1.0, 3.0, 5.6, 6.0, 6.2, 8.0, 11.0];
-        for (name, c) in [("pop-out", &base), ("all-out", &all_out), ("fully deployed", &full)] {
+        for (name, c) in [
+            ("pop-out", &base),
+            ("all-out", &all_out),
+            ("fully deployed", &full),
+        ] {
             for h in [1e-3, 1e-2] {
                 let sigma = 1.0 / (h * crate::integrator::tableau::ROS34PW2.gamma);
                 let (worst, checked) = worst_residual(&vacuum(c.clone()), &times, sigma);
-                assert!(checked >= 12, "{name}: only {checked} checks away from kinks");
+                assert!(
+                    checked >= 12,
+                    "{name}: only {checked} checks away from kinks"
+                );
                 assert!(worst < 1e-4, "{name}, h = {h}: residual {worst:e}");
             }
         }

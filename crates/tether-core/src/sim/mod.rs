@@ -144,9 +144,21 @@ impl Simulation {
         let v0 = c.initial.lead_velocity_m_s;
         let y0 = [p0[0], p0[1], p0[2], v0[0], v0[1], v0[2]];
         // Fly long enough to land: the reference is not limited by the run's end.
+        // A lone body is not stiff: a Rosenbrock run flies it with DOPRI5 at
+        // the same tolerances (automatic switching does so by itself).
+        let reference_method = match &self.method {
+            AnyMethod::Rosenbrock(m) => AnyMethod::Dopri5(
+                crate::integrator::Dopri5::from_tolerances(crate::integrator::Method::tolerances(
+                    m,
+                ))
+                .and_then(|d| d.with_max_steps(m.max_steps()))
+                .map_err(crate::error::SimError::from)?,
+            ),
+            other => other.clone(),
+        };
         let (_, ref_end, landed) = fly_to_ground(
             &mut body,
-            &self.method,
+            &reference_method,
             &y0,
             10.0 * c.solver.end_time_s + 600.0,
         )?;

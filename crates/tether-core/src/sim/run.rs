@@ -624,6 +624,7 @@ impl<'s, O: Observer> Run<'s, O> {
         s.steps_accepted = stats.accepted;
         s.steps_rejected = stats.rejected;
         s.rhs_evals = stats.rhs_evals;
+        s.integrator = self.integrator_report();
         if self.opts.reference_lead {
             let (ref_range, deviation) = self
                 .sim
@@ -632,6 +633,29 @@ impl<'s, O: Observer> Run<'s, O> {
             s.lead_impact_deviation_m = deviation;
         }
         Ok(s)
+    }
+
+    /// The integrator's work so far, by method.
+    fn integrator_report(&self) -> crate::summary::IntegratorReport {
+        use crate::integrator::{MethodStepper, Stepper};
+        use crate::summary::{IntegratorReport, MethodReport};
+        let span = self.stepper.t();
+        let mut r = IntegratorReport {
+            method: self.stepper.kind().as_str().to_string(),
+            ..Default::default()
+        };
+        match &self.stepper {
+            Stepper::Dopri5(d) => r.dopri5 = MethodReport::from_stats(&d.stats(), span),
+            Stepper::Rosenbrock(m) => r.rosenbrock = MethodReport::from_stats(&m.stats(), span),
+            Stepper::Auto(a) => {
+                let (d, m) = a.stats_by_method();
+                let (td, tm) = a.time_by_method_s();
+                r.dopri5 = MethodReport::from_stats(&d, td);
+                r.rosenbrock = MethodReport::from_stats(&m, tm);
+                r.switches = a.switches();
+            }
+        }
+        r
     }
 
     /// The complete state of the run, to save and resume later
