@@ -65,7 +65,15 @@ where
             return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
         }
     };
-    match dispatch(&cli) {
+    let result = dispatch(&cli);
+    if tether_app::output::atomic::interrupted() {
+        // The interrupt handler is reporting what was written and ends the
+        // process with status 130; do not race it with another status.
+        loop {
+            std::thread::park();
+        }
+    }
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");

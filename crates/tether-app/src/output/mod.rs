@@ -11,9 +11,11 @@
 //!   ([`timeseries_csv::ContactsCsv`]).
 //!
 //! [`RunOutput`] is the [`Observer`] that streams a run into the CSV and MCAP
-//! files as it goes (nothing is buffered but the events), under temporary
-//! names ([`atomic`]); [`RunOutput::finish`] writes the summary and renames
-//! all of them only when the run has succeeded.
+//! files as it goes (nothing is buffered but the events), in a private
+//! staging directory ([`atomic`]); [`RunOutput::finish`] writes the summary
+//! and commits all of them together only when the run has succeeded: the
+//! output directory then holds this run's files ([`RUN_OWNED_FILES`]) and
+//! no other run's.
 
 pub mod atomic;
 pub mod foxglove;
@@ -45,6 +47,12 @@ pub const CONTACTS_FILE: &str = "contacts.csv";
 /// Every output file of a run without a structure.
 pub const OUTPUT_FILES: [&str; 3] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE];
 
+/// Every file name `tether run` owns in its output directory: a commit
+/// replaces each of them, removing one that the new run does not write
+/// (e.g. `contacts.csv` of an earlier run with a structure), and never
+/// touches a file with another name ([`atomic`]).
+pub const RUN_OWNED_FILES: [&str; 4] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE, CONTACTS_FILE];
+
 /// The output files of a run: [`OUTPUT_FILES`], and [`CONTACTS_FILE`] when
 /// the scenario has a structure (quads).
 pub fn output_files(structure: bool) -> Vec<&'static str> {
@@ -74,11 +82,11 @@ pub struct RunOutput {
 }
 
 impl RunOutput {
-    /// Creates `dir` if needed and opens the temporary CSV and MCAP files
+    /// Creates `dir` if needed and opens the staged CSV and MCAP files
     /// (and `contacts.csv` when `info` has a structure).
     pub fn create(dir: &Path, info: &McapInfo) -> Result<Self, AppError> {
         let structure = !info.quads.is_empty();
-        let mut files = AtomicOutputs::new(dir)?;
+        let mut files = AtomicOutputs::with_owned(dir, &RUN_OWNED_FILES)?;
         let csv_path = dir.join(TIMESERIES_FILE);
         let contacts_path = dir.join(CONTACTS_FILE);
         let mcap_path = dir.join(MCAP_FILE);
@@ -132,8 +140,9 @@ impl RunOutput {
     }
 
     /// Completes the CSV and MCAP files, writes `summary` (the document of
-    /// [`summary_json::summary_document`]) and renames all of them to their
-    /// final names. Returns the final paths.
+    /// [`summary_json::summary_document`]) and commits all of them into
+    /// the output directory ([`AtomicOutputs::commit`]). Returns the final
+    /// paths.
     pub fn finish(self, summary: &Value) -> Result<Vec<PathBuf>, AppError> {
         let RunOutput {
             csv,

@@ -32,7 +32,6 @@ use tether_core::{Simulation, Summary, SystemConfig};
 pub use params::{apply_param, ParamError, SweepParam};
 pub use runner::{run_indexed, thread_count};
 
-use crate::output::atomic::temp_name;
 use crate::scenario::Scenario;
 
 /// The file name of a sweep's table.
@@ -415,7 +414,7 @@ struct SinkState {
 /// Writes sweep rows to a CSV file as runs finish, in index order: a row
 /// that arrives before its predecessors is held back only until they have
 /// been written. The file is written under a temporary name
-/// (`.envelope.csv.tmp-<pid>`) and renamed by [`finish`](Self::finish);
+/// (`.envelope.csv.XXXXXX.tmp`, a fresh name created exclusively) and renamed by [`finish`](Self::finish);
 /// dropping an unfinished sink removes the temporary.
 ///
 /// Columns: `index`, `design_value` (with `--optimize-at`), the parameter
@@ -449,8 +448,17 @@ impl CsvSink {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| ENVELOPE_FILE.to_string());
-        let tmp = path.with_file_name(temp_name(&name));
-        let file = File::create(&tmp)?;
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        // A fresh random name opened with O_EXCL: never a planted link.
+        let (file, tmp) = tempfile::Builder::new()
+            .prefix(&format!(".{name}."))
+            .suffix(".tmp")
+            .tempfile_in(dir)?
+            .keep()
+            .map_err(|e| e.error)?;
         crate::output::atomic::track(&tmp);
         let mut w = csv::Writer::from_writer(BufWriter::new(file));
         let header = if transient {

@@ -4,9 +4,14 @@
 //! `summary.json`, `timeseries.csv` and `run.mcap` into the output directory
 //! (default `./<scenario name>/` under the current directory, created if
 //! missing). The files appear only when the run has succeeded: they are
-//! written under temporary names and renamed at the end
-//! ([`tether_app::output::atomic`]), so a failed or interrupted run leaves no
-//! file that looks like its complete output.
+//! written into a private staging directory and committed together at the
+//! end ([`tether_app::output::atomic`]), replacing every file a previous
+//! run left there ([`RUN_OWNED_FILES`], including a `contacts.csv` this run
+//! does not write). A failed or interrupted run leaves the directory as it
+//! was; two runs into one directory commit one after the other, so its
+//! files always come from one run. A scenario file that the outputs would
+//! overwrite (e.g. named `summary.json` inside `--out`) is refused
+//! (status 2).
 //!
 //! Standard output gets a table of the summary metrics (SI, plus US units
 //! for a US scenario), or with `--json` the `summary.json` document and
@@ -24,10 +29,11 @@ use tether_core::{Event, EventName, Observer, RunOptions, Summary};
 use super::{load_scenario, shows_us, QuantityTable, ScenarioArgs};
 use crate::exit::CliError;
 use tether_app::format::Dim;
+use tether_app::output::atomic::would_replace;
 use tether_app::output::foxglove::SceneStyle;
 use tether_app::output::mcap_writer::McapInfo;
 use tether_app::output::summary_json::summary_document;
-use tether_app::output::RunOutput;
+use tether_app::output::{RunOutput, RUN_OWNED_FILES};
 use tether_app::simulation_of;
 
 /// Arguments of `tether run`.
@@ -129,6 +135,15 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         .out
         .clone()
         .unwrap_or_else(|| default_out_dir(scenario.name()));
+    if would_replace(&dir, &RUN_OWNED_FILES, &args.scenario.scenario) {
+        return Err(CliError::Settings(format!(
+            "the scenario file {} is inside the output directory {} under the name of an output \
+             that the run would replace ({}); rename it or give another --out",
+            args.scenario.scenario.display(),
+            dir.display(),
+            RUN_OWNED_FILES.join(", ")
+        )));
+    }
     let scenario_json = scenario.to_json();
     let info = McapInfo {
         scenario_name: scenario.name().to_string(),
