@@ -10,6 +10,7 @@
 //! | [`optimize`] | Nelder–Mead optimisation of the reel resistance law under limits |
 //! | [`converge`] | bead-count convergence studies |
 //! | [`format`](mod@format) | units of table quantities (SI and US) and the number format of tables and labels |
+//! | [`input`] | reading input files with a size cap (64 MiB for text, 4 GiB for MCAP) and UTF-8 positions |
 //! | [`error`] | [`AppError`], the error of all of the above |
 //!
 //! Nothing here prints or reads the terminal: progress is reported through
@@ -20,6 +21,7 @@
 pub mod converge;
 pub mod error;
 pub mod format;
+pub mod input;
 pub mod optimize;
 pub mod output;
 pub mod scenario;

@@ -100,9 +100,15 @@ pub fn limits_named(name: &str, law: Law) -> Result<Limits, LimitsError> {
 /// ```
 pub fn limits_from_file(path: &Path) -> Result<Limits, LimitsError> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| LimitsError::Io {
+    let bytes = crate::input::read_capped(path, crate::input::TEXT_LIMIT_BYTES).map_err(|e| {
+        LimitsError::Io {
+            path: shown.clone(),
+            message: e.to_string(),
+        }
+    })?;
+    let text = crate::input::utf8_text(bytes).map_err(|f| LimitsError::Invalid {
         path: shown.clone(),
-        message: e.to_string(),
+        message: format!("line {}, column {}: {}", f.line, f.column, f.message()),
     })?;
     limits_from_toml(&text).map_err(|message| LimitsError::Invalid {
         path: shown,

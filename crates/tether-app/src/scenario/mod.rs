@@ -75,8 +75,22 @@ impl Scenario {
     /// Reads a scenario file; CSV tables it names are read relative to it.
     pub fn from_path(path: &Path) -> Result<Scenario, ScenarioError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path)
+        let bytes = crate::input::read_capped(path, crate::input::TEXT_LIMIT_BYTES)
             .map_err(|e| ScenarioError::io("scenario", &origin, &e))?;
+        let text = crate::input::utf8_text(bytes).map_err(|f| {
+            ScenarioError::new(
+                ErrorKind::Syntax,
+                &origin,
+                None,
+                format!("{} (a scenario file must be UTF-8)", f.message()),
+            )
+            .at(spans::Position {
+                line: f.line,
+                column: f.column,
+                width: 1,
+                source_line: f.source_line,
+            })
+        })?;
         let base_dir = path.parent().map_or_else(PathBuf::new, Path::to_path_buf);
         let mut s = Self::from_str(&text, &origin, &base_dir)?;
         s.path = Some(path.to_path_buf());
@@ -89,11 +103,18 @@ impl Scenario {
     pub fn from_str(text: &str, origin: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
         let parsed = Document::parse(text.to_string()).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
-            let message = e.message().trim_end().replace('\n', "; ");
+            let mut message = e.message().trim_end().replace('\n', "; ");
+            // Name the key, as the `--set` route does.
+            let key = spans::syntax_error_key(text, span.clone());
+            if let Some((_, Some(first))) = &key {
+                if message.starts_with("duplicate key") {
+                    message.push_str(&format!(" (first defined at line {first})"));
+                }
+            }
             ScenarioError::new(
                 ErrorKind::Syntax,
                 origin,
-                None,
+                key.map(|(k, _)| k),
                 format!("invalid TOML: {message}"),
             )
             .at(position(text, span))

@@ -137,6 +137,111 @@ pub(crate) fn position(text: &str, span: Range<usize>) -> Position {
     }
 }
 
+/// A table header line (`[a.b]` or `[[a.b]]`): its key path text and
+/// whether it is an array of tables. Lines of a multi-line array (`[0, 1],`)
+/// are not headers.
+fn header_of(line: &str) -> Option<(String, bool)> {
+    let t = line.trim();
+    let t = match t.find('#') {
+        // A comment after the header (a `#` inside a quoted key is rare).
+        Some(i) if !t[..i].contains(['"', '\'']) => t[..i].trim_end(),
+        _ => t,
+    };
+    let (inner, array) = if let Some(r) = t.strip_prefix("[[") {
+        (r.strip_suffix("]]")?, true)
+    } else {
+        (t.strip_prefix('[')?.strip_suffix(']')?, false)
+    };
+    let ok = !inner.trim().is_empty()
+        && inner
+            .chars()
+            .all(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | '.' | ' ' | '\t' | '"' | '\''))
+        && inner
+            .chars()
+            .any(|c| c.is_alphabetic() || c == '"' || c == '\'');
+    ok.then(|| (normalise_key(inner), array))
+}
+
+/// `a . "b" .c` → `a.b.c`.
+fn normalise_key(text: &str) -> String {
+    text.split('.')
+        .map(|p| p.trim().trim_matches(['"', '\'']))
+        .collect::<Vec<_>>()
+        .join(".")
+}
+
+/// The key before `=` on a line, if the line has one.
+fn line_key(line: &str) -> Option<String> {
+    let eq = line.find('=')?;
+    let k = line[..eq].trim();
+    (!k.is_empty() && !k.starts_with('#') && !k.contains(['[', ']', '{', '}', ',']))
+        .then(|| normalise_key(k))
+}
+
+/// For a TOML syntax error at `span` of `text` (a duplicate key, an integer
+/// out of range, …): the key path it concerns, found by reading the lines
+/// (the document could not be parsed), and the line where a duplicated key
+/// or table was first defined. `None` when the line shows no key.
+pub(crate) fn syntax_error_key(text: &str, span: Range<usize>) -> Option<(String, Option<usize>)> {
+    let mut at = span.start.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let lines: Vec<&str> = text.split('\n').collect();
+    let line_no = text[..at].matches('\n').count();
+    let this = *lines.get(line_no)?;
+    // A duplicated table header.
+    if let Some((path, array)) = header_of(this) {
+        if array {
+            return Some((path, None));
+        }
+        let first = lines[..line_no]
+            .iter()
+            .position(|l| header_of(l).is_some_and(|(p, a)| p == path && !a))
+            .map(|i| i + 1);
+        return Some((path, first));
+    }
+    // The key of this line, or of the nearest line above with one (an
+    // element of a multi-line array), inside the table of the nearest
+    // header above.
+    let mut key = None;
+    let mut header = None;
+    let mut header_line = 0;
+    for i in (0..=line_no).rev() {
+        if let Some(h) = header_of(lines[i]) {
+            header = Some(h);
+            header_line = i;
+            break;
+        }
+        if key.is_none() {
+            key = line_key(lines[i]).map(|k| (k, i));
+        }
+    }
+    let (key, key_line) = key?;
+    let table = match &header {
+        None => String::new(),
+        Some((p, false)) => p.clone(),
+        Some((p, true)) => {
+            let n = lines[..header_line]
+                .iter()
+                .filter(|l| header_of(l).is_some_and(|(q, a)| a && q == *p))
+                .count();
+            format!("{p}[{n}]")
+        }
+    };
+    let full = if table.is_empty() {
+        key.clone()
+    } else {
+        format!("{table}.{key}")
+    };
+    // The first definition of the same key in the same table.
+    let first = lines[header_line..key_line]
+        .iter()
+        .position(|l| line_key(l).is_some_and(|k| k == key))
+        .map(|i| header_line + i + 1);
+    Some((full, first))
+}
+
 /// What of a key path to point at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Aim {
@@ -212,6 +317,23 @@ mod tests {
         assert!(parse_path("a b").is_err());
         assert_eq!(parse_path("a.b c").unwrap_err().0, 3);
         assert!(parse_path("a[99999999999999999999999]").is_err());
+    }
+
+    #[test]
+    fn syntax_error_keys() {
+        let text = "name = \"x\"\n[tether]\nbeads = 3\nbeads = 4\n[[structure.quad]]\nid = 1\n\
+                    [[structure.quad]]\nmach = [\n  1,\n  99999999999999999999]\n[tether]\n";
+        let at = |needle: &str, nth: usize| {
+            let i = text.match_indices(needle).nth(nth).unwrap().0;
+            syntax_error_key(text, i..i + needle.len())
+        };
+        assert_eq!(at("beads", 1), Some(("tether.beads".into(), Some(3))));
+        assert_eq!(
+            at("99999999999999999999", 0),
+            Some(("structure.quad[1].mach".into(), None))
+        );
+        assert_eq!(at("tether", 1), Some(("tether".into(), Some(2))));
+        assert_eq!(at("name", 0), Some(("name".into(), None)));
     }
 
     #[test]

@@ -95,11 +95,27 @@ fn read_csv(
     columns: [&'static str; 2],
 ) -> Result<(CsvTable, [Vec<f64>; 2]), Problem> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let bytes = crate::input::read_capped(path, crate::input::TEXT_LIMIT_BYTES).map_err(|e| {
         Problem::value(
             ErrorKind::Io,
             key,
             format!("cannot read {what} '{file}': {}", io_message(&e)),
+        )
+    })?;
+    let text = crate::input::utf8_text(bytes).map_err(|f| {
+        Problem::named(
+            ErrorKind::Invalid,
+            key,
+            format!("{what} '{file}': {}", f.message()),
+            At::File {
+                file: file.clone(),
+                position: Box::new(super::spans::Position {
+                    line: f.line,
+                    column: f.column,
+                    width: 1,
+                    source_line: f.source_line.clone(),
+                }),
+            },
         )
     })?;
     let mut table = CsvTable {

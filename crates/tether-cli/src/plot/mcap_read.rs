@@ -2,6 +2,12 @@
 //! [`tether_app::output::mcap_writer`]): one record per sample of the bodies,
 //! the reel, the tensions and the beads, the events, and the scenario
 //! metadata.
+//!
+//! A corrupted or truncated file is refused with `unreadable MCAP: …` (exit
+//! status 2 from `tether plot`): record lengths are checked against a
+//! limit derived from the file's length before anything is allocated, and
+//! every chunk's CRC is checked before its records are used
+//! ([`read_run_bytes`]).
 
 use std::path::Path;
 
@@ -150,81 +156,151 @@ impl RunRecord {
 }
 
 fn parse<'a, T: Deserialize<'a>>(topic: &str, data: &'a [u8]) -> Result<T, String> {
-    serde_json::from_slice(data).map_err(|e| format!("bad message on {topic}: {e}"))
+    serde_json::from_slice(data)
+        .map_err(|e| format!("unreadable MCAP: bad message on {topic}: {e}"))
 }
 
-/// Reads `path`.
+/// Adds one message on `topic` to the record.
+fn add_message(r: &mut RunRecord, topic: &str, data: &[u8]) -> Result<(), String> {
+    match topic {
+        "/lead" | "/follower" => {
+            let b: BodyMsg = parse(topic, data)?;
+            let t = if topic == "/lead" {
+                &mut r.lead
+            } else {
+                &mut r.follower
+            };
+            t.time_s.push(b.time_s);
+            t.position_m.push(b.position.into());
+            t.speed_m_s.push(b.speed);
+        }
+        "/reel" => {
+            let x: ReelMsg = parse(topic, data)?;
+            r.reel.push((x.time_s, x.line_out_m, x.line_out_rate_m_s));
+        }
+        "/tension" => {
+            let x: TensionMsg = parse(topic, data)?;
+            r.tension.push(TensionSample {
+                time_s: x.time_s,
+                tension_n: x.tension_n,
+                max_tension_n: x.max_tension_n,
+                max_tension_element: x.max_tension_element,
+                lead_end_n: x.tension_lead_end_n,
+                follower_end_n: x.tension_follower_end_n,
+            });
+        }
+        "/beads" => {
+            let x: BeadsMsg = parse(topic, data)?;
+            r.beads.push((
+                x.time_s,
+                x.positions.into_iter().map(|p| p.map(Into::into)).collect(),
+            ));
+        }
+        "/events" => {
+            let x: EventMsg = parse(topic, data)?;
+            r.events.push(RunEvent {
+                time_s: x.time_s,
+                kind: x.kind,
+                detail: x.detail,
+            });
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// Reads `path` (at most [`MCAP_LIMIT_BYTES`](tether_app::input::MCAP_LIMIT_BYTES)).
 pub fn read_run(path: &Path) -> Result<RunRecord, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let bytes = tether_app::input::read_capped(path, tether_app::input::MCAP_LIMIT_BYTES)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     read_run_bytes(&bytes).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Reads an MCAP file's bytes.
+/// The most bytes one record of an MCAP file may declare (compressed, or
+/// uncompressed for a chunk): 64 times the file's length, at most 1 GiB,
+/// at least 1 MiB. tether's chunks are about 1 MiB uncompressed and
+/// compress about 5:1; a larger declared length is a corrupt file, refused
+/// before anything is allocated for it.
+pub fn record_length_limit(file_len: usize) -> usize {
+    file_len.saturating_mul(64).clamp(1 << 20, 1 << 30)
+}
+
+/// The MCAP records of a file, in order, with chunks decompressed: the
+/// mcap crate's sans-I/O linear reader with a record length limit
+/// ([`record_length_limit`], which its `MessageStream` does not set) and
+/// every chunk's CRC checked before any record of it is used, so a
+/// corrupted or truncated file is an error, never an allocation of a
+/// corrupt length.
+fn for_each_record(
+    bytes: &[u8],
+    mut f: impl FnMut(mcap::records::Record<'_>) -> Result<(), String>,
+) -> Result<(), String> {
+    use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+    let options = LinearReaderOptions::default()
+        .with_record_length_limit(record_length_limit(bytes.len()))
+        .with_prevalidate_chunk_crcs(true)
+        .with_validate_data_section_crc(true)
+        .with_validate_summary_section_crc(true);
+    let mut reader = LinearReader::new_with_options(options);
+    let mut rest = bytes;
+    while let Some(event) = reader.next_event() {
+        match event.map_err(|e| format!("unreadable MCAP: {e}"))? {
+            LinearReadEvent::ReadRequest(need) => {
+                let n = need.min(rest.len());
+                reader.insert(n).copy_from_slice(&rest[..n]);
+                reader.notify_read(n);
+                rest = &rest[n..];
+            }
+            LinearReadEvent::Record { data, opcode } => {
+                let rec = mcap::parse_record(opcode, data)
+                    .map_err(|e| format!("unreadable MCAP: {e}"))?;
+                f(rec)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Reads an MCAP file's bytes. A corrupted or truncated file is an error
+/// `unreadable MCAP: …` (or `not an MCAP file` without the magic bytes).
 pub fn read_run_bytes(bytes: &[u8]) -> Result<RunRecord, String> {
+    if !bytes.starts_with(mcap::MAGIC) {
+        return Err("unreadable MCAP: not an MCAP file (no MCAP magic bytes at the start)".into());
+    }
+    // Anything the checks above miss must not take the process down.
+    std::panic::catch_unwind(|| read_records(bytes))
+        .unwrap_or_else(|_| Err("unreadable MCAP: the reader failed on this file".into()))
+}
+
+fn read_records(bytes: &[u8]) -> Result<RunRecord, String> {
     let mut r = RunRecord::default();
-    let stream = mcap::MessageStream::new(bytes).map_err(|e| format!("not an MCAP file: {e}"))?;
-    for m in stream {
-        let m = m.map_err(|e| format!("unreadable MCAP: {e}"))?;
-        let topic = m.channel.topic.as_str();
-        let data: &[u8] = &m.data;
-        match topic {
-            "/lead" | "/follower" => {
-                let b: BodyMsg = parse(topic, data)?;
-                let t = if topic == "/lead" {
-                    &mut r.lead
-                } else {
-                    &mut r.follower
+    let mut topics: std::collections::HashMap<u16, String> = Default::default();
+    for_each_record(bytes, |rec| {
+        use mcap::records::Record;
+        match rec {
+            Record::Channel(c) => {
+                topics.insert(c.id, c.topic.clone());
+            }
+            Record::Metadata(md) if md.name == "scenario" => {
+                r.scenario_name = md.metadata.get("name").cloned();
+                r.scenario = md
+                    .metadata
+                    .get("json")
+                    .and_then(|j| serde_json::from_str(j).ok());
+            }
+            Record::Message { header, data } => {
+                let Some(topic) = topics.get(&header.channel_id) else {
+                    return Err(format!(
+                        "unreadable MCAP: a message on channel {} that was never defined",
+                        header.channel_id
+                    ));
                 };
-                t.time_s.push(b.time_s);
-                t.position_m.push(b.position.into());
-                t.speed_m_s.push(b.speed);
-            }
-            "/reel" => {
-                let x: ReelMsg = parse(topic, data)?;
-                r.reel.push((x.time_s, x.line_out_m, x.line_out_rate_m_s));
-            }
-            "/tension" => {
-                let x: TensionMsg = parse(topic, data)?;
-                r.tension.push(TensionSample {
-                    time_s: x.time_s,
-                    tension_n: x.tension_n,
-                    max_tension_n: x.max_tension_n,
-                    max_tension_element: x.max_tension_element,
-                    lead_end_n: x.tension_lead_end_n,
-                    follower_end_n: x.tension_follower_end_n,
-                });
-            }
-            "/beads" => {
-                let x: BeadsMsg = parse(topic, data)?;
-                r.beads.push((
-                    x.time_s,
-                    x.positions.into_iter().map(|p| p.map(Into::into)).collect(),
-                ));
-            }
-            "/events" => {
-                let x: EventMsg = parse(topic, data)?;
-                r.events.push(RunEvent {
-                    time_s: x.time_s,
-                    kind: x.kind,
-                    detail: x.detail,
-                });
+                add_message(&mut r, topic, &data)?;
             }
             _ => {}
         }
-    }
-    if let Ok(reader) = mcap::read::LinearReader::new(bytes) {
-        for rec in reader.flatten() {
-            if let mcap::records::Record::Metadata(md) = rec {
-                if md.name == "scenario" {
-                    r.scenario_name = md.metadata.get("name").cloned();
-                    r.scenario = md
-                        .metadata
-                        .get("json")
-                        .and_then(|j| serde_json::from_str(j).ok());
-                }
-            }
-        }
-    }
+        Ok(())
+    })?;
     r.events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     if r.samples() == 0 {
         return Err("no samples on /lead, /follower, /reel, /tension and /beads".into());

@@ -495,7 +495,9 @@ pub struct EnvelopeTable {
 /// Reads an `envelope.csv` written by `tether envelope`.
 pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
     let shown = path.display().to_string();
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("cannot read {shown}: {e}"))?;
+    let bytes = tether_app::input::read_capped(path, tether_app::input::TEXT_LIMIT_BYTES)
+        .map_err(|e| format!("cannot read {shown}: {e}"))?;
+    let mut r = csv::Reader::from_reader(bytes.as_slice());
     let h = r.headers().map_err(|e| format!("{shown}: {e}"))?.clone();
     let col = |name: &str| h.iter().position(|c| c == name);
     let design = col("design_value");
