@@ -45,7 +45,15 @@ pub fn format_bytes(n: u64) -> String {
 /// Reads the whole file at `path`, refusing more than `limit` bytes (an
 /// [`io::ErrorKind::InvalidData`] error saying so) and directories.
 pub fn read_capped(path: &Path, limit: u64) -> io::Result<Vec<u8>> {
-    let file = File::open(path)?;
+    read_capped_with_magic(path, limit, &[])
+}
+
+/// As [`read_capped`], for a format whose files start with `magic`: the
+/// first bytes are checked before the rest is read, so a wrong file (or
+/// `/dev/zero`) is refused at once (an [`io::ErrorKind::InvalidData`]
+/// error).
+pub fn read_capped_with_magic(path: &Path, limit: u64, magic: &[u8]) -> io::Result<Vec<u8>> {
+    let mut file = File::open(path)?;
     let meta = file.metadata()?;
     if meta.is_dir() {
         return Err(io::Error::new(
@@ -69,7 +77,24 @@ pub fn read_capped(path: &Path, limit: u64) -> io::Result<Vec<u8>> {
     if meta.is_file() {
         buf.reserve_exact(meta.len() as usize);
     }
-    file.take(limit.saturating_add(1)).read_to_end(&mut buf)?;
+    if !magic.is_empty() {
+        buf.resize(magic.len(), 0);
+        let mut got = 0;
+        while got < magic.len() {
+            match file.read(&mut buf[got..])? {
+                0 => break,
+                n => got += n,
+            }
+        }
+        if buf[..got] != *magic {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidData,
+                "not of this format (wrong magic bytes at the start)",
+            ));
+        }
+    }
+    file.take(limit.saturating_add(1).saturating_sub(buf.len() as u64))
+        .read_to_end(&mut buf)?;
     if buf.len() as u64 > limit {
         return Err(too_large());
     }

@@ -9,6 +9,7 @@
 //! one way: `commands` never refers to this module.
 
 use std::ffi::OsString;
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -75,8 +76,11 @@ where
     }
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of standard output went away: nothing to report.
+        Err(e) if crate::exit::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // Never panic on a closed or full standard error.
+            let _ = writeln!(std::io::stderr(), "error: {e}");
             ExitCode::from(exit_code(&e))
         }
     }

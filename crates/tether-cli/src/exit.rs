@@ -4,7 +4,14 @@
 //! | --- | --- |
 //! | 0 | success |
 //! | 1 | the simulation failed, or an output file could not be written |
-//! | 2 | usage error: bad command line (clap), unreadable or invalid scenario, bad `--set`, out-of-range input ([`AppError::Settings`]) |
+//! | 2 | usage error: bad command line (clap), unreadable or invalid scenario, bad `--set`, out-of-range input ([`AppError::Settings`]), unreadable input file (too large, not UTF-8, corrupt MCAP) |
+//! | 130 | interrupted by SIGINT or SIGTERM ([`crate::signal`]) |
+//!
+//! Standard output closed by its reader (`tether check … | head -2`, a
+//! broken pipe): the command has done its work and ends quietly with
+//! status 0, printing nothing more. Any other failure to write standard
+//! output (a full disk, `>/dev/full`) is an output error: `error: cannot
+//! write standard output: …` and status 1.
 
 use tether_app::AppError;
 
@@ -14,6 +21,16 @@ pub const EXIT_OK: u8 = 0;
 pub const EXIT_FAILURE: u8 = 1;
 /// Exit status of a usage or scenario error (clap uses 2 as well).
 pub const EXIT_USAGE: u8 = 2;
+
+/// The name of standard output in output errors.
+pub const STDOUT: &str = "standard output";
+
+/// Whether `e` is a write to standard output that failed because its
+/// reader closed it (EPIPE): not an error of the command.
+pub fn is_broken_pipe(e: &AppError) -> bool {
+    matches!(e, AppError::Output { path, source }
+        if path.as_os_str() == STDOUT && source.kind() == std::io::ErrorKind::BrokenPipe)
+}
 
 /// Why a command failed: the application's error ([`AppError`]), whose
 /// [`AppError::Settings`] variant carries the command-line input that clap

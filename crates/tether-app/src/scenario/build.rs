@@ -505,6 +505,8 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         .validate()
         .map_err(|e| engine_problem(&e, doc, &r.info))?;
     Simulation::new(&config).map_err(|e| engine_problem(&e, doc, &r.info))?;
+    check_output_size(end_time_s, output_rate_hz, config.tether.beads)
+        .map_err(|e| engine_problem(&e, doc, &r.info))?;
     Ok(Built {
         config,
         name,
@@ -513,6 +515,65 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         output_rate_hz,
         info: r.info,
     })
+}
+
+/// The most memory the samples of one run may need: 4 GiB
+/// ([`check_output_size`]).
+pub const MAX_SAMPLE_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// About how many bytes one output sample of a run with `beads` beads
+/// takes: in memory, as Python's `tether.run` holds it (every array of the
+/// result, with the copies made while building them), and about as much
+/// as it adds to `timeseries.csv` and `run.mcap` on disk. 1536 bytes plus
+/// 96 per element.
+pub fn sample_bytes(beads: usize) -> f64 {
+    3.0 * (512.0 + 32.0 * (beads as f64 + 1.0))
+}
+
+/// The samples of a run: `end_time_s` × `output_rate_hz` + 1.
+pub fn sample_count(end_time_s: f64, output_rate_hz: f64) -> f64 {
+    (end_time_s.max(0.0) * output_rate_hz).floor() + 1.0
+}
+
+/// Checks, before a run, that its samples fit in [`MAX_SAMPLE_BYTES`]:
+/// `end_time_s` × `output_rate_hz` samples of [`sample_bytes`] each. The
+/// error names `simulation.output_rate`, its value, and the highest rate
+/// that fits. The scenario applies it when it is built (so the `tether`
+/// command and Python get it); a front end that overrides the rate (Python's
+/// `tether.run(…, output_rate=…)`) calls it with its own rate.
+pub fn check_output_size(
+    end_time_s: f64,
+    output_rate_hz: f64,
+    beads: usize,
+) -> Result<(), ConfigError> {
+    let n = sample_count(end_time_s, output_rate_hz);
+    let per = sample_bytes(beads);
+    if n * per <= MAX_SAMPLE_BYTES {
+        return Ok(());
+    }
+    let max_rate = ((MAX_SAMPLE_BYTES / per - 1.0) / end_time_s.max(f64::MIN_POSITIVE)).max(0.0);
+    Err(ConfigError::new(
+        "simulation.output_rate",
+        format!("{output_rate_hz} Hz"),
+        format!(
+            "at most {} Hz for this scenario: {end_time_s} s at {output_rate_hz} Hz is {n:.3e} \
+             samples of about {} each ({} in all), more than the {} that a run's samples may use",
+            round_down_3(max_rate),
+            crate::input::format_bytes(per as u64),
+            crate::input::format_bytes((n * per).min(u64::MAX as f64) as u64),
+            crate::input::format_bytes(MAX_SAMPLE_BYTES as u64)
+        ),
+    ))
+}
+
+/// A rate shown with 3 significant digits, rounded down (so the rate shown
+/// fits).
+fn round_down_3(x: f64) -> String {
+    if x <= 0.0 || !x.is_finite() {
+        return "0".into();
+    }
+    let scale = 10f64.powf(x.log10().floor() - 2.0);
+    format!("{}", (x / scale).floor() * scale)
 }
 
 fn read_reel(r: &mut Reader, root: &Tab, fully_deployed: bool) -> Result<ReelConfig, Problem> {

@@ -24,7 +24,7 @@ pub enum SweepParam {
     /// m/s), for both bodies (and of `follower.velocity` when the scenario
     /// gives the follower its own initial velocity).
     DropSpeed,
-    /// Number of beads: `tether.beads` (rounded to a whole number).
+    /// Number of beads: `tether.beads` (a whole number; 2.5 is an error).
     Beads,
     /// Release altitude: `release.altitude` (ft or m).
     Altitude,
@@ -205,7 +205,7 @@ fn array3(v: [f64; 3]) -> Value {
 /// - `stiffness`: `tether.stiffness`;
 /// - `drop-speed`: x of `release.velocity` (both bodies start with it; an
 ///   explicit `follower.velocity` gets the same x);
-/// - `beads`: `tether.beads`, rounded to the nearest whole number;
+/// - `beads`: `tether.beads`, a whole number (a fractional value is an error, as for `--set`);
 /// - `altitude`: `release.altitude`;
 /// - a key path: that key.
 ///
@@ -236,12 +236,14 @@ pub fn apply_param(s: &mut Scenario, p: &SweepParam, value: f64) -> Result<(), S
         SweepParam::Stiffness => s.set_value("tether.stiffness", Value::from(value)),
         SweepParam::Altitude => s.set_value("release.altitude", Value::from(value)),
         SweepParam::Beads => {
-            let n = value.round();
-            if !(n.is_finite() && n >= 0.0) {
-                // Let the scenario reject it with its own message.
-                return s.set_value("tether.beads", Value::from(value));
+            // A whole number goes in as an integer; anything else (2.5, a
+            // negative or huge value) is rejected by the scenario with the
+            // same message as `--set tether.beads=2.5`.
+            if value.fract() == 0.0 && value.abs() < 9.007_199_254_740_992e15 {
+                s.set_value("tether.beads", Value::from(value as i64))
+            } else {
+                s.set_value("tether.beads", Value::from(value))
             }
-            s.set_value("tether.beads", Value::from(n as i64))
         }
         SweepParam::DropSpeed => {
             let c = s.config().clone();

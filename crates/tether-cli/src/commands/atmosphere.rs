@@ -146,9 +146,9 @@ pub fn atmosphere(args: &AtmosphereArgs) -> Result<(), CliError> {
     if args.json {
         let text = serde_json::to_string_pretty(&rows)
             .map_err(|e| CliError::output("standard output", e.into()))?;
-        println!("{text}");
+        super::print_out(format!("{text}\n"))?;
     } else {
-        print!("{}", table(&rows, args.units));
+        super::print_out(table(&rows, args.units))?;
     }
     Ok(())
 }

@@ -265,25 +265,69 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let scenario = load_scenario(&args.scenario)?;
     simulation_of(&scenario)?;
     let d = derive(scenario.config());
+    if let Some(w) = output_size_warning(&scenario) {
+        super::print_err(&w);
+    }
     if args.json {
         let mut v =
             serde_json::to_value(&d).map_err(|e| CliError::output("standard output", e.into()))?;
         v["scenario_name"] = scenario.name().into();
         v["valid"] = true.into();
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        super::print_out(format!(
+            "{}\n",
+            serde_json::to_string_pretty(&v).unwrap_or_default()
+        ))?;
     } else {
-        println!(
-            "{}: valid ({} units)\n",
+        let mut text = format!(
+            "{}: valid ({} units)\n\n",
             args.scenario.scenario.display(),
             scenario.units().as_str()
         );
-        print!("{}", derived_table(&d, shows_us(scenario.units())).render());
-        println!(
+        text.push_str(&derived_table(&d, shows_us(scenario.units())).render());
+        text.push_str(
             "\nR: DOPRI5 stability radius along the top mode's eigenvalue direction \
-             (3.31 on the negative real axis, about 1.0 on the imaginary axis)."
+             (3.31 on the negative real axis, about 1.0 on the imaginary axis).\n",
         );
+        text.push_str(&output_size_line(&scenario));
+        super::print_out(text)?;
     }
     Ok(())
+}
+
+/// Outputs larger than this get a warning from `tether check`: 1 GiB.
+pub const LARGE_OUTPUT_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
+
+/// The size of a run's outputs (about): samples × bytes per sample
+/// ([`tether_app::scenario::sample_bytes`]).
+fn output_bytes(s: &tether_app::scenario::Scenario) -> (f64, f64) {
+    let n = tether_app::scenario::sample_count(s.config().solver.end_time_s, s.output_rate_hz());
+    (
+        n,
+        n * tether_app::scenario::sample_bytes(s.config().tether.beads),
+    )
+}
+
+/// The line of `tether check` on the outputs' size.
+fn output_size_line(s: &tether_app::scenario::Scenario) -> String {
+    let (n, bytes) = output_bytes(s);
+    format!(
+        "outputs: {n} samples at {} Hz, about {} (timeseries.csv and run.mcap; as much memory \
+         for a Python run)\n",
+        s.output_rate_hz(),
+        tether_app::input::format_bytes(bytes as u64)
+    )
+}
+
+/// A warning when the outputs would be over [`LARGE_OUTPUT_BYTES`].
+fn output_size_warning(s: &tether_app::scenario::Scenario) -> Option<String> {
+    let (n, bytes) = output_bytes(s);
+    (bytes > LARGE_OUTPUT_BYTES).then(|| {
+        format!(
+            "warning: the outputs will be large: {n} samples, about {} (lower \
+             simulation.output_rate to write less)",
+            tether_app::input::format_bytes(bytes as u64)
+        )
+    })
 }
 
 #[cfg(test)]

@@ -71,6 +71,13 @@ pub fn converge(a: &ConvergeArgs) -> Result<(), CliError> {
     if a.beads.is_empty() || a.beads.contains(&0) {
         return Err(CliError::Settings("--beads needs bead counts >= 1".into()));
     }
+    // The scenario's own bounds (tether.beads from 1 to 100000).
+    for &n in &a.beads {
+        let mut c = s.config().clone();
+        c.tether.beads = n;
+        c.validate()
+            .map_err(|e| CliError::Settings(format!("--beads {n}: {e}")))?;
+    }
     if !(a.grid_rate.is_finite() && a.grid_rate > 0.0) {
         return Err(CliError::Settings("--grid-rate must be > 0".into()));
     }
@@ -139,8 +146,9 @@ pub fn converge(a: &ConvergeArgs) -> Result<(), CliError> {
     paths.extend(converge_figures(&dir, &study, s.units()).map_err(CliError::Settings)?);
     if !a.quiet {
         let d = Display(s.units());
-        let stdout = io::stdout();
-        let mut out = stdout.lock();
+        // Written in one piece, so that a closed or full standard output
+        // is one error (see `print_out`).
+        let mut out: Vec<u8> = Vec::new();
         let _ = writeln!(
             out,
             "{:>6} {:>9} {:>14} {:>14} {:>10} {:>9} {:>10} {:>9}",
@@ -176,6 +184,7 @@ pub fn converge(a: &ConvergeArgs) -> Result<(), CliError> {
         for p in paths {
             let _ = writeln!(out, "wrote {}", p.display());
         }
+        super::print_out(&out)?;
     }
     Ok(())
 }

@@ -60,14 +60,15 @@ pub struct EnvelopeArgs {
     /// Last value.
     #[arg(long, allow_negative_numbers = true, requires_all = ["from", "steps"])]
     pub to: Option<f64>,
-    /// Number of values from --from to --to (inclusive).
+    /// Number of values from --from to --to (inclusive), at most 100000.
     #[arg(long, requires_all = ["from", "to"])]
     pub steps: Option<usize>,
-    /// Explicit values, comma-separated.
+    /// Explicit values, comma-separated (the first may be negative:
+    /// `--values -5,0,5`).
     #[arg(
         long,
         value_delimiter = ',',
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "V,..."
     )]
     pub values: Vec<f64>,
@@ -89,7 +90,7 @@ pub struct EnvelopeArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "V,..."
     )]
     pub optimize_at: Vec<f64>,
@@ -129,16 +130,29 @@ pub fn progress_bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
     bar
 }
 
+/// The most parameter values of one sweep (`--steps`, or the count of
+/// `--values`), and of runs (values times `--optimize-at` designs).
+pub const MAX_SWEEP_VALUES: usize = 100_000;
+
 fn values_of(a: &EnvelopeArgs) -> Result<Vec<f64>, CliError> {
     let v = match (a.from, a.to, a.steps) {
         (Some(f), Some(t), Some(n)) => {
-            if n == 0 {
-                return Err(CliError::Settings("--steps must be at least 1".into()));
+            if n == 0 || n > MAX_SWEEP_VALUES {
+                return Err(CliError::Settings(format!(
+                    "--steps {n}: expected a number of values from 1 to {MAX_SWEEP_VALUES}"
+                )));
             }
             linspace(f, t, n)
         }
         _ => a.values.clone(),
     };
+    let designs = a.optimize_at.len().max(1);
+    if v.len().saturating_mul(designs) > MAX_SWEEP_VALUES {
+        return Err(CliError::Settings(format!(
+            "{} values x {designs} designs: at most {MAX_SWEEP_VALUES} runs per sweep",
+            v.len()
+        )));
+    }
     if v.is_empty() {
         return Err(CliError::Settings(
             "give the values: --from A --to B --steps N, or --values V1,V2,...".into(),
@@ -242,6 +256,21 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
     // that row's error).
     let probe = a.param.current(&s).unwrap_or(values[0]);
     apply_param(&mut s.clone(), &a.param, probe)?;
+    // A sweep in which no value is valid is a usage error, found before
+    // any run (this stops at the first valid value).
+    if !values
+        .iter()
+        .any(|v| apply_param(&mut s.clone(), &a.param, *v).is_ok())
+    {
+        let e = apply_param(&mut s.clone(), &a.param, values[0])
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        return Err(CliError::Settings(format!(
+            "no value of --param {} is valid (the first: {} = {}: {e})",
+            a.param, a.param, values[0]
+        )));
+    }
     let law = law_for_limits(a.law, s.config());
     let optimise = !a.optimize_at.is_empty();
     if optimise && a.law.is_none() {
@@ -352,8 +381,9 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
 
     let failed = rows.iter().filter(|r| r.result.is_err()).count();
     if !a.quiet {
-        let stdout = io::stdout();
-        let mut out = stdout.lock();
+        // Written in one piece, so that a closed or full standard output
+        // is one error (see `print_out`).
+        let mut out: Vec<u8> = Vec::new();
         let table: Vec<(Option<f64>, &SweepRow, Option<f64>)> = rows
             .iter()
             .enumerate()
@@ -368,6 +398,7 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
         for f in &figures {
             let _ = writeln!(out, "wrote {}", f.display());
         }
+        super::print_out(&out)?;
     }
     Ok(())
 }

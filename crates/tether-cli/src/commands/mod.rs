@@ -43,6 +43,26 @@ pub enum UnitSystem {
     Us,
 }
 
+/// Writes `text` to standard output and flushes it. A failure (standard
+/// output closed, or a full disk) is an output error for "standard
+/// output"; the command's caller ends quietly with status 0 for a closed
+/// pipe ([`crate::exit::is_broken_pipe`]) and with status 1 and a message
+/// otherwise.
+pub fn print_out(text: impl AsRef<[u8]>) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_ref())
+        .and_then(|_| out.flush())
+        .map_err(|e| CliError::output(crate::exit::STDOUT, e))
+}
+
+/// Writes a line to standard error, ignoring a failure (a warning must not
+/// end a command that otherwise works).
+pub fn print_err(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{text}");
+}
+
 /// Loads the scenario file, applies the `--set` overrides and prints the
 /// scenario's warnings (keys without effect) as `warning: …` on standard
 /// error.
@@ -50,7 +70,7 @@ pub fn load_scenario(args: &ScenarioArgs) -> Result<Scenario, CliError> {
     let mut s = Scenario::from_path(&args.scenario)?;
     apply_sets(&mut s, &args.set)?;
     for w in s.warnings() {
-        eprintln!("warning: {w}");
+        print_err(&format!("warning: {w}"));
     }
     Ok(s)
 }

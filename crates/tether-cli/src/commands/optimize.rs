@@ -191,12 +191,14 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), CliError> {
     drop(w);
     let paths = files.commit()?;
     if !a.quiet {
-        let stdout = io::stdout();
-        let mut out = stdout.lock();
+        // Written in one piece, so that a closed or full standard output
+        // is one error (see `print_out`).
+        let mut out: Vec<u8> = Vec::new();
         let _ = write!(out, "{}", report(&r, units));
         for p in paths {
             let _ = writeln!(out, "wrote {}", p.display());
         }
+        super::print_out(&out)?;
     }
     Ok(())
 }

@@ -70,11 +70,13 @@ pub fn plot(a: &PlotArgs) -> Result<(), CliError> {
     let written =
         plot_run(&rec, &dir, units).map_err(|e| CliError::output(&dir, io::Error::other(e)))?;
     if !a.quiet {
-        let stdout = io::stdout();
-        let mut out = stdout.lock();
+        // Written in one piece, so that a closed or full standard output
+        // is one error (see `print_out`).
+        let mut out: Vec<u8> = Vec::new();
         for p in written {
             let _ = writeln!(out, "wrote {}", p.display());
         }
+        super::print_out(&out)?;
     }
     Ok(())
 }
@@ -107,11 +109,13 @@ fn plot_envelope(a: &PlotArgs) -> Result<(), CliError> {
         crate::plot::envelope_figures(&dir, &t.param, units, &t.curves, limits.as_ref(), &note)
             .map_err(|e| CliError::output(&dir, io::Error::other(e)))?;
     if !a.quiet {
-        let stdout = io::stdout();
-        let mut out = stdout.lock();
+        // Written in one piece, so that a closed or full standard output
+        // is one error (see `print_out`).
+        let mut out: Vec<u8> = Vec::new();
         for p in written {
             let _ = writeln!(out, "wrote {}", p.display());
         }
+        super::print_out(&out)?;
     }
     Ok(())
 }

@@ -172,7 +172,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let events = out.events().to_vec();
     let paths = out.finish(&doc)?;
     if let Some(w) = through_panel_warning(&summary) {
-        eprintln!("warning: {w}");
+        super::print_err(&format!("warning: {w}"));
     }
 
     let mut stdout = io::stdout().lock();
@@ -180,7 +180,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         stdout
             .write_all(text.as_bytes())
             .and_then(|_| stdout.flush())
-            .map_err(|e| CliError::output("standard output", e))
+            .map_err(|e| CliError::output(crate::exit::STDOUT, e))
     };
     if args.json {
         let mut text = serde_json::to_string_pretty(&doc)

@@ -211,8 +211,17 @@ fn add_message(r: &mut RunRecord, topic: &str, data: &[u8]) -> Result<(), String
 
 /// Reads `path` (at most [`MCAP_LIMIT_BYTES`](tether_app::input::MCAP_LIMIT_BYTES)).
 pub fn read_run(path: &Path) -> Result<RunRecord, String> {
-    let bytes = tether_app::input::read_capped(path, tether_app::input::MCAP_LIMIT_BYTES)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    use tether_app::input::{read_capped_with_magic, MCAP_LIMIT_BYTES};
+    let bytes = read_capped_with_magic(path, MCAP_LIMIT_BYTES, mcap::MAGIC).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::InvalidData && !e.to_string().starts_with("larger") {
+            format!(
+                "{}: unreadable MCAP: not an MCAP file (no MCAP magic bytes at the start)",
+                path.display()
+            )
+        } else {
+            format!("cannot read {}: {e}", path.display())
+        }
+    })?;
     read_run_bytes(&bytes).map_err(|e| format!("{}: {e}", path.display()))
 }
 
