@@ -12,6 +12,12 @@
 //! figure (Frost 1999, figs. 38–61). `optima.csv` lists the designs, and
 //! `envelope.csv` gets a `design_value` column.
 //!
+//! Bounds: at most [`MAX_SWEEP_VALUES`] (100,000) runs (`--steps`, or the
+//! count of `--values`, times the `--optimize-at` designs); a sweep in
+//! which no value is valid for the parameter (e.g. `--param beads --values
+//! 2.5`) is a usage error (status 2) before any run; a single invalid value
+//! among valid ones is its row's `error`.
+//!
 //! `--limits maximum` depends on the law (800 lbf for line-out, 1000 lbf
 //! for line-out-rate): the law is `--law`, else the scenario's reel law,
 //! else line-out-rate.
