@@ -105,8 +105,13 @@ impl Scenario {
         let parsed = Document::parse(text.to_string()).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
             let mut message = e.message().trim_end().replace('\n', "; ");
-            // Name the key, as the `--set` route does.
-            let key = spans::syntax_error_key(text, span.clone());
+            // Name the key of a duplicate or an out-of-range number, as the
+            // `--set` route does (other syntax errors are about the text
+            // itself, at their position).
+            let names_key = message.starts_with("duplicate key") || message.contains("overflow");
+            let key = names_key
+                .then(|| spans::syntax_error_key(text, span.clone()))
+                .flatten();
             if let Some((_, Some(first))) = &key {
                 if message.starts_with("duplicate key") {
                     message.push_str(&format!(" (first defined at line {first})"));

@@ -201,6 +201,9 @@ pub(crate) fn syntax_error_key(text: &str, span: Range<usize>) -> Option<(String
             .map(|i| i + 1);
         return Some((path, first));
     }
+    if this.trim_start().starts_with('[') && !this.contains(['=', ',']) {
+        return None; // a broken header, not a value
+    }
     // The key of this line, or of the nearest line above with one (an
     // element of a multi-line array), inside the table of the nearest
     // header above.
