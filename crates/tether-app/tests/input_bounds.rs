@@ -47,7 +47,10 @@ fn scenario_files_are_capped_utf8_and_located() {
     let d = tempfile::tempdir().unwrap();
     // Over the 64 MiB cap (sparse: refused before reading).
     let big = d.path().join("big.toml");
-    std::fs::File::create(&big).unwrap().set_len(65 << 20).unwrap();
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(65 << 20)
+        .unwrap();
     let e = Scenario::from_path(&big).unwrap_err();
     assert!(e.to_string().contains("larger than 64 MiB"), "{e}");
     // Invalid UTF-8: the first bad byte's line and column.

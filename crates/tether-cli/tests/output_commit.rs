@@ -186,8 +186,9 @@ fn planted_links_are_not_followed() {
     fs::write(&victim, "precious").unwrap();
     std::os::unix::fs::symlink(&victim, out.join("summary.json")).unwrap();
     // Process ids are handed out in turn: the next run's is near this one.
-    let probe = Command::new("true").spawn().unwrap();
+    let mut probe = Command::new("true").spawn().unwrap();
     let next = probe.id();
+    probe.wait().unwrap();
     let mut planted = Vec::new();
     for pid in next..next + 100 {
         for name in ["summary.json", "timeseries.csv", "run.mcap"] {
