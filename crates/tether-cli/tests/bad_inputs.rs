@@ -331,7 +331,7 @@ fn output_size_is_bounded_and_checked() {
     assert!(stderr(&o).is_empty(), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(
-        out.contains("outputs: 10001 samples at 1000 Hz, about"),
+        out.contains("outputs: 10001 samples at 1000 Hz, up to about"),
         "{out}"
     );
 }

@@ -311,8 +311,8 @@ fn output_bytes(s: &tether_app::scenario::Scenario) -> (f64, f64) {
 fn output_size_line(s: &tether_app::scenario::Scenario) -> String {
     let (n, bytes) = output_bytes(s);
     format!(
-        "outputs: {n} samples at {} Hz, about {} (timeseries.csv and run.mcap; as much memory \
-         for a Python run)\n",
+        "outputs: {n} samples at {} Hz, up to about {} (timeseries.csv and run.mcap on disk, \
+         or the memory of a Python run)\n",
         s.output_rate_hz(),
         tether_app::input::format_bytes(bytes as u64)
     )

@@ -433,12 +433,23 @@ pub fn draw_chart<DB: DrawingBackend>(
 }
 
 /// The temporary path a figure is drawn to before it is renamed to
-/// `path` (same directory; still ending in `.png`, which the encoder needs).
-fn temp_path(path: &Path) -> PathBuf {
+/// `path`: a fresh random name in the same directory, created exclusively
+/// (never a link someone planted), still ending in `.png`, which the
+/// encoder needs.
+fn temp_path(path: &Path) -> Result<PathBuf, String> {
     let name = path
         .file_name()
         .map_or_else(|| "figure.png".into(), |n| n.to_string_lossy().into_owned());
-    path.with_file_name(format!(".tmp-{}-{name}", std::process::id()))
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    tempfile::Builder::new()
+        .prefix(&format!(".tmp-{name}-"))
+        .suffix(".png")
+        .tempfile_in(dir)
+        .and_then(|f| f.into_temp_path().keep().map_err(|e| e.error))
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 fn render(
@@ -447,7 +458,7 @@ fn render(
     draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
 ) -> Result<(), String> {
     ensure_font()?;
-    let tmp = temp_path(path);
+    let tmp = temp_path(path)?;
     tether_app::output::atomic::track(&tmp);
     let result = (|| {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
