@@ -9,6 +9,7 @@
 //! one way: `commands` never refers to this module.
 
 use std::ffi::OsString;
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -65,10 +66,21 @@ where
             return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
         }
     };
-    match dispatch(&cli) {
+    let result = dispatch(&cli);
+    if tether_app::output::atomic::interrupted() {
+        // The interrupt handler is reporting what was written and ends the
+        // process with status 130; do not race it with another status.
+        loop {
+            std::thread::park();
+        }
+    }
+    match result {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of standard output went away: nothing to report.
+        Err(e) if crate::exit::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // Never panic on a closed or full standard error.
+            let _ = writeln!(std::io::stderr(), "error: {e}");
             ExitCode::from(exit_code(&e))
         }
     }

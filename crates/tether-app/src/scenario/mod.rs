@@ -43,6 +43,7 @@ use toml_edit::{Document, DocumentMut, Item, Value};
 use tether_core::{ConfigError, SystemConfig};
 
 use build::Built;
+pub use build::{check_output_size, sample_bytes, sample_count, MAX_SAMPLE_BYTES};
 use errors::{At, Problem};
 pub use errors::{ErrorKind, ScenarioError};
 use overrides::Override;
@@ -75,8 +76,22 @@ impl Scenario {
     /// Reads a scenario file; CSV tables it names are read relative to it.
     pub fn from_path(path: &Path) -> Result<Scenario, ScenarioError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path)
+        let bytes = crate::input::read_capped(path, crate::input::TEXT_LIMIT_BYTES)
             .map_err(|e| ScenarioError::io("scenario", &origin, &e))?;
+        let text = crate::input::utf8_text(bytes).map_err(|f| {
+            ScenarioError::new(
+                ErrorKind::Syntax,
+                &origin,
+                None,
+                format!("{} (a scenario file must be UTF-8)", f.message()),
+            )
+            .at(spans::Position {
+                line: f.line,
+                column: f.column,
+                width: 1,
+                source_line: f.source_line,
+            })
+        })?;
         let base_dir = path.parent().map_or_else(PathBuf::new, Path::to_path_buf);
         let mut s = Self::from_str(&text, &origin, &base_dir)?;
         s.path = Some(path.to_path_buf());
@@ -89,11 +104,23 @@ impl Scenario {
     pub fn from_str(text: &str, origin: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
         let parsed = Document::parse(text.to_string()).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
-            let message = e.message().trim_end().replace('\n', "; ");
+            let mut message = e.message().trim_end().replace('\n', "; ");
+            // Name the key of a duplicate or an out-of-range number, as the
+            // `--set` route does (other syntax errors are about the text
+            // itself, at their position).
+            let names_key = message.starts_with("duplicate key") || message.contains("overflow");
+            let key = names_key
+                .then(|| spans::syntax_error_key(text, span.clone()))
+                .flatten();
+            if let Some((_, Some(first))) = &key {
+                if message.starts_with("duplicate key") {
+                    message.push_str(&format!(" (first defined at line {first})"));
+                }
+            }
             ScenarioError::new(
                 ErrorKind::Syntax,
                 origin,
-                None,
+                key.map(|(k, _)| k),
                 format!("invalid TOML: {message}"),
             )
             .at(position(text, span))
