@@ -9,6 +9,7 @@
 //! runs cover. Step times come from [`Observer::on_step`] and are binned for
 //! the step-density figures.
 
+use crate::control::{Control, STOPPED};
 use std::fmt;
 use std::str::FromStr;
 use std::time::Instant;
@@ -181,11 +182,24 @@ fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 
 /// Runs the study on `base` (its bead count and deployment replaced).
 pub fn run_convergence(base: &SystemConfig, opts: &ConvergeOptions) -> ConvergeStudy {
+    run_convergence_controlled(base, opts, &Control::default())
+}
+
+/// As [`run_convergence`], with `ctl`'s progress callback called with
+/// (runs finished, runs) as each run finishes and its stop flag stopping
+/// the study (the runs in progress after their current step, the rest not
+/// started; their rows hold the error [`STOPPED`]).
+pub fn run_convergence_controlled(
+    base: &SystemConfig,
+    opts: &ConvergeOptions,
+    ctl: &Control,
+) -> ConvergeStudy {
     let cases: Vec<(Method, usize)> = opts
         .methods
         .iter()
         .flat_map(|m| opts.beads.iter().map(move |b| (*m, *b)))
         .collect();
+    let counter = ctl.counter(cases.len());
     let mut runs = run_indexed(
         cases.len(),
         opts.jobs,
@@ -200,16 +214,25 @@ pub fn run_convergence(base: &SystemConfig, opts: &ConvergeOptions) -> ConvergeS
                 bin_s: opts.bin_s,
             };
             let wall = Instant::now();
-            let result = Simulation::new(&c)
-                .map_err(|e| format!("invalid scenario: {e}"))
-                .and_then(|sim| {
-                    let ro = RunOptions {
-                        output_rate_hz: Some(opts.grid_rate_hz),
-                        reference_lead: false,
-                    };
-                    sim.run(&ro, &mut track)
-                        .map_err(|e| format!("simulation failed: {e}"))
-                });
+            let result = if ctl.stopped() {
+                Err(STOPPED.to_string())
+            } else {
+                Simulation::new(&c)
+                    .map_err(|e| format!("invalid scenario: {e}"))
+                    .and_then(|sim| {
+                        let ro = RunOptions {
+                            output_rate_hz: Some(opts.grid_rate_hz),
+                            reference_lead: false,
+                        };
+                        sim.run(&ro, &mut ctl.observer(&mut track))
+                            .map_err(|e| match e {
+                                tether_core::SimError::Run(
+                                    tether_core::sim::RunError::Stopped { .. },
+                                ) => STOPPED.to_string(),
+                                e => format!("simulation failed: {e}"),
+                            })
+                    })
+            };
             let wall_time_s = wall.elapsed().as_secs_f64();
             let (s, error) = match result {
                 Ok(s) => (Some(s), None),
@@ -231,7 +254,7 @@ pub fn run_convergence(base: &SystemConfig, opts: &ConvergeOptions) -> ConvergeS
                 step_bins: track.bins,
             }
         },
-        |_, _| {},
+        |_, _| counter.add(1),
     );
     // Errors against the finest successful run of each method.
     for m in &opts.methods {

@@ -9,6 +9,7 @@
 //! | [`sweep`] | one-parameter sweeps run in parallel, their metrics and `envelope.csv` |
 //! | [`optimize`] | Nelder–Mead optimisation of the reel resistance law under limits |
 //! | [`converge`] | bead-count convergence studies |
+//! | [`control`] | progress callbacks and stop flags of the long computations above |
 //! | [`format`](mod@format) | units of table quantities (SI and US) and the number format of tables and labels |
 //! | [`error`] | [`AppError`], the error of all of the above |
 //!
@@ -17,6 +18,7 @@
 //! exceptions.
 #![deny(missing_docs)]
 
+pub mod control;
 pub mod converge;
 pub mod error;
 pub mod format;

@@ -104,6 +104,15 @@ pub enum RunError {
         /// The follower's index n.
         last: usize,
     },
+    /// The observer asked the run to stop
+    /// ([`Observer::should_stop`](crate::Observer::should_stop)), after the
+    /// step that reached `time_s`; the run is left there, whole, and
+    /// [`Run::step_to`](crate::sim::Run::step_to) may continue it.
+    #[error("the run was stopped at t = {time_s} s by its observer")]
+    Stopped {
+        /// The time of the last step taken, s.
+        time_s: f64,
+    },
     /// An input value that is not allowed.
     #[error("{what} = {value}: expected {expected}")]
     InvalidInput {

@@ -179,6 +179,16 @@ pub trait Observer {
     fn on_event(&mut self, _event: &Event) {}
     /// Called after each accepted step from `t0_s` to `t1_s`.
     fn on_step(&mut self, _t0_s: f64, _t1_s: f64) {}
+    /// Asked after each accepted step (after [`Observer::on_step`]) whether
+    /// the run should stop there (default: never). Returning true ends
+    /// [`Run::step_to`](crate::sim::Run::step_to) (and so
+    /// [`Simulation::run`](crate::Simulation::run)) with
+    /// [`RunError::Stopped`](crate::sim::RunError::Stopped) at that step:
+    /// the caller's door for a Ctrl-C or a cancel button (the engine does
+    /// no signal handling itself). Keep it cheap: it runs every step.
+    fn should_stop(&mut self) -> bool {
+        false
+    }
 }
 
 /// A borrowed observer observes for its owner (so a caller can keep its
@@ -195,6 +205,9 @@ impl<T: Observer + ?Sized> Observer for &mut T {
     }
     fn on_step(&mut self, t0_s: f64, t1_s: f64) {
         (**self).on_step(t0_s, t1_s)
+    }
+    fn should_stop(&mut self) -> bool {
+        (**self).should_stop()
     }
 }
 
@@ -299,5 +312,9 @@ impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
     fn on_step(&mut self, t0: f64, t1: f64) {
         self.0.on_step(t0, t1);
         self.1.on_step(t0, t1);
+    }
+    /// Stops when either asks to.
+    fn should_stop(&mut self) -> bool {
+        self.0.should_stop() | self.1.should_stop()
     }
 }

@@ -5,6 +5,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::Value;
 
+use crate::errors;
+
 /// A JSON value as plain Python objects (`None`, `bool`, `int`, `float`,
 /// `str`, `list`, `dict`; object keys keep their order).
 pub fn json_to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
@@ -48,10 +50,62 @@ fn child(path: &str, key: &str) -> String {
     }
 }
 
+/// The deepest nesting of lists and dicts a Python value may have to be
+/// put into a scenario (`Scenario.set`, `Scenario.from_dict`, `update`,
+/// optimiser limits): a scenario document is at most a few levels deep;
+/// anything deeper (or a list or dict that contains itself) is a
+/// `ScenarioError` rather than a stack overflow.
+pub const MAX_DEPTH: usize = 64;
+
 /// A Python object as a TOML value: `bool`, `int`, `float`, `str`, a
 /// sequence (`list`, `tuple`, 1-D numpy array) and a mapping with `str`
-/// keys (nested). Numpy scalars convert like the Python numbers.
+/// keys (nested, at most [`MAX_DEPTH`] levels, no container inside
+/// itself: else a `ScenarioError`). Numpy scalars convert like the Python
+/// numbers.
 pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
+    py_to_toml_in(obj, path, &mut Vec::new())
+}
+
+/// [`py_to_toml`] of `obj` inside the containers `enclosing` (their
+/// addresses, outermost first).
+fn py_to_toml_in(
+    obj: &Bound<'_, PyAny>,
+    path: &str,
+    enclosing: &mut Vec<usize>,
+) -> PyResult<toml::Value> {
+    let at = || {
+        if path.is_empty() {
+            "the scenario".to_string()
+        } else {
+            format!("'{path}'")
+        }
+    };
+    let address = obj.as_ptr() as usize;
+    if enclosing.contains(&address) {
+        return Err(errors::scenario_error(format!(
+            "{}: a {} that contains itself cannot be put into a TOML document",
+            at(),
+            obj.get_type().name()?
+        )));
+    }
+    if enclosing.len() >= MAX_DEPTH {
+        return Err(errors::scenario_error(format!(
+            "{}: nested more than {MAX_DEPTH} levels deep (lists and dicts inside each other): \
+             a scenario value is at most a few levels deep",
+            at()
+        )));
+    }
+    enclosing.push(address);
+    let r = py_to_toml_at(obj, path, enclosing);
+    enclosing.pop();
+    r
+}
+
+fn py_to_toml_at(
+    obj: &Bound<'_, PyAny>,
+    path: &str,
+    enclosing: &mut Vec<usize>,
+) -> PyResult<toml::Value> {
     let type_error = |what: &str| {
         let at = if path.is_empty() {
             "the scenario".to_string()
@@ -85,7 +139,7 @@ pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
                 return Err(type_error("a key that is not a str"));
             };
             let key = key.extract::<String>()?;
-            let value = py_to_toml(&v, &child(path, &key))?;
+            let value = py_to_toml_in(&v, &child(path, &key), enclosing)?;
             t.insert(key, value);
         }
         return Ok(toml::Value::Table(t));
@@ -93,7 +147,7 @@ pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
     if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
         let mut a = Vec::new();
         for (i, v) in obj.try_iter()?.enumerate() {
-            a.push(py_to_toml(&v?, &format!("{path}[{i}]"))?);
+            a.push(py_to_toml_in(&v?, &format!("{path}[{i}]"), enclosing)?);
         }
         return Ok(toml::Value::Array(a));
     }
@@ -102,7 +156,7 @@ pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
     if obj.hasattr("tolist")? {
         let plain = obj.call_method0("tolist")?;
         if !plain.is(obj) {
-            return py_to_toml(&plain, path);
+            return py_to_toml_in(&plain, path, enclosing);
         }
     }
     if obj.hasattr("items")? {
@@ -111,7 +165,7 @@ pub fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
             let (k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>) = kv?.extract()?;
             d.set_item(k, v)?;
         }
-        return py_to_toml(d.as_any(), path);
+        return py_to_toml_in(d.as_any(), path, enclosing);
     }
     Err(type_error(&format!("a value of type {type_name}")))
 }

@@ -7,11 +7,13 @@
 //! runs; it does not depend on the command-line crate. The package `tether` (under `python/`) re-exports it and
 //! adds the pandas and Dask layers.
 //!
-//! Every run releases the GIL while it simulates.
+//! Every run releases the GIL while it simulates, and Ctrl-C stops it
+//! ([`interrupt`]).
 
 mod atmosphere;
 mod convert;
 mod errors;
+mod interrupt;
 mod optimize;
 mod run;
 mod scenario;
@@ -24,6 +26,11 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _tether(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::init(m.py())?;
+    // Load numpy's C API now: loaded lazily by the first result, an import
+    // interrupted by a pending Ctrl-C would be a panic there
+    // ("Failed to access NumPy array API capsule").
+    m.py().check_signals()?;
+    let _ = numpy::PyArray1::<f64>::zeros(m.py(), 0, false);
     errors::register(m)?;
     scenario::register(m)?;
     m.add_class::<run::PyRunResult>()?;

@@ -8,13 +8,16 @@ use tether_app::optimize::limits::limits_from_toml;
 use tether_app::optimize::optimum_document;
 use tether_app::optimize::weights_of;
 use tether_app::optimize::{
-    limits_from_arg, optimize_config, DeviationReference, Law, Limits, NelderMeadOptions,
-    OptimizeOptions,
+    limits_from_arg, optimize_config_controlled, DeviationReference, Law, Limits,
+    NelderMeadOptions, OptimizeOptions,
 };
 use tether_app::AppError;
 
 use crate::convert::{json_to_py, py_to_toml};
+use std::sync::atomic::AtomicBool;
+
 use crate::errors;
+use crate::interrupt::interruptible;
 use crate::scenario::PyScenario;
 
 fn usage(message: String) -> PyErr {
@@ -48,7 +51,7 @@ fn limits_of(limits: &Bound<'_, PyAny>, law: Law) -> PyResult<Limits> {
 /// `r2_si`) and `history`: the rows of `history.csv` (R1, R2 in the
 /// scenario's units).
 #[pyfunction]
-#[pyo3(signature = (scenario, law, limits = None, weights = None, starts = 1, jobs = None, max_iters = 60, deviation_from = "no-resistance"))]
+#[pyo3(signature = (scenario, law, limits = None, weights = None, starts = 1, jobs = None, max_iters = 60, deviation_from = "no-resistance", progress = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn _optimize<'py>(
     py: Python<'py>,
@@ -60,6 +63,7 @@ pub fn _optimize<'py>(
     jobs: Option<usize>,
     max_iters: u64,
     deviation_from: &str,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let law: Law = law.parse().map_err(usage)?;
     let limits = match limits {
@@ -91,8 +95,10 @@ pub fn _optimize<'py>(
         let s = s.inner();
         (s.config().clone(), s.units(), s.name().to_string())
     };
-    let outcome =
-        py.detach(move || optimize_config(&config, law, &limits, weights, starts, jobs, &opts));
+    let stop = AtomicBool::new(false);
+    let outcome = interruptible(py, &stop, progress, move |ctl| {
+        optimize_config_controlled(&config, law, &limits, weights, starts, jobs, &opts, ctl)
+    })?;
     // The command line reports every optimisation error as a usage error;
     // here a failed reference run or solver is a SimulationError (same text).
     let r = outcome.map_err(|e| match e {

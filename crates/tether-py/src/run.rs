@@ -11,8 +11,11 @@ use tether_app::output::timeseries_csv::{columns, CONTACTS_COLUMNS};
 use tether_core::output::BodyState;
 use tether_core::{Recorder, RunOptions, Simulation, Summary};
 
+use std::sync::atomic::AtomicBool;
+
 use crate::convert::json_to_py;
 use crate::errors;
+use crate::interrupt::interruptible;
 use crate::scenario::PyScenario;
 
 /// Position, velocity and acceleration of an end body at every sample.
@@ -200,15 +203,34 @@ fn body(py: Python<'_>, states: &[BodyState]) -> PyResult<Py<PyBody>> {
         PyBody {
             position: vec3(states.iter().map(|s| s.position_m), t)
                 .into_pyarray(py)
+                .frozen()
                 .unbind(),
             velocity: vec3(states.iter().map(|s| s.velocity_m_s), t)
                 .into_pyarray(py)
+                .frozen()
                 .unbind(),
             acceleration: vec3(states.iter().map(|s| s.acceleration_m_s2), t)
                 .into_pyarray(py)
+                .frozen()
                 .unbind(),
         },
     )
+}
+
+/// Read-only numpy arrays: a result's arrays are shared by every access
+/// (`result.time is result.time`), so none may be written to (a writable
+/// copy: `np.array(result.time)` or `result.to_pandas()`).
+trait Frozen {
+    /// The array, made read-only (numpy's `writeable` flag cleared).
+    fn frozen(self) -> Self;
+}
+
+impl<T, D> Frozen for Bound<'_, numpy::PyArray<T, D>> {
+    fn frozen(self) -> Self {
+        // Clearing the flag of an array that owns its data cannot fail.
+        let _ = self.call_method1("setflags", (false,));
+        self
+    }
 }
 
 /// Speed, as `timeseries.csv` computes it.
@@ -229,7 +251,8 @@ pub(crate) fn build(
     let e = rec.elements;
     let n = rec.beads;
     let summary = json_to_py(py, summary_doc)?.cast_into::<PyDict>()?.unbind();
-    let arr1 = |v: Vec<f64>| -> Py<PyArray1<f64>> { Array1::from(v).into_pyarray(py).unbind() };
+    let arr1 =
+        |v: Vec<f64>| -> Py<PyArray1<f64>> { Array1::from(v).into_pyarray(py).frozen().unbind() };
     let tension = Array2::from_shape_vec((t, e), rec.tension_n.clone())
         .map_err(|x| errors::tether_error(format!("tension array: {x}")))?;
     let beads_flat: Vec<f64> = rec
@@ -252,12 +275,18 @@ pub(crate) fn build(
     }
 
     // timeseries.csv columns.
-    let col = |v: Vec<f64>| -> Py<PyAny> { Array1::from(v).into_pyarray(py).into_any().unbind() };
+    let col = |v: Vec<f64>| -> Py<PyAny> {
+        Array1::from(v)
+            .into_pyarray(py)
+            .frozen()
+            .into_any()
+            .unbind()
+    };
     let pick = |states: &[BodyState], f: &dyn Fn(&BodyState) -> f64| -> Py<PyAny> {
         col(states.iter().map(f).collect())
     };
     let element: Vec<i64> = rec.max_tension_element.iter().map(|&i| i as i64).collect();
-    let element = Array1::from(element).into_pyarray(py).unbind();
+    let element = Array1::from(element).into_pyarray(py).frozen().unbind();
     let lead_end = arr1(rec.tension_lead_end_n.clone());
     let follower_end = arr1(rec.tension_follower_end_n.clone());
     let max_tension = arr1(rec.max_tension_n.clone());
@@ -268,7 +297,7 @@ pub(crate) fn build(
             *n += 1;
         }
     }
-    let active_contacts = Array1::from(active).into_pyarray(py).unbind();
+    let active_contacts = Array1::from(active).into_pyarray(py).frozen().unbind();
     let mut values: Vec<Py<PyAny>> = vec![
         col(rec.time_s.clone()),
         pick(&rec.lead, &|s| s.position_m[0]),
@@ -300,7 +329,11 @@ pub(crate) fn build(
     let time_of = |i: usize| rec.time_s.get(i).copied().unwrap_or(f64::NAN);
     let int = |f: &dyn Fn(&tether_core::output::ContactSample) -> usize| -> Py<PyAny> {
         let v: Vec<i64> = cs.iter().map(|(_, c)| f(c) as i64).collect();
-        Array1::from(v).into_pyarray(py).into_any().unbind()
+        Array1::from(v)
+            .into_pyarray(py)
+            .frozen()
+            .into_any()
+            .unbind()
     };
     let real = |f: &dyn Fn(&tether_core::output::ContactSample) -> f64| -> Py<PyAny> {
         col(cs.iter().map(|(_, c)| f(c)).collect())
@@ -318,7 +351,11 @@ pub(crate) fn build(
         real(&|c| c.force_n[0]),
         real(&|c| c.force_n[1]),
         real(&|c| c.force_n[2]),
-        Array1::from(sliding).into_pyarray(py).into_any().unbind(),
+        Array1::from(sliding)
+            .into_pyarray(py)
+            .frozen()
+            .into_any()
+            .unbind(),
     ];
     let contact_columns: Vec<(&'static str, Py<PyAny>)> = CONTACTS_COLUMNS
         .iter()
@@ -331,8 +368,8 @@ pub(crate) fn build(
         time: arr1(rec.time_s.clone()),
         lead: body(py, &rec.lead)?,
         follower: body(py, &rec.follower)?,
-        beads: beads.into_pyarray(py).unbind(),
-        tension: tension.into_pyarray(py).unbind(),
+        beads: beads.into_pyarray(py).frozen().unbind(),
+        tension: tension.into_pyarray(py).frozen().unbind(),
         reel: Py::new(
             py,
             PyReel {
@@ -398,7 +435,9 @@ pub(crate) fn run_setup(
 /// Runs a scenario and records it.
 ///
 /// `output_rate` is the sample rate in Hz (None: the scenario's
-/// `simulation.output_rate`). The simulation runs without the GIL.
+/// `simulation.output_rate`). The simulation runs without the GIL; Ctrl-C
+/// (on the main thread) stops it within a few milliseconds and raises
+/// `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (scenario, output_rate = None))]
 pub fn run(
@@ -413,14 +452,18 @@ pub fn run(
         structure,
         opts,
     } = run_setup(scenario, output_rate)?;
-    let outcome = py.detach(
-        move || -> Result<(Summary, Recorder), tether_core::SimError> {
+    let stop = AtomicBool::new(false);
+    let outcome = interruptible(
+        py,
+        &stop,
+        None,
+        move |ctl| -> Result<(Summary, Recorder), tether_core::SimError> {
             let sim = Simulation::new(&config)?;
             let mut rec = Recorder::default();
-            let summary = sim.run(&opts, &mut rec)?;
+            let summary = sim.run(&opts, &mut ctl.observer(&mut rec))?;
             Ok((summary, rec))
         },
-    );
+    )?;
     let (summary, rec) = outcome.map_err(errors::from_sim)?;
     let doc = summary_document(&name, scenario_json, &summary, &rec.events);
     build(py, name, &doc, rec, structure)

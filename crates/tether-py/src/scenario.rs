@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyList, PyString, PyTuple};
 use tether_app::scenario::{apply_sets, Scenario};
 
 use crate::convert::{json_to_py, py_to_toml};
@@ -18,6 +18,9 @@ pub struct PyScenario {
     inner: Scenario,
     origin: String,
     base_dir: PathBuf,
+    /// The file it was read from (kept through pickling, which goes
+    /// through the text).
+    path: Option<PathBuf>,
 }
 
 impl PyScenario {
@@ -38,6 +41,7 @@ impl PyScenario {
             inner,
             origin: origin.to_string(),
             base_dir,
+            path: None,
         })
     }
 }
@@ -54,6 +58,7 @@ impl PyScenario {
         let inner = Scenario::from_path(&path).map_err(errors::from_scenario)?;
         let base_dir = path.parent().map_or_else(PathBuf::new, Path::to_path_buf);
         Ok(PyScenario {
+            path: inner.path().map(Path::to_path_buf),
             inner,
             origin: path.display().to_string(),
             base_dir,
@@ -82,9 +87,12 @@ impl PyScenario {
     /// and units as ``tether run --set``), e.g. ``set("tether.stiffness",
     /// 1.0e4)`` or ``set("deployment.method", "all-out")``. The scenario is
     /// re-validated; on error it is unchanged.
-    fn set(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set(slf: &Bound<'_, Self>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        // Converted before the scenario is borrowed: the conversion may run
+        // Python code (a ``tolist`` or ``items`` method), during which
+        // another thread may use the scenario.
         let a = assignment(key, value)?;
-        apply_sets(&mut self.inner, &[a]).map_err(errors::from_scenario)
+        apply(slf, &[a])
     }
 
     /// Sets several values at once, in order, then validates once (as
@@ -92,7 +100,7 @@ impl PyScenario {
     /// given together: ``update({"reel.law": "line-out", "reel.r1": 20,
     /// "reel.r2": 50})``. Takes a mapping or an iterable of (key, value)
     /// pairs. On error the scenario is unchanged.
-    fn update(&mut self, values: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn update(slf: &Bound<'_, Self>, values: &Bound<'_, PyAny>) -> PyResult<()> {
         let items = if values.hasattr("items")? {
             values.call_method0("items")?
         } else {
@@ -103,13 +111,22 @@ impl PyScenario {
             let (k, v): (String, Bound<'_, PyAny>) = kv?.extract()?;
             sets.push(assignment(&k, &v)?);
         }
-        apply_sets(&mut self.inner, &sets).map_err(errors::from_scenario)
+        apply(slf, &sets)
     }
 
-    /// The number at a key path in the scenario's units (the document's
-    /// value or the key's default), or None for a key that holds no number.
-    fn get(&self, key: &str) -> Option<f64> {
-        self.inner.get_f64(key)
+    /// The value at a key path (the keys of ``set``), in the scenario's
+    /// units: the document's value (a number as a float, a string, a bool,
+    /// an array as a list, an inline table as a dict), else the key's
+    /// default when it is a number or a vector of numbers, else None (a
+    /// valid key that is unset and has no numeric default). A key path
+    /// ``set`` would reject raises ``ScenarioError`` with its message: an
+    /// unknown key, an index into a single value, an index past the end
+    /// of an array, a table.
+    fn get<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
+        match self.inner.get_value(key).map_err(errors::from_scenario)? {
+            None => Ok(None),
+            Some(v) => toml_edit_to_py(py, &v).map(Some),
+        }
     }
 
     /// The resolved document (with the ``set`` values) as TOML text.
@@ -135,22 +152,37 @@ impl PyScenario {
         self.clone()
     }
 
-    /// Pickles as its resolved TOML text, origin and base directory.
+    /// Pickles as its resolved TOML text, origin, base directory and path.
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let py = slf.py();
         let s = slf.borrow();
-        let ctor = py.get_type::<PyScenario>().getattr("from_str")?;
+        let ctor = py.get_type::<PyScenario>().getattr("_unpickle")?;
         let args = PyTuple::new(
             py,
             [
                 s.inner.to_toml().into_pyobject(py)?.into_any(),
                 s.origin.clone().into_pyobject(py)?.into_any(),
                 s.base_dir.clone().into_pyobject(py)?.into_any(),
+                s.path.clone().into_pyobject(py)?.into_any(),
             ],
         )?;
         Ok((ctor, args))
+    }
+
+    /// The scenario of ``__reduce__``'s arguments.
+    #[staticmethod]
+    #[pyo3(signature = (text, origin, base_dir, path = None))]
+    fn _unpickle(
+        text: &str,
+        origin: &str,
+        base_dir: PathBuf,
+        path: Option<PathBuf>,
+    ) -> PyResult<Self> {
+        let mut s = Self::from_text(text, origin, base_dir)?;
+        s.path = path;
+        Ok(s)
     }
 
     /// The ``name`` key, or the file stem.
@@ -180,7 +212,7 @@ impl PyScenario {
     /// The file it was read from, if any.
     #[getter]
     fn path(&self) -> Option<PathBuf> {
-        self.inner.path().map(Path::to_path_buf)
+        self.path.clone()
     }
 
     /// The directory relative table file names are read from.
@@ -209,6 +241,46 @@ impl PyScenario {
             self.origin
         )
     }
+}
+
+/// Applies `sets` (`--set` assignments) to the scenario, validated
+/// together; a scenario in use by another thread (borrowed across a
+/// release of the GIL) is a `TetherError`, not a `RuntimeError`.
+fn apply(slf: &Bound<'_, PyScenario>, sets: &[String]) -> PyResult<()> {
+    let mut s = slf.try_borrow_mut().map_err(|_| {
+        errors::tether_error(
+            "cannot change this Scenario: another thread is using it; \
+             change a copy (scenario.copy()) or wait for the other thread",
+        )
+    })?;
+    apply_sets(&mut s.inner, sets).map_err(errors::from_scenario)
+}
+
+/// A TOML value as a Python object: numbers as float, strings, bools,
+/// arrays as lists, inline tables as dicts, dates as their text.
+fn toml_edit_to_py<'py>(py: Python<'py>, v: &toml_edit::Value) -> PyResult<Bound<'py, PyAny>> {
+    use toml_edit::Value as V;
+    Ok(match v {
+        V::Float(f) => PyFloat::new(py, *f.value()).into_any(),
+        V::Integer(i) => PyFloat::new(py, *i.value() as f64).into_any(),
+        V::Boolean(b) => PyBool::new(py, *b.value()).to_owned().into_any(),
+        V::String(s) => PyString::new(py, s.value()).into_any(),
+        V::Datetime(d) => PyString::new(py, &d.value().to_string()).into_any(),
+        V::Array(a) => {
+            let items = a
+                .iter()
+                .map(|x| toml_edit_to_py(py, x))
+                .collect::<PyResult<Vec<_>>>()?;
+            PyList::new(py, items)?.into_any()
+        }
+        V::InlineTable(t) => {
+            let d = PyDict::new(py);
+            for (k, x) in t.iter() {
+                d.set_item(k, toml_edit_to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
 }
 
 /// The `--set` assignment `key=value` of a Python value (TOML syntax).

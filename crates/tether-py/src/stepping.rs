@@ -9,14 +9,54 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use serde::{Deserialize, Serialize};
 use tether_app::output::summary_json::summary_document;
+use tether_core::output::{Event, RunInfo, Sample};
 use tether_core::sim::{Checkpoint, Run, RunError};
-use tether_core::{Recorder, SimError, Simulation};
+use tether_core::{Observer, Recorder, SimError, Simulation};
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use crate::errors;
+use crate::interrupt::interruptible;
 use crate::run::{build, run_setup, PyRunResult, RunSetup};
 use crate::scenario::PyScenario;
 
-type RecordedRun<'a> = Run<'a, Recorder>;
+type RecordedRun<'a> = Run<'a, Stoppable>;
+
+/// The recorder of a stepped run, with the stop flag Ctrl-C sets
+/// ([`interruptible`]).
+#[derive(Default)]
+struct Stoppable {
+    rec: Recorder,
+    stop: Arc<AtomicBool>,
+}
+
+impl Stoppable {
+    fn new(rec: Recorder) -> Self {
+        Stoppable {
+            rec,
+            stop: Arc::default(),
+        }
+    }
+}
+
+impl Observer for Stoppable {
+    fn on_start(&mut self, info: &RunInfo) {
+        self.rec.on_start(info)
+    }
+    fn on_sample(&mut self, sample: &Sample) {
+        self.rec.on_sample(sample)
+    }
+    fn on_event(&mut self, event: &Event) {
+        self.rec.on_event(event)
+    }
+    fn on_step(&mut self, t0_s: f64, t1_s: f64) {
+        self.rec.on_step(t0_s, t1_s)
+    }
+    fn should_stop(&mut self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+}
 
 self_cell::self_cell!(
     /// A simulation and the run that borrows it.
@@ -86,8 +126,15 @@ impl PyRun {
         f: impl FnOnce(&mut RecordedRun<'_>) -> Result<(), SimError> + Send,
     ) -> PyResult<()> {
         let live = self.live_mut()?;
-        py.detach(|| live.with_dependent_mut(|_, run| f(run)))
-            .map_err(run_error)
+        let stop = live.with_dependent_mut(|_, run| {
+            let stop = run.observer().stop.clone();
+            stop.store(false, Ordering::Relaxed);
+            stop
+        });
+        interruptible(py, &stop, None, |_| {
+            live.with_dependent_mut(|_, run| f(run))
+        })?
+        .map_err(run_error)
     }
 }
 
@@ -154,7 +201,9 @@ impl PyRun {
     }
 
     /// Advances the run to time `t` (s), without the GIL. The integrator's
-    /// steps are those of an uninterrupted run.
+    /// steps are those of an uninterrupted run. Ctrl-C stops it after the
+    /// current step and raises `KeyboardInterrupt`; the run is then at that
+    /// step (``time``) and can go on.
     fn step_to(&mut self, py: Python<'_>, t: f64) -> PyResult<()> {
         self.change(py, move |run| run.step_to(t))
     }
@@ -190,7 +239,7 @@ impl PyRun {
         let run = self.live()?.borrow_dependent();
         let ck = PyCheckpoint {
             engine: run.checkpoint().to_bytes(),
-            recorder: run.observer().clone(),
+            recorder: run.observer().rec.clone(),
             name: self.name.clone(),
             scenario_json: self.scenario_json.clone(),
             structure: self.structure,
@@ -206,15 +255,19 @@ impl PyRun {
     /// Runs to the end (without the GIL) and gives the same `Result` as
     /// `tether.run`. The run cannot be used afterwards.
     fn finish(&mut self, py: Python<'_>) -> PyResult<PyRunResult> {
-        let live = self.live.take().ok_or_else(finished_error)?;
-        let (summary, rec) = py
-            .detach(move || {
-                let mut live = live;
-                let summary = live.with_dependent_mut(|_, run| run.complete())?;
-                let rec = live.with_dependent_mut(|_, run| std::mem::take(run.observer_mut()));
-                Ok::<_, SimError>((summary, rec))
-            })
-            .map_err(run_error)?;
+        let live = self.live_mut()?;
+        let stop = live.with_dependent_mut(|_, run| {
+            let stop = run.observer().stop.clone();
+            stop.store(false, Ordering::Relaxed);
+            stop
+        });
+        // Interrupted, the run stays usable (at the step it reached).
+        let summary = interruptible(py, &stop, None, |_| {
+            live.with_dependent_mut(|_, run| run.complete())
+        })?
+        .map_err(run_error)?;
+        let mut live = self.live.take().ok_or_else(finished_error)?;
+        let rec = live.with_dependent_mut(|_, run| std::mem::take(&mut run.observer_mut().rec));
         let scenario: serde_json::Value =
             serde_json::from_str(&self.scenario_json).unwrap_or(serde_json::Value::Null);
         let doc = summary_document(&self.name, scenario, &summary, &rec.events);
@@ -257,7 +310,9 @@ pub fn start(
     let sim = Simulation::new(&config).map_err(errors::from_config)?;
     let live = py
         .detach(move || {
-            LiveRun::try_new(Box::new(sim), |sim| sim.start(&opts, Recorder::default()))
+            LiveRun::try_new(Box::new(sim), |sim| {
+                sim.start(&opts, Stoppable::new(Recorder::default()))
+            })
         })
         .map_err(run_error)?;
     Ok(PyRun {
@@ -290,7 +345,11 @@ pub fn restore(py: Python<'_>, data: &[u8]) -> PyResult<PyRun> {
     let sim = Simulation::new(engine.config()).map_err(errors::from_config)?;
     let recorder = ck.recorder;
     let live = py
-        .detach(move || LiveRun::try_new(Box::new(sim), |sim| Run::resume(sim, &engine, recorder)))
+        .detach(move || {
+            LiveRun::try_new(Box::new(sim), |sim| {
+                Run::resume(sim, &engine, Stoppable::new(recorder))
+            })
+        })
         .map_err(run_error)?;
     Ok(PyRun {
         live: Some(live),

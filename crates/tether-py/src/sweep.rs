@@ -6,17 +6,19 @@
 //! of `envelope.csv` ([`envelope_header_transient`]).
 
 use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tether_app::sweep::{
-    envelope_header_transient, metric_values, run_indexed, run_point_transient, SweepParam,
-    METRIC_COLUMNS, TRANSIENT_COLUMN,
+    envelope_header_transient, metric_values, run_indexed, run_point_transient_controlled,
+    SweepParam, METRIC_COLUMNS, TRANSIENT_COLUMN,
 };
 use tether_app::AppError;
 use tether_core::Summary;
 
 use crate::errors;
+use crate::interrupt::interruptible;
 use crate::scenario::PyScenario;
 
 /// The outcome of one sweep point: the summary and the transient line load,
@@ -68,28 +70,33 @@ pub fn _sweep_columns(param: &str) -> PyResult<Vec<String>> {
 }
 
 /// Runs the sweep in-process on `jobs` threads (None: every core) without
-/// the GIL; rows in parameter order.
+/// the GIL; rows in parameter order. `progress(done, total)` is called on
+/// this thread after each run; Ctrl-C stops every run and raises
+/// `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(signature = (scenario, param, values, jobs = None))]
+#[pyo3(signature = (scenario, param, values, jobs = None, progress = None))]
 pub fn _sweep<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyScenario>,
     param: &str,
     values: Vec<f64>,
     jobs: Option<usize>,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let p = parse_param(param)?;
     let base = scenario.borrow().inner().clone();
+    let stop = AtomicBool::new(false);
     let points = {
         let (p, values) = (p.clone(), values.clone());
-        py.detach(move || {
+        interruptible(py, &stop, progress, move |ctl| {
+            let counter = ctl.counter(values.len());
             run_indexed(
                 values.len(),
                 jobs,
-                |i| run_point_transient(&base, &p, values[i], &|_| {}),
-                |_, _| {},
+                |i| run_point_transient_controlled(&base, &p, values[i], &|_| {}, ctl),
+                |_, _| counter.add(1),
             )
-        })
+        })?
     };
     values
         .iter()
@@ -113,9 +120,12 @@ pub fn _sweep_point<'py>(
     let p = parse_param(param)?;
     let base = PyScenario::from_text(scenario_toml_text, origin, base_dir)?;
     let base = base.inner().clone();
+    let stop = AtomicBool::new(false);
     let point = {
         let p = p.clone();
-        py.detach(move || run_point_transient(&base, &p, value, &|_| {}))
+        interruptible(py, &stop, None, move |ctl| {
+            run_point_transient_controlled(&base, &p, value, &|_| {}, ctl)
+        })?
     };
     row_dict(py, &p, value, &point)
 }

@@ -24,7 +24,8 @@ use argmin::core::{CostFunction, Error};
 use tether_core::{Summary, SystemConfig};
 
 use super::{Law, Limits};
-use crate::sweep::run_config_transient;
+use crate::control::Control;
+use crate::sweep::run_config_transient_controlled;
 
 /// μ of the log barrier.
 pub const BARRIER_MU: f64 = 0.1;
@@ -192,9 +193,15 @@ pub struct ReelCost {
 impl ReelCost {
     /// Evaluates J at (R1, R2), SI, and logs it.
     pub fn evaluate(&self, r1: f64, r2: f64) -> Evaluation {
+        self.evaluate_controlled(r1, r2, &Control::default())
+    }
+
+    /// As [`ReelCost::evaluate`], the run stopped by `ctl`'s stop flag
+    /// (a stopped run costs as a failed one).
+    pub fn evaluate_controlled(&self, r1: f64, r2: f64, ctl: &Control) -> Evaluation {
         let mut c = self.base.clone();
         c.reel.resistance = self.law.resistance(r1, r2);
-        let (cost, summary, transient) = match run_config_transient(&c) {
+        let (cost, summary, transient) = match run_config_transient_controlled(&c, ctl) {
             Ok((s, t)) => (
                 cost_of(
                     &Quantities::of(&s, t, self.deviation_offset_m),
@@ -218,6 +225,24 @@ impl ReelCost {
             .unwrap_or_else(|p| p.into_inner())
             .push(e.clone());
         e
+    }
+}
+
+/// A [`ReelCost`] whose runs stop once a [`Control`]'s stop flag is set.
+pub struct Controlled<'a> {
+    /// The cost.
+    pub cost: &'a ReelCost,
+    /// Its stop flag.
+    pub ctl: Control<'a>,
+}
+
+impl CostFunction for Controlled<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, u: &Self::Param) -> Result<f64, Error> {
+        let (r1, r2) = self.cost.transform.params(u);
+        Ok(self.cost.evaluate_controlled(r1, r2, &self.ctl).cost)
     }
 }
 

@@ -33,6 +33,7 @@ pub mod limits;
 
 use std::fmt;
 use std::str::FromStr;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 use argmin::core::observers::{Observe, ObserverMode};
@@ -49,9 +50,10 @@ pub use limits::{
 
 use serde_json::json;
 
+use crate::control::{Control, STOPPED};
 use crate::error::AppError;
 use crate::scenario::{Scenario, Units};
-use crate::sweep::{run_config, run_indexed};
+use crate::sweep::{run_config_controlled, run_indexed};
 
 /// A reel resistance law with two parameters (eqs. 23–24).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
@@ -174,6 +176,10 @@ pub enum OptimizeError {
     /// argmin reported an error.
     #[error("Nelder-Mead failed: {0}")]
     Solver(String),
+    /// The stop flag of the [`Control`] was set
+    /// ([`optimize_config_controlled`]).
+    #[error("the optimisation was stopped")]
+    Stopped,
 }
 
 /// Settings of the simplex.
@@ -236,17 +242,41 @@ impl<F: Fn(&[f64]) -> f64> CostFunction for FnCost<F> {
 
 type EvalLog = Arc<Mutex<Vec<(Vec<f64>, f64)>>>;
 
-/// Logs every evaluation of the wrapped cost.
+/// Logs every evaluation of the wrapped cost, reports finished iterations
+/// (counted by [`IterMarks`]) to `on_iters` and stops the solver once
+/// `ctl`'s stop flag is set.
 struct Logged<'a, C> {
     inner: &'a C,
     log: EvalLog,
+    marks: Arc<Mutex<Vec<usize>>>,
+    reported: AtomicUsize,
+    ctl: Control<'a>,
+    on_iters: &'a (dyn Fn(usize) + Sync),
+}
+
+impl<C> Logged<'_, C> {
+    /// Reports the iterations finished since the last report.
+    fn report(&self) {
+        let done = self.marks.lock().map(|m| m.len()).unwrap_or(0);
+        let before = self.reported.swap(done, Ordering::Relaxed);
+        if done > before {
+            (self.on_iters)(done - before);
+        }
+    }
 }
 
 impl<C: CostFunction<Param = Vec<f64>, Output = f64>> CostFunction for Logged<'_, C> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, p: &Vec<f64>) -> Result<f64, Error> {
+        self.report();
+        if self.ctl.stopped() {
+            return Err(Error::msg(STOPPED));
+        }
         let c = self.inner.cost(p)?;
+        if self.ctl.stopped() {
+            return Err(Error::msg(STOPPED));
+        }
         // NaN would break the simplex ordering: treat it as very bad.
         let c = if c.is_nan() { f64::MAX } else { c };
         self.log
@@ -301,6 +331,23 @@ pub fn nelder_mead<C>(
 where
     C: CostFunction<Param = Vec<f64>, Output = f64>,
 {
+    nelder_mead_controlled(cost, simplex, opts, &Control::default(), &|_| {})
+}
+
+/// As [`nelder_mead`], calling `on_iters(k)` as `k` more iterations have
+/// finished (the iterations a run stopped at its tolerance did not need are
+/// not reported) and stopping with [`OptimizeError::Stopped`] once `ctl`'s
+/// stop flag is set.
+pub fn nelder_mead_controlled<C>(
+    cost: &C,
+    simplex: Vec<Vec<f64>>,
+    opts: &NelderMeadOptions,
+    ctl: &Control,
+    on_iters: &(dyn Fn(usize) + Sync),
+) -> Result<NmOutcome, OptimizeError>
+where
+    C: CostFunction<Param = Vec<f64>, Output = f64>,
+{
     let dim = simplex.first().map_or(0, |p| p.len());
     if dim == 0 || simplex.len() != dim + 1 || simplex.iter().any(|p| p.len() != dim) {
         return Err(OptimizeError::Settings(format!(
@@ -313,6 +360,10 @@ where
     let problem = Logged {
         inner: cost,
         log: log.clone(),
+        marks: marks.clone(),
+        reported: AtomicUsize::new(0),
+        ctl: *ctl,
+        on_iters,
     };
     let solver = NelderMead::new(simplex)
         .with_sd_tolerance(opts.sd_tolerance)
@@ -325,7 +376,13 @@ where
         .configure(|s| s.max_iters(opts.max_iters))
         .add_observer(observer, ObserverMode::Always)
         .run()
-        .map_err(|e| OptimizeError::Solver(e.to_string()))?;
+        .map_err(|e| {
+            if ctl.stopped() {
+                OptimizeError::Stopped
+            } else {
+                OptimizeError::Solver(e.to_string())
+            }
+        })?;
     let state = res.state();
     let marks = marks.lock().unwrap_or_else(|e| e.into_inner()).clone();
     let evals = log.lock().unwrap_or_else(|e| e.into_inner()).clone();
@@ -516,6 +573,35 @@ pub fn optimize_config(
     jobs: Option<usize>,
     opts: &OptimizeOptions,
 ) -> Result<OptimizeResult, OptimizeError> {
+    optimize_config_controlled(
+        base,
+        law,
+        limits,
+        weights,
+        starts,
+        jobs,
+        opts,
+        &Control::default(),
+    )
+}
+
+/// As [`optimize_config`], with `ctl`: its progress callback gets
+/// (iterations done, `starts` × `max_iters`) where one unit is one
+/// Nelder–Mead iteration of one start (a start that meets its tolerance
+/// early counts its remaining iterations as done, so the last report is
+/// (total, total)); its stop flag stops every start (the runs in progress
+/// after their current step) and gives [`OptimizeError::Stopped`].
+#[allow(clippy::too_many_arguments)]
+pub fn optimize_config_controlled(
+    base: &SystemConfig,
+    law: Law,
+    limits: &Limits,
+    weights: [f64; 4],
+    starts: usize,
+    jobs: Option<usize>,
+    opts: &OptimizeOptions,
+    ctl: &Control,
+) -> Result<OptimizeResult, OptimizeError> {
     if starts == 0 {
         return Err(OptimizeError::Settings(
             "at least one start is needed".into(),
@@ -531,12 +617,20 @@ pub fn optimize_config(
         DeviationReference::NoResistance => {
             let mut c = base.clone();
             c.reel.resistance = ResistanceLaw::None;
-            let s = run_config(&c).map_err(OptimizeError::Reference)?;
+            let s = run_config_controlled(&c, ctl).map_err(|e| {
+                if ctl.stopped() {
+                    OptimizeError::Stopped
+                } else {
+                    OptimizeError::Reference(e)
+                }
+            })?;
             s.lead_impact_deviation_m
         }
     };
     let transform = Transform::for_law(law);
     let points = start_points(starts);
+    let per_start = usize::try_from(opts.nelder_mead.max_iters).unwrap_or(usize::MAX);
+    let counter = ctl.counter(starts.saturating_mul(per_start));
     let outcomes = run_indexed(
         starts,
         jobs,
@@ -550,7 +644,26 @@ pub fn optimize_config(
                 deviation_offset_m: offset,
                 log: Mutex::new(Vec::new()),
             };
-            let nm = nelder_mead(&cost, initial_simplex(&points[k], 0.25), &opts.nelder_mead);
+            let reported = AtomicUsize::new(0);
+            let on_iters = |n: usize| {
+                reported.fetch_add(n, Ordering::Relaxed);
+                counter.add(n);
+            };
+            let controlled = cost::Controlled {
+                cost: &cost,
+                ctl: *ctl,
+            };
+            let nm = nelder_mead_controlled(
+                &controlled,
+                initial_simplex(&points[k], 0.25),
+                &opts.nelder_mead,
+                ctl,
+                &on_iters,
+            );
+            // A start that finished early: its remaining iterations are done.
+            if nm.is_ok() {
+                counter.add(per_start.saturating_sub(reported.load(Ordering::Relaxed)));
+            }
             let log = cost.log.into_inner().unwrap_or_else(|e| e.into_inner());
             nm.map(|o| (o, log))
         },

@@ -232,6 +232,69 @@ impl Scenario {
         Some(d / factor)
     }
 
+    /// The value at a key path, in the scenario's units (what
+    /// `Scenario.get` of the Python package returns): the document's value
+    /// (a number, string, boolean, array or inline table), else the key's
+    /// default when it is a plain number or a vector of numbers
+    /// ([`Scenario::get_f64`]'s defaults), else `None` (a valid key that is
+    /// not set and has no such default).
+    ///
+    /// A key path that `--set` would reject is an error with the same
+    /// message: malformed, an unknown key (with a suggestion), an index
+    /// into a single value, an index past the end of an array; and so is a
+    /// key that names a table (`tether`).
+    pub fn get_value(&self, key: &str) -> Result<Option<Value>, ScenarioError> {
+        // The checks of an assignment to the key, on a copy of the document.
+        // (Reported without the position in the made-up `key=0`.)
+        let plain = |e: ScenarioError| ScenarioError::new(e.kind, "get", e.key, e.message);
+        let (o, path, _) = overrides::parse(&format!("{key}=0")).map_err(plain)?;
+        let mut probe = self.doc.clone();
+        overrides::apply(&mut probe, &o, &path, Value::from(0), self.units()).map_err(plain)?;
+        let mut item = Some(self.doc.as_item());
+        for seg in &path {
+            item = item
+                .and_then(|i| match seg {
+                    spans::Seg::Key(k) => i.get(k.as_str()),
+                    spans::Seg::Index(n) => i.get(*n),
+                })
+                .filter(|i| !i.is_none());
+        }
+        match item {
+            Some(Item::Value(v)) => {
+                let mut v = v.clone();
+                v.decor_mut().clear();
+                Ok(Some(v))
+            }
+            Some(_) => Err(ScenarioError::new(
+                ErrorKind::Type,
+                "get",
+                Some(o.key.clone()),
+                format!(
+                    "`{}` is a table, not a value: get one of its keys, or the whole document",
+                    o.key
+                ),
+            )),
+            None => {
+                if let Some(d) = self.get_f64(key) {
+                    return Ok(Some(Value::from(d)));
+                }
+                // An unset vector: its default elements.
+                let [spans::Seg::Key(t), spans::Seg::Key(k)] = path.as_slice() else {
+                    return Ok(None);
+                };
+                let Some(schema::KeySpec {
+                    kind: schema::Kind::Vec(n),
+                    ..
+                }) = schema::spec(t, k)
+                else {
+                    return Ok(None);
+                };
+                let element = self.get_f64(&format!("{key}[0]"));
+                Ok(element.map(|d| Value::Array((0..*n).map(|_| Value::from(d)).collect())))
+            }
+        }
+    }
+
     /// The engine configuration, SI, validated.
     pub fn config(&self) -> &SystemConfig {
         &self.built.config

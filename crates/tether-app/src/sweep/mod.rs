@@ -29,6 +29,8 @@ use std::sync::Mutex;
 
 use tether_core::{Simulation, Summary, SystemConfig};
 
+use crate::control::{Control, STOPPED};
+
 pub use params::{apply_param, ParamError, SweepParam};
 pub use runner::{run_indexed, thread_count};
 
@@ -191,10 +193,34 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
 /// Runs one configuration to its summary; every failure (invalid
 /// configuration, failed integration, even a panic) becomes a message.
 pub fn run_config(config: &SystemConfig) -> Result<Summary, String> {
+    run_config_controlled(config, &Control::default())
+}
+
+/// The message of a failed run: [`STOPPED`] for a run stopped by its
+/// [`Control`], else `simulation failed: …`.
+fn sim_failure(e: tether_core::SimError) -> String {
+    match e {
+        tether_core::SimError::Run(tether_core::sim::RunError::Stopped { .. }) => {
+            STOPPED.to_string()
+        }
+        e => format!("simulation failed: {e}"),
+    }
+}
+
+/// As [`run_config`], stopping after the current step once `ctl`'s stop
+/// flag is set (and not starting once it is): the error is then
+/// [`STOPPED`].
+pub fn run_config_controlled(config: &SystemConfig, ctl: &Control) -> Result<Summary, String> {
+    if ctl.stopped() {
+        return Err(STOPPED.to_string());
+    }
     let run = || -> Result<Summary, String> {
         let sim = Simulation::new(config).map_err(|e| format!("invalid scenario: {e}"))?;
-        sim.run_summary()
-            .map_err(|e| format!("simulation failed: {e}"))
+        sim.run(
+            &tether_core::RunOptions::default(),
+            &mut ctl.observer(tether_core::output::NoOutput),
+        )
+        .map_err(sim_failure)
     };
     catch_unwind(AssertUnwindSafe(run))
         .unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
@@ -240,17 +266,27 @@ pub fn transient_max_tension(s: &Summary, samples: &[(f64, f64)]) -> f64 {
 /// Runs one configuration to its summary and its transient line load
 /// ([`transient_max_tension`]).
 pub fn run_config_transient(config: &SystemConfig) -> Result<(Summary, f64), String> {
+    run_config_transient_controlled(config, &Control::default())
+}
+
+/// As [`run_config_transient`], stopped by `ctl` as
+/// [`run_config_controlled`] is.
+pub fn run_config_transient_controlled(
+    config: &SystemConfig,
+    ctl: &Control,
+) -> Result<(Summary, f64), String> {
+    if ctl.stopped() {
+        return Err(STOPPED.to_string());
+    }
     let run = || -> Result<(Summary, f64), String> {
         let sim = Simulation::new(config).map_err(|e| format!("invalid scenario: {e}"))?;
         let opts = tether_core::RunOptions {
             output_rate_hz: Some(TRANSIENT_SAMPLE_HZ),
             reference_lead: true,
         };
-        let mut obs = SampleMax(Vec::new());
-        let s = sim
-            .run(&opts, &mut obs)
-            .map_err(|e| format!("simulation failed: {e}"))?;
-        let t = transient_max_tension(&s, &obs.0);
+        let mut obs = ctl.observer(SampleMax(Vec::new()));
+        let s = sim.run(&opts, &mut obs).map_err(sim_failure)?;
+        let t = transient_max_tension(&s, &obs.inner.0);
         Ok((s, t))
     };
     catch_unwind(AssertUnwindSafe(run))
@@ -264,11 +300,23 @@ pub fn run_point_transient(
     value: f64,
     hook: &(dyn Fn(&mut SystemConfig) + Sync),
 ) -> Result<(Summary, f64), String> {
+    run_point_transient_controlled(base, p, value, hook, &Control::default())
+}
+
+/// As [`run_point_transient`], stopped by `ctl` as
+/// [`run_config_controlled`] is.
+pub fn run_point_transient_controlled(
+    base: &Scenario,
+    p: &SweepParam,
+    value: f64,
+    hook: &(dyn Fn(&mut SystemConfig) + Sync),
+    ctl: &Control,
+) -> Result<(Summary, f64), String> {
     let mut s = base.clone();
     apply_param(&mut s, p, value).map_err(|e| format!("{p} = {value}: {e}"))?;
     let mut config = s.config().clone();
     hook(&mut config);
-    run_config_transient(&config)
+    run_config_transient_controlled(&config, ctl)
 }
 
 /// One sweep point: `base` with `p = value`, then `hook` on its engine
@@ -279,11 +327,22 @@ pub fn run_point(
     value: f64,
     hook: &(dyn Fn(&mut SystemConfig) + Sync),
 ) -> Result<Summary, String> {
+    run_point_controlled(base, p, value, hook, &Control::default())
+}
+
+/// As [`run_point`], stopped by `ctl` as [`run_config_controlled`] is.
+pub fn run_point_controlled(
+    base: &Scenario,
+    p: &SweepParam,
+    value: f64,
+    hook: &(dyn Fn(&mut SystemConfig) + Sync),
+    ctl: &Control,
+) -> Result<Summary, String> {
     let mut s = base.clone();
     apply_param(&mut s, p, value).map_err(|e| format!("{p} = {value}: {e}"))?;
     let mut config = s.config().clone();
     hook(&mut config);
-    run_config(&config)
+    run_config_controlled(&config, ctl)
 }
 
 /// Runs `base` once for each of `values` of `p` (scenario units) on a rayon
@@ -314,15 +373,36 @@ pub fn run_sweep_with(
     hook: &(dyn Fn(&mut SystemConfig) + Sync),
     on_row: &(dyn Fn(&SweepRow) + Sync),
 ) -> Vec<SweepRow> {
+    run_sweep_controlled(base, p, values, jobs, hook, on_row, &Control::default())
+}
+
+/// As [`run_sweep_with`], with `ctl`'s progress callback called with
+/// (runs finished, `values.len()`) as each run finishes and its stop flag
+/// stopping the sweep: once it is set, the runs in progress stop after
+/// their current step and the rest do not start; their rows hold the error
+/// [`STOPPED`].
+pub fn run_sweep_controlled(
+    base: &Scenario,
+    p: &SweepParam,
+    values: &[f64],
+    jobs: Option<usize>,
+    hook: &(dyn Fn(&mut SystemConfig) + Sync),
+    on_row: &(dyn Fn(&SweepRow) + Sync),
+    ctl: &Control,
+) -> Vec<SweepRow> {
+    let counter = ctl.counter(values.len());
     run_indexed(
         values.len(),
         jobs,
         |i| SweepRow {
             index: i,
             value: values[i],
-            result: run_point(base, p, values[i], hook),
+            result: run_point_controlled(base, p, values[i], hook, ctl),
         },
-        |_, row| on_row(row),
+        |_, row| {
+            on_row(row);
+            counter.add(1);
+        },
     )
 }
 

@@ -272,6 +272,14 @@ impl<'s, O: Observer> Run<'s, O> {
                 break;
             }
             self.process(outcome, false)?;
+            if !self.finished && self.observer.should_stop() {
+                // Between two steps: the run is whole and can go on.
+                self.time_s = self.stepper.t();
+                return Err(RunError::Stopped {
+                    time_s: self.time_s,
+                }
+                .into());
+            }
         }
         self.time_s = if self.finished { self.t_final } else { t_s };
         Ok(())

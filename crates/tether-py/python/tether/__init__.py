@@ -28,14 +28,18 @@ messages.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
 import uuid
 from dataclasses import dataclass
 from typing import (
     TYPE_CHECKING,
     Any,
+    Callable,
     Dict,
     Generic,
+    Iterator,
     List,
     Mapping,
     Optional,
@@ -81,6 +85,7 @@ __all__ = [
     "AtmosphereState",
     "Body",
     "OptimizeResult",
+    "ProgressArg",
     "Reel",
     "Result",
     "Run",
@@ -148,9 +153,12 @@ def atmosphere(altitude_m: Any) -> Any:
     numbers; the result's fields have its shape (floats for a Python or
     numpy scalar). Altitudes must lie in [-5 km, 86 km]: one outside (or
     NaN) raises :class:`ScenarioError` with the ``tether atmosphere``
-    message.
+    message. Anything that is not a real number or an array of them
+    (``None``, a string such as ``"1000"``, ``True``, an array of bools,
+    strings or objects, a complex number) raises :class:`TypeError`
+    naming ``altitude_m``.
     """
-    h = np.asarray(altitude_m, dtype=np.float64)
+    h = _altitudes(altitude_m)
     density, pressure, temperature, sound = _tether._atmosphere(h)
     if h.ndim == 0 and not isinstance(altitude_m, np.ndarray):
         return AtmosphereState(
@@ -159,11 +167,138 @@ def atmosphere(altitude_m: Any) -> Any:
     return AtmosphereState(density, pressure, temperature, sound)
 
 
+def _altitudes(altitude_m: Any) -> FloatArray:
+    """``altitude_m`` as a float64 array; TypeError unless it holds real numbers."""
+
+    def refuse(what: str) -> TypeError:
+        return TypeError(
+            f"atmosphere: altitude_m must be a number or an array of numbers (m), got {what}"
+        )
+
+    if altitude_m is None or isinstance(altitude_m, (bool, np.bool_, str, bytes)):
+        raise refuse(repr(altitude_m))
+    try:
+        arr = np.asarray(altitude_m)
+    except (TypeError, ValueError, RecursionError) as e:
+        raise refuse(f"{type(altitude_m).__name__} ({e})") from None
+    if arr.dtype.kind not in "iuf":
+        raise refuse(f"{type(altitude_m).__name__} of dtype {arr.dtype}")
+    return arr.astype(np.float64)
+
+
 def _values_list(values: npt.ArrayLike) -> List[float]:
-    arr = np.asarray(values, dtype=np.float64)
+    """The sweep ``values`` as floats: TypeError unless real numbers,
+    ScenarioError for more than one dimension."""
+    if values is None or isinstance(values, (str, bytes)):
+        raise TypeError(f"sweep: values must be numbers, got {values!r}")
+    try:
+        arr = np.asarray(values)
+    except (TypeError, ValueError, RecursionError) as e:
+        raise TypeError(f"sweep: values must be a sequence of numbers ({e})") from None
+    if arr.dtype.kind not in "iuf":
+        raise TypeError(
+            f"sweep: values must be numbers, got {type(values).__name__} of dtype {arr.dtype}"
+        )
+    arr = arr.astype(np.float64)
     if arr.ndim > 1:
         raise ScenarioError(f"sweep values must be one-dimensional, got shape {arr.shape}")
     return [float(v) for v in arr.reshape(-1)]
+
+
+#: A ``progress=`` argument: off (``False``/``None``), a bar (``True``),
+#: or a callable receiving ``(done, total)``.
+ProgressArg = Union[bool, None, Callable[[int, int], Any]]
+
+
+class _PlainBar:
+    """The progress bar without tqdm: ``desc: done/total`` on stderr,
+    rewritten in place on a terminal, one line per tenth otherwise."""
+
+    def __init__(self, desc: str, unit: str) -> None:
+        self.desc, self.unit, self.last = desc, unit, -1
+        self.tty = sys.stderr.isatty()
+
+    def __call__(self, done: int, total: int) -> None:
+        tenth = (10 * done) // max(total, 1)
+        if self.tty:
+            sys.stderr.write(f"\r{self.desc}: {done}/{total} {self.unit}")
+        elif tenth != self.last or done == total:
+            sys.stderr.write(f"{self.desc}: {done}/{total} {self.unit}\n")
+        self.last = tenth
+        sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.tty and self.last >= 0:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+class _TqdmBar:
+    """The progress bar through ``tqdm.auto`` (a widget in Jupyter)."""
+
+    def __init__(self, tqdm: Any, desc: str, unit: str) -> None:
+        self.bar = tqdm(total=None, desc=desc, unit=unit)
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.bar.total != total:
+            self.bar.total = total
+            self.bar.refresh()
+        self.bar.update(done - self.bar.n)
+
+    def close(self) -> None:
+        self.bar.close()
+
+
+@contextlib.contextmanager
+def _progress(progress: ProgressArg, desc: str, unit: str) -> Iterator[Optional[Callable[[int, int], Any]]]:
+    """The callback of a ``progress=`` argument (None when off), closing a
+    bar at the end."""
+    if progress is None or progress is False:
+        yield None
+        return
+    if progress is True:
+        bar: Union[_PlainBar, _TqdmBar]
+        try:
+            from tqdm.auto import tqdm  # type: ignore[import-untyped, unused-ignore]
+        except ImportError:
+            bar = _PlainBar(desc, unit)
+        else:
+            bar = _TqdmBar(tqdm, desc, unit)
+        try:
+            yield bar
+        finally:
+            bar.close()
+        return
+    if not callable(progress):
+        raise TypeError(
+            f"progress must be True, False, None or a callable(done, total), got {progress!r}"
+        )
+    yield progress
+
+
+def _jobs(jobs: Optional[int]) -> Optional[int]:
+    """``jobs`` for the native layer: None (every core) for None or -1,
+    else a positive count; anything else is a ScenarioError (a ValueError)."""
+    if jobs is None:
+        return None
+    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)):
+        raise TypeError(f"jobs must be an int or None, got {jobs!r}")
+    if jobs == -1:
+        return None
+    if jobs < 1:
+        raise ScenarioError(
+            f"jobs = {jobs}: expected a number of threads >= 1, or None or -1 for every core"
+        )
+    return int(jobs)
+
+
+def _count(name: str, value: int) -> int:
+    """A whole number >= 1 (``starts``, ``max_iters``), else an error naming it."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an int, got {value!r}")
+    if value < 1:
+        raise ScenarioError(f"{name} = {value}: expected a whole number >= 1")
+    return int(value)
 
 
 def sweep(
@@ -172,6 +307,7 @@ def sweep(
     values: npt.ArrayLike,
     jobs: Optional[int] = None,
     client: Any = None,
+    progress: ProgressArg = False,
 ) -> _pd.DataFrame:
     """Run ``scenario`` once for each value of ``param``; one row per run.
 
@@ -180,8 +316,10 @@ def sweep(
     ``altitude``, or any numeric key path such as ``tether.damping_ratio``;
     ``values`` are in the scenario's units.
 
-    Without ``client`` the runs go in-process on ``jobs`` threads (None:
-    every core), without the GIL. With a ``dask.distributed.Client`` each run
+    Without ``client`` the runs go in-process on ``jobs`` threads (None or
+    -1: every core; 0 or below -1 raise :class:`ScenarioError`), without the
+    GIL; Ctrl-C stops every run within milliseconds and raises
+    ``KeyboardInterrupt``. With a ``dask.distributed.Client`` each run
     is one task (:func:`tether._dask.run_sweep_point`) on the cluster, whose
     workers must have ``tether`` installed and see the scenario's
     ``base_dir``; ``jobs`` is then unused. Both give the same table.
@@ -192,39 +330,65 @@ def sweep(
     line load ``transient_max_tension_n`` (N: the largest tension before
     steady state) and ``error`` (None for a successful run, else why the run
     failed), in parameter order.
+
+    ``progress`` (default off): ``True`` draws a bar (``tqdm.auto`` when
+    tqdm is installed, so a widget in Jupyter; else a ``sweep: done/total
+    runs`` line on stderr); a callable is called as ``progress(done,
+    total)`` on the calling thread after each run finishes, ``done`` going
+    1, 2, ..., ``total`` = ``len(values)``. An exception it raises stops
+    the sweep and propagates. ``values`` that are not real numbers raise
+    :class:`TypeError`.
     """
     import pandas as pd
 
     columns = _tether._sweep_columns(param)
     vals = _values_list(values)
+    threads = _jobs(jobs)
     rows: List[Dict[str, Any]]
-    if client is None:
-        rows = list(_tether._sweep(scenario, param, vals, jobs))
-    else:
-        from tether._dask import run_sweep_point
-
-        n = len(vals)
-        text = scenario.to_toml()
-        # Absolute, so that a worker with another working directory finds it.
-        base_dir = os.path.abspath(os.fspath(scenario.base_dir))
-        tag = uuid.uuid4().hex[:8]
-        futures = client.map(
-            run_sweep_point,
-            [text] * n,
-            [base_dir] * n,
-            [param] * n,
-            vals,
-            [scenario.origin] * n,
-            key=[f"tether-sweep-{tag}-{i}" for i in range(n)],
-            pure=False,
-        )
-        rows = list(client.gather(futures))
+    with _progress(progress, "sweep", "runs") as report:
+        if client is None:
+            rows = list(_tether._sweep(scenario, param, vals, threads, report))
+        else:
+            rows = _sweep_dask(client, scenario, param, vals, report)
     for i, row in enumerate(rows):
         row["index"] = i
     frame = pd.DataFrame.from_records(rows, columns=columns)
     if len(frame):
         frame["error"] = frame["error"].astype(object).where(frame["error"].notna(), None)
     return frame
+
+
+def _sweep_dask(
+    client: Any,
+    scenario: Scenario,
+    param: str,
+    vals: List[float],
+    report: Optional[Callable[[int, int], Any]],
+) -> List[Dict[str, Any]]:
+    """The rows of a sweep run on a Dask cluster, one task per value."""
+    from tether._dask import run_sweep_point
+
+    n = len(vals)
+    text = scenario.to_toml()
+    # Absolute, so that a worker with another working directory finds it.
+    base_dir = os.path.abspath(os.fspath(scenario.base_dir))
+    tag = uuid.uuid4().hex[:8]
+    futures = client.map(
+        run_sweep_point,
+        [text] * n,
+        [base_dir] * n,
+        [param] * n,
+        vals,
+        [scenario.origin] * n,
+        key=[f"tether-sweep-{tag}-{i}" for i in range(n)],
+        pure=False,
+    )
+    if report is not None:
+        from distributed import as_completed
+
+        for done, _ in enumerate(as_completed(futures), start=1):
+            report(done, n)
+    return list(client.gather(futures))
 
 
 @dataclass(frozen=True)
@@ -299,6 +463,7 @@ def optimize(
     jobs: Optional[int] = None,
     max_iters: int = 60,
     deviation_from: str = "no-resistance",
+    progress: ProgressArg = False,
 ) -> OptimizeResult:
     """Choose R1, R2 of a reel resistance law as ``tether optimize`` does.
 
@@ -311,15 +476,32 @@ def optimize(
     ``jobs`` threads (None: every core) without the GIL; ``max_iters`` the
     most iterations per start; ``deviation_from`` where the lead's impact
     deviation is measured from (``no-resistance`` or ``untethered``).
-    Bad settings raise :class:`ScenarioError`; a failed reference run
-    :class:`SimulationError`.
+    Bad settings raise :class:`ScenarioError` (``jobs`` as for
+    :func:`sweep`; ``starts`` and ``max_iters`` whole numbers >= 1); a
+    failed reference run :class:`SimulationError`. Ctrl-C stops it within
+    milliseconds and raises ``KeyboardInterrupt``.
+
+    ``progress`` is as for :func:`sweep`, counting Nelder-Mead iterations:
+    ``total`` = ``starts * max_iters``; a start that meets its tolerance
+    early counts its remaining iterations as done, so the last call is
+    ``(total, total)``.
     """
     import pandas as pd
 
     w = None if weights is None else [float(x) for x in weights]
-    d = _tether._optimize(
-        scenario, law, limits, w, starts, jobs, max_iters, deviation_from
-    )
+    threads = _jobs(jobs)
+    with _progress(progress, "optimize", "iterations") as report:
+        d = _tether._optimize(
+            scenario,
+            law,
+            limits,
+            w,
+            _count("starts", starts),
+            threads,
+            _count("max_iters", max_iters),
+            deviation_from,
+            report,
+        )
     history = pd.DataFrame.from_records(d.pop("history"), columns=HISTORY_COLUMNS)
     fields = {k: d[k] for k in OptimizeResult.__dataclass_fields__ if k != "history"}
     return OptimizeResult(history=history, **fields)
