@@ -50,8 +50,8 @@ fn child(path: &str, key: &str) -> String {
     }
 }
 
-/// The deepest nesting of lists and dicts a Python value may have to be
-/// put into a scenario (`Scenario.set`, `Scenario.from_dict`, `update`,
+/// The deepest nesting of lists and dicts a Python value may have (a value
+/// may sit inside at most this many of them) to be put into a scenario (`Scenario.set`, `Scenario.from_dict`, `update`,
 /// optimiser limits): a scenario document is at most a few levels deep;
 /// anything deeper (or a list or dict that contains itself) is a
 /// `ScenarioError` rather than a stack overflow.
@@ -88,7 +88,7 @@ fn py_to_toml_in(
             obj.get_type().name()?
         )));
     }
-    if enclosing.len() >= MAX_DEPTH {
+    if enclosing.len() > MAX_DEPTH {
         return Err(errors::scenario_error(format!(
             "{}: nested more than {MAX_DEPTH} levels deep (lists and dicts inside each other): \
              a scenario value is at most a few levels deep",

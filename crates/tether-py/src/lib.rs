@@ -58,6 +58,7 @@ fn _tether(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "CONTACTS_COLUMNS",
         tether_app::output::timeseries_csv::CONTACTS_COLUMNS.to_vec(),
     )?;
+    m.add("MAX_NESTING", convert::MAX_DEPTH)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -275,22 +275,19 @@ impl Scenario {
                 ),
             )),
             None => {
-                if let Some(d) = self.get_f64(key) {
-                    return Ok(Some(Value::from(d)));
-                }
                 // An unset vector: its default elements.
-                let [spans::Seg::Key(t), spans::Seg::Key(k)] = path.as_slice() else {
-                    return Ok(None);
-                };
-                let Some(schema::KeySpec {
-                    kind: schema::Kind::Vec(n),
-                    ..
-                }) = schema::spec(t, k)
-                else {
-                    return Ok(None);
-                };
-                let element = self.get_f64(&format!("{key}[0]"));
-                Ok(element.map(|d| Value::Array((0..*n).map(|_| Value::from(d)).collect())))
+                if let [spans::Seg::Key(t), spans::Seg::Key(k)] = path.as_slice() {
+                    if let Some(schema::KeySpec {
+                        kind: schema::Kind::Vec(n),
+                        ..
+                    }) = schema::spec(t, k)
+                    {
+                        let element = self.get_f64(&format!("{key}[0]"));
+                        return Ok(element
+                            .map(|d| Value::Array((0..*n).map(|_| Value::from(d)).collect())));
+                    }
+                }
+                Ok(self.get_f64(key).map(Value::from))
             }
         }
     }

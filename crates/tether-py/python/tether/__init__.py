@@ -56,6 +56,7 @@ import numpy.typing as npt
 from tether import _tether
 from tether._tether import (
     CONTACTS_COLUMNS,
+    MAX_NESTING,
     METRIC_COLUMNS,
     TIMESERIES_COLUMNS,
     TIMESERIES_CONTACT_COLUMNS,
@@ -79,6 +80,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CONTACTS_COLUMNS",
+    "MAX_NESTING",
     "METRIC_COLUMNS",
     "TIMESERIES_COLUMNS",
     "TIMESERIES_CONTACT_COLUMNS",
@@ -276,6 +278,10 @@ def _progress(progress: ProgressArg, desc: str, unit: str) -> Iterator[Optional[
     yield progress
 
 
+#: The most threads ``jobs`` may ask for.
+_MAX_JOBS = 65536
+
+
 def _jobs(jobs: Optional[int]) -> Optional[int]:
     """``jobs`` for the native layer: None (every core) for None or -1,
     else a positive count; anything else is a ScenarioError (a ValueError)."""
@@ -285,9 +291,10 @@ def _jobs(jobs: Optional[int]) -> Optional[int]:
         raise TypeError(f"jobs must be an int or None, got {jobs!r}")
     if jobs == -1:
         return None
-    if jobs < 1:
+    if not 1 <= jobs <= _MAX_JOBS:
         raise ScenarioError(
-            f"jobs = {jobs}: expected a number of threads >= 1, or None or -1 for every core"
+            f"jobs = {jobs}: expected a number of threads from 1 to {_MAX_JOBS}, "
+            "or None or -1 for every core"
         )
     return int(jobs)
 
@@ -296,8 +303,8 @@ def _count(name: str, value: int) -> int:
     """A whole number >= 1 (``starts``, ``max_iters``), else an error naming it."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         raise TypeError(f"{name} must be an int, got {value!r}")
-    if value < 1:
-        raise ScenarioError(f"{name} = {value}: expected a whole number >= 1")
+    if not 1 <= value < 2**63:
+        raise ScenarioError(f"{name} = {value}: expected a whole number from 1 to 2**63 - 1")
     return int(value)
 
 
@@ -317,7 +324,8 @@ def sweep(
     ``values`` are in the scenario's units.
 
     Without ``client`` the runs go in-process on ``jobs`` threads (None or
-    -1: every core; 0 or below -1 raise :class:`ScenarioError`), without the
+    -1: every core; 0, below -1 or above 65536 raise :class:`ScenarioError`),
+    without the
     GIL; Ctrl-C stops every run within milliseconds and raises
     ``KeyboardInterrupt``. With a ``dask.distributed.Client`` each run
     is one task (:func:`tether._dask.run_sweep_point`) on the cluster, whose

@@ -25,6 +25,7 @@ __all__ = [
     "_sweep",
     "_sweep_point",
     "_optimize",
+    "MAX_NESTING",
     "METRIC_COLUMNS",
     "TIMESERIES_COLUMNS",
     "TIMESERIES_CONTACT_COLUMNS",
@@ -33,6 +34,10 @@ __all__ = [
 ]
 
 __version__: str
+#: The deepest a value given to Scenario.set/update/from_dict may be nested
+#: (lists and dicts inside each other); deeper, or a container inside
+#: itself, is a ScenarioError.
+MAX_NESTING: int
 #: Every summary metric of a sweep row, by its summary.json name.
 METRIC_COLUMNS: List[str]
 #: The columns of timeseries.csv (and of Result.to_pandas()), in order.
