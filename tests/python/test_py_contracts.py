@@ -94,14 +94,14 @@ def test_set_while_another_thread_runs_the_scenario_is_never_already_borrowed(s)
         try:
             while not stop.is_set():
                 tether.run(s, output_rate=1.0)
-        except Exception as e:  # pragma: no cover - the failure being tested
+        except BaseException as e:  # noqa: B036 - a PanicException is a BaseException
             errors.append(e)
 
     def setter():
         try:
             for i in range(10):
                 s.set("tether.stiffness", SlowNumber(4.0e4 + i))
-        except Exception as e:  # pragma: no cover
+        except BaseException as e:  # noqa: B036
             errors.append(e)
 
     t1 = threading.Thread(target=runner)

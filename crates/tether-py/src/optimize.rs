@@ -91,7 +91,7 @@ pub fn _optimize<'py>(
         deviation,
     };
     let (config, units, name) = {
-        let s = scenario.borrow();
+        let s = crate::scenario::read(scenario)?;
         let s = s.inner();
         (s.config().clone(), s.units(), s.name().to_string())
     };

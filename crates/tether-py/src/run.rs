@@ -409,7 +409,7 @@ pub(crate) fn run_setup(
     output_rate: Option<f64>,
 ) -> PyResult<RunSetup> {
     let (config, name, scenario_json, rate) = {
-        let s = scenario.borrow();
+        let s = crate::scenario::read(scenario)?;
         let s = s.inner();
         (
             s.config().clone(),

@@ -243,6 +243,17 @@ impl PyScenario {
     }
 }
 
+/// The scenario, borrowed to read; a scenario another thread is changing
+/// (borrowed across a release of the GIL) is a `TetherError`.
+pub fn read<'py>(slf: &Bound<'py, PyScenario>) -> PyResult<PyRef<'py, PyScenario>> {
+    slf.try_borrow().map_err(|_| {
+        errors::tether_error(
+            "cannot read this Scenario: another thread is changing it; \
+             give each thread its own copy (scenario.copy())",
+        )
+    })
+}
+
 /// Applies `sets` (`--set` assignments) to the scenario, validated
 /// together; a scenario in use by another thread (borrowed across a
 /// release of the GIL) is a `TetherError`, not a `RuntimeError`.

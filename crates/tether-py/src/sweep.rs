@@ -84,7 +84,7 @@ pub fn _sweep<'py>(
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let p = parse_param(param)?;
-    let base = scenario.borrow().inner().clone();
+    let base = crate::scenario::read(scenario)?.inner().clone();
     let stop = AtomicBool::new(false);
     let points = {
         let (p, values) = (p.clone(), values.clone());
