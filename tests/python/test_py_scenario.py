@@ -41,7 +41,7 @@ def test_get_and_set_in_scenario_units() -> None:
     s = tether.Scenario.from_toml(QUICKSTART)
     assert s.get("tether.stiffness") == 50000.0
     assert s.get("release.velocity[0]") == 100.0
-    assert s.get("name") is None
+    assert s.get("name") == "quickstart"  # every kind of value (was None before)
     s.set("tether.stiffness", 1.0e4)
     assert s.get("tether.stiffness") == 1.0e4
     s.set("deployment.method", "all-out")

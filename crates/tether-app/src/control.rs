@@ -183,6 +183,97 @@ mod tests {
         assert_eq!(obs.inner.step_times_s.len(), 1);
     }
 
+    /// Asks to stop after `at` steps, once.
+    struct StopAt {
+        steps: usize,
+        at: usize,
+    }
+
+    impl Observer for StopAt {
+        fn on_step(&mut self, _t0: f64, _t1: f64) {
+            self.steps += 1;
+        }
+        fn should_stop(&mut self) -> bool {
+            self.steps == self.at
+        }
+    }
+
+    #[test]
+    fn a_stopped_run_goes_on_to_the_uninterrupted_runs_summary() {
+        // The contract of RunError::Stopped: the run is left whole at a
+        // step boundary, and step_to continues it as if never stopped.
+        let mut c = SystemConfig::frost1999_nominal();
+        c.tether.beads = 5;
+        c.solver.end_time_s = 3.0;
+        let sim = Simulation::new(&c).unwrap();
+        let opts = RunOptions::default();
+        let mut whole = sim.run_summary().unwrap();
+        let mut run = sim.start(&opts, StopAt { steps: 0, at: 40 }).unwrap();
+        let e = run.step_to(3.0).unwrap_err();
+        let tether_core::SimError::Run(tether_core::sim::RunError::Stopped { time_s }) = e else {
+            panic!("{e}");
+        };
+        assert!(time_s > 0.0 && time_s < 3.0 && run.time_s() == time_s);
+        assert_eq!(run.observer().steps, 40);
+        let mut resumed = run.complete().unwrap();
+        whole.wall_time_s = 0.0;
+        resumed.wall_time_s = 0.0;
+        assert_eq!(resumed, whole);
+    }
+
+    #[test]
+    fn a_set_flag_stops_sweeps_studies_and_the_optimiser() {
+        use crate::optimize::{optimize_config_controlled, Law, Limits, OptimizeError};
+        use crate::sweep::{run_sweep_controlled, SweepParam};
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenarios/quickstart.toml"
+        );
+        let base = crate::scenario::Scenario::from_path(std::path::Path::new(path)).unwrap();
+        let stop = AtomicBool::new(true);
+        let seen = Mutex::new(Vec::new());
+        let report = |d: usize, t: usize| seen.lock().unwrap().push((d, t));
+        let ctl = Control::new().with_stop(&stop).with_progress(&report);
+        let rows = run_sweep_controlled(
+            &base,
+            &SweepParam::Stiffness,
+            &[1e4, 2e4, 3e4],
+            Some(2),
+            &|_| {},
+            &|_| {},
+            &ctl,
+        );
+        assert!(rows
+            .iter()
+            .all(|r| r.result.as_ref().unwrap_err() == STOPPED));
+        let mut s = seen.lock().unwrap().clone();
+        s.sort();
+        assert_eq!(s, vec![(1, 3), (2, 3), (3, 3)]);
+        let r = optimize_config_controlled(
+            base.config(),
+            Law::LineOut,
+            &Limits::maximum(Law::LineOut),
+            [1.0; 4],
+            2,
+            Some(2),
+            &Default::default(),
+            &ctl,
+        );
+        assert!(matches!(r, Err(OptimizeError::Stopped)), "{r:?}");
+        let study = crate::converge::run_convergence_controlled(
+            base.config(),
+            &crate::converge::ConvergeOptions {
+                beads: vec![5, 10],
+                ..Default::default()
+            },
+            &ctl,
+        );
+        assert!(study
+            .runs
+            .iter()
+            .all(|r| r.row.error.as_deref() == Some(STOPPED)));
+    }
+
     #[test]
     fn the_counter_reports_every_unit_up_to_the_total() {
         let seen = Mutex::new(Vec::new());

@@ -8,7 +8,7 @@
 //! adds the pandas and Dask layers.
 //!
 //! Every run releases the GIL while it simulates, and Ctrl-C stops it
-//! ([`interrupt`]).
+//! (see the `interrupt` module).
 
 mod atmosphere;
 mod convert;
