@@ -120,7 +120,18 @@ impl PyRun {
         self.live.as_mut().ok_or_else(finished_error)
     }
 
+    /// Applies an input change (instant: no helper thread, no GIL release).
     fn change(
+        &mut self,
+        f: impl FnOnce(&mut RecordedRun<'_>) -> Result<(), SimError>,
+    ) -> PyResult<()> {
+        self.live_mut()?
+            .with_dependent_mut(|_, run| f(run))
+            .map_err(run_error)
+    }
+
+    /// Runs `f` (stepping) without the GIL, stopped by Ctrl-C.
+    fn step(
         &mut self,
         py: Python<'_>,
         f: impl FnOnce(&mut RecordedRun<'_>) -> Result<(), SimError> + Send,
@@ -205,31 +216,26 @@ impl PyRun {
     /// current step and raises `KeyboardInterrupt`; the run is then at that
     /// step (``time``) and can go on.
     fn step_to(&mut self, py: Python<'_>, t: f64) -> PyResult<()> {
-        self.change(py, move |run| run.step_to(t))
+        self.step(py, move |run| run.step_to(t))
     }
 
     /// Sets the external force on node `node` (0 = lead, N = follower), N,
     /// world frame, from the run's time on.
-    fn set_force(&mut self, py: Python<'_>, node: usize, force: [f64; 3]) -> PyResult<()> {
-        self.change(py, move |run| run.set_external_force(node, force))
+    fn set_force(&mut self, node: usize, force: [f64; 3]) -> PyResult<()> {
+        self.change(move |run| run.set_external_force(node, force))
     }
 
     /// Changes the velocity of an end body with a prescribed velocity
     /// (node 0 or N), m/s, from the run's time on.
-    fn set_end_velocity(
-        &mut self,
-        py: Python<'_>,
-        node: usize,
-        velocity: [f64; 3],
-    ) -> PyResult<()> {
-        self.change(py, move |run| run.set_end_velocity(node, velocity))
+    fn set_end_velocity(&mut self, node: usize, velocity: [f64; 3]) -> PyResult<()> {
+        self.change(move |run| run.set_end_velocity(node, velocity))
     }
 
     /// Replaces the reel's resistance law by a force, N (>= 0), from the
     /// run's time on; None restores the scenario's law.
     #[pyo3(signature = (resistance))]
-    fn set_reel_resistance(&mut self, py: Python<'_>, resistance: Option<f64>) -> PyResult<()> {
-        self.change(py, move |run| run.set_reel_resistance(resistance))
+    fn set_reel_resistance(&mut self, resistance: Option<f64>) -> PyResult<()> {
+        self.change(move |run| run.set_reel_resistance(resistance))
     }
 
     /// The complete state of the run as bytes (the engine's checkpoint and
