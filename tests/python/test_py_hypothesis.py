@@ -7,8 +7,9 @@ crashes the interpreter, never raises anything else, and a failed
 
 Profiles (``HYPOTHESIS_PROFILE``): ``ci`` (the default: derandomized, so
 every run tries the same inputs, 60 examples per test, a few seconds in
-all) and ``long`` (random, 5,000 examples per test: the documented long
-run, ``HYPOTHESIS_PROFILE=long pytest tests/python/test_py_hypothesis.py``).
+all) and ``long`` (random, 5,000 examples per test, or
+``TETHER_HYPOTHESIS_EXAMPLES``: the documented long run,
+``HYPOTHESIS_PROFILE=long pytest tests/python/test_py_hypothesis.py``).
 """
 
 import math
@@ -33,7 +34,7 @@ settings.register_profile(
 )
 settings.register_profile(
     "long",
-    max_examples=5000,
+    max_examples=int(os.environ.get("TETHER_HYPOTHESIS_EXAMPLES", "5000")),
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
     print_blob=True,
@@ -182,7 +183,8 @@ def test_atmosphere_inputs_raise_only_documented_errors(h):
     except (tether.ScenarioError, TypeError):
         return
     t = np.asarray(a.temperature_k, dtype=float)
-    assert np.all((t > 150) & (t < 300)), t
+    # The 1976 atmosphere from -5 km to 86 km: 186.87 K (86 km) to 320.65 K (-5 km).
+    assert np.all((t > 186.8) & (t < 320.7)), t
     assert not isinstance(h, (bool, str, bytes)) and h is not None
     if isinstance(h, float):
         assert math.isfinite(h)
