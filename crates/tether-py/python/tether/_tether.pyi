@@ -2,7 +2,7 @@
 
 import os
 import pathlib
-from typing import Any, Iterable, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
+from typing import Any, Callable, Iterable, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -25,6 +25,7 @@ __all__ = [
     "_sweep",
     "_sweep_point",
     "_optimize",
+    "MAX_NESTING",
     "METRIC_COLUMNS",
     "TIMESERIES_COLUMNS",
     "TIMESERIES_CONTACT_COLUMNS",
@@ -33,6 +34,10 @@ __all__ = [
 ]
 
 __version__: str
+#: The deepest a value given to Scenario.set/update/from_dict may be nested
+#: (lists and dicts inside each other); deeper, or a container inside
+#: itself, is a ScenarioError.
+MAX_NESTING: int
 #: Every summary metric of a sweep row, by its summary.json name.
 METRIC_COLUMNS: List[str]
 #: The columns of timeseries.csv (and of Result.to_pandas()), in order.
@@ -82,13 +87,19 @@ class Scenario:
     def update(
         self, values: Union[Mapping[str, Any], Iterable[Tuple[str, Any]]]
     ) -> None: ...
-    def get(self, key: str) -> Optional[float]: ...
+    def get(self, key: str) -> Union[float, str, bool, List[Any], Dict[str, Any], None]: ...
     def to_toml(self) -> str: ...
     def to_dict(self) -> Dict[str, Any]: ...
     def copy(self) -> Scenario: ...
     def __copy__(self) -> Scenario: ...
     def __deepcopy__(self, _memo: Any) -> Scenario: ...
-    def __reduce__(self) -> Tuple[Any, Tuple[str, str, pathlib.Path]]: ...
+    def __reduce__(
+        self,
+    ) -> Tuple[Any, Tuple[str, str, pathlib.Path, Optional[pathlib.Path]]]: ...
+    @staticmethod
+    def _unpickle(
+        text: str, origin: str, base_dir: _Path, path: Optional[_Path] = None
+    ) -> Scenario: ...
     @property
     def name(self) -> str: ...
     @property
@@ -199,7 +210,11 @@ def _atmosphere(
 ) -> Tuple[npt.NDArray[_F64], npt.NDArray[_F64], npt.NDArray[_F64], npt.NDArray[_F64]]: ...
 def _sweep_columns(param: str) -> List[str]: ...
 def _sweep(
-    scenario: Scenario, param: str, values: Sequence[float], jobs: Optional[int] = None
+    scenario: Scenario,
+    param: str,
+    values: Sequence[float],
+    jobs: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> List[Dict[str, Any]]: ...
 def _sweep_point(
     scenario_toml_text: str,
@@ -217,4 +232,5 @@ def _optimize(
     jobs: Optional[int] = None,
     max_iters: int = 60,
     deviation_from: str = "no-resistance",
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Dict[str, Any]: ...
