@@ -120,12 +120,10 @@ fn runner(default_cases: u32) -> TestRunner {
 }
 
 // Found by this target at once (within 200 inputs for seeds 0 to 3): the
-// mcap crate's chunk decompression allocates the chunk's declared size
-// (e.g. 3.3e18 bytes) and aborts — issue 15, item 8, fixed in the reader
-// by the size checks against the file. Ignored (CI runs it with
-// --include-ignored) until that fix is in this branch.
+// mcap crate's chunk decompression allocated the chunk's declared size
+// (e.g. 3.3e18 bytes) and aborted — issue 15, item 8, fixed in the reader
+// (records bounded by the file, chunk CRCs checked before use).
 #[test]
-#[ignore = "aborts until the MCAP reader checks chunk sizes against the file (issue 15 item 8)"]
 fn fuzz_mutated_run_mcap() {
     let original = run_mcap();
     read_run_bytes(&original).expect("the unmutated file reads");

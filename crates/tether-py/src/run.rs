@@ -419,6 +419,10 @@ pub(crate) fn run_setup(
         )
     };
     let structure = !config.space.quads.is_empty();
+    // An output rate given here overrides the scenario's: the same memory
+    // bound as the scenario's own (a ScenarioError naming output_rate).
+    tether_app::scenario::check_output_size(config.solver.end_time_s, rate, config.tether.beads)
+        .map_err(errors::from_config)?;
     let opts = RunOptions {
         reference_lead: true,
         ..RunOptions::with_output_rate(rate).map_err(errors::from_config)?
