@@ -119,6 +119,12 @@ pub enum EventName {
     /// a step (a crossing the contact model missed; it should not happen):
     /// reported once when it starts, with the element, quad and depth.
     LineThroughPanel,
+    /// A snatch transient is over (the first minimum of the lead–follower
+    /// distance after its snatch, or an end body down, or the line cut): its
+    /// load, in words, e.g. "8993.4 N at 5.737945 s in element 0 (snatch 1
+    /// at 5.754319 s)" (element 0 at the lead; definition in
+    /// [`crate::summary`]).
+    SnatchLoad,
 }
 
 impl EventName {
@@ -142,6 +148,7 @@ impl EventName {
             EventName::BeadAbsorbed => "bead-absorbed",
             EventName::ContactTurnedCorner => "contact-turned-corner",
             EventName::LineThroughPanel => "line-through-panel",
+            EventName::SnatchLoad => "snatch-load",
         }
     }
 }

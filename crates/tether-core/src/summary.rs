@@ -16,6 +16,39 @@
 //! [`crate::config::SteadyStateConfig`] (or the full-out time if it never
 //! is). If it is still above the band at the end of the window, steady state
 //! was not reached and the metric is `None`.
+//!
+//! # The snatch load
+//!
+//! The **snatch transient** is the first stretch–recoil cycle of the line
+//! after full deployment: it opens when the reel locks (the line fully out)
+//! and closes at the first *minimum* of the lead–follower distance after the
+//! snatch (the first distance maximum after full deployment,
+//! `snatch_time_s`), when the bodies have sprung back together — or
+//! earlier, when an end body reaches the ground or the line is cut. The
+//! **snatch load** `snatch_load_n` is the largest element tension in that
+//! window, taken at the same points as `max_tension_n` (every accepted step
+//! and event point), with its time and element; `max_tension_n` stays the
+//! largest tension of the whole run (e.g. the tow at the lead's impact, or a
+//! later re-snatch). The window is bounded by the motion of the bodies, not
+//! by a time or a tension threshold, so it fits a stiff line (a short cycle)
+//! and a soft one (a long cycle, thesis §3.4) alike, and it contains the
+//! peak even where the line's tension wave makes it come after the distance
+//! maximum. A run whose line never snatches (no distance maximum after full
+//! deployment before the end) has no snatch load.
+//!
+//! A **re-snatch** is a later snatch after the line went slack: once the
+//! first transient is over, a point where no element carries tension arms
+//! it; the first point taut again opens its window, its distance maximum
+//! (located between accepted steps by linear interpolation of the distance
+//! rate, without touching the integration) is a `snatch` event, and its
+//! window closes at the next distance minimum, as for the first. At the
+//! close of every snatch window the run reports a `snatch-load` event with
+//! that snatch's load, its time and element, and `snatches` counts them.
+//!
+//! The **deployment load** `deployment_max_tension_n` is the largest
+//! tension before the line is fully out; the optimiser's transient line
+//! load Tt is the larger of it and the snatch load (the loads a reel design
+//! changes), see `tether_app::sweep::transient_max_tension`.
 
 use serde::{Deserialize, Serialize};
 
@@ -29,8 +62,20 @@ pub struct Summary {
     /// Snatch time: first maximum of the lead–follower distance after the line
     /// is fully out, s.
     pub snatch_time_s: Option<f64>,
-    /// Largest tension at or after the line is fully out (the snatch load), N.
+    /// The snatch load: largest element tension of the snatch transient,
+    /// from full deployment to the first minimum of the lead–follower
+    /// distance after the snatch (see the module documentation), N.
     pub snatch_load_n: Option<f64>,
+    /// When the snatch load occurred, s.
+    pub snatch_load_time_s: Option<f64>,
+    /// Which element carried the snatch load (0 = at the lead).
+    pub snatch_load_element: Option<usize>,
+    /// Number of snatches: the first and every re-snatch after the line
+    /// went slack (each has its `snatch` and `snatch-load` events).
+    pub snatches: usize,
+    /// The deployment load: largest element tension before the line is
+    /// fully out, N (`None` if it never is).
+    pub deployment_max_tension_n: Option<f64>,
     /// Largest element tension over the run, N.
     pub max_tension_n: f64,
     /// When it occurred, s.
@@ -53,9 +98,17 @@ pub struct Summary {
     /// Horizontal distance of the follower from the release point at impact
     /// (or at the end of the run), m.
     pub follower_range_m: f64,
-    /// Range of the same lead body dropped without a tether, m (None if it does
-    /// not reach the ground within the end time).
+    /// Range of the same lead body dropped without a tether, at its landing,
+    /// m: it is flown to the ground however long that takes (up to 10 × the
+    /// end time + 600 s), even past the run's end time, so it can stand
+    /// beside a tethered lead still airborne at the end (compare
+    /// `lead_impact_time_s` and `untethered_lead_impact_time_s`). `None`
+    /// without a ground, for a lead that is not free, or if it does not land
+    /// by then.
     pub untethered_lead_range_m: Option<f64>,
+    /// When the untethered lead lands, s (`None` as for
+    /// `untethered_lead_range_m`).
+    pub untethered_lead_impact_time_s: Option<f64>,
     /// Lead impact-point deviation from the untethered lead's, along the
     /// initial heading, m (negative: short).
     pub lead_impact_deviation_m: Option<f64>,
@@ -100,6 +153,65 @@ pub struct Summary {
     pub wall_time_s: f64,
 }
 
+/// Where the snatch tracking is (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub(crate) enum SnatchPhase {
+    /// The line is not fully out yet.
+    #[default]
+    Deploying,
+    /// Window open, the distance still growing: the first snatch is found by
+    /// the integrator's `Snatch` event (`event`), a re-snatch by the sign of
+    /// the distance rate at the points.
+    Stretching { event: bool },
+    /// Window open after the distance maximum; `closing`: a point with the
+    /// distance shrinking has been seen.
+    Recoiling { closing: bool },
+    /// The transient is over; a slack line arms a re-snatch.
+    Settled,
+    /// The line went slack after a transient; the first taut point opens
+    /// the next window.
+    Slack,
+    /// An end body is down or the line is cut: no more snatches.
+    Over,
+}
+
+/// The load of one snatch, reported when its window closes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(crate) struct SnatchLoad {
+    /// Which snatch (1 = the first).
+    pub number: usize,
+    /// The snatch (distance maximum) time, s.
+    pub snatch_time_s: f64,
+    /// The largest tension of its window, N.
+    pub load_n: f64,
+    /// When it occurred, s.
+    pub load_time_s: f64,
+    /// The element that carried it (0 = at the lead).
+    pub element: usize,
+}
+
+impl SnatchLoad {
+    /// The detail of the `snatch-load` event.
+    pub fn detail(&self) -> String {
+        format!(
+            "{:.1} N at {:.6} s in element {} (snatch {} at {:.6} s)",
+            self.load_n, self.load_time_s, self.element, self.number, self.snatch_time_s
+        )
+    }
+}
+
+/// The snatch windows of a run (see the module documentation).
+#[derive(Debug, Clone, Serialize, Deserialize, Default)]
+pub(crate) struct SnatchTracker {
+    pub phase: SnatchPhase,
+    /// Largest tension of the open window: (N, s, element).
+    peak: (f64, f64, usize),
+    /// Time of the open window's snatch, s.
+    snatch_time_s: f64,
+    /// Time and distance rate (x_n − x_0)·(v_n − v_0) at the last point.
+    last: Option<(f64, f64)>,
+}
+
 /// Running extremes and times, updated by the driver.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct Tracker {
@@ -109,6 +221,10 @@ pub(crate) struct Tracker {
     pub last_outside_band: Option<f64>,
     pub window_open: bool,
     pub last_rel_speed: f64,
+    pub snatch: SnatchTracker,
+    /// Largest tension so far before the line is fully out, N (becomes
+    /// `deployment_max_tension_n` at the lock).
+    pub deploy_max: f64,
 }
 
 impl Tracker {
@@ -120,6 +236,8 @@ impl Tracker {
             last_outside_band: None,
             window_open: false,
             last_rel_speed: 0.0,
+            snatch: SnatchTracker::default(),
+            deploy_max: 0.0,
         }
     }
 
@@ -144,11 +262,22 @@ impl Tracker {
             self.s.max_tension_time_s = t;
             self.s.max_tension_element = imax;
         }
-        if self.lock_time.is_some() {
-            let snatch = self.s.snatch_load_n.get_or_insert(0.0);
-            if tmax > *snatch {
-                *snatch = tmax;
+        if self.lock_time.is_none() && tmax > self.deploy_max {
+            self.deploy_max = tmax;
+        }
+        let sn = &mut self.snatch;
+        match sn.phase {
+            SnatchPhase::Stretching { .. } | SnatchPhase::Recoiling { .. } => {
+                if tmax > sn.peak.0 {
+                    sn.peak = (tmax, t, imax);
+                }
             }
+            SnatchPhase::Settled if tmax == 0.0 => sn.phase = SnatchPhase::Slack,
+            SnatchPhase::Slack if tmax > 0.0 => {
+                sn.phase = SnatchPhase::Stretching { event: false };
+                sn.peak = (tmax, t, imax);
+            }
+            _ => {}
         }
         let g = follower_accel / STANDARD_GRAVITY_M_S2;
         if g > self.s.max_follower_accel_g {
@@ -169,7 +298,88 @@ impl Tracker {
         self.lock_time = Some(t);
         self.s.line_fully_out_time_s = Some(t);
         self.window_open = true;
-        self.s.snatch_load_n.get_or_insert(0.0);
+        self.s.deployment_max_tension_n = Some(self.deploy_max);
+        self.snatch.phase = SnatchPhase::Stretching { event: true };
+        self.snatch.peak = (0.0, t, 0);
+    }
+
+    /// The snatch (a distance maximum) at `t`: the window's recoil begins.
+    pub fn snatched(&mut self, t: f64) {
+        self.s.snatches += 1;
+        if self.s.snatch_time_s.is_none() {
+            self.s.snatch_time_s = Some(t);
+        }
+        self.snatch.snatch_time_s = t;
+        self.snatch.phase = SnatchPhase::Recoiling { closing: false };
+    }
+
+    /// The distance rate `rate` = (x_n − x_0)·(v_n − v_0) at a point `t`,
+    /// before the point's tensions are observed; `over`: an end body is down
+    /// or the line is cut. Returns the time of a re-snatch found between the
+    /// last point and this one, and the load of a window that closed here.
+    pub fn snatch_point(
+        &mut self,
+        t: f64,
+        rate: f64,
+        over: bool,
+    ) -> (Option<f64>, Option<SnatchLoad>) {
+        let last = self.snatch.last.replace((t, rate));
+        let open = matches!(
+            self.snatch.phase,
+            SnatchPhase::Stretching { .. } | SnatchPhase::Recoiling { .. }
+        );
+        if over {
+            let load = if open { self.close_snatch() } else { None };
+            self.snatch.phase = SnatchPhase::Over;
+            return (None, load);
+        }
+        match self.snatch.phase {
+            SnatchPhase::Stretching { event: false } => match last {
+                Some((t0, g0)) if g0 > 0.0 && rate <= 0.0 && t > t0 => {
+                    let ts = t0 + (t - t0) * g0 / (g0 - rate);
+                    self.snatched(ts);
+                    self.snatch.phase = SnatchPhase::Recoiling {
+                        closing: rate < 0.0,
+                    };
+                    (Some(ts), None)
+                }
+                _ => (None, None),
+            },
+            SnatchPhase::Recoiling { closing } => {
+                if rate < 0.0 {
+                    self.snatch.phase = SnatchPhase::Recoiling { closing: true };
+                    (None, None)
+                } else if closing {
+                    (None, self.close_snatch())
+                } else {
+                    (None, None)
+                }
+            }
+            _ => (None, None),
+        }
+    }
+
+    /// Closes the open window: its load (none if it had no snatch).
+    fn close_snatch(&mut self) -> Option<SnatchLoad> {
+        let had_snatch = matches!(self.snatch.phase, SnatchPhase::Recoiling { .. });
+        self.snatch.phase = SnatchPhase::Settled;
+        if !had_snatch {
+            return None;
+        }
+        let (load_n, load_time_s, element) = self.snatch.peak;
+        let load = SnatchLoad {
+            number: self.s.snatches,
+            snatch_time_s: self.snatch.snatch_time_s,
+            load_n,
+            load_time_s,
+            element,
+        };
+        if load.number == 1 {
+            self.s.snatch_load_n = Some(load_n);
+            self.s.snatch_load_time_s = Some(load_time_s);
+            self.s.snatch_load_element = Some(element);
+        }
+        Some(load)
     }
 
     pub fn close_window(&mut self) {
@@ -177,6 +387,13 @@ impl Tracker {
     }
 
     pub fn finish(&mut self) {
+        // A window still open at the end of the run closes there.
+        if matches!(
+            self.snatch.phase,
+            SnatchPhase::Stretching { .. } | SnatchPhase::Recoiling { .. }
+        ) {
+            self.close_snatch();
+        }
         self.s.time_to_steady_state_s = match self.lock_time {
             None => None,
             Some(lock) => {

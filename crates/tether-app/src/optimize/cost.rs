@@ -66,8 +66,8 @@ pub struct Quantities {
     pub accel_g: Option<f64>,
     /// Time to steady state, s.
     pub tss_s: Option<f64>,
-    /// The transient line load Tt, N: the largest tension until steady
-    /// state ([`crate::sweep::transient_max_tension`]).
+    /// The transient line load Tt, N: the larger of the deployment and
+    /// snatch loads ([`crate::sweep::transient_max_tension`]).
     pub tension_n: Option<f64>,
     /// Lead impact-point deviation, m (signed; the cost uses |d|).
     pub deviation_m: Option<f64>,

@@ -8,9 +8,9 @@
 //! so u = (1, 1) is the thesis' design and the first start. Further starts
 //! are the Halton points (bases 2, 3) mapped to u ∈ [0.3, 1.8]².
 //!
-//! **The line load Tt** is the transient load: the largest tension until
-//! steady state ([`crate::sweep::transient_max_tension`]), i.e. the
-//! deployment and snatch loads the reel is meant to limit. The steady tow
+//! **The line load Tt** is the transient load: the larger of the deployment
+//! load and the snatch load ([`crate::sweep::transient_max_tension`]), i.e.
+//! the loads the reel is meant to limit. The steady tow
 //! that follows grows as the pair falls into denser air (to about 1270 lbf
 //! near the ground at the nominal point with this project's drag curve) and
 //! no reel law changes it.

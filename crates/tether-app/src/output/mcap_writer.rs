@@ -67,7 +67,7 @@ pub fn topics(structure: bool) -> Vec<&'static str> {
 
 /// Every event kind, in declaration order (the `enum` of the
 /// `tether.Event` schema).
-pub const EVENT_KINDS: [EventName; 17] = [
+pub const EVENT_KINDS: [EventName; 18] = [
     EventName::Separation,
     EventName::BeadRelease,
     EventName::LineFullyOut,
@@ -85,6 +85,7 @@ pub const EVENT_KINDS: [EventName; 17] = [
     EventName::BeadAbsorbed,
     EventName::ContactTurnedCorner,
     EventName::LineThroughPanel,
+    EventName::SnatchLoad,
 ];
 
 /// The position of `kind` in [`EVENT_KINDS`]. The match has no wildcard,
@@ -108,6 +109,7 @@ const fn event_kind_index(kind: EventName) -> usize {
         EventName::BeadAbsorbed => 14,
         EventName::ContactTurnedCorner => 15,
         EventName::LineThroughPanel => 16,
+        EventName::SnatchLoad => 17,
     }
 }
 

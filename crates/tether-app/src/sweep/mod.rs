@@ -55,6 +55,10 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "line_fully_out_time_s",
     "snatch_time_s",
     "snatch_load_n",
+    "snatch_load_time_s",
+    "snatch_load_element",
+    "snatches",
+    "deployment_max_tension_n",
     "max_tension_n",
     "max_tension_time_s",
     "max_tension_element",
@@ -66,6 +70,7 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "lead_range_m",
     "follower_range_m",
     "untethered_lead_range_m",
+    "untethered_lead_impact_time_s",
     "lead_impact_deviation_m",
     "beads_released",
     "contacts",
@@ -86,7 +91,7 @@ pub const METRIC_COLUMNS: &[&str] = &[
 ];
 
 /// Where the space-tether metrics start in [`METRIC_COLUMNS`], and how many.
-const SPACE_METRICS_AT: (usize, usize) = (16, 10);
+const SPACE_METRICS_AT: (usize, usize) = (21, 10);
 
 /// The space-tether metrics of [`METRIC_COLUMNS`], from `contacts` to
 /// `beads_absorbed` (envelope files written before they existed lack only
@@ -134,41 +139,52 @@ pub fn metric_values(s: &Summary) -> Vec<Option<f64>> {
 /// A summary from metric values aligned with [`METRIC_COLUMNS`] (as read
 /// back from `envelope.csv`; a missing count or extreme is 0).
 pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
-    let g = |i: usize| v.get(i).copied().flatten();
-    let f = |i: usize| g(i).unwrap_or(0.0);
-    let u = |i: usize| g(i).unwrap_or(0.0).max(0.0) as u64;
+    // By name: a column moved in METRIC_COLUMNS cannot land in another field.
+    let g = |name: &str| {
+        METRIC_COLUMNS
+            .iter()
+            .position(|c| *c == name)
+            .and_then(|i| v.get(i).copied().flatten())
+    };
+    let f = |name: &str| g(name).unwrap_or(0.0);
+    let u = |name: &str| g(name).unwrap_or(0.0).max(0.0) as u64;
     Summary {
-        line_fully_out_time_s: g(0),
-        snatch_time_s: g(1),
-        snatch_load_n: g(2),
-        max_tension_n: f(3),
-        max_tension_time_s: f(4),
-        max_tension_element: u(5) as usize,
-        max_follower_accel_g: f(6),
-        max_line_out_rate_m_s: f(7),
-        time_to_steady_state_s: g(8),
-        lead_impact_time_s: g(9),
-        follower_impact_time_s: g(10),
-        lead_range_m: f(11),
-        follower_range_m: f(12),
-        untethered_lead_range_m: g(13),
-        lead_impact_deviation_m: g(14),
-        beads_released: u(15) as usize,
-        contacts: u(16) as usize,
-        first_contact_time_s: g(17),
-        max_contact_force_n: g(18),
-        time_in_contact_s: f(19),
-        face_impacts: u(20) as usize,
-        time_through_panel_s: f(21),
-        first_through_panel_time_s: g(22),
-        max_through_panel_depth_m: g(23),
-        severance_time_s: g(24),
-        beads_absorbed: u(25) as usize,
-        end_time_s: f(26),
-        steps_accepted: u(27),
-        steps_rejected: u(28),
-        rhs_evals: u(29),
-        wall_time_s: f(30),
+        line_fully_out_time_s: g("line_fully_out_time_s"),
+        snatch_time_s: g("snatch_time_s"),
+        snatch_load_n: g("snatch_load_n"),
+        snatch_load_time_s: g("snatch_load_time_s"),
+        snatch_load_element: g("snatch_load_element").map(|x| x.max(0.0) as usize),
+        snatches: u("snatches") as usize,
+        deployment_max_tension_n: g("deployment_max_tension_n"),
+        max_tension_n: f("max_tension_n"),
+        max_tension_time_s: f("max_tension_time_s"),
+        max_tension_element: u("max_tension_element") as usize,
+        max_follower_accel_g: f("max_follower_accel_g"),
+        max_line_out_rate_m_s: f("max_line_out_rate_m_s"),
+        time_to_steady_state_s: g("time_to_steady_state_s"),
+        lead_impact_time_s: g("lead_impact_time_s"),
+        follower_impact_time_s: g("follower_impact_time_s"),
+        lead_range_m: f("lead_range_m"),
+        follower_range_m: f("follower_range_m"),
+        untethered_lead_range_m: g("untethered_lead_range_m"),
+        untethered_lead_impact_time_s: g("untethered_lead_impact_time_s"),
+        lead_impact_deviation_m: g("lead_impact_deviation_m"),
+        beads_released: u("beads_released") as usize,
+        contacts: u("contacts") as usize,
+        first_contact_time_s: g("first_contact_time_s"),
+        max_contact_force_n: g("max_contact_force_n"),
+        time_in_contact_s: f("time_in_contact_s"),
+        face_impacts: u("face_impacts") as usize,
+        time_through_panel_s: f("time_through_panel_s"),
+        first_through_panel_time_s: g("first_through_panel_time_s"),
+        max_through_panel_depth_m: g("max_through_panel_depth_m"),
+        severance_time_s: g("severance_time_s"),
+        beads_absorbed: u("beads_absorbed") as usize,
+        end_time_s: f("end_time_s"),
+        steps_accepted: u("steps_accepted"),
+        steps_rejected: u("steps_rejected"),
+        rhs_evals: u("rhs_evals"),
+        wall_time_s: f("wall_time_s"),
     }
 }
 
@@ -200,61 +216,31 @@ pub fn run_config(config: &SystemConfig) -> Result<Summary, String> {
         .unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
 }
 
-/// Rate of the samples from which [`transient_max_tension`] is taken, Hz.
-pub const TRANSIENT_SAMPLE_HZ: f64 = 500.0;
-
 /// The CSV column of the transient line load.
 pub const TRANSIENT_COLUMN: &str = "transient_max_tension_n";
 
-/// Keeps the largest tension of each output sample.
-struct SampleMax(Vec<(f64, f64)>);
-
-impl tether_core::Observer for SampleMax {
-    fn on_sample(&mut self, s: &tether_core::Sample) {
-        self.0.push((s.time_s, s.max_tension_n));
+/// The **transient line load** (the optimiser's Tt): the larger of the
+/// deployment load (`deployment_max_tension_n`, the largest tension before
+/// the line is fully out) and the snatch load (`snatch_load_n`, the largest
+/// tension of the snatch transient) — the loads a reel design changes,
+/// without the steady tow that follows (which grows as the pair falls into
+/// denser air) nor the jerk of the lead's ground impact. Both are taken at
+/// the points `max_tension_n` is (definitions in [`tether_core::summary`]).
+/// A run whose line never snatches gives its deployment load, and one whose
+/// line is never paid out (nor snatches) its overall maximum.
+pub fn transient_max_tension(s: &Summary) -> f64 {
+    match (s.deployment_max_tension_n, s.snatch_load_n) {
+        (None, None) => s.max_tension_n,
+        (d, l) => d.unwrap_or(0.0).max(l.unwrap_or(0.0)),
     }
-}
-
-/// The **transient line load**: the largest element tension from the
-/// start until steady state (the deployment and snatch loads, without the
-/// steady tow that follows, which grows as the pair falls into denser air,
-/// nor the jerk of the lead's ground impact). When the run's overall
-/// maximum happened before steady state it is that (exact) maximum;
-/// otherwise the largest tension of the [`TRANSIENT_SAMPLE_HZ`] samples up
-/// to steady state. A run that never reaches steady state gives its overall
-/// maximum.
-pub fn transient_max_tension(s: &Summary, samples: &[(f64, f64)]) -> f64 {
-    let Some(tss) = s.time_to_steady_state_s else {
-        return s.max_tension_n;
-    };
-    if s.max_tension_time_s <= tss {
-        return s.max_tension_n;
-    }
-    samples
-        .iter()
-        .filter(|(t, _)| *t <= tss)
-        .map(|(_, m)| *m)
-        .fold(0.0, f64::max)
 }
 
 /// Runs one configuration to its summary and its transient line load
 /// ([`transient_max_tension`]).
 pub fn run_config_transient(config: &SystemConfig) -> Result<(Summary, f64), String> {
-    let run = || -> Result<(Summary, f64), String> {
-        let sim = Simulation::new(config).map_err(|e| format!("invalid scenario: {e}"))?;
-        let opts = tether_core::RunOptions {
-            output_rate_hz: Some(TRANSIENT_SAMPLE_HZ),
-            reference_lead: true,
-        };
-        let mut obs = SampleMax(Vec::new());
-        let s = sim
-            .run(&opts, &mut obs)
-            .map_err(|e| format!("simulation failed: {e}"))?;
-        let t = transient_max_tension(&s, &obs.0);
-        Ok((s, t))
-    };
-    catch_unwind(AssertUnwindSafe(run))
-        .unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
+    let s = run_config(config)?;
+    let t = transient_max_tension(&s);
+    Ok((s, t))
 }
 
 /// As [`run_point`], also giving the transient line load.

@@ -66,7 +66,7 @@ pub fn shows_us(units: Units) -> bool {
 #[derive(Debug, Clone)]
 pub struct QuantityTable {
     us: bool,
-    rows: Vec<(String, Option<f64>, Dim)>,
+    rows: Vec<(String, Option<f64>, Dim, String)>,
 }
 
 impl QuantityTable {
@@ -80,7 +80,18 @@ impl QuantityTable {
 
     /// Adds a row (value in SI; `None` prints as `—`).
     pub fn row(&mut self, label: impl Into<String>, value_si: Option<f64>, dim: Dim) -> &mut Self {
-        self.rows.push((label.into(), value_si, dim));
+        self.row_note(label, value_si, dim, "")
+    }
+
+    /// Adds a row with a note after the values (e.g. "airborne at the end").
+    pub fn row_note(
+        &mut self,
+        label: impl Into<String>,
+        value_si: Option<f64>,
+        dim: Dim,
+        note: impl Into<String>,
+    ) -> &mut Self {
+        self.rows.push((label.into(), value_si, dim, note.into()));
         self
     }
 
@@ -92,11 +103,12 @@ impl QuantityTable {
             si_unit: &'static str,
             us: String,
             us_unit: &'static str,
+            note: String,
         }
         let lines: Vec<Line> = self
             .rows
             .iter()
-            .map(|(label, v, dim)| {
+            .map(|(label, v, dim, note)| {
                 // A missing value is a bare `—`, without a unit.
                 let shown = v.is_some_and(f64::is_finite);
                 let unit = |u: &'static str| if shown { u } else { "" };
@@ -106,6 +118,7 @@ impl QuantityTable {
                     si_unit: unit(dim.si_unit()),
                     us: format_number(v.map(|x| dim.to_us(x)), *dim),
                     us_unit: unit(dim.us_unit()),
+                    note: note.clone(),
                 }
             })
             .collect();
@@ -140,7 +153,17 @@ impl QuantityTable {
                 pad(l.si_unit, wsu)
             );
             if self.us {
-                let _ = write!(line, "  {}{} {}", pad(&l.us, wus), l.us, l.us_unit);
+                let _ = write!(
+                    line,
+                    "  {}{} {}{}",
+                    pad(&l.us, wus),
+                    l.us,
+                    l.us_unit,
+                    pad(l.us_unit, wuu)
+                );
+            }
+            if !l.note.is_empty() {
+                let _ = write!(line, "  {}", l.note);
             }
             out.push_str(line.trim_end());
             out.push('\n');

@@ -214,10 +214,19 @@ fn through_panel_warning(s: &Summary) -> Option<String> {
 pub fn summary_table(s: &Summary, us: bool, space: bool) -> QuantityTable {
     let mut t = QuantityTable::new(us);
     let count = |n: u64| Some(n as f64);
-    t.row("line fully out time", s.line_fully_out_time_s, Dim::Time)
-        .row("snatch time", s.snatch_time_s, Dim::Time)
-        .row("snatch load", s.snatch_load_n, Dim::Force)
-        .row("max tension", Some(s.max_tension_n), Dim::Force)
+    let time = |x: f64| tether_app::format::format_number(Some(x), Dim::Time);
+    // A space run shows the deployment rows only if its line deployed, and
+    // none of the drop's (ranges, impacts, steady state).
+    let deployed = !space || s.line_fully_out_time_s.is_some();
+    if deployed {
+        t.row("line fully out time", s.line_fully_out_time_s, Dim::Time)
+            .row("snatch time", s.snatch_time_s, Dim::Time)
+            .row("snatch load", s.snatch_load_n, Dim::Force)
+            .row("snatch load time", s.snatch_load_time_s, Dim::Time)
+            .row("snatches", count(s.snatches as u64), Dim::Count)
+            .row("deployment load", s.deployment_max_tension_n, Dim::Force);
+    }
+    t.row("max tension", Some(s.max_tension_n), Dim::Force)
         .row("max tension time", Some(s.max_tension_time_s), Dim::Time)
         .row(
             "max tension element",
@@ -228,28 +237,54 @@ pub fn summary_table(s: &Summary, us: bool, space: bool) -> QuantityTable {
             "max follower acceleration",
             Some(s.max_follower_accel_g),
             Dim::Gravities,
-        )
-        .row(
+        );
+    if deployed {
+        t.row(
             "max line-out rate",
             Some(s.max_line_out_rate_m_s),
             Dim::Speed,
-        )
-        .row("time to steady state", s.time_to_steady_state_s, Dim::Time)
-        .row("lead impact time", s.lead_impact_time_s, Dim::Time)
-        .row("follower impact time", s.follower_impact_time_s, Dim::Time)
-        .row("lead range", Some(s.lead_range_m), Dim::Length)
-        .row("follower range", Some(s.follower_range_m), Dim::Length)
-        .row(
-            "untethered lead range",
-            s.untethered_lead_range_m,
-            Dim::Length,
-        )
-        .row(
-            "lead impact deviation",
-            s.lead_impact_deviation_m,
-            Dim::Length,
-        )
-        .row("beads released", count(s.beads_released as u64), Dim::Count);
+        );
+    }
+    if !space {
+        let at_end = |impact: Option<f64>| match impact {
+            Some(ti) => format!("at impact, {} s", time(ti)),
+            None => format!("airborne at the end, {} s", time(s.end_time_s)),
+        };
+        t.row("time to steady state", s.time_to_steady_state_s, Dim::Time)
+            .row("lead impact time", s.lead_impact_time_s, Dim::Time)
+            .row("follower impact time", s.follower_impact_time_s, Dim::Time)
+            .row_note(
+                "lead range",
+                Some(s.lead_range_m),
+                Dim::Length,
+                at_end(s.lead_impact_time_s),
+            )
+            .row_note(
+                "follower range",
+                Some(s.follower_range_m),
+                Dim::Length,
+                at_end(s.follower_impact_time_s),
+            )
+            .row_note(
+                "untethered lead range",
+                s.untethered_lead_range_m,
+                Dim::Length,
+                match s.untethered_lead_impact_time_s {
+                    Some(ti) if s.lead_impact_time_s.is_none() => format!(
+                        "at its landing, {} s (the tethered lead is still airborne)",
+                        time(ti)
+                    ),
+                    Some(ti) => format!("at its landing, {} s", time(ti)),
+                    None => String::new(),
+                },
+            )
+            .row(
+                "lead impact deviation",
+                s.lead_impact_deviation_m,
+                Dim::Length,
+            );
+    }
+    t.row("beads released", count(s.beads_released as u64), Dim::Count);
     if space {
         t.row("contacts", count(s.contacts as u64), Dim::Count)
             .row("first contact time", s.first_contact_time_s, Dim::Time)

@@ -122,16 +122,20 @@ impl Simulation {
         Ok(summary)
     }
 
-    /// Range of the untethered lead, and the tethered lead's along-heading
-    /// impact deviation from it.
+    /// Range of the untethered lead at its landing (flown to the ground
+    /// however long it takes, up to 10 × the end time + 600 s, so the range
+    /// does not depend on the run's end time), the tethered lead's
+    /// along-heading impact deviation from it, and the untethered lead's
+    /// landing time.
+    #[allow(clippy::type_complexity)]
     fn reference_deviation(
         &self,
         impact: Option<Vector3<f64>>,
-    ) -> Result<(Option<f64>, Option<f64>), SimError> {
+    ) -> Result<(Option<f64>, Option<f64>, Option<f64>), SimError> {
         let p = &self.params;
         let c = &p.config;
         if !c.environment.ground || !matches!(c.lead.motion, EndMotion::Free) {
-            return Ok((None, None));
+            return Ok((None, None, None));
         }
         let mut body = FreeBody {
             env: &p.env,
@@ -144,14 +148,14 @@ impl Simulation {
         let v0 = c.initial.lead_velocity_m_s;
         let y0 = [p0[0], p0[1], p0[2], v0[0], v0[1], v0[2]];
         // Fly long enough to land: the reference is not limited by the run's end.
-        let (_, ref_end, landed) = fly_to_ground(
+        let (ref_time, ref_end, landed) = fly_to_ground(
             &mut body,
             &self.method,
             &y0,
             10.0 * c.solver.end_time_s + 600.0,
         )?;
         if !landed {
-            return Ok((None, None));
+            return Ok((None, None, None));
         }
         let release = Vector3::from(p0);
         let ref_range = ((ref_end.x - release.x).powi(2) + (ref_end.y - release.y).powi(2)).sqrt();
@@ -164,7 +168,7 @@ impl Simulation {
             }
         };
         let dev = impact.map(|ip| (ip - ref_end).dot(&heading));
-        Ok((Some(ref_range), dev))
+        Ok((Some(ref_range), dev, Some(ref_time)))
     }
 }
 

@@ -618,10 +618,11 @@ impl<'s, O: Observer> Run<'s, O> {
         s.steps_rejected = stats.rejected;
         s.rhs_evals = stats.rhs_evals;
         if self.opts.reference_lead {
-            let (ref_range, deviation) = self
+            let (ref_range, deviation, ref_time) = self
                 .sim
                 .reference_deviation(run.impacts[0].map(|(_, p)| p))?;
             s.untethered_lead_range_m = ref_range;
+            s.untethered_lead_impact_time_s = ref_time;
             s.lead_impact_deviation_m = deviation;
         }
         Ok(s)
