@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 
 use super::font::ensure_font;
@@ -258,11 +258,15 @@ where
                     .map_err(err)?;
             }
             let anno = match s.kind {
-                SeriesKind::Line | SeriesKind::LineMarkers => Some(
-                    chart
-                        .draw_series(LineSeries::new(seg.clone(), style))
-                        .map_err(err)?,
-                ),
+                SeriesKind::Line | SeriesKind::LineMarkers => {
+                    stroke(chart.plotting_area(), seg, col).map_err(err)?;
+                    // An empty series carries the legend entry.
+                    Some(
+                        chart
+                            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                            .map_err(err)?,
+                    )
+                }
                 SeriesKind::Dashed => Some(
                     chart
                         .draw_series(DashedLineSeries::new(seg.clone(), 8, 5, style))
@@ -334,6 +338,82 @@ where
             .map_err(err)?;
     }
     Ok(())
+}
+
+/// Draws a polyline of data points as a solid stroke two pixels wide: the
+/// one-pixel line between each pair of points (Bresenham, every pixel of a
+/// steep segment drawn) and its copies shifted by one pixel right, down and
+/// both, clipped to the plotting area. (plotters draws a line wider than
+/// one pixel as a thin polygon whose fill loses rows of a steep segment, so
+/// a vertical drop looked broken or shorter than the data.)
+fn stroke<DB, CT>(
+    area: &DrawingArea<DB, CT>,
+    seg: &[(f64, f64)],
+    col: RGBColor,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend,
+    CT: CoordTranslate<From = (f64, f64)>,
+{
+    let px: Vec<(i32, i32)> = seg.iter().map(|p| area.map_coordinate(p)).collect();
+    let (xr, yr) = area.get_pixel_range();
+    let base = area.strip_coord_spec();
+    let (bx, by) = base.get_base_pixel();
+    let inside = |(x, y): (i32, i32)| xr.contains(&x) && yr.contains(&y);
+    for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+        for w in px.windows(2).chain(std::iter::once(&px[..px.len().min(1)])) {
+            let (a, b) = (w[0], *w.last().expect("one point at least"));
+            // Clip each segment to the plotting area (Liang–Barsky in pixels).
+            let Some((a, b)) = clip(a, b, &xr, &yr) else {
+                continue;
+            };
+            if !inside(a) || !inside(b) {
+                continue;
+            }
+            base.draw(&PathElement::new(
+                vec![(a.0 + dx - bx, a.1 + dy - by), (b.0 + dx - bx, b.1 + dy - by)],
+                col.stroke_width(1),
+            ))?;
+        }
+    }
+    Ok(())
+}
+
+/// The part of the pixel segment a–b inside the ranges, if any.
+fn clip(
+    a: (i32, i32),
+    b: (i32, i32),
+    xr: &std::ops::Range<i32>,
+    yr: &std::ops::Range<i32>,
+) -> Option<((i32, i32), (i32, i32))> {
+    let (x0, y0) = (f64::from(a.0), f64::from(a.1));
+    let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    let lims = [
+        (-dx, x0 - f64::from(xr.start)),
+        (dx, f64::from(xr.end - 1) - x0),
+        (-dy, y0 - f64::from(yr.start)),
+        (dy, f64::from(yr.end - 1) - y0),
+    ];
+    for (p, q) in lims {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    if t0 > t1 {
+        return None;
+    }
+    let at = |t: f64| ((x0 + t * dx).round() as i32, (y0 + t * dy).round() as i32);
+    Some((at(t0), at(t1)))
 }
 
 /// The corner of the plot with the fewest data points near it, for the
@@ -540,6 +620,82 @@ mod tests {
         assert_eq!(s.len(), 2);
         assert_eq!(s[1].len(), 2);
         assert_eq!(segments(&[(0.0, 0.0), (1.0, 1.0)], true).len(), 1);
+    }
+
+    /// Rasterises `c` into an RGB buffer of [`CHART_SIZE`].
+    fn raster(c: &Chart) -> Vec<u8> {
+        ensure_font().unwrap();
+        let (w, h) = CHART_SIZE;
+        let mut buf = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            root.fill(&WHITE).unwrap();
+            draw_chart(&root, c, false).unwrap();
+            root.present().unwrap();
+        }
+        buf
+    }
+
+    /// The rows (0 = top) holding a pixel of colour `col`, per column.
+    fn rows_of(buf: &[u8], col: RGBColor) -> Vec<Vec<u32>> {
+        let (w, h) = CHART_SIZE;
+        let mut out = vec![Vec::new(); w as usize];
+        for y in 0..h {
+            for x in 0..w {
+                let i = ((y * w + x) * 3) as usize;
+                if buf[i..i + 3] == [col.0, col.1, col.2] {
+                    out[x as usize].push(y);
+                }
+            }
+        }
+        out
+    }
+
+    /// The nominal run's line-out rate at 100 Hz: a rise to 301 over 5.55 s
+    /// and a drop to 0 in one sample, then 0 to 44.86 s (4487 samples). Every pixel row
+    /// between the two levels is drawn right of the rise and the drop starts
+    /// at the top (plotters' 2-px lines, drawn as one polygon along the
+    /// path, lost the upper half of the drop, so it looked like a spike
+    /// from ≈ 150).
+    #[test]
+    fn val_steep_drop_is_drawn_whole() {
+        let c = Chart {
+            series: vec![Series::line(
+                "",
+                (0..4487)
+                    .map(|k| {
+                        let t = k as f64 * 0.01;
+                        let y = if k <= 555 { 301.0 * (t / 5.55).powf(0.6) } else { 0.0 };
+                        (t, y)
+                    })
+                    .collect(),
+                0,
+            )],
+            y_from_zero: true,
+            ..Default::default()
+        };
+        let rows = rows_of(&raster(&c), color(0));
+        let all: Vec<u32> = rows.iter().flatten().copied().collect();
+        let (top, bottom) = (*all.iter().min().unwrap(), *all.iter().max().unwrap());
+        assert!(bottom - top > 300, "levels at rows {top} and {bottom}");
+        // The columns of the drop: those holding rows strictly between the levels.
+        let mut covered = vec![false; (bottom - top + 1) as usize];
+        for r in rows.iter().flatten() {
+            covered[(r - top) as usize] = true;
+        }
+        let gaps: Vec<u32> = (top..=bottom).filter(|r| !covered[(r - top) as usize]).collect();
+        assert!(gaps.is_empty(), "rows not drawn: {gaps:?}");
+        // The drop's columns (from the rightmost holding the top row on)
+        // cover every row.
+        let peak = rows.iter().rposition(|r| r.contains(&top)).unwrap();
+        let right: Vec<u32> = rows[peak..]
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|&r| r > top + 2 && r + 2 < bottom)
+            .collect();
+        let lowest_gap = (top + 3..bottom - 2).find(|r| !right.contains(r));
+        assert_eq!(lowest_gap, None, "the drop is missing row {lowest_gap:?} ({top}..{bottom})");
     }
 
     #[test]
