@@ -25,7 +25,11 @@ fn run(scenario: &str, dir: &Path, sets: &[&str]) -> (String, serde_json::Value)
         args.push(s.to_string());
     }
     let out = Command::new(BIN).args(&args).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let doc: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
     (String::from_utf8(out.stdout).unwrap(), doc)
@@ -50,8 +54,14 @@ fn quickstart_marks_airborne_and_landed_ranges() {
     let t_ref = doc["untethered_lead_impact_time_s"].as_f64().unwrap();
     assert!(t_ref > doc["end_time_s"].as_f64().unwrap(), "{t_ref}");
     assert!(doc["lead_impact_deviation_m"].is_null());
-    assert!(line(&text, "lead range").contains("airborne at the end, 10 s"), "{text}");
-    assert!(line(&text, "follower range").contains("airborne at the end"), "{text}");
+    assert!(
+        line(&text, "lead range").contains("airborne at the end, 10 s"),
+        "{text}"
+    );
+    assert!(
+        line(&text, "follower range").contains("airborne at the end"),
+        "{text}"
+    );
     let u = line(&text, "untethered lead range");
     assert!(
         u.contains("at its landing") && u.contains("still airborne"),
@@ -71,7 +81,10 @@ fn landed_ranges_are_marked_at_impact() {
     let ti = doc["lead_impact_time_s"].as_f64().unwrap();
     assert!(line(&text, "lead range").contains("at impact"), "{text}");
     let u = line(&text, "untethered lead range");
-    assert!(u.contains("at its landing") && !u.contains("airborne"), "{text}");
+    assert!(
+        u.contains("at its landing") && !u.contains("airborne"),
+        "{text}"
+    );
     assert!(ti < 40.0);
 }
 
@@ -97,7 +110,12 @@ fn space_run_has_space_rows() {
             "{absent} in\n{text}"
         );
     }
-    for present in ["contacts", "max contact force", "time in contact", "max tension"] {
+    for present in [
+        "contacts",
+        "max contact force",
+        "time in contact",
+        "max tension",
+    ] {
         line(&text, present);
     }
 }

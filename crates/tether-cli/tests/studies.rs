@@ -250,16 +250,29 @@ fn envelope_command_streams_csv_and_figures() {
         rows[1]
     );
     assert!(rows[0].last().unwrap().is_empty());
+    // A US sweep: the file records its units, the figures are drawn in
+    // them and named after their axes (lbf, ft), not the SI metric names.
+    let units_col = csv::Reader::from_reader(one.as_bytes())
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|c| c == "units")
+        .expect("a units column");
+    for r in csv::Reader::from_reader(one.as_bytes()).records() {
+        assert_eq!(&r.unwrap()[units_col], "us");
+    }
     for m in [
-        "max_tension_n",
+        "max_tension_lbf",
         "max_follower_accel_g",
         "time_to_steady_state_s",
-        "lead_range_m",
+        "lead_range_ft",
         "line_fully_out_time_s",
+        "transient_max_tension_lbf",
     ] {
         let png = std::fs::read(out("j1").join(format!("{m}.png"))).unwrap();
         assert_eq!(&png[1..4], b"PNG", "{m}");
     }
+    assert!(!out("j1").join("max_tension_n.png").exists());
     // The figures can be redrawn from the CSV.
     let replot = out("replot");
     let o = tether(&[
@@ -272,8 +285,27 @@ fn envelope_command_streams_csv_and_figures() {
         "--quiet",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(replot.join("transient_max_tension_n.png").exists());
+    // By default in the recorded (US) units.
+    assert!(replot.join("transient_max_tension_lbf.png").exists());
+    assert!(replot.join("max_tension_lbf.png").exists());
+    // SI figures of a US parameter column would mislabel the parameter.
+    let o = tether(&[
+        "plot",
+        out("j1").join("envelope.csv").to_str().unwrap(),
+        "--units",
+        "si",
+        "--out",
+        replot.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("us units"));
     let t = tether_cli::plot::read_envelope_csv(&out("j1").join("envelope.csv")).unwrap();
+    assert_eq!(t.units, Some(tether_app::scenario::Units::Us));
     assert_eq!(t.param, SweepParam::Stiffness);
     assert_eq!(t.curves.len(), 1);
     assert_eq!(t.curves[0].rows.len(), 3);
@@ -283,6 +315,12 @@ fn envelope_command_streams_csv_and_figures() {
     // still reads, with the same rows.
     let text = std::fs::read_to_string(out("j1").join("envelope.csv")).unwrap();
     let space = [
+        "units",
+        "snatch_load_time_s",
+        "snatch_load_element",
+        "snatches",
+        "deployment_max_tension_n",
+        "untethered_lead_impact_time_s",
         "contacts",
         "first_contact_time_s",
         "max_contact_force_n",

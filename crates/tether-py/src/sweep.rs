@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tether_app::sweep::{
     envelope_header_transient, metric_values, run_indexed, run_point_transient, SweepParam,
-    METRIC_COLUMNS, TRANSIENT_COLUMN,
+    METRIC_COLUMNS, TRANSIENT_COLUMN, UNITS_COLUMN,
 };
 use tether_app::AppError;
 use tether_core::Summary;
@@ -36,11 +36,13 @@ fn parse_param(param: &str) -> PyResult<SweepParam> {
 fn row_dict<'py>(
     py: Python<'py>,
     p: &SweepParam,
+    units: &str,
     value: f64,
     point: &Point,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item(p.name(), value)?;
+    d.set_item(UNITS_COLUMN, units)?;
     match point {
         Ok((s, transient)) => {
             for (k, v) in METRIC_COLUMNS.iter().zip(metric_values(s)) {
@@ -80,6 +82,7 @@ pub fn _sweep<'py>(
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let p = parse_param(param)?;
     let base = scenario.borrow().inner().clone();
+    let units = base.units().as_str();
     let points = {
         let (p, values) = (p.clone(), values.clone());
         py.detach(move || {
@@ -94,7 +97,7 @@ pub fn _sweep<'py>(
     values
         .iter()
         .zip(&points)
-        .map(|(v, r)| row_dict(py, &p, *v, r))
+        .map(|(v, r)| row_dict(py, &p, units, *v, r))
         .collect()
 }
 
@@ -113,9 +116,10 @@ pub fn _sweep_point<'py>(
     let p = parse_param(param)?;
     let base = PyScenario::from_text(scenario_toml_text, origin, base_dir)?;
     let base = base.inner().clone();
+    let units = base.units().as_str();
     let point = {
         let p = p.clone();
         py.detach(move || run_point_transient(&base, &p, value, &|_| {}))
     };
-    row_dict(py, &p, value, &point)
+    row_dict(py, &p, units, value, &point)
 }

@@ -33,7 +33,7 @@ pub use params::{apply_param, ParamError, SweepParam};
 pub use runner::{run_indexed, thread_count};
 
 use crate::output::atomic::temp_name;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, Units};
 
 /// The file name of a sweep's table.
 pub const ENVELOPE_FILE: &str = "envelope.csv";
@@ -101,6 +101,17 @@ pub const SPACE_METRIC_COLUMNS: &[&str] = METRIC_COLUMNS
     .1
     .split_at(SPACE_METRICS_AT.1)
     .0;
+
+/// The metrics added with the snatch-transient definition (issue 14):
+/// envelope files written before lack only these (and the space ones),
+/// read back as absent.
+pub const SNATCH_METRIC_COLUMNS: &[&str] = &[
+    "snatch_load_time_s",
+    "snatch_load_element",
+    "snatches",
+    "deployment_max_tension_n",
+    "untethered_lead_impact_time_s",
+];
 
 const fn same(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
@@ -340,14 +351,20 @@ pub fn csv_number(x: Option<f64>) -> String {
     }
 }
 
+/// The column of `envelope.csv` that names the unit system of the parameter
+/// column (and of `design_value`): `si` or `us`, the scenario's. The metric
+/// columns are always SI (their names end in their unit).
+pub const UNITS_COLUMN: &str = "units";
+
 /// The header of `envelope.csv`: `index`, optionally `design_value`, the
-/// parameter's name, every metric, `error`.
+/// parameter's name, [`UNITS_COLUMN`], every metric, `error`.
 pub fn envelope_header(p: &SweepParam, with_design: bool) -> Vec<String> {
     let mut h = vec!["index".to_string()];
     if with_design {
         h.push("design_value".to_string());
     }
     h.push(p.name().to_string());
+    h.push(UNITS_COLUMN.to_string());
     h.extend(METRIC_COLUMNS.iter().map(|c| c.to_string()));
     h.push("error".to_string());
     h
@@ -361,13 +378,15 @@ pub fn envelope_header_transient(p: &SweepParam, with_design: bool) -> Vec<Strin
     h
 }
 
-/// One record of `envelope.csv` (see [`envelope_header`]).
-pub fn envelope_record(row: &SweepRow, design: Option<f64>) -> Vec<String> {
+/// One record of `envelope.csv` (see [`envelope_header`]); `units`: the
+/// scenario's, in which the parameter value is.
+pub fn envelope_record(row: &SweepRow, design: Option<f64>, units: Units) -> Vec<String> {
     let mut r = vec![row.index.to_string()];
     if let Some(d) = design {
         r.push(csv_number(Some(d)));
     }
     r.push(csv_number(Some(row.value)));
+    r.push(units.as_str().to_string());
     match &row.result {
         Ok(s) => {
             r.extend(metric_values(s).into_iter().map(csv_number));
@@ -383,8 +402,13 @@ pub fn envelope_record(row: &SweepRow, design: Option<f64>) -> Vec<String> {
 
 /// Writes a whole sweep to `path` (see [`CsvSink`] for the format), through
 /// a temporary file renamed at the end.
-pub fn write_envelope_csv(path: &Path, p: &SweepParam, rows: &[SweepRow]) -> io::Result<()> {
-    let sink = CsvSink::create(path, p, false)?;
+pub fn write_envelope_csv(
+    path: &Path,
+    p: &SweepParam,
+    units: Units,
+    rows: &[SweepRow],
+) -> io::Result<()> {
+    let sink = CsvSink::create(path, p, units, false)?;
     for r in rows {
         sink.push(r, None)?;
     }
@@ -405,7 +429,8 @@ struct SinkState {
 /// dropping an unfinished sink removes the temporary.
 ///
 /// Columns: `index`, `design_value` (with `--optimize-at`), the parameter
-/// (named as on the command line, in the scenario's units), every metric of
+/// (named as on the command line, in the scenario's units), `units` (that
+/// unit system, `si` or `us`, on every row), every metric of
 /// [`METRIC_COLUMNS`] (SI, empty when it did not occur) and `error` (empty
 /// for a successful run).
 pub struct CsvSink {
@@ -414,12 +439,18 @@ pub struct CsvSink {
     path: PathBuf,
     finished: bool,
     transient: bool,
+    units: Units,
 }
 
 impl CsvSink {
     /// Creates the temporary file and writes the header.
-    pub fn create(path: &Path, p: &SweepParam, with_design: bool) -> io::Result<Self> {
-        Self::create_with(path, p, with_design, false)
+    pub fn create(
+        path: &Path,
+        p: &SweepParam,
+        units: Units,
+        with_design: bool,
+    ) -> io::Result<Self> {
+        Self::create_with(path, p, units, with_design, false)
     }
 
     /// As [`create`](Self::create); with `transient`, the file has the
@@ -428,6 +459,7 @@ impl CsvSink {
     pub fn create_with(
         path: &Path,
         p: &SweepParam,
+        units: Units,
         with_design: bool,
         transient: bool,
     ) -> io::Result<Self> {
@@ -456,6 +488,7 @@ impl CsvSink {
             path: path.to_path_buf(),
             finished: false,
             transient,
+            units,
         })
     }
 
@@ -478,7 +511,7 @@ impl CsvSink {
         if let Some(e) = &st.error {
             return Err(io::Error::new(e.kind(), e.to_string()));
         }
-        let mut rec = envelope_record(row, design);
+        let mut rec = envelope_record(row, design, self.units);
         if self.transient {
             let at = rec.len() - 1;
             rec.insert(at, csv_number(transient));
@@ -602,7 +635,7 @@ mod tests {
     fn sink_orders_rows() {
         let d = tempfile::tempdir().unwrap();
         let path = d.path().join(ENVELOPE_FILE);
-        let sink = CsvSink::create(&path, &SweepParam::Stiffness, false).unwrap();
+        let sink = CsvSink::create(&path, &SweepParam::Stiffness, Units::Si, false).unwrap();
         let row = |i: usize| SweepRow {
             index: i,
             value: i as f64,
@@ -635,7 +668,7 @@ mod tests {
         let d = tempfile::tempdir().unwrap();
         let path = d.path().join(ENVELOPE_FILE);
         {
-            let sink = CsvSink::create(&path, &SweepParam::Beads, true).unwrap();
+            let sink = CsvSink::create(&path, &SweepParam::Beads, Units::Si, true).unwrap();
             sink.push(
                 &SweepRow {
                     index: 1,

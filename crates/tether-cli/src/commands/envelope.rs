@@ -289,8 +289,8 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
         vec![Box::new(|_: &mut SystemConfig| {})]
     };
     let csv_path = dir.join(ENVELOPE_FILE);
-    let sink =
-        CsvSink::create_with(&csv_path, &a.param, optimise, true).map_err(io_err(&csv_path))?;
+    let sink = CsvSink::create_with(&csv_path, &a.param, s.units(), optimise, true)
+        .map_err(io_err(&csv_path))?;
     let bar = progress_bar(total as u64, a.quiet, "runs");
     let write_error: Mutex<Option<io::Error>> = Mutex::new(None);
     let results = run_indexed(

@@ -37,9 +37,9 @@ pub struct ScenarioArgs {
 /// Unit system of a command's input and table output.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum UnitSystem {
-    /// SI: m, kg/m³, Pa, K, m/s.
+    /// SI: m, kg, N, s, m/s (atmosphere tables: kg/m³, Pa, K).
     Si,
-    /// US customary: ft, slug/ft³, lbf/ft², °R, ft/s.
+    /// US customary: ft, slug, lbf, s, ft/s (atmosphere tables: slug/ft³, lbf/ft², °R).
     Us,
 }
 

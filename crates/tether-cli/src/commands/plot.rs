@@ -1,9 +1,12 @@
 //! `tether plot DIR/run.mcap [--out DIR] [--units si|us]`, or
 //! `tether plot DIR/envelope.csv [--limits SET|FILE] [--law LAW] [--units si|us] [--out DIR]`
 //!
-//! Given an `envelope.csv` (from `tether envelope`), redraws its figures
-//! (the parameter values are in the scenario's units: give `--units us` for
-//! a US scenario so the metrics are drawn in the same system).
+//! Given an `envelope.csv` (from `tether envelope`), redraws its figures in
+//! the file's unit system (its `units` column: the parameter values are in
+//! the scenario's units), the metrics converted to it; the figure files are
+//! named after their axes' units (`max_tension_lbf.png` in US units). A file
+//! without a `units` column (written before it existed) is drawn in SI
+//! unless `--units` says otherwise.
 //!
 //! Reads a run's MCAP file and draws, into the output directory (default:
 //! the MCAP file's directory): `shape_sequence.png` (the tether in the x–z
@@ -42,7 +45,8 @@ pub struct PlotArgs {
     /// Output directory (default: the MCAP file's directory).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Units of the figures (default: the scenario's).
+    /// Units of the figures (default: the scenario's, as recorded in the MCAP
+    /// file or in envelope.csv's `units` column).
     #[arg(long, value_enum)]
     pub units: Option<UnitSystem>,
     /// Print nothing but errors.
@@ -81,10 +85,21 @@ pub fn plot(a: &PlotArgs) -> Result<(), CliError> {
 
 fn plot_envelope(a: &PlotArgs) -> Result<(), CliError> {
     let t = crate::plot::read_envelope_csv(&a.mcap).map_err(CliError::Settings)?;
+    // The parameter column is in the sweep's units (recorded in the file's
+    // `units` column); the figures default to them.
     let units = match a.units {
         Some(UnitSystem::Us) => Units::Us,
-        _ => Units::Si,
+        Some(UnitSystem::Si) => Units::Si,
+        None => t.units.unwrap_or(Units::Si),
     };
+    if a.units.is_some() && t.units.is_some_and(|u| u != units) {
+        return Err(CliError::Settings(format!(
+            "{}: the parameter column is in {} units; --units {} would mislabel it",
+            a.mcap.display(),
+            t.units.map_or("si", |u| u.as_str()),
+            units.as_str()
+        )));
+    }
     let law = a.law.unwrap_or(tether_app::optimize::Law::LineOutRate);
     let limits = a
         .limits

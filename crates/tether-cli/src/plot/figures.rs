@@ -27,6 +27,10 @@ pub enum SeriesKind {
     Markers,
     /// Diamonds only (the point of maximum tension).
     Diamond,
+    /// Squares only (e.g. the lead, beside round follower markers).
+    Square,
+    /// Crosses only (a sweep point whose metric has no value).
+    Cross,
     /// A dashed polyline.
     Dashed,
 }
@@ -208,6 +212,60 @@ fn segments(points: &[(f64, f64)], log_y: bool) -> Vec<Vec<(f64, f64)>> {
     out
 }
 
+/// Font sizes, margin and label-area sizes of a chart, pixels.
+struct Layout {
+    title: u32,
+    label: u32,
+    margin: u32,
+    x_area: u32,
+    y_area: u32,
+}
+
+impl Layout {
+    fn of(small: bool) -> Self {
+        if small {
+            Layout {
+                title: 14,
+                label: 11,
+                margin: 6,
+                x_area: 28,
+                y_area: 48,
+            }
+        } else {
+            Layout {
+                title: 20,
+                label: 15,
+                margin: 12,
+                x_area: 42,
+                y_area: 70,
+            }
+        }
+    }
+}
+
+/// The width and height of the plotting area `draw_in` makes in `area`,
+/// pixels (plotters' layout: margins, label areas, and a caption of its
+/// text height plus twice min(height/2, 5) of padding).
+fn plot_pixels<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    c: &Chart,
+    small: bool,
+) -> (f64, f64) {
+    let l = Layout::of(small);
+    let (w, h) = area.dim_in_pixel();
+    let text_h = if c.title.is_empty() {
+        0
+    } else {
+        area.estimate_text_size(&c.title, &("sans-serif", l.title).into_text_style(area))
+            .map(|(_, th)| th)
+            .unwrap_or(l.title)
+    };
+    let caption = text_h + 2 * (text_h / 2).min(5);
+    let pw = w as f64 - 2.0 * l.margin as f64 - l.y_area as f64;
+    let ph = h as f64 - 2.0 * l.margin as f64 - l.x_area as f64 - caption as f64;
+    (pw.max(10.0), ph.max(10.0))
+}
+
 fn draw_in<DB, XR, YR>(
     area: &DrawingArea<DB, Shift>,
     c: &Chart,
@@ -223,12 +281,13 @@ where
     YR::CoordDescType: ValueFormatter<f64>,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    let (title_size, label_size, margin) = if small { (14, 11, 6) } else { (20, 15, 12) };
+    let l = Layout::of(small);
+    let (title_size, label_size, margin) = (l.title, l.label, l.margin);
     let mut chart = ChartBuilder::on(area)
         .caption(&c.title, ("sans-serif", title_size))
         .margin(margin)
-        .x_label_area_size(if small { 28 } else { 42 })
-        .y_label_area_size(if small { 48 } else { 70 })
+        .x_label_area_size(l.x_area)
+        .y_label_area_size(l.y_area)
         .build_cartesian_2d(x, y)
         .map_err(err)?;
     chart
@@ -277,6 +336,18 @@ where
                         .draw_series(seg.iter().map(|p| Circle::new(*p, 3, col.filled())))
                         .map_err(err)?,
                 ),
+                SeriesKind::Cross => Some(
+                    chart
+                        .draw_series(seg.iter().map(|p| Cross::new(*p, 5, col.stroke_width(2))))
+                        .map_err(err)?,
+                ),
+                SeriesKind::Square => Some(
+                    chart
+                        .draw_series(seg.iter().map(|p| {
+                            EmptyElement::at(*p) + Rectangle::new([(-4, -4), (4, 4)], col.filled())
+                        }))
+                        .map_err(err)?,
+                ),
                 SeriesKind::Diamond => Some(
                     chart
                         .draw_series(seg.iter().map(|p| {
@@ -293,7 +364,11 @@ where
                 if let Some(a) = anno {
                     let kind = s.kind;
                     a.label(s.label.as_str()).legend(move |(x, y)| match kind {
-                        SeriesKind::Markers | SeriesKind::Diamond => {
+                        SeriesKind::Diamond => PathElement::new(
+                            vec![(x + 6, y), (x + 8, y)],
+                            RGBColor(200, 0, 0).stroke_width(6),
+                        ),
+                        SeriesKind::Markers | SeriesKind::Square | SeriesKind::Cross => {
                             PathElement::new(vec![(x + 6, y), (x + 8, y)], col.stroke_width(6))
                         }
                         _ => PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2)),
@@ -371,7 +446,10 @@ where
                 continue;
             }
             base.draw(&PathElement::new(
-                vec![(a.0 + dx - bx, a.1 + dy - by), (b.0 + dx - bx, b.1 + dy - by)],
+                vec![
+                    (a.0 + dx - bx, a.1 + dy - by),
+                    (b.0 + dx - bx, b.1 + dy - by),
+                ],
                 col.stroke_width(1),
             ))?;
         }
@@ -491,9 +569,10 @@ pub fn draw_chart<DB: DrawingBackend>(
     let ((x0, x1), (mut y0, mut y1)) = c.ranges();
     let (mut x0, mut x1) = (x0, x1);
     if c.equal_aspect && !c.log_y {
-        // Widen one range so that a metre is as long on both axes.
-        let (w, h) = area.dim_in_pixel();
-        let (w, h) = ((w as f64 - 60.0).max(10.0), (h as f64 - 40.0).max(10.0));
+        // Widen one range so that a unit is as long on both axes: the plot's
+        // own pixel size, as `draw_in` lays it out (margins, label areas and
+        // the caption's height).
+        let (w, h) = plot_pixels(area, c, small);
         let (dx, dy) = (x1 - x0, y1 - y0);
         if dx / w > dy / h {
             let extra = dx / w * h - dy;
@@ -665,7 +744,11 @@ mod tests {
                 (0..4487)
                     .map(|k| {
                         let t = k as f64 * 0.01;
-                        let y = if k <= 555 { 301.0 * (t / 5.55).powf(0.6) } else { 0.0 };
+                        let y = if k <= 555 {
+                            301.0 * (t / 5.55).powf(0.6)
+                        } else {
+                            0.0
+                        };
                         (t, y)
                     })
                     .collect(),
@@ -683,7 +766,9 @@ mod tests {
         for r in rows.iter().flatten() {
             covered[(r - top) as usize] = true;
         }
-        let gaps: Vec<u32> = (top..=bottom).filter(|r| !covered[(r - top) as usize]).collect();
+        let gaps: Vec<u32> = (top..=bottom)
+            .filter(|r| !covered[(r - top) as usize])
+            .collect();
         assert!(gaps.is_empty(), "rows not drawn: {gaps:?}");
         // The drop's columns (from the rightmost holding the top row on)
         // cover every row.
@@ -695,7 +780,10 @@ mod tests {
             .filter(|&r| r > top + 2 && r + 2 < bottom)
             .collect();
         let lowest_gap = (top + 3..bottom - 2).find(|r| !right.contains(r));
-        assert_eq!(lowest_gap, None, "the drop is missing row {lowest_gap:?} ({top}..{bottom})");
+        assert_eq!(
+            lowest_gap, None,
+            "the drop is missing row {lowest_gap:?} ({top}..{bottom})"
+        );
     }
 
     #[test]

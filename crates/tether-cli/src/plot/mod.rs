@@ -27,7 +27,8 @@ use tether_app::sweep::{metric, SweepParam, SweepRow, TRANSIENT_COLUMN};
 pub struct Display(pub Units);
 
 impl Display {
-    fn us(self) -> bool {
+    /// Whether the display is in US customary units.
+    pub fn us(self) -> bool {
         self.0 == Units::Us
     }
     /// A length in display units.
@@ -154,7 +155,14 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
     // Tether shape sequence, relative to the lead.
     let snatch = rec.event("snatch");
     let full = rec.event("line-fully-out");
-    let frames = frame_indices(&times, full, snatch);
+    // Frames while the bodies fly: up to the last sample before the first
+    // ground impact (after it the line lies on the ground, an empty frame).
+    let flying = rec
+        .event("ground-impact")
+        .map_or(times.len(), |ti| times.partition_point(|&t| t < ti))
+        .max(1)
+        .min(times.len());
+    let frames = frame_indices(&times[..flying], full, snatch);
     let mut panels = Vec::new();
     let (mut xs, mut zs) = (Vec::new(), Vec::new());
     let mut shapes = Vec::new();
@@ -202,18 +210,22 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
         } else {
             ""
         };
-        let ends = vec![rel[0], *rel.last().expect("two nodes at least")];
+        let lead_pt = vec![rel[0]];
+        let follower_pt = vec![*rel.last().expect("two nodes at least")];
         panels.push(Chart {
             title: format!("frame {}: t = {t:.2} s{mark}", k + 1),
             x_label: format!("x - x_lead ({lu})"),
             y_label: format!("z - z_lead ({lu})"),
             series: vec![
-                Series::line("", rel, 0),
-                Series::line("", ends, 6).with_kind(SeriesKind::Markers),
-                Series::line("", diamond, 1).with_kind(SeriesKind::Diamond),
+                Series::line("line", rel, 0),
+                Series::line("lead", lead_pt, 6).with_kind(SeriesKind::Square),
+                Series::line("follower", follower_pt, 4).with_kind(SeriesKind::Markers),
+                Series::line("max tension", diamond, 1).with_kind(SeriesKind::Diamond),
             ],
             x_range: Some(xr),
             y_range: Some(zr),
+            equal_aspect: true,
+            legend: k == 0,
             ..Default::default()
         });
     }
@@ -223,7 +235,7 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
         RUN_FIGURES[0],
         write_panels(
             &dir.join(RUN_FIGURES[0]),
-            "Tether shape sequence (lead at the origin; diamond: maximum tension)",
+            "Tether shape sequence (lead at the origin, equal scales; diamond: maximum tension)",
             &panels,
             rows,
             cols,
@@ -378,8 +390,8 @@ fn metric_axis(name: &str, d: Display, limits: Option<&Limits>) -> MetricAxis {
             limits.map(|l| l.max_tss_s),
         ),
         TRANSIENT_COLUMN => (
-            "Transient line load (largest tension until steady state)".into(),
-            format!("maximum snatch load ({})", d.force_unit()),
+            "Transient line load (the larger of the deployment and snatch loads)".into(),
+            format!("transient load ({})", d.force_unit()),
             Box::new(move |x| d.force(x)),
             limits.map(|l| l.max_tension_n),
         ),
@@ -399,6 +411,24 @@ fn metric_axis(name: &str, d: Display, limits: Option<&Limits>) -> MetricAxis {
     }
 }
 
+/// The file stem of a metric's envelope figure: the metric's name with its
+/// SI unit suffix replaced by the unit the figure is drawn in
+/// (`max_tension_lbf` for a US figure of `max_tension_n`; SI names are the
+/// metrics' own).
+pub fn figure_name(metric: &str, d: Display) -> String {
+    if !d.us() {
+        return metric.to_string();
+    }
+    for (si, us) in [("_n", "_lbf"), ("_m", "_ft"), ("_m_s", "_ft_s")] {
+        if let Some(stem) = metric.strip_suffix(si) {
+            if !stem.ends_with("_m") {
+                return format!("{stem}{us}");
+            }
+        }
+    }
+    metric.to_string()
+}
+
 /// One curve of an envelope figure: a label and the sweep's rows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvelopeCurve {
@@ -412,7 +442,8 @@ pub struct EnvelopeCurve {
 
 /// Writes `<metric>.png` for each of [`HEADLINE_METRICS`] (and
 /// `transient_max_tension_n.png` when the curves have it) against the
-/// parameter, one curve per entry of `curves`, the limit as a dashed line
+/// parameter, named after the axis units ([`figure_name`]:
+/// `max_tension_lbf.png` in US units), one curve per entry of `curves`, the limit as a dashed line
 /// when `limits` is given. `title_note` is added to each title.
 pub fn envelope_figures(
     dir: &Path,
@@ -433,26 +464,39 @@ pub fn envelope_figures(
         .chain(with_transient.then_some(TRANSIENT_COLUMN));
     for name in names {
         let (title, y_label, conv, limit) = metric_axis(name, d, limits);
-        let series = curves
-            .iter()
-            .enumerate()
-            .map(|(k, c)| {
-                let pts = c
-                    .rows
-                    .iter()
-                    .enumerate()
-                    .map(|(i, r)| {
-                        let v = if name == TRANSIENT_COLUMN {
-                            c.transient.get(i).copied().flatten()
-                        } else {
-                            r.result.as_ref().ok().and_then(|s| metric(s, name))
-                        };
-                        (r.value, v.map_or(f64::NAN, &conv))
-                    })
-                    .collect();
-                Series::line(c.label.clone(), pts, k).with_kind(SeriesKind::LineMarkers)
-            })
-            .collect();
+        let mut series: Vec<Series> = Vec::new();
+        for (k, c) in curves.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = c
+                .rows
+                .iter()
+                .enumerate()
+                .map(|(i, r)| {
+                    let v = if name == TRANSIENT_COLUMN {
+                        c.transient.get(i).copied().flatten()
+                    } else {
+                        r.result.as_ref().ok().and_then(|s| metric(s, name))
+                    };
+                    (r.value, v.map_or(f64::NAN, &conv))
+                })
+                .collect();
+            // A point without a value (the metric did not occur, or the run
+            // failed) is a cross on the zero line, not a silent gap.
+            let missing: Vec<(f64, f64)> = pts
+                .iter()
+                .filter(|p| !p.1.is_finite())
+                .map(|p| (p.0, 0.0))
+                .collect();
+            series.push(Series::line(c.label.clone(), pts, k).with_kind(SeriesKind::LineMarkers));
+            if !missing.is_empty() {
+                let label = if curves.len() > 1 {
+                    format!("{}: no value", c.label)
+                } else {
+                    "no value (did not occur or run failed)".to_string()
+                };
+                series.push(Series::line(label, missing, k).with_kind(SeriesKind::Cross));
+            }
+        }
+        let any_missing = series.iter().any(|s| s.kind == SeriesKind::Cross);
         let hlines = limit
             .map(|l| {
                 vec![HLine {
@@ -472,10 +516,10 @@ pub fn envelope_figures(
             series,
             hlines,
             y_from_zero: true,
-            legend: curves.len() > 1 || limit.is_some(),
+            legend: curves.len() > 1 || limit.is_some() || any_missing,
             ..Default::default()
         };
-        let path = dir.join(format!("{name}.png"));
+        let path = dir.join(format!("{}.png", figure_name(name, d)));
         write_chart(&path, &chart)?;
         out.push(path);
     }
@@ -488,6 +532,9 @@ pub fn envelope_figures(
 pub struct EnvelopeTable {
     /// The parameter (the third or second column's name).
     pub param: SweepParam,
+    /// The unit system of the parameter column (the `units` column; `None`
+    /// for a file written before it existed).
+    pub units: Option<Units>,
     /// The curves, in file order.
     pub curves: Vec<EnvelopeCurve>,
 }
@@ -509,24 +556,38 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
         .iter()
         .map(|m| col(m))
         .collect();
-    // Files written before the space-tether metrics existed lack only those
-    // columns (read as absent: no contacts).
+    // Files written before the space-tether or the snatch-transient metrics
+    // existed lack only those columns (read as absent).
     let missing = tether_app::sweep::METRIC_COLUMNS
         .iter()
         .zip(&metric_cols)
-        .any(|(m, c)| c.is_none() && !tether_app::sweep::SPACE_METRIC_COLUMNS.contains(m));
+        .any(|(m, c)| {
+            c.is_none()
+                && !tether_app::sweep::SPACE_METRIC_COLUMNS.contains(m)
+                && !tether_app::sweep::SNATCH_METRIC_COLUMNS.contains(m)
+        });
     if missing || col("error").is_none() {
         return Err(format!(
             "{shown}: not an envelope.csv (metric columns missing)"
         ));
     }
     let transient = col(TRANSIENT_COLUMN);
+    let units_col = col(tether_app::sweep::UNITS_COLUMN);
+    let mut units: Option<Units> = None;
     let error = col("error").expect("checked");
     let mut curves: Vec<(Option<f64>, EnvelopeCurve)> = Vec::new();
     for rec in r.records() {
         let rec = rec.map_err(|e| format!("{shown}: {e}"))?;
         let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok());
         let dv = design.and_then(num);
+        if let Some(u) = units_col.and_then(|i| rec.get(i)) {
+            let u = Units::parse(u)
+                .ok_or_else(|| format!("{shown}: units {u:?} (expected \"si\" or \"us\")"))?;
+            if units.is_some_and(|v| v != u) {
+                return Err(format!("{shown}: rows in both unit systems"));
+            }
+            units = Some(u);
+        }
         let value =
             num(p_col).ok_or_else(|| format!("{shown}: a row without a parameter value"))?;
         let err = rec.get(error).unwrap_or("");
@@ -558,6 +619,7 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
     }
     Ok(EnvelopeTable {
         param,
+        units,
         curves: curves.into_iter().map(|(_, c)| c).collect(),
     })
 }
