@@ -364,7 +364,7 @@ fn check_mcap(dir: &Path, t: &[f64], active: &[usize], cs: &Table, n_contacts: u
         .map(|c| c.topic.as_str())
         .collect();
     assert!(topics.contains(&"/contacts"), "{topics:?}");
-    assert_eq!(topics.len(), 8, "{topics:?}");
+    assert_eq!(topics.len(), 10, "{topics:?}");
     let mut contacts_msgs = Vec::new();
     let mut scenes = Vec::new();
     for m in mcap::MessageStream::new(&bytes).unwrap() {

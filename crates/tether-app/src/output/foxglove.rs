@@ -4,13 +4,14 @@
 //! The message layout follows Foxglove's published `SceneUpdate` message
 //! definition (field names, nesting and types: `deletions`, `entities`, each
 //! entity with `timestamp`, `frame_id`, `id`, `lifetime`, `frame_locked`,
-//! `metadata` and one array per primitive kind). The schema in
-//! [`scene_update_schema`] is written for this project from that
-//! definition: it describes every field of `SceneUpdate`, `SceneEntity`,
-//! `SceneEntityDeletion`, `SpherePrimitive`, `LinePrimitive`,
-//! `ArrowPrimitive`, `TriangleListPrimitive` and `TextPrimitive` with its
-//! type, and the primitive kinds that `tether` never emits (cubes,
-//! cylinders, models) as arrays of objects.
+//! `metadata` and one array per primitive kind). The schemas of
+//! `foxglove.SceneUpdate`, `foxglove.Log` ([`LogMessage`], the events in
+//! Foxglove's Log panel) and `foxglove.FrameTransform` ([`FrameTransform`],
+//! frames `lead` and `follower` in `world`, so the 3D panel can follow a
+//! body) are Foxglove's published JSON Schema files, vendored unchanged in
+//! `foxglove_schemas/` (source repository, path, commit and MIT licence in
+//! its README) and loaded with `include_str!`; the tests validate every
+//! message against them.
 //!
 //! Entities, in frame `"world"` (the simulation frame: x forward, y to the
 //! side, z up; the station frame in orbit):
@@ -542,222 +543,126 @@ pub fn contacts_entity(
     e
 }
 
-fn number(description: &str) -> Value {
-    json!({"type": "number", "description": description})
-}
+/// Foxglove's published JSON Schema of `foxglove.SceneUpdate` (vendored
+/// unchanged, source and licence in `foxglove_schemas/README.md`).
+pub const SCENE_UPDATE_SCHEMA_JSON: &str = include_str!("foxglove_schemas/SceneUpdate.json");
+/// Foxglove's published JSON Schema of `foxglove.Log` (vendored).
+pub const LOG_SCHEMA_JSON: &str = include_str!("foxglove_schemas/Log.json");
+/// Foxglove's published JSON Schema of `foxglove.FrameTransform` (vendored).
+pub const FRAME_TRANSFORM_SCHEMA_JSON: &str = include_str!("foxglove_schemas/FrameTransform.json");
 
-fn object(title: &str, description: &str, properties: Value) -> Value {
-    let required: Vec<String> = properties
-        .as_object()
-        .map(|m| m.keys().cloned().collect())
-        .unwrap_or_default();
-    json!({
-        "title": title,
-        "description": description,
-        "type": "object",
-        "properties": properties,
-        "required": required,
-    })
-}
+/// Schema name of the log topic.
+pub const LOG_SCHEMA_NAME: &str = "foxglove.Log";
+/// Schema name of the transform topic.
+pub const FRAME_TRANSFORM_SCHEMA_NAME: &str = "foxglove.FrameTransform";
+/// Child frame of the lead's transform (origin at the lead, axes of
+/// [`FRAME_ID`]): a 3D panel whose display frame is `lead` follows it.
+pub const LEAD_FRAME_ID: &str = "lead";
+/// Child frame of the follower's transform.
+pub const FOLLOWER_FRAME_ID: &str = "follower";
 
-fn array_of(items: Value, description: &str) -> Value {
-    json!({"type": "array", "items": items, "description": description})
-}
-
-fn time_schema(title: &str, description: &str, signed_sec: bool) -> Value {
-    let sec = if signed_sec {
-        json!({"type": "integer"})
-    } else {
-        json!({"type": "integer", "minimum": 0})
-    };
-    json!({
-        "type": "object",
-        "title": title,
-        "description": description,
-        "properties": {
-            "sec": sec,
-            "nsec": {"type": "integer", "minimum": 0, "maximum": 999_999_999},
-        },
-    })
-}
-
-fn vector3(title: &str, description: &str) -> Value {
-    object(
-        title,
-        description,
-        json!({
-            "x": number("x coordinate"),
-            "y": number("y coordinate"),
-            "z": number("z coordinate"),
-        }),
-    )
-}
-
-fn color(description: &str) -> Value {
-    object(
-        "foxglove.Color",
-        description,
-        json!({
-            "r": number("Red value between 0 and 1"),
-            "g": number("Green value between 0 and 1"),
-            "b": number("Blue value between 0 and 1"),
-            "a": number("Alpha value between 0 and 1"),
-        }),
-    )
-}
-
-fn pose(description: &str) -> Value {
-    object(
-        "foxglove.Pose",
-        description,
-        json!({
-            "position": vector3("foxglove.Vector3", "Position in 3D space"),
-            "orientation": object(
-                "foxglove.Quaternion",
-                "Orientation as a quaternion",
-                json!({
-                    "x": number("x value"),
-                    "y": number("y value"),
-                    "z": number("z value"),
-                    "w": number("w value"),
-                }),
-            ),
-        }),
-    )
-}
-
-fn boolean(description: &str) -> Value {
-    json!({"type": "boolean", "description": description})
-}
-
-fn unused_primitives(title: &str, description: &str) -> Value {
-    array_of(json!({"title": title, "type": "object"}), description)
+fn parse_vendored(text: &str) -> Value {
+    // The files are checked by the tests; a bad one cannot be built into a
+    // release that passed them.
+    serde_json::from_str(text).expect("vendored Foxglove schema is JSON")
 }
 
 /// The JSON Schema of [`SceneUpdate`], schema name
-/// [`SCENE_UPDATE_SCHEMA_NAME`], encoding `jsonschema`.
+/// [`SCENE_UPDATE_SCHEMA_NAME`], encoding `jsonschema`: Foxglove's own.
 pub fn scene_update_schema() -> Value {
-    let sphere = object(
-        "foxglove.SpherePrimitive",
-        "A sphere or ellipsoid",
-        json!({
-            "pose": pose("Centre and orientation of the sphere"),
-            "size": vector3("foxglove.Vector3", "Diameter of the sphere along each axis"),
-            "color": color("Colour of the sphere"),
-        }),
-    );
-    let line = object(
-        "foxglove.LinePrimitive",
-        "Points connected by lines",
-        json!({
-            "type": {
-                "title": "foxglove.LineType",
-                "description": "How the points are connected",
-                "oneOf": [
-                    {"title": "LINE_STRIP", "const": 0, "description": "Segments 0-1, 1-2, ..., (n-1)-n"},
-                    {"title": "LINE_LOOP", "const": 1, "description": "A closed polygon"},
-                    {"title": "LINE_LIST", "const": 2, "description": "Segments 0-1, 2-3, ..."},
-                ],
+    parse_vendored(SCENE_UPDATE_SCHEMA_JSON)
+}
+
+/// The JSON Schema of [`LogMessage`] (`foxglove.Log`): Foxglove's own.
+pub fn log_schema() -> Value {
+    parse_vendored(LOG_SCHEMA_JSON)
+}
+
+/// The JSON Schema of [`FrameTransform`] (`foxglove.FrameTransform`):
+/// Foxglove's own.
+pub fn frame_transform_schema() -> Value {
+    parse_vendored(FRAME_TRANSFORM_SCHEMA_JSON)
+}
+
+/// `foxglove.LogLevel` of an informational message.
+pub const LOG_INFO: u8 = 2;
+/// `foxglove.LogLevel` of a warning.
+pub const LOG_WARNING: u8 = 3;
+
+/// A `foxglove.Log` message: one event in Foxglove's Log panel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LogMessage {
+    /// When (simulated time).
+    pub timestamp: Time,
+    /// `foxglove.LogLevel`: [`LOG_INFO`], or [`LOG_WARNING`] for an event
+    /// that flags a suspect result.
+    pub level: u8,
+    /// The event in words: `kind (detail) at t s`.
+    pub message: String,
+    /// Who logged it: `tether`.
+    pub name: String,
+    /// Source file (empty).
+    pub file: String,
+    /// Source line (0).
+    pub line: u32,
+}
+
+impl LogMessage {
+    /// The log message of an event.
+    pub fn of_event(time_ns: u64, e: &tether_core::Event) -> Self {
+        let message = if e.detail.is_empty() {
+            format!("{} at {} s", e.kind.as_str(), e.time_s)
+        } else {
+            format!("{} ({}) at {} s", e.kind.as_str(), e.detail, e.time_s)
+        };
+        let level = match e.kind {
+            tether_core::EventName::LineThroughPanel => LOG_WARNING,
+            _ => LOG_INFO,
+        };
+        LogMessage {
+            timestamp: Time::from_ns(time_ns),
+            level,
+            message,
+            name: "tether".into(),
+            file: String::new(),
+            line: 0,
+        }
+    }
+}
+
+/// A `foxglove.FrameTransform` message: where a body's frame is in
+/// [`FRAME_ID`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrameTransform {
+    /// When (simulated time).
+    pub timestamp: Time,
+    /// [`FRAME_ID`].
+    pub parent_frame_id: String,
+    /// [`LEAD_FRAME_ID`] or [`FOLLOWER_FRAME_ID`].
+    pub child_frame_id: String,
+    /// The body's position in the parent frame, m.
+    pub translation: Xyz,
+    /// Identity: the body frame keeps the world's axes (the bodies are
+    /// points).
+    pub rotation: Quaternion,
+}
+
+impl FrameTransform {
+    /// The transform world → `child` at a body's position `p_m`, m.
+    pub fn at(time_ns: u64, child: &str, p_m: [f64; 3]) -> Self {
+        FrameTransform {
+            timestamp: Time::from_ns(time_ns),
+            parent_frame_id: FRAME_ID.into(),
+            child_frame_id: child.into(),
+            translation: p_m.into(),
+            rotation: Quaternion {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+                w: 1.0,
             },
-            "pose": pose("Origin of the points relative to the frame"),
-            "thickness": number("Line thickness"),
-            "scale_invariant": {"type": "boolean", "description": "Whether thickness is in screen pixels (true) or in world units (false)"},
-            "points": array_of(vector3("foxglove.Point3", "A point in 3D space"), "Points along the line"),
-            "color": color("Colour of the whole line, unless `colors` is non-empty"),
-            "colors": array_of(color("A colour"), "Per-point colours (empty, or as many as the points)"),
-            "indices": array_of(json!({"type": "integer", "minimum": 0}), "Indices into `points` (empty: all points in order)"),
-        }),
-    );
-    let arrow = object(
-        "foxglove.ArrowPrimitive",
-        "An arrow",
-        json!({
-            "pose": pose("Position of the arrow's tail and orientation of the arrow (identity: along +x)"),
-            "shaft_length": number("Length of the arrow shaft"),
-            "shaft_diameter": number("Diameter of the arrow shaft"),
-            "head_length": number("Length of the arrow head"),
-            "head_diameter": number("Diameter of the arrow head"),
-            "color": color("Colour of the arrow"),
-        }),
-    );
-    let triangles = object(
-        "foxglove.TriangleListPrimitive",
-        "A set of triangles or a surface tiled by triangles",
-        json!({
-            "pose": pose("Origin of the triangles relative to the frame"),
-            "points": array_of(vector3("foxglove.Point3", "A point in 3D space"), "Vertices, interpreted in triples (0-1-2, 3-4-5, ...)"),
-            "color": color("Colour of the whole shape, unless `colors` is non-empty"),
-            "colors": array_of(color("A colour"), "Per-vertex colours (empty, or as many as the points)"),
-            "indices": array_of(json!({"type": "integer", "minimum": 0}), "Indices into `points` (empty: all points in order)"),
-        }),
-    );
-    let text = object(
-        "foxglove.TextPrimitive",
-        "A text label",
-        json!({
-            "pose": pose("Position of the centre of the text box and orientation of the text"),
-            "billboard": boolean("Whether the text always faces the camera (true) or follows `pose.orientation` (false)"),
-            "font_size": number("Font size (height of one line of text)"),
-            "scale_invariant": boolean("Whether font_size is in screen pixels (true) or in world units (false)"),
-            "color": color("Colour of the text"),
-            "text": {"type": "string", "description": "Text"},
-        }),
-    );
-    let entity = object(
-        "foxglove.SceneEntity",
-        "A visual element of a 3D scene; its primitives share one frame of reference",
-        json!({
-            "timestamp": time_schema("time", "Timestamp of the entity", false),
-            "frame_id": {"type": "string", "description": "Frame of reference"},
-            "id": {"type": "string", "description": "Identifier: replaces any earlier entity with the same id on the topic"},
-            "lifetime": time_schema("duration", "Time after `timestamp` at which the entity is removed (zero: never)", true),
-            "frame_locked": {"type": "boolean", "description": "Whether the entity follows `frame_id` as it moves (true) or stays in the fixed frame (false)"},
-            "metadata": array_of(
-                object("foxglove.KeyValuePair", "A key and its value", json!({
-                    "key": {"type": "string", "description": "Key"},
-                    "value": {"type": "string", "description": "Value"},
-                })),
-                "User metadata (unique keys)",
-            ),
-            "arrows": array_of(arrow, "Arrow primitives"),
-            "cubes": unused_primitives("foxglove.CubePrimitive", "Cube primitives"),
-            "spheres": array_of(sphere, "Sphere primitives"),
-            "cylinders": unused_primitives("foxglove.CylinderPrimitive", "Cylinder primitives"),
-            "lines": array_of(line, "Line primitives"),
-            "triangles": array_of(triangles, "Triangle list primitives"),
-            "texts": array_of(text, "Text primitives"),
-            "models": unused_primitives("foxglove.ModelPrimitive", "Model primitives"),
-        }),
-    );
-    let deletion = json!({
-        "title": "foxglove.SceneEntityDeletion",
-        "description": "Removes previously published entities",
-        "type": "object",
-        "properties": {
-            "timestamp": time_schema("time", "Only matching entities older than this are deleted", false),
-            "type": {
-                "title": "foxglove.SceneEntityDeletionType",
-                "description": "What to delete",
-                "oneOf": [
-                    {"title": "MATCHING_ID", "const": 0, "description": "The entity with the given id"},
-                    {"title": "ALL", "const": 1, "description": "Every entity on the topic"},
-                ],
-            },
-            "id": {"type": "string", "description": "Id to match when type is MATCHING_ID"},
-        },
-        "required": ["timestamp", "type", "id"],
-    });
-    let mut schema = object(
-        SCENE_UPDATE_SCHEMA_NAME,
-        "An update to the entities displayed in a 3D scene",
-        json!({
-            "deletions": array_of(deletion, "Entities to delete"),
-            "entities": array_of(entity, "Entities to add or replace"),
-        }),
-    );
-    schema["$comment"] =
-        json!("Written for tether from Foxglove's published SceneUpdate message definition");
-    schema
+        }
+    }
 }
 
 #[cfg(test)]
@@ -788,6 +693,50 @@ mod tests {
         let schema = scene_update_schema();
         assert_eq!(schema["title"], SCENE_UPDATE_SCHEMA_NAME);
         check(&msg, &schema, "");
+    }
+
+    /// The log and transform messages have exactly the fields of
+    /// Foxglove's published schemas, with their types.
+    #[test]
+    fn log_and_transform_match_foxglove_schemas() {
+        let e = tether_core::Event {
+            time_s: 6.5,
+            kind: tether_core::EventName::SnatchLoad,
+            detail: "8993.4 N".into(),
+        };
+        let log = serde_json::to_value(LogMessage::of_event(6_500_000_000, &e)).unwrap();
+        assert_eq!(log["timestamp"], json!({"sec": 6, "nsec": 500_000_000}));
+        assert_eq!(log["level"], LOG_INFO);
+        assert_eq!(log["message"], "snatch-load (8993.4 N) at 6.5 s");
+        let schema = log_schema();
+        assert_eq!(schema["title"], LOG_SCHEMA_NAME);
+        check(&log, &schema, "");
+        let levels: Vec<u64> = schema["properties"]["level"]["oneOf"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l["const"].as_u64().unwrap())
+            .collect();
+        assert!(levels.contains(&u64::from(LOG_INFO)) && levels.contains(&u64::from(LOG_WARNING)));
+        let tf =
+            serde_json::to_value(FrameTransform::at(1, LEAD_FRAME_ID, [1.0, 2.0, 3.0])).unwrap();
+        let schema = frame_transform_schema();
+        assert_eq!(schema["title"], FRAME_TRANSFORM_SCHEMA_NAME);
+        check(&tf, &schema, "");
+        assert_eq!(tf["translation"]["z"], 3.0);
+        assert_eq!(tf["rotation"]["w"], 1.0);
+        // The vendored files are Foxglove's, not hand-typed: the generator
+        // comment is theirs.
+        for s in [
+            scene_update_schema(),
+            log_schema(),
+            frame_transform_schema(),
+        ] {
+            assert_eq!(
+                s["$comment"],
+                "Generated by https://github.com/foxglove/foxglove-sdk"
+            );
+        }
     }
 
     /// Every field the message has is declared in the schema, with its

@@ -14,9 +14,13 @@
 //! | `/beads` | `tether.Beads` | `time_s`, `released`, `positions` (bead 1..n−1, `{x, y, z}` or `null` while on the reel) |
 //! | `/events` | `tether.Event` | `time_s`, `kind`, `detail` |
 //! | `/scene` | `foxglove.SceneUpdate` | entity `tether` in frame `world`: the line strip lead → released beads → follower, and the two bodies as spheres; with a structure also the entities `structure` (the quads, outlined and named) and `contacts` (contact points, force arrows, labels) — see [`foxglove`] |
+//! | `/log` | `foxglove.Log` | every event once more, for Foxglove's Log panel: `timestamp`, `level` (2 = info; 3 = warning for `line-through-panel`), `message` ("snatch-load (…) at 6.76 s"), `name` = `tether` |
+//! | `/tf` | `foxglove.FrameTransform` | two per sample: frames `lead` and `follower` in `world` (translation = the body's position, identity rotation), so the 3D panel's display frame can follow a body |
 //! | `/contacts` (structure only) | `tether.Contacts` | `time_s`, `active`, `contact_force_n` (sum of magnitudes), `contacts`: one object per active contact with `id`, `quad`, `quad_name`, `edge`, `element`, `point`, `force` (`{x, y, z}`, of the tether on the structure), `force_n` (magnitude), `sliding` |
 //!
-//! Every topic but `/events` has one message per sample. The resolved
+//! The schemas of the `foxglove.*` topics are Foxglove's published files,
+//! vendored unchanged ([`foxglove`]). Every topic but `/events` and `/log`
+//! has one message per sample (`/tf` two). The resolved
 //! scenario is stored as the metadata record `scenario`. `/contacts` exists
 //! only when the scenario has quads ([`topics`]).
 
@@ -39,7 +43,7 @@ pub const MESSAGE_ENCODING: &str = "json";
 pub const SCHEMA_ENCODING: &str = "jsonschema";
 
 /// The topics of every run, in channel order.
-pub const TOPICS: [&str; 7] = [
+pub const TOPICS: [&str; 9] = [
     "/lead",
     "/follower",
     "/reel",
@@ -47,6 +51,8 @@ pub const TOPICS: [&str; 7] = [
     "/beads",
     "/events",
     "/scene",
+    "/log",
+    "/tf",
 ];
 
 /// The topic of the contact list, after [`TOPICS`] when the scenario has a
@@ -224,7 +230,7 @@ fn schema(title: &str, description: &str, properties: Value) -> Value {
 }
 
 /// The (schema name, JSON schema) of each topic, in [`TOPICS`] order.
-pub fn topic_schemas() -> [(&'static str, Value); 7] {
+pub fn topic_schemas() -> [(&'static str, Value); 9] {
     let body = schema(
         "tether.Body",
         "State of an end body (SI units, world frame: x forward, y to the side, z up)",
@@ -299,6 +305,11 @@ pub fn topic_schemas() -> [(&'static str, Value); 7] {
             foxglove::SCENE_UPDATE_SCHEMA_NAME,
             foxglove::scene_update_schema(),
         ),
+        (foxglove::LOG_SCHEMA_NAME, foxglove::log_schema()),
+        (
+            foxglove::FRAME_TRANSFORM_SCHEMA_NAME,
+            foxglove::frame_transform_schema(),
+        ),
     ]
 }
 
@@ -359,10 +370,12 @@ enum Channel {
     Beads,
     Events,
     Scene,
+    Log,
+    Tf,
     Contacts,
 }
 
-const CHANNELS: usize = 8;
+const CHANNELS: usize = 10;
 
 /// Streams a run into an MCAP file.
 pub struct McapRun<W: Write + Seek> {
@@ -524,6 +537,16 @@ impl<W: Write + Seek> McapRun<W> {
                 .push(foxglove::contacts_entity(t, &s.contacts, &self.style));
         }
         self.emit(Channel::Scene, t, &scene)?;
+        self.emit(
+            Channel::Tf,
+            t,
+            &foxglove::FrameTransform::at(t, foxglove::LEAD_FRAME_ID, s.lead.position_m),
+        )?;
+        self.emit(
+            Channel::Tf,
+            t,
+            &foxglove::FrameTransform::at(t, foxglove::FOLLOWER_FRAME_ID, s.follower.position_m),
+        )?;
         if self.structure.is_some() {
             let contacts = s
                 .contacts
@@ -554,17 +577,19 @@ impl<W: Write + Seek> McapRun<W> {
         Ok(())
     }
 
-    /// Writes one event on `/events`.
+    /// Writes one event on `/events` and on `/log`.
     pub fn write_event(&mut self, e: &Event) -> io::Result<()> {
+        let t = time_ns(e.time_s);
         self.emit(
             Channel::Events,
-            time_ns(e.time_s),
+            t,
             &EventMsg {
                 time_s: e.time_s,
                 kind: e.kind.as_str(),
                 detail: &e.detail,
             },
-        )
+        )?;
+        self.emit(Channel::Log, t, &foxglove::LogMessage::of_event(t, e))
     }
 
     /// Writes the summary section and footer; returns the underlying writer.
@@ -616,7 +641,7 @@ mod tests {
         let bytes = m.finish().unwrap().into_inner();
         let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
         let stats = summary.stats.unwrap();
-        assert_eq!(stats.message_count, 3 * 6 + 1);
+        assert_eq!(stats.message_count, 3 * 8 + 2);
         let topics: Vec<_> = summary.channels.values().map(|c| c.topic.clone()).collect();
         assert_eq!(topics.len(), TOPICS.len());
         for t in TOPICS {
@@ -632,7 +657,7 @@ mod tests {
             let t = match v.get("time_s") {
                 Some(t) => time_ns(t.as_f64().unwrap()),
                 None => {
-                    let ts = &v["entities"][0]["timestamp"];
+                    let ts = v.get("timestamp").unwrap_or(&v["entities"][0]["timestamp"]);
                     ts["sec"].as_u64().unwrap() * 1_000_000_000 + ts["nsec"].as_u64().unwrap()
                 }
             };
@@ -663,7 +688,8 @@ mod tests {
     fn event_schema_lists_every_kind() {
         let schemas = topic_schemas();
         let kinds = &schemas[5].1["properties"]["kind"]["enum"];
-        assert_eq!(kinds.as_array().unwrap().len(), 17);
+        assert_eq!(kinds.as_array().unwrap().len(), 18);
+        assert_eq!(kinds[17], "snatch-load");
         assert_eq!(kinds[0], "separation");
         assert_eq!(kinds[14], "bead-absorbed");
         assert_eq!(kinds[15], "contact-turned-corner");
@@ -718,7 +744,7 @@ mod tests {
         let topics: Vec<_> = summary.channels.values().map(|c| c.topic.clone()).collect();
         assert_eq!(topics.len(), TOPICS.len() + 1);
         assert!(topics.contains(&CONTACTS_TOPIC.to_string()));
-        assert_eq!(summary.stats.unwrap().message_count, 4 * 7);
+        assert_eq!(summary.stats.unwrap().message_count, 4 * 9);
         let (mut rows, mut scenes) = (Vec::new(), 0);
         for msg in mcap::MessageStream::new(&bytes).unwrap() {
             let msg = msg.unwrap();
