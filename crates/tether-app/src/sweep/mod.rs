@@ -597,7 +597,8 @@ mod tests {
             ..Default::default()
         };
         let m = metric_values(&s);
-        assert_eq!(m[3], Some(3.5));
+        let at = |c: &str| METRIC_COLUMNS.iter().position(|x| *x == c).unwrap();
+        assert_eq!(m[at("max_tension_n")], Some(3.5));
         assert_eq!(m[0], None);
         assert_eq!(metric(&s, "steps_accepted"), Some(7.0));
     }
@@ -618,6 +619,12 @@ mod tests {
             severance_time_s: Some(3.0),
             beads_absorbed: 4,
             wall_time_s: 0.5,
+            snatch_load_n: Some(8000.0),
+            snatch_load_time_s: Some(5.7),
+            snatch_load_element: Some(2),
+            snatches: 1,
+            deployment_max_tension_n: Some(200.0),
+            untethered_lead_impact_time_s: Some(44.0),
             ..Default::default()
         };
         assert_eq!(summary_from_metrics(&metric_values(&s)), s);
