@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 from _helpers import (
+    REPO,
     SPACE_QUAD_CORNERS,
     SPACE_QUAD_NAME,
     SPACE_SCENARIO,
@@ -59,8 +60,10 @@ mass = 1
 """
 
 SAMPLE_TOPICS = {"/lead", "/follower", "/reel", "/tension", "/beads", "/scene"}
-TOPICS = SAMPLE_TOPICS | {"/events"}
+TOPICS = SAMPLE_TOPICS | {"/events", "/log", "/tf"}
 SCHEMAS = {
+    "/log": "foxglove.Log",
+    "/tf": "foxglove.FrameTransform",
     "/lead": "tether.Body",
     "/follower": "tether.Body",
     "/reel": "tether.Reel",
@@ -150,6 +153,8 @@ def test_message_counts(run):
     for t in SAMPLE_TOPICS:
         assert len(topics[t]) == n_rows, t
     assert len(topics["/events"]) == len(run["summary"]["events"])
+    assert len(topics["/log"]) == len(run["summary"]["events"])
+    assert len(topics["/tf"]) == 2 * n_rows
     stats = run["mcap_summary"].statistics
     assert stats.message_count == len(run["messages"])
 
@@ -161,6 +166,9 @@ def test_log_times_are_simulated_ns_and_monotone(run):
         for _, _, message, data in msgs:
             if topic == "/scene":
                 ts = data["entities"][0]["timestamp"]
+                t_ns = ts["sec"] * 1_000_000_000 + ts["nsec"]
+            elif topic in ("/log", "/tf"):
+                ts = data["timestamp"]
                 t_ns = ts["sec"] * 1_000_000_000 + ts["nsec"]
             else:
                 t_ns = ns(data["time_s"])
@@ -340,3 +348,48 @@ def test_space_scene_draws_structure_and_contacts(space_run):
         assert len(drawn["texts"]) == len(listed)
         seen += len(listed)
     assert seen == len(space_run["contacts"]) > 0
+
+
+VENDORED = REPO / "crates" / "tether-app" / "src" / "output" / "foxglove_schemas"
+
+
+@pytest.mark.parametrize("which", ["run", "space_run"])
+def test_every_message_validates_against_its_schema(which, request):
+    """Every message of every topic is valid under the schema written in the
+    file (jsonschema, the schema's own draft); the foxglove.* schemas are
+    Foxglove's published files, vendored unchanged."""
+    jsonschema = pytest.importorskip("jsonschema")
+    r = request.getfixturevalue(which)
+    s = r["mcap_summary"]
+    validators = {}
+    for c in s.channels.values():
+        schema = json.loads(s.schemas[c.schema_id].data)
+        if s.schemas[c.schema_id].name.startswith("foxglove."):
+            stem = s.schemas[c.schema_id].name.split(".", 1)[1]
+            assert schema == json.loads((VENDORED / f"{stem}.json").read_text()), stem
+        cls = jsonschema.validators.validator_for(schema)
+        cls.check_schema(schema)
+        validators[c.topic] = cls(schema)
+    counts = defaultdict(int)
+    for _, channel, _, data in r["messages"]:
+        errors = list(validators[channel.topic].iter_errors(data))
+        assert not errors, (channel.topic, errors[0].message, list(errors[0].path))
+        counts[channel.topic] += 1
+    assert counts["/log"] > 0 and counts["/tf"] > 0 and counts["/scene"] > 0
+
+
+def test_log_and_frames(run):
+    topics = by_topic(run)
+    events = run["summary"]["events"]
+    logs = [d for _, _, _, d in topics["/log"]]
+    assert [l["message"].split(" ")[0] for l in logs] == [e["kind"] for e in events]
+    assert all(l["level"] == 2 and l["name"] == "tether" for l in logs)
+    frames = [d for _, _, _, d in topics["/tf"]]
+    assert {f["child_frame_id"] for f in frames} == {"lead", "follower"}
+    assert {f["parent_frame_id"] for f in frames} == {"world"}
+    lead = [f for f in frames if f["child_frame_id"] == "lead"]
+    row = run["rows"][-1]
+    last = lead[-1]["translation"]
+    assert last["x"] == pytest.approx(float(row["lead_x_m"]))
+    assert last["z"] == pytest.approx(float(row["lead_z_m"]))
+    assert lead[-1]["rotation"] == {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}

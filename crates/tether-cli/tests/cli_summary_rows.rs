@@ -119,3 +119,40 @@ fn space_run_has_space_rows() {
         line(&text, present);
     }
 }
+
+/// `tether plot` of a space run draws the space figures: the line and the
+/// panels in the orbit plane and from above, contact force and active
+/// contacts, contact positions along the edges — not altitude against
+/// range.
+#[test]
+fn space_plot_draws_space_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    run(
+        "scenarios/space/solar-panel-swing.toml",
+        dir.path(),
+        &["simulation.output_rate=2"],
+    );
+    let figs = dir.path().join("figs");
+    let out = Command::new(BIN)
+        .args([
+            "plot",
+            dir.path().join("run.mcap").to_str().unwrap(),
+            "--out",
+            figs.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in tether_cli::plot::SPACE_FIGURES {
+        let png = std::fs::read(figs.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert_eq!(&png[1..4], b"PNG", "{f}");
+    }
+    assert!(!figs.join("trajectory.png").exists());
+    // The record knows the panels and the contacts.
+    let rec = tether_cli::plot::read_run(&dir.path().join("run.mcap")).unwrap();
+    assert!(rec.is_space());
+    assert_eq!(rec.quads().len(), 2);
+    assert_eq!(rec.quads()[0].1[1], [15.0, 2.0, 4.0]);
+    assert!(rec.contacts.iter().any(|c| !c.contacts.is_empty()));
+}

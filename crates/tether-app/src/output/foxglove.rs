@@ -30,7 +30,7 @@
 //!   label), and a label `#<id> <force> N`.
 
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::Value;
 use tether_core::config::QuadConfig;
 use tether_core::output::ContactSample;
 
@@ -668,6 +668,7 @@ impl FrameTransform {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::json;
 
     #[test]
     fn message_matches_schema_fields() {

@@ -117,6 +117,35 @@ pub struct RunRecord {
     pub scenario_name: Option<String>,
     /// The resolved scenario (metadata).
     pub scenario: Option<Value>,
+    /// The `/contacts` topic (scenarios with a structure): per sample the
+    /// time, the contact-force sum (N) and each active contact's quad, edge
+    /// and point (m).
+    pub contacts: Vec<ContactsSample>,
+}
+
+/// One `/contacts` message.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ContactsSample {
+    /// Time, s.
+    pub time_s: f64,
+    /// Sum of the contact-force magnitudes, N.
+    pub contact_force_n: f64,
+    /// (quad, edge, point m) of each active contact.
+    pub contacts: Vec<(usize, usize, [f64; 3])>,
+}
+
+#[derive(Deserialize)]
+struct ContactMsgIn {
+    quad: usize,
+    edge: usize,
+    point: Xyz,
+}
+
+#[derive(Deserialize)]
+struct ContactsMsgIn {
+    time_s: f64,
+    contact_force_n: f64,
+    contacts: Vec<ContactMsgIn>,
 }
 
 impl RunRecord {
@@ -135,6 +164,47 @@ impl RunRecord {
             .and_then(|s| s.get("units"))
             .and_then(|u| u.as_str())
             .unwrap_or("si")
+    }
+
+    /// Whether the run is a space-tether run (its scenario has a structure
+    /// or the orbital frame): the figures are then the space ones.
+    pub fn is_space(&self) -> bool {
+        self.scenario.as_ref().is_some_and(|s| {
+            s.get("structure").is_some()
+                || s.pointer("/environment/frame").and_then(|f| f.as_str()) == Some("orbital")
+        })
+    }
+
+    /// The structure's quads from the scenario: name and corners, m.
+    pub fn quads(&self) -> Vec<(String, [[f64; 3]; 4])> {
+        let us = self.units() == "us";
+        let k = if us { tether_core::units::FOOT_M } else { 1.0 };
+        let Some(list) = self
+            .scenario
+            .as_ref()
+            .and_then(|s| s.pointer("/structure/quad"))
+            .and_then(|q| q.as_array())
+        else {
+            return Vec::new();
+        };
+        list.iter()
+            .filter_map(|q| {
+                let name = q
+                    .get("name")
+                    .and_then(|n| n.as_str())
+                    .unwrap_or("")
+                    .to_string();
+                let c = q.get("corners")?.as_array()?;
+                let mut corners = [[0.0; 3]; 4];
+                for (i, p) in c.iter().take(4).enumerate() {
+                    let p = p.as_array()?;
+                    for j in 0..3 {
+                        corners[i][j] = p.get(j)?.as_f64()? * k;
+                    }
+                }
+                Some((name, corners))
+            })
+            .collect()
     }
 
     /// Number of samples present on every per-sample topic.
@@ -200,6 +270,18 @@ pub fn read_run_bytes(bytes: &[u8]) -> Result<RunRecord, String> {
                     x.time_s,
                     x.positions.into_iter().map(|p| p.map(Into::into)).collect(),
                 ));
+            }
+            "/contacts" => {
+                let x: ContactsMsgIn = parse(topic, data)?;
+                r.contacts.push(ContactsSample {
+                    time_s: x.time_s,
+                    contact_force_n: x.contact_force_n,
+                    contacts: x
+                        .contacts
+                        .into_iter()
+                        .map(|c| (c.quad, c.edge, c.point.into()))
+                        .collect(),
+                });
             }
             "/events" => {
                 let x: EventMsg = parse(topic, data)?;

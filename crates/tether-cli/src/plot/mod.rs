@@ -138,9 +138,25 @@ fn nodes(lead: [f64; 3], beads: &[Option<[f64; 3]>], follower: [f64; 3]) -> Vec<
     v
 }
 
-/// Writes the figures of a run into `dir`; returns their paths.
+/// The file names `tether plot` writes for a space-tether run
+/// ([`RunRecord::is_space`]).
+pub const SPACE_FIGURES: [&str; 6] = [
+    "shape_sequence.png",
+    "shape_sequence_xy.png",
+    "contacts.png",
+    "contact_positions.png",
+    "line_out.png",
+    "tension_ends.png",
+];
+
+/// Writes the figures of a run into `dir`; returns their paths. A space
+/// run ([`RunRecord::is_space`]) gets [`SPACE_FIGURES`], a drop
+/// [`RUN_FIGURES`].
 pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    if rec.is_space() {
+        return plot_space_run(rec, dir, units);
+    }
     let d = Display(units);
     let n = rec.samples();
     let (lu, su, fu) = (d.length_unit(), d.speed_unit(), d.force_unit());
@@ -338,6 +354,249 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
         RUN_FIGURES[4],
         write_chart(
             &dir.join(RUN_FIGURES[4]),
+            &Chart {
+                title: "Tension at both ends of the line".into(),
+                x_label: "time (s)".into(),
+                y_label: format!("tension ({fu})"),
+                series: vec![
+                    Series::line("element at the lead", ends(|t| t.lead_end_n), 0),
+                    Series::line("element at the follower", ends(|t| t.follower_end_n), 1),
+                ],
+                y_from_zero: true,
+                legend: true,
+                ..Default::default()
+            },
+        ),
+    )?;
+    Ok(written)
+}
+
+/// The line and the panels at about 12 times in one view (`axes`: the two
+/// coordinates drawn, 0 = x, 1 = y, 2 = z), absolute positions at equal
+/// scale.
+fn space_shapes(
+    rec: &RunRecord,
+    d: Display,
+    axes: (usize, usize),
+    title: &str,
+    path: &Path,
+) -> Result<(), String> {
+    let n = rec.samples();
+    let times: Vec<f64> = rec.lead.time_s[..n].to_vec();
+    let frames = frame_indices(&times, None, None);
+    let names = ["x", "y", "z"];
+    let lu = d.length_unit();
+    let quads = rec.quads();
+    let pr = |p: &[f64; 3]| (d.length(p[axes.0]), d.length(p[axes.1]));
+    let mut all: Vec<(f64, f64)> = Vec::new();
+    for q in &quads {
+        all.extend(q.1.iter().map(pr));
+    }
+    let mut shapes = Vec::new();
+    for &i in &frames {
+        let nd = nodes(
+            rec.lead.position_m[i],
+            &rec.beads[i].1,
+            rec.follower.position_m[i],
+        );
+        let pts: Vec<(f64, f64)> = nd.iter().map(pr).collect();
+        all.extend(pts.iter().copied());
+        shapes.push((i, pts));
+    }
+    let span = |v: Vec<f64>| {
+        let lo = v
+            .iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        let hi = v
+            .iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let pad = 0.06 * (hi - lo).max(1e-3);
+        (lo - pad, hi + pad)
+    };
+    let xr = span(all.iter().map(|p| p.0).collect());
+    let yr = span(all.iter().map(|p| p.1).collect());
+    let mut panels = Vec::new();
+    for (k, (i, pts)) in shapes.into_iter().enumerate() {
+        let mut series = Vec::new();
+        for (qi, q) in quads.iter().enumerate() {
+            let mut outline: Vec<(f64, f64)> = q.1.iter().map(pr).collect();
+            outline.push(outline[0]);
+            let label = if qi == 0 { "panels" } else { "" };
+            series.push(Series::line(label, outline, 7));
+        }
+        let lead = vec![pts[0]];
+        let follower = vec![*pts.last().expect("two nodes at least")];
+        series.push(Series::line("line", pts, 0));
+        series.push(Series::line("lead", lead, 6).with_kind(SeriesKind::Square));
+        series.push(Series::line("follower", follower, 4).with_kind(SeriesKind::Markers));
+        panels.push(Chart {
+            title: format!("frame {}: t = {:.2} s", k + 1, times[i]),
+            x_label: format!("{} ({lu})", names[axes.0]),
+            y_label: format!("{} ({lu})", names[axes.1]),
+            series,
+            x_range: Some(xr),
+            y_range: Some(yr),
+            equal_aspect: true,
+            legend: k == 0,
+            ..Default::default()
+        });
+    }
+    let cols = 4;
+    let rows = panels.len().div_ceil(cols).max(1);
+    write_panels(path, title, &panels, rows, cols)
+}
+
+/// The figures of a space-tether run ([`SPACE_FIGURES`]).
+fn plot_space_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf>, String> {
+    let d = Display(units);
+    let n = rec.samples();
+    let (lu, su, fu) = (d.length_unit(), d.speed_unit(), d.force_unit());
+    let mut written = Vec::new();
+    let mut put = |name: &str, r: Result<(), String>| -> Result<(), String> {
+        r?;
+        written.push(dir.join(name));
+        Ok(())
+    };
+    put(
+        SPACE_FIGURES[0],
+        space_shapes(
+            rec,
+            d,
+            (0, 2),
+            "Line and panels in the orbit plane (x along-track, z radial; equal scales)",
+            &dir.join(SPACE_FIGURES[0]),
+        ),
+    )?;
+    put(
+        SPACE_FIGURES[1],
+        space_shapes(
+            rec,
+            d,
+            (0, 1),
+            "Line and panels seen from above (x along-track, y cross-track; equal scales)",
+            &dir.join(SPACE_FIGURES[1]),
+        ),
+    )?;
+    // Contact force and the number of active contacts.
+    let force: Vec<(f64, f64)> = rec
+        .contacts
+        .iter()
+        .map(|c| (c.time_s, d.force(c.contact_force_n)))
+        .collect();
+    let active: Vec<(f64, f64)> = rec
+        .contacts
+        .iter()
+        .map(|c| (c.time_s, c.contacts.len() as f64))
+        .collect();
+    put(
+        SPACE_FIGURES[2],
+        write_stacked(
+            &dir.join(SPACE_FIGURES[2]),
+            &[
+                Chart {
+                    title: "Contact force (sum of the magnitudes)".into(),
+                    x_label: "time (s)".into(),
+                    y_label: format!("contact force ({fu})"),
+                    series: vec![Series::line("", force, 0)],
+                    y_from_zero: true,
+                    ..Default::default()
+                },
+                Chart {
+                    title: "Active edge contacts".into(),
+                    x_label: "time (s)".into(),
+                    y_label: "contacts".into(),
+                    series: vec![Series::line("", active, 1)],
+                    y_from_zero: true,
+                    ..Default::default()
+                },
+            ],
+        ),
+    )?;
+    // Where each contact is along its edge: distance from the edge's first
+    // corner, one colour per (quad, edge).
+    let quads = rec.quads();
+    let mut by_edge: Vec<((usize, usize), Vec<(f64, f64)>)> = Vec::new();
+    for c in &rec.contacts {
+        for &(q, e, p) in &c.contacts {
+            let Some((_, corners)) = quads.get(q) else {
+                continue;
+            };
+            let a = corners[e % 4];
+            let s = ((p[0] - a[0]).powi(2) + (p[1] - a[1]).powi(2) + (p[2] - a[2]).powi(2)).sqrt();
+            match by_edge.iter_mut().find(|(k, _)| *k == (q, e)) {
+                Some((_, v)) => v.push((c.time_s, d.length(s))),
+                None => by_edge.push(((q, e), vec![(c.time_s, d.length(s))])),
+            }
+        }
+    }
+    let series = by_edge
+        .into_iter()
+        .enumerate()
+        .map(|(k, ((q, e), pts))| {
+            let name = quads.get(q).map_or("", |x| x.0.as_str());
+            Series::line(format!("{name} (quad {q}), edge {e}"), pts, k)
+                .with_kind(SeriesKind::Markers)
+        })
+        .collect::<Vec<_>>();
+    let any = !series.is_empty();
+    put(
+        SPACE_FIGURES[3],
+        write_chart(
+            &dir.join(SPACE_FIGURES[3]),
+            &Chart {
+                title: if any {
+                    "Contact positions along the edges".into()
+                } else {
+                    "Contact positions along the edges (no contact)".into()
+                },
+                x_label: "time (s)".into(),
+                y_label: format!("distance from the edge's first corner ({lu})"),
+                series,
+                y_from_zero: true,
+                legend: any,
+                ..Default::default()
+            },
+        ),
+    )?;
+    let lo: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.1))).collect();
+    let rate: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.2))).collect();
+    put(
+        SPACE_FIGURES[4],
+        write_stacked(
+            &dir.join(SPACE_FIGURES[4]),
+            &[
+                Chart {
+                    title: "Line out".into(),
+                    x_label: "time (s)".into(),
+                    y_label: format!("line out ({lu})"),
+                    series: vec![Series::line("", lo, 0)],
+                    y_from_zero: true,
+                    ..Default::default()
+                },
+                Chart {
+                    title: "Line-out rate".into(),
+                    x_label: "time (s)".into(),
+                    y_label: format!("line-out rate ({su})"),
+                    series: vec![Series::line("", rate, 1)],
+                    ..Default::default()
+                },
+            ],
+        ),
+    )?;
+    let ends = |f: fn(&mcap_read::TensionSample) -> f64| -> Vec<(f64, f64)> {
+        rec.tension[..n]
+            .iter()
+            .map(|t| (t.time_s, d.force(f(t))))
+            .collect()
+    };
+    put(
+        SPACE_FIGURES[5],
+        write_chart(
+            &dir.join(SPACE_FIGURES[5]),
             &Chart {
                 title: "Tension at both ends of the line".into(),
                 x_label: "time (s)".into(),
