@@ -143,7 +143,11 @@ fn space_plot_draws_space_figures() {
         ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for f in tether_cli::plot::SPACE_FIGURES {
         let png = std::fs::read(figs.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert_eq!(&png[1..4], b"PNG", "{f}");

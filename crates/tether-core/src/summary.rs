@@ -267,10 +267,8 @@ impl Tracker {
         }
         let sn = &mut self.snatch;
         match sn.phase {
-            SnatchPhase::Stretching { .. } | SnatchPhase::Recoiling { .. } => {
-                if tmax > sn.peak.0 {
-                    sn.peak = (tmax, t, imax);
-                }
+            SnatchPhase::Stretching { .. } | SnatchPhase::Recoiling { .. } if tmax > sn.peak.0 => {
+                sn.peak = (tmax, t, imax);
             }
             SnatchPhase::Settled if tmax == 0.0 => sn.phase = SnatchPhase::Slack,
             SnatchPhase::Slack if tmax > 0.0 => {
