@@ -198,8 +198,8 @@ impl RunRecord {
                 let mut corners = [[0.0; 3]; 4];
                 for (i, p) in c.iter().take(4).enumerate() {
                     let p = p.as_array()?;
-                    for j in 0..3 {
-                        corners[i][j] = p.get(j)?.as_f64()? * k;
+                    for (j, c) in corners[i].iter_mut().enumerate() {
+                        *c = p.get(j)?.as_f64()? * k;
                     }
                 }
                 Some((name, corners))

@@ -519,7 +519,8 @@ fn plot_space_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathB
     // Where each contact is along its edge: distance from the edge's first
     // corner, one colour per (quad, edge).
     let quads = rec.quads();
-    let mut by_edge: Vec<((usize, usize), Vec<(f64, f64)>)> = Vec::new();
+    type EdgeTrack = ((usize, usize), Vec<(f64, f64)>);
+    let mut by_edge: Vec<EdgeTrack> = Vec::new();
     for c in &rec.contacts {
         for &(q, e, p) in &c.contacts {
             let Some((_, corners)) = quads.get(q) else {
