@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tether_app::sweep::{
     envelope_header_transient, metric_values, run_indexed, run_point_transient_controlled,
-    SweepParam, METRIC_COLUMNS, TRANSIENT_COLUMN,
+    SweepParam, METRIC_COLUMNS, TRANSIENT_COLUMN, UNITS_COLUMN,
 };
 use tether_app::AppError;
 use tether_core::Summary;
@@ -38,11 +38,13 @@ fn parse_param(param: &str) -> PyResult<SweepParam> {
 fn row_dict<'py>(
     py: Python<'py>,
     p: &SweepParam,
+    units: &str,
     value: f64,
     point: &Point,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item(p.name(), value)?;
+    d.set_item(UNITS_COLUMN, units)?;
     match point {
         Ok((s, transient)) => {
             for (k, v) in METRIC_COLUMNS.iter().zip(metric_values(s)) {
@@ -85,6 +87,7 @@ pub fn _sweep<'py>(
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let p = parse_param(param)?;
     let base = crate::scenario::read(scenario)?.inner().clone();
+    let units = base.units().as_str();
     let stop = AtomicBool::new(false);
     let points = {
         let (p, values) = (p.clone(), values.clone());
@@ -101,7 +104,7 @@ pub fn _sweep<'py>(
     values
         .iter()
         .zip(&points)
-        .map(|(v, r)| row_dict(py, &p, *v, r))
+        .map(|(v, r)| row_dict(py, &p, units, *v, r))
         .collect()
 }
 
@@ -120,6 +123,7 @@ pub fn _sweep_point<'py>(
     let p = parse_param(param)?;
     let base = PyScenario::from_text(scenario_toml_text, origin, base_dir)?;
     let base = base.inner().clone();
+    let units = base.units().as_str();
     let stop = AtomicBool::new(false);
     let point = {
         let p = p.clone();
@@ -127,5 +131,5 @@ pub fn _sweep_point<'py>(
             run_point_transient_controlled(&base, &p, value, &|_| {}, ctl)
         })?
     };
-    row_dict(py, &p, value, &point)
+    row_dict(py, &p, units, value, &point)
 }

@@ -34,7 +34,7 @@ use crate::control::{Control, STOPPED};
 pub use params::{apply_param, ParamError, SweepParam};
 pub use runner::{run_indexed, thread_count};
 
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, Units};
 
 /// The file name of a sweep's table.
 pub const ENVELOPE_FILE: &str = "envelope.csv";
@@ -56,6 +56,10 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "line_fully_out_time_s",
     "snatch_time_s",
     "snatch_load_n",
+    "snatch_load_time_s",
+    "snatch_load_element",
+    "snatches",
+    "deployment_max_tension_n",
     "max_tension_n",
     "max_tension_time_s",
     "max_tension_element",
@@ -67,6 +71,7 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "lead_range_m",
     "follower_range_m",
     "untethered_lead_range_m",
+    "untethered_lead_impact_time_s",
     "lead_impact_deviation_m",
     "beads_released",
     "contacts",
@@ -87,7 +92,7 @@ pub const METRIC_COLUMNS: &[&str] = &[
 ];
 
 /// Where the space-tether metrics start in [`METRIC_COLUMNS`], and how many.
-const SPACE_METRICS_AT: (usize, usize) = (16, 10);
+const SPACE_METRICS_AT: (usize, usize) = (21, 10);
 
 /// The space-tether metrics of [`METRIC_COLUMNS`], from `contacts` to
 /// `beads_absorbed` (envelope files written before they existed lack only
@@ -97,6 +102,17 @@ pub const SPACE_METRIC_COLUMNS: &[&str] = METRIC_COLUMNS
     .1
     .split_at(SPACE_METRICS_AT.1)
     .0;
+
+/// The metrics added with the snatch-transient definition (issue 14):
+/// envelope files written before lack only these (and the space ones),
+/// read back as absent.
+pub const SNATCH_METRIC_COLUMNS: &[&str] = &[
+    "snatch_load_time_s",
+    "snatch_load_element",
+    "snatches",
+    "deployment_max_tension_n",
+    "untethered_lead_impact_time_s",
+];
 
 const fn same(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
@@ -135,41 +151,52 @@ pub fn metric_values(s: &Summary) -> Vec<Option<f64>> {
 /// A summary from metric values aligned with [`METRIC_COLUMNS`] (as read
 /// back from `envelope.csv`; a missing count or extreme is 0).
 pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
-    let g = |i: usize| v.get(i).copied().flatten();
-    let f = |i: usize| g(i).unwrap_or(0.0);
-    let u = |i: usize| g(i).unwrap_or(0.0).max(0.0) as u64;
+    // By name: a column moved in METRIC_COLUMNS cannot land in another field.
+    let g = |name: &str| {
+        METRIC_COLUMNS
+            .iter()
+            .position(|c| *c == name)
+            .and_then(|i| v.get(i).copied().flatten())
+    };
+    let f = |name: &str| g(name).unwrap_or(0.0);
+    let u = |name: &str| g(name).unwrap_or(0.0).max(0.0) as u64;
     Summary {
-        line_fully_out_time_s: g(0),
-        snatch_time_s: g(1),
-        snatch_load_n: g(2),
-        max_tension_n: f(3),
-        max_tension_time_s: f(4),
-        max_tension_element: u(5) as usize,
-        max_follower_accel_g: f(6),
-        max_line_out_rate_m_s: f(7),
-        time_to_steady_state_s: g(8),
-        lead_impact_time_s: g(9),
-        follower_impact_time_s: g(10),
-        lead_range_m: f(11),
-        follower_range_m: f(12),
-        untethered_lead_range_m: g(13),
-        lead_impact_deviation_m: g(14),
-        beads_released: u(15) as usize,
-        contacts: u(16) as usize,
-        first_contact_time_s: g(17),
-        max_contact_force_n: g(18),
-        time_in_contact_s: f(19),
-        face_impacts: u(20) as usize,
-        time_through_panel_s: f(21),
-        first_through_panel_time_s: g(22),
-        max_through_panel_depth_m: g(23),
-        severance_time_s: g(24),
-        beads_absorbed: u(25) as usize,
-        end_time_s: f(26),
-        steps_accepted: u(27),
-        steps_rejected: u(28),
-        rhs_evals: u(29),
-        wall_time_s: f(30),
+        line_fully_out_time_s: g("line_fully_out_time_s"),
+        snatch_time_s: g("snatch_time_s"),
+        snatch_load_n: g("snatch_load_n"),
+        snatch_load_time_s: g("snatch_load_time_s"),
+        snatch_load_element: g("snatch_load_element").map(|x| x.max(0.0) as usize),
+        snatches: u("snatches") as usize,
+        deployment_max_tension_n: g("deployment_max_tension_n"),
+        max_tension_n: f("max_tension_n"),
+        max_tension_time_s: f("max_tension_time_s"),
+        max_tension_element: u("max_tension_element") as usize,
+        max_follower_accel_g: f("max_follower_accel_g"),
+        max_line_out_rate_m_s: f("max_line_out_rate_m_s"),
+        time_to_steady_state_s: g("time_to_steady_state_s"),
+        lead_impact_time_s: g("lead_impact_time_s"),
+        follower_impact_time_s: g("follower_impact_time_s"),
+        lead_range_m: f("lead_range_m"),
+        follower_range_m: f("follower_range_m"),
+        untethered_lead_range_m: g("untethered_lead_range_m"),
+        untethered_lead_impact_time_s: g("untethered_lead_impact_time_s"),
+        lead_impact_deviation_m: g("lead_impact_deviation_m"),
+        beads_released: u("beads_released") as usize,
+        contacts: u("contacts") as usize,
+        first_contact_time_s: g("first_contact_time_s"),
+        max_contact_force_n: g("max_contact_force_n"),
+        time_in_contact_s: f("time_in_contact_s"),
+        face_impacts: u("face_impacts") as usize,
+        time_through_panel_s: f("time_through_panel_s"),
+        first_through_panel_time_s: g("first_through_panel_time_s"),
+        max_through_panel_depth_m: g("max_through_panel_depth_m"),
+        severance_time_s: g("severance_time_s"),
+        beads_absorbed: u("beads_absorbed") as usize,
+        end_time_s: f("end_time_s"),
+        steps_accepted: u("steps_accepted"),
+        steps_rejected: u("steps_rejected"),
+        rhs_evals: u("rhs_evals"),
+        wall_time_s: f("wall_time_s"),
         // Not a metric: the integrator's work is not part of a sweep row.
         integrator: Default::default(),
     }
@@ -227,41 +254,23 @@ pub fn run_config_controlled(config: &SystemConfig, ctl: &Control) -> Result<Sum
         .unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
 }
 
-/// Rate of the samples from which [`transient_max_tension`] is taken, Hz.
-pub const TRANSIENT_SAMPLE_HZ: f64 = 500.0;
-
 /// The CSV column of the transient line load.
 pub const TRANSIENT_COLUMN: &str = "transient_max_tension_n";
 
-/// Keeps the largest tension of each output sample.
-struct SampleMax(Vec<(f64, f64)>);
-
-impl tether_core::Observer for SampleMax {
-    fn on_sample(&mut self, s: &tether_core::Sample) {
-        self.0.push((s.time_s, s.max_tension_n));
+/// The **transient line load** (the optimiser's Tt): the larger of the
+/// deployment load (`deployment_max_tension_n`, the largest tension before
+/// the line is fully out) and the snatch load (`snatch_load_n`, the largest
+/// tension of the snatch transient) — the loads a reel design changes,
+/// without the steady tow that follows (which grows as the pair falls into
+/// denser air) nor the jerk of the lead's ground impact. Both are taken at
+/// the points `max_tension_n` is (definitions in [`tether_core::summary`]).
+/// A run whose line never snatches gives its deployment load, and one whose
+/// line is never paid out (nor snatches) its overall maximum.
+pub fn transient_max_tension(s: &Summary) -> f64 {
+    match (s.deployment_max_tension_n, s.snatch_load_n) {
+        (None, None) => s.max_tension_n,
+        (d, l) => d.unwrap_or(0.0).max(l.unwrap_or(0.0)),
     }
-}
-
-/// The **transient line load**: the largest element tension from the
-/// start until steady state (the deployment and snatch loads, without the
-/// steady tow that follows, which grows as the pair falls into denser air,
-/// nor the jerk of the lead's ground impact). When the run's overall
-/// maximum happened before steady state it is that (exact) maximum;
-/// otherwise the largest tension of the [`TRANSIENT_SAMPLE_HZ`] samples up
-/// to steady state. A run that never reaches steady state gives its overall
-/// maximum.
-pub fn transient_max_tension(s: &Summary, samples: &[(f64, f64)]) -> f64 {
-    let Some(tss) = s.time_to_steady_state_s else {
-        return s.max_tension_n;
-    };
-    if s.max_tension_time_s <= tss {
-        return s.max_tension_n;
-    }
-    samples
-        .iter()
-        .filter(|(t, _)| *t <= tss)
-        .map(|(_, m)| *m)
-        .fold(0.0, f64::max)
 }
 
 /// Runs one configuration to its summary and its transient line load
@@ -276,22 +285,9 @@ pub fn run_config_transient_controlled(
     config: &SystemConfig,
     ctl: &Control,
 ) -> Result<(Summary, f64), String> {
-    if ctl.stopped() {
-        return Err(STOPPED.to_string());
-    }
-    let run = || -> Result<(Summary, f64), String> {
-        let sim = Simulation::new(config).map_err(|e| format!("invalid scenario: {e}"))?;
-        let opts = tether_core::RunOptions {
-            output_rate_hz: Some(TRANSIENT_SAMPLE_HZ),
-            reference_lead: true,
-        };
-        let mut obs = ctl.observer(SampleMax(Vec::new()));
-        let s = sim.run(&opts, &mut obs).map_err(sim_failure)?;
-        let t = transient_max_tension(&s, &obs.inner.0);
-        Ok((s, t))
-    };
-    catch_unwind(AssertUnwindSafe(run))
-        .unwrap_or_else(|p| Err(format!("run panicked: {}", panic_message(p))))
+    let s = run_config_controlled(config, ctl)?;
+    let t = transient_max_tension(&s);
+    Ok((s, t))
 }
 
 /// As [`run_point`], also giving the transient line load.
@@ -435,14 +431,20 @@ pub fn csv_number(x: Option<f64>) -> String {
     }
 }
 
+/// The column of `envelope.csv` that names the unit system of the parameter
+/// column (and of `design_value`): `si` or `us`, the scenario's. The metric
+/// columns are always SI (their names end in their unit).
+pub const UNITS_COLUMN: &str = "units";
+
 /// The header of `envelope.csv`: `index`, optionally `design_value`, the
-/// parameter's name, every metric, `error`.
+/// parameter's name, [`UNITS_COLUMN`], every metric, `error`.
 pub fn envelope_header(p: &SweepParam, with_design: bool) -> Vec<String> {
     let mut h = vec!["index".to_string()];
     if with_design {
         h.push("design_value".to_string());
     }
     h.push(p.name().to_string());
+    h.push(UNITS_COLUMN.to_string());
     h.extend(METRIC_COLUMNS.iter().map(|c| c.to_string()));
     h.push("error".to_string());
     h
@@ -456,13 +458,15 @@ pub fn envelope_header_transient(p: &SweepParam, with_design: bool) -> Vec<Strin
     h
 }
 
-/// One record of `envelope.csv` (see [`envelope_header`]).
-pub fn envelope_record(row: &SweepRow, design: Option<f64>) -> Vec<String> {
+/// One record of `envelope.csv` (see [`envelope_header`]); `units`: the
+/// scenario's, in which the parameter value is.
+pub fn envelope_record(row: &SweepRow, design: Option<f64>, units: Units) -> Vec<String> {
     let mut r = vec![row.index.to_string()];
     if let Some(d) = design {
         r.push(csv_number(Some(d)));
     }
     r.push(csv_number(Some(row.value)));
+    r.push(units.as_str().to_string());
     match &row.result {
         Ok(s) => {
             r.extend(metric_values(s).into_iter().map(csv_number));
@@ -478,8 +482,13 @@ pub fn envelope_record(row: &SweepRow, design: Option<f64>) -> Vec<String> {
 
 /// Writes a whole sweep to `path` (see [`CsvSink`] for the format), through
 /// a temporary file renamed at the end.
-pub fn write_envelope_csv(path: &Path, p: &SweepParam, rows: &[SweepRow]) -> io::Result<()> {
-    let sink = CsvSink::create(path, p, false)?;
+pub fn write_envelope_csv(
+    path: &Path,
+    p: &SweepParam,
+    units: Units,
+    rows: &[SweepRow],
+) -> io::Result<()> {
+    let sink = CsvSink::create(path, p, units, false)?;
     for r in rows {
         sink.push(r, None)?;
     }
@@ -500,7 +509,8 @@ struct SinkState {
 /// dropping an unfinished sink removes the temporary.
 ///
 /// Columns: `index`, `design_value` (with `--optimize-at`), the parameter
-/// (named as on the command line, in the scenario's units), every metric of
+/// (named as on the command line, in the scenario's units), `units` (that
+/// unit system, `si` or `us`, on every row), every metric of
 /// [`METRIC_COLUMNS`] (SI, empty when it did not occur) and `error` (empty
 /// for a successful run).
 pub struct CsvSink {
@@ -509,12 +519,18 @@ pub struct CsvSink {
     path: PathBuf,
     finished: bool,
     transient: bool,
+    units: Units,
 }
 
 impl CsvSink {
     /// Creates the temporary file and writes the header.
-    pub fn create(path: &Path, p: &SweepParam, with_design: bool) -> io::Result<Self> {
-        Self::create_with(path, p, with_design, false)
+    pub fn create(
+        path: &Path,
+        p: &SweepParam,
+        units: Units,
+        with_design: bool,
+    ) -> io::Result<Self> {
+        Self::create_with(path, p, units, with_design, false)
     }
 
     /// As [`create`](Self::create); with `transient`, the file has the
@@ -523,6 +539,7 @@ impl CsvSink {
     pub fn create_with(
         path: &Path,
         p: &SweepParam,
+        units: Units,
         with_design: bool,
         transient: bool,
     ) -> io::Result<Self> {
@@ -560,6 +577,7 @@ impl CsvSink {
             path: path.to_path_buf(),
             finished: false,
             transient,
+            units,
         })
     }
 
@@ -582,7 +600,7 @@ impl CsvSink {
         if let Some(e) = &st.error {
             return Err(io::Error::new(e.kind(), e.to_string()));
         }
-        let mut rec = envelope_record(row, design);
+        let mut rec = envelope_record(row, design, self.units);
         if self.transient {
             let at = rec.len() - 1;
             rec.insert(at, csv_number(transient));
@@ -668,7 +686,8 @@ mod tests {
             ..Default::default()
         };
         let m = metric_values(&s);
-        assert_eq!(m[3], Some(3.5));
+        let at = |c: &str| METRIC_COLUMNS.iter().position(|x| *x == c).unwrap();
+        assert_eq!(m[at("max_tension_n")], Some(3.5));
         assert_eq!(m[0], None);
         assert_eq!(metric(&s, "steps_accepted"), Some(7.0));
     }
@@ -689,6 +708,12 @@ mod tests {
             severance_time_s: Some(3.0),
             beads_absorbed: 4,
             wall_time_s: 0.5,
+            snatch_load_n: Some(8000.0),
+            snatch_load_time_s: Some(5.7),
+            snatch_load_element: Some(2),
+            snatches: 1,
+            deployment_max_tension_n: Some(200.0),
+            untethered_lead_impact_time_s: Some(44.0),
             ..Default::default()
         };
         assert_eq!(summary_from_metrics(&metric_values(&s)), s);
@@ -706,7 +731,7 @@ mod tests {
     fn sink_orders_rows() {
         let d = tempfile::tempdir().unwrap();
         let path = d.path().join(ENVELOPE_FILE);
-        let sink = CsvSink::create(&path, &SweepParam::Stiffness, false).unwrap();
+        let sink = CsvSink::create(&path, &SweepParam::Stiffness, Units::Si, false).unwrap();
         let row = |i: usize| SweepRow {
             index: i,
             value: i as f64,
@@ -739,7 +764,7 @@ mod tests {
         let d = tempfile::tempdir().unwrap();
         let path = d.path().join(ENVELOPE_FILE);
         {
-            let sink = CsvSink::create(&path, &SweepParam::Beads, true).unwrap();
+            let sink = CsvSink::create(&path, &SweepParam::Beads, Units::Si, true).unwrap();
             sink.push(
                 &SweepRow {
                     index: 1,

@@ -27,7 +27,8 @@ use tether_app::sweep::{metric, SweepParam, SweepRow, TRANSIENT_COLUMN};
 pub struct Display(pub Units);
 
 impl Display {
-    fn us(self) -> bool {
+    /// Whether the display is in US customary units.
+    pub fn us(self) -> bool {
         self.0 == Units::Us
     }
     /// A length in display units.
@@ -137,9 +138,25 @@ fn nodes(lead: [f64; 3], beads: &[Option<[f64; 3]>], follower: [f64; 3]) -> Vec<
     v
 }
 
-/// Writes the figures of a run into `dir`; returns their paths.
+/// The file names `tether plot` writes for a space-tether run
+/// ([`RunRecord::is_space`]).
+pub const SPACE_FIGURES: [&str; 6] = [
+    "shape_sequence.png",
+    "shape_sequence_xy.png",
+    "contacts.png",
+    "contact_positions.png",
+    "line_out.png",
+    "tension_ends.png",
+];
+
+/// Writes the figures of a run into `dir`; returns their paths. A space
+/// run ([`RunRecord::is_space`]) gets [`SPACE_FIGURES`], a drop
+/// [`RUN_FIGURES`].
 pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    if rec.is_space() {
+        return plot_space_run(rec, dir, units);
+    }
     let d = Display(units);
     let n = rec.samples();
     let (lu, su, fu) = (d.length_unit(), d.speed_unit(), d.force_unit());
@@ -154,7 +171,14 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
     // Tether shape sequence, relative to the lead.
     let snatch = rec.event("snatch");
     let full = rec.event("line-fully-out");
-    let frames = frame_indices(&times, full, snatch);
+    // Frames while the bodies fly: up to the last sample before the first
+    // ground impact (after it the line lies on the ground, an empty frame).
+    let flying = rec
+        .event("ground-impact")
+        .map_or(times.len(), |ti| times.partition_point(|&t| t < ti))
+        .max(1)
+        .min(times.len());
+    let frames = frame_indices(&times[..flying], full, snatch);
     let mut panels = Vec::new();
     let (mut xs, mut zs) = (Vec::new(), Vec::new());
     let mut shapes = Vec::new();
@@ -202,18 +226,22 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
         } else {
             ""
         };
-        let ends = vec![rel[0], *rel.last().expect("two nodes at least")];
+        let lead_pt = vec![rel[0]];
+        let follower_pt = vec![*rel.last().expect("two nodes at least")];
         panels.push(Chart {
             title: format!("frame {}: t = {t:.2} s{mark}", k + 1),
             x_label: format!("x - x_lead ({lu})"),
             y_label: format!("z - z_lead ({lu})"),
             series: vec![
-                Series::line("", rel, 0),
-                Series::line("", ends, 6).with_kind(SeriesKind::Markers),
-                Series::line("", diamond, 1).with_kind(SeriesKind::Diamond),
+                Series::line("line", rel, 0),
+                Series::line("lead", lead_pt, 6).with_kind(SeriesKind::Square),
+                Series::line("follower", follower_pt, 4).with_kind(SeriesKind::Markers),
+                Series::line("max tension", diamond, 1).with_kind(SeriesKind::Diamond),
             ],
             x_range: Some(xr),
             y_range: Some(zr),
+            equal_aspect: true,
+            legend: k == 0,
             ..Default::default()
         });
     }
@@ -223,7 +251,7 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
         RUN_FIGURES[0],
         write_panels(
             &dir.join(RUN_FIGURES[0]),
-            "Tether shape sequence (lead at the origin; diamond: maximum tension)",
+            "Tether shape sequence (lead at the origin, equal scales; diamond: maximum tension)",
             &panels,
             rows,
             cols,
@@ -343,6 +371,250 @@ pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf
     Ok(written)
 }
 
+/// The line and the panels at about 12 times in one view (`axes`: the two
+/// coordinates drawn, 0 = x, 1 = y, 2 = z), absolute positions at equal
+/// scale.
+fn space_shapes(
+    rec: &RunRecord,
+    d: Display,
+    axes: (usize, usize),
+    title: &str,
+    path: &Path,
+) -> Result<(), String> {
+    let n = rec.samples();
+    let times: Vec<f64> = rec.lead.time_s[..n].to_vec();
+    let frames = frame_indices(&times, None, None);
+    let names = ["x", "y", "z"];
+    let lu = d.length_unit();
+    let quads = rec.quads();
+    let pr = |p: &[f64; 3]| (d.length(p[axes.0]), d.length(p[axes.1]));
+    let mut all: Vec<(f64, f64)> = Vec::new();
+    for q in &quads {
+        all.extend(q.1.iter().map(pr));
+    }
+    let mut shapes = Vec::new();
+    for &i in &frames {
+        let nd = nodes(
+            rec.lead.position_m[i],
+            &rec.beads[i].1,
+            rec.follower.position_m[i],
+        );
+        let pts: Vec<(f64, f64)> = nd.iter().map(pr).collect();
+        all.extend(pts.iter().copied());
+        shapes.push((i, pts));
+    }
+    let span = |v: Vec<f64>| {
+        let lo = v
+            .iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        let hi = v
+            .iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let pad = 0.06 * (hi - lo).max(1e-3);
+        (lo - pad, hi + pad)
+    };
+    let xr = span(all.iter().map(|p| p.0).collect());
+    let yr = span(all.iter().map(|p| p.1).collect());
+    let mut panels = Vec::new();
+    for (k, (i, pts)) in shapes.into_iter().enumerate() {
+        let mut series = Vec::new();
+        for (qi, q) in quads.iter().enumerate() {
+            let mut outline: Vec<(f64, f64)> = q.1.iter().map(pr).collect();
+            outline.push(outline[0]);
+            let label = if qi == 0 { "panels" } else { "" };
+            series.push(Series::line(label, outline, 7));
+        }
+        let lead = vec![pts[0]];
+        let follower = vec![*pts.last().expect("two nodes at least")];
+        series.push(Series::line("line", pts, 0));
+        series.push(Series::line("lead", lead, 6).with_kind(SeriesKind::Square));
+        series.push(Series::line("follower", follower, 4).with_kind(SeriesKind::Markers));
+        panels.push(Chart {
+            title: format!("frame {}: t = {:.2} s", k + 1, times[i]),
+            x_label: format!("{} ({lu})", names[axes.0]),
+            y_label: format!("{} ({lu})", names[axes.1]),
+            series,
+            x_range: Some(xr),
+            y_range: Some(yr),
+            equal_aspect: true,
+            legend: k == 0,
+            ..Default::default()
+        });
+    }
+    let cols = 4;
+    let rows = panels.len().div_ceil(cols).max(1);
+    write_panels(path, title, &panels, rows, cols)
+}
+
+/// The figures of a space-tether run ([`SPACE_FIGURES`]).
+fn plot_space_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf>, String> {
+    let d = Display(units);
+    let n = rec.samples();
+    let (lu, su, fu) = (d.length_unit(), d.speed_unit(), d.force_unit());
+    let mut written = Vec::new();
+    let mut put = |name: &str, r: Result<(), String>| -> Result<(), String> {
+        r?;
+        written.push(dir.join(name));
+        Ok(())
+    };
+    put(
+        SPACE_FIGURES[0],
+        space_shapes(
+            rec,
+            d,
+            (0, 2),
+            "Line and panels in the orbit plane (x along-track, z radial; equal scales)",
+            &dir.join(SPACE_FIGURES[0]),
+        ),
+    )?;
+    put(
+        SPACE_FIGURES[1],
+        space_shapes(
+            rec,
+            d,
+            (0, 1),
+            "Line and panels seen from above (x along-track, y cross-track; equal scales)",
+            &dir.join(SPACE_FIGURES[1]),
+        ),
+    )?;
+    // Contact force and the number of active contacts.
+    let force: Vec<(f64, f64)> = rec
+        .contacts
+        .iter()
+        .map(|c| (c.time_s, d.force(c.contact_force_n)))
+        .collect();
+    let active: Vec<(f64, f64)> = rec
+        .contacts
+        .iter()
+        .map(|c| (c.time_s, c.contacts.len() as f64))
+        .collect();
+    put(
+        SPACE_FIGURES[2],
+        write_stacked(
+            &dir.join(SPACE_FIGURES[2]),
+            &[
+                Chart {
+                    title: "Contact force (sum of the magnitudes)".into(),
+                    x_label: "time (s)".into(),
+                    y_label: format!("contact force ({fu})"),
+                    series: vec![Series::line("", force, 0)],
+                    y_from_zero: true,
+                    ..Default::default()
+                },
+                Chart {
+                    title: "Active edge contacts".into(),
+                    x_label: "time (s)".into(),
+                    y_label: "contacts".into(),
+                    series: vec![Series::line("", active, 1)],
+                    y_from_zero: true,
+                    ..Default::default()
+                },
+            ],
+        ),
+    )?;
+    // Where each contact is along its edge: distance from the edge's first
+    // corner, one colour per (quad, edge).
+    let quads = rec.quads();
+    type EdgeTrack = ((usize, usize), Vec<(f64, f64)>);
+    let mut by_edge: Vec<EdgeTrack> = Vec::new();
+    for c in &rec.contacts {
+        for &(q, e, p) in &c.contacts {
+            let Some((_, corners)) = quads.get(q) else {
+                continue;
+            };
+            let a = corners[e % 4];
+            let s = ((p[0] - a[0]).powi(2) + (p[1] - a[1]).powi(2) + (p[2] - a[2]).powi(2)).sqrt();
+            match by_edge.iter_mut().find(|(k, _)| *k == (q, e)) {
+                Some((_, v)) => v.push((c.time_s, d.length(s))),
+                None => by_edge.push(((q, e), vec![(c.time_s, d.length(s))])),
+            }
+        }
+    }
+    let series = by_edge
+        .into_iter()
+        .enumerate()
+        .map(|(k, ((q, e), pts))| {
+            let name = quads.get(q).map_or("", |x| x.0.as_str());
+            Series::line(format!("{name} (quad {q}), edge {e}"), pts, k)
+                .with_kind(SeriesKind::Markers)
+        })
+        .collect::<Vec<_>>();
+    let any = !series.is_empty();
+    put(
+        SPACE_FIGURES[3],
+        write_chart(
+            &dir.join(SPACE_FIGURES[3]),
+            &Chart {
+                title: if any {
+                    "Contact positions along the edges".into()
+                } else {
+                    "Contact positions along the edges (no contact)".into()
+                },
+                x_label: "time (s)".into(),
+                y_label: format!("distance from the edge's first corner ({lu})"),
+                series,
+                y_from_zero: true,
+                legend: any,
+                ..Default::default()
+            },
+        ),
+    )?;
+    let lo: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.1))).collect();
+    let rate: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.2))).collect();
+    put(
+        SPACE_FIGURES[4],
+        write_stacked(
+            &dir.join(SPACE_FIGURES[4]),
+            &[
+                Chart {
+                    title: "Line out".into(),
+                    x_label: "time (s)".into(),
+                    y_label: format!("line out ({lu})"),
+                    series: vec![Series::line("", lo, 0)],
+                    y_from_zero: true,
+                    ..Default::default()
+                },
+                Chart {
+                    title: "Line-out rate".into(),
+                    x_label: "time (s)".into(),
+                    y_label: format!("line-out rate ({su})"),
+                    series: vec![Series::line("", rate, 1)],
+                    ..Default::default()
+                },
+            ],
+        ),
+    )?;
+    let ends = |f: fn(&mcap_read::TensionSample) -> f64| -> Vec<(f64, f64)> {
+        rec.tension[..n]
+            .iter()
+            .map(|t| (t.time_s, d.force(f(t))))
+            .collect()
+    };
+    put(
+        SPACE_FIGURES[5],
+        write_chart(
+            &dir.join(SPACE_FIGURES[5]),
+            &Chart {
+                title: "Tension at both ends of the line".into(),
+                x_label: "time (s)".into(),
+                y_label: format!("tension ({fu})"),
+                series: vec![
+                    Series::line("element at the lead", ends(|t| t.lead_end_n), 0),
+                    Series::line("element at the follower", ends(|t| t.follower_end_n), 1),
+                ],
+                y_from_zero: true,
+                legend: true,
+                ..Default::default()
+            },
+        ),
+    )?;
+    Ok(written)
+}
+
 /// The metrics `tether envelope` draws, one figure each.
 pub const HEADLINE_METRICS: [&str; 5] = [
     "max_tension_n",
@@ -378,8 +650,8 @@ fn metric_axis(name: &str, d: Display, limits: Option<&Limits>) -> MetricAxis {
             limits.map(|l| l.max_tss_s),
         ),
         TRANSIENT_COLUMN => (
-            "Transient line load (largest tension until steady state)".into(),
-            format!("maximum snatch load ({})", d.force_unit()),
+            "Transient line load (the larger of the deployment and snatch loads)".into(),
+            format!("transient load ({})", d.force_unit()),
             Box::new(move |x| d.force(x)),
             limits.map(|l| l.max_tension_n),
         ),
@@ -399,6 +671,24 @@ fn metric_axis(name: &str, d: Display, limits: Option<&Limits>) -> MetricAxis {
     }
 }
 
+/// The file stem of a metric's envelope figure: the metric's name with its
+/// SI unit suffix replaced by the unit the figure is drawn in
+/// (`max_tension_lbf` for a US figure of `max_tension_n`; SI names are the
+/// metrics' own).
+pub fn figure_name(metric: &str, d: Display) -> String {
+    if !d.us() {
+        return metric.to_string();
+    }
+    for (si, us) in [("_n", "_lbf"), ("_m", "_ft"), ("_m_s", "_ft_s")] {
+        if let Some(stem) = metric.strip_suffix(si) {
+            if !stem.ends_with("_m") {
+                return format!("{stem}{us}");
+            }
+        }
+    }
+    metric.to_string()
+}
+
 /// One curve of an envelope figure: a label and the sweep's rows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvelopeCurve {
@@ -412,7 +702,8 @@ pub struct EnvelopeCurve {
 
 /// Writes `<metric>.png` for each of [`HEADLINE_METRICS`] (and
 /// `transient_max_tension_n.png` when the curves have it) against the
-/// parameter, one curve per entry of `curves`, the limit as a dashed line
+/// parameter, named after the axis units ([`figure_name`]:
+/// `max_tension_lbf.png` in US units), one curve per entry of `curves`, the limit as a dashed line
 /// when `limits` is given. `title_note` is added to each title.
 pub fn envelope_figures(
     dir: &Path,
@@ -433,26 +724,39 @@ pub fn envelope_figures(
         .chain(with_transient.then_some(TRANSIENT_COLUMN));
     for name in names {
         let (title, y_label, conv, limit) = metric_axis(name, d, limits);
-        let series = curves
-            .iter()
-            .enumerate()
-            .map(|(k, c)| {
-                let pts = c
-                    .rows
-                    .iter()
-                    .enumerate()
-                    .map(|(i, r)| {
-                        let v = if name == TRANSIENT_COLUMN {
-                            c.transient.get(i).copied().flatten()
-                        } else {
-                            r.result.as_ref().ok().and_then(|s| metric(s, name))
-                        };
-                        (r.value, v.map_or(f64::NAN, &conv))
-                    })
-                    .collect();
-                Series::line(c.label.clone(), pts, k).with_kind(SeriesKind::LineMarkers)
-            })
-            .collect();
+        let mut series: Vec<Series> = Vec::new();
+        for (k, c) in curves.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = c
+                .rows
+                .iter()
+                .enumerate()
+                .map(|(i, r)| {
+                    let v = if name == TRANSIENT_COLUMN {
+                        c.transient.get(i).copied().flatten()
+                    } else {
+                        r.result.as_ref().ok().and_then(|s| metric(s, name))
+                    };
+                    (r.value, v.map_or(f64::NAN, &conv))
+                })
+                .collect();
+            // A point without a value (the metric did not occur, or the run
+            // failed) is a cross on the zero line, not a silent gap.
+            let missing: Vec<(f64, f64)> = pts
+                .iter()
+                .filter(|p| !p.1.is_finite())
+                .map(|p| (p.0, 0.0))
+                .collect();
+            series.push(Series::line(c.label.clone(), pts, k).with_kind(SeriesKind::LineMarkers));
+            if !missing.is_empty() {
+                let label = if curves.len() > 1 {
+                    format!("{}: no value", c.label)
+                } else {
+                    "no value (did not occur or run failed)".to_string()
+                };
+                series.push(Series::line(label, missing, k).with_kind(SeriesKind::Cross));
+            }
+        }
+        let any_missing = series.iter().any(|s| s.kind == SeriesKind::Cross);
         let hlines = limit
             .map(|l| {
                 vec![HLine {
@@ -472,10 +776,10 @@ pub fn envelope_figures(
             series,
             hlines,
             y_from_zero: true,
-            legend: curves.len() > 1 || limit.is_some(),
+            legend: curves.len() > 1 || limit.is_some() || any_missing,
             ..Default::default()
         };
-        let path = dir.join(format!("{name}.png"));
+        let path = dir.join(format!("{}.png", figure_name(name, d)));
         write_chart(&path, &chart)?;
         out.push(path);
     }
@@ -488,6 +792,9 @@ pub fn envelope_figures(
 pub struct EnvelopeTable {
     /// The parameter (the third or second column's name).
     pub param: SweepParam,
+    /// The unit system of the parameter column (the `units` column; `None`
+    /// for a file written before it existed).
+    pub units: Option<Units>,
     /// The curves, in file order.
     pub curves: Vec<EnvelopeCurve>,
 }
@@ -511,24 +818,38 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
         .iter()
         .map(|m| col(m))
         .collect();
-    // Files written before the space-tether metrics existed lack only those
-    // columns (read as absent: no contacts).
+    // Files written before the space-tether or the snatch-transient metrics
+    // existed lack only those columns (read as absent).
     let missing = tether_app::sweep::METRIC_COLUMNS
         .iter()
         .zip(&metric_cols)
-        .any(|(m, c)| c.is_none() && !tether_app::sweep::SPACE_METRIC_COLUMNS.contains(m));
+        .any(|(m, c)| {
+            c.is_none()
+                && !tether_app::sweep::SPACE_METRIC_COLUMNS.contains(m)
+                && !tether_app::sweep::SNATCH_METRIC_COLUMNS.contains(m)
+        });
     if missing || col("error").is_none() {
         return Err(format!(
             "{shown}: not an envelope.csv (metric columns missing)"
         ));
     }
     let transient = col(TRANSIENT_COLUMN);
+    let units_col = col(tether_app::sweep::UNITS_COLUMN);
+    let mut units: Option<Units> = None;
     let error = col("error").expect("checked");
     let mut curves: Vec<(Option<f64>, EnvelopeCurve)> = Vec::new();
     for rec in r.records() {
         let rec = rec.map_err(|e| format!("{shown}: {e}"))?;
         let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok());
         let dv = design.and_then(num);
+        if let Some(u) = units_col.and_then(|i| rec.get(i)) {
+            let u = Units::parse(u)
+                .ok_or_else(|| format!("{shown}: units {u:?} (expected \"si\" or \"us\")"))?;
+            if units.is_some_and(|v| v != u) {
+                return Err(format!("{shown}: rows in both unit systems"));
+            }
+            units = Some(u);
+        }
         let value =
             num(p_col).ok_or_else(|| format!("{shown}: a row without a parameter value"))?;
         let err = rec.get(error).unwrap_or("");
@@ -560,6 +881,7 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
     }
     Ok(EnvelopeTable {
         param,
+        units,
         curves: curves.into_iter().map(|(_, c)| c).collect(),
     })
 }
