@@ -8,7 +8,7 @@
 use tether_core::config::SolverConfig;
 use tether_core::integrator::problems::Arenstorf;
 use tether_core::integrator::tableau::{ButcherTableau, Ratio, DOPRI5};
-use tether_core::integrator::{AnyMethod, OdeSystem, StepOutcome, Stepper};
+use tether_core::integrator::{AnyMethod, MethodKind, OdeSystem, StepOutcome, Stepper};
 
 type R = Ratio;
 
@@ -275,9 +275,12 @@ fn val_controller_beta_zero_is_the_i_controller() {
             rtol,
             atol,
             controller_beta: beta,
+            method: MethodKind::Dopri5,
             ..SolverConfig::default()
         };
-        let AnyMethod::Dopri5(m) = cfg.build_method().unwrap();
+        let AnyMethod::Dopri5(m) = cfg.build_method().unwrap() else {
+            panic!("simulation.integrator = \"dopri5\" builds DOPRI5");
+        };
         let m = AnyMethod::from(m.with_h_init(h0).unwrap());
         let mut sys = Arenstorf;
         let mut s = Stepper::new(&m, &mut sys, 0.0, &Arenstorf::Y0, Arenstorf::PERIOD).unwrap();

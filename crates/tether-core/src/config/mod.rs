@@ -676,16 +676,24 @@ mod tests {
         }
         c.solver.controller_beta = 0.0;
         c.validate().unwrap();
-        let AnyMethod::Dopri5(m) = c.solver.build_method().unwrap();
+        c.solver.method = MethodKind::Dopri5;
+        let AnyMethod::Dopri5(m) = c.solver.build_method().unwrap() else {
+            panic!("simulation.integrator = \"dopri5\" builds DOPRI5");
+        };
         assert_eq!(m.controller().beta, 0.0);
         assert_eq!(m.max_steps(), 10_000_000);
+        c.solver.method = MethodKind::Auto;
+        let AnyMethod::Auto(a) = c.solver.build_method().unwrap() else {
+            panic!("the default builds automatic switching");
+        };
+        assert_eq!(a.dopri5.controller().beta, 0.0);
     }
 
     #[test]
     fn method_defaults_when_absent_from_serialised_config() {
         let mut v = serde_json::to_value(SolverConfig::default()).unwrap();
         let o = v.as_object_mut().unwrap();
-        assert_eq!(o["method"], "dopri5");
+        assert_eq!(o["method"], "auto");
         o.remove("method");
         o.remove("controller_beta");
         let s: SolverConfig = serde_json::from_value(v).unwrap();
