@@ -20,7 +20,7 @@
 //! fixed) rebuilt from the run's state sampled at 1 kHz (2 kHz for
 //! all-out): bead count and exit length (pop-out) or line out (all-out),
 //! which elements carry tension, which nodes are down. See
-//! `support/stability.rs` for the stability polynomial and the eigenvalue
+//! `tether_core::stability` for the stability polynomial and the eigenvalue
 //! solver. For a constant chain the bound is simply `t_end |λ| / r(θ)`.
 //!
 //! Writes `target/step_counts.csv` and `target/step_counts.md`
@@ -37,10 +37,8 @@ use tether_core::model::{Params, TetherOde, ALL_OUT_LINE_FLOOR_FRACTION};
 use tether_core::output::{Observer, RunInfo, Sample};
 use tether_core::{RunOptions, Simulation, SystemConfig};
 
-#[path = "support/stability.rs"]
-mod stability;
-use stability::{radius_at, AxialChain};
 use tether_core::integrator::tableau::{StabilityPolynomial, DOPRI5};
+use tether_core::stability::{radius_at, AxialChain};
 
 type C64 = Complex<f64>;
 

@@ -42,6 +42,7 @@ pub mod output;
 pub mod reel;
 pub mod reference;
 pub mod sim;
+pub mod stability;
 pub mod summary;
 pub mod table;
 pub mod tension;

@@ -27,16 +27,29 @@
 //!   next to it, with its own stability step);
 //! - for all-out, the chain frequency and stability step at the initial
 //!   line out s0 (lengths and masses scale with s, so ω grows as L/s0);
-//! - the expected number of steps, `end_time / h` with the smaller of the
-//!   chain and exit-element steps at full deployment: a rough lower bound,
-//!   since accuracy may ask for shorter steps (and all-out starts stiffer).
+//! - the estimated number of steps, DOPRI5's stability bound
+//!   `∫ |λ(t)| / r(θ(t)) dt` over the run, λ the stiffest eigenvalue of the
+//!   axial chain (the exact damped eigenvalue, with the end elements and the
+//!   bodies, not the formula above) as the line comes out
+//!   ([`tether_core::stability::estimate_steps`], shared with the
+//!   `step_counts` benchmark): a run takes about that many accepted steps
+//!   (within a factor of two in the tests), more where accuracy asks for
+//!   shorter ones (several times more for all-out with many beads from
+//!   little line out). All-out from little line out is much stiffer at the
+//!   start (λ grows as L/s), which the estimate follows with a free-flight
+//!   model of the line out;
+//! - `simulation.max_steps`: when the estimate exceeds it the scenario is
+//!   "valid, but" the run would stop early, and `check` says so (and warns
+//!   on standard error).
 
 use serde::Serialize;
 use tether_core::chain::Chain;
 use tether_core::config::{Damping, Deployment, SystemConfig};
 use tether_core::integrator::tableau::DOPRI5;
+use tether_core::stability::estimate_steps;
+use tether_core::ConfigError;
 
-use super::{load_scenario, shows_us, simulation_of, Dim, QuantityTable};
+use super::{format_number, load_scenario, shows_us, simulation_of, Dim, QuantityTable};
 use crate::exit::CliError;
 
 /// Distance from the origin to the boundary of DOPRI5's stability region
@@ -100,14 +113,27 @@ pub struct Derived {
     pub all_out_start_omega_rad_s: Option<f64>,
     /// All-out: its stability step, s.
     pub all_out_start_stable_step_s: Option<f64>,
+    /// Modulus of the axial chain's stiffest (damped) eigenvalue at full
+    /// deployment (pop-out: exit element at its shortest), rad/s.
+    pub stiffest_mode_rad_s: f64,
+    /// All-out: when the bodies flying free are a tether length apart (the
+    /// end of the stiff start in the estimate), s.
+    pub all_out_line_out_time_s: Option<f64>,
     /// Simulated end time, s.
     pub end_time_s: f64,
-    /// end_time / (smallest stability step): a lower bound on the steps.
+    /// Estimated accepted steps: DOPRI5's stability bound over the run
+    /// ([`tether_core::stability::estimate_steps`]).
     pub expected_steps: f64,
+    /// The run's step limit, `simulation.max_steps`.
+    pub max_steps: u64,
+    /// Whether the estimate is within `simulation.max_steps`.
+    pub within_max_steps: bool,
 }
 
-/// Computes the derived quantities of a configuration.
-pub fn derive(c: &SystemConfig) -> Derived {
+/// Computes the derived quantities of a configuration (an invalid one is
+/// the error).
+pub fn derive(c: &SystemConfig) -> Result<Derived, ConfigError> {
+    let estimate = estimate_steps(c)?;
     let t = &c.tether;
     let chain = Chain::new(t.length_m, t.linear_density_kg_m, t.beads);
     let l = chain.interior_length_m;
@@ -141,8 +167,12 @@ pub fn derive(c: &SystemConfig) -> Derived {
         exit_stable_step_s: None,
         all_out_start_omega_rad_s: None,
         all_out_start_stable_step_s: None,
+        stiffest_mode_rad_s: estimate.full_lambda_rad_s,
+        all_out_line_out_time_s: estimate.line_out_time_s,
         end_time_s: c.solver.end_time_s,
-        expected_steps: c.solver.end_time_s / h,
+        expected_steps: estimate.steps,
+        max_steps: c.solver.max_steps,
+        within_max_steps: estimate.steps <= c.solver.max_steps as f64,
     };
     if matches!(c.deployment, Deployment::PopOut) {
         let lmin = c.solver.exit_min_length_fraction * l;
@@ -154,7 +184,6 @@ pub fn derive(c: &SystemConfig) -> Derived {
         d.exit_max_stiffness_n_m = Some(ke);
         d.exit_omega_rad_s = Some(w);
         d.exit_stable_step_s = Some(he);
-        d.expected_steps = c.solver.end_time_s / h.min(he);
     }
     if let Deployment::AllOut {
         initial_line_out_m, ..
@@ -169,7 +198,25 @@ pub fn derive(c: &SystemConfig) -> Derived {
         d.all_out_start_omega_rad_s = Some(w);
         d.all_out_start_stable_step_s = Some(h0);
     }
-    d
+    Ok(d)
+}
+
+/// The warning of a scenario whose estimated steps exceed
+/// `simulation.max_steps` (`None` when within).
+pub fn max_steps_warning(d: &Derived) -> Option<String> {
+    (!d.within_max_steps).then(|| {
+        format!(
+            "the run is estimated to need about {} steps (DOPRI5's stability bound), more than \
+             simulation.max_steps = {}: it would stop early; raise simulation.max_steps{}",
+            format_number(Some(d.expected_steps.ceil()), Dim::Count),
+            d.max_steps,
+            if d.all_out_start_omega_rad_s.is_some() {
+                " or start with more line out (deployment.initial_line_out)"
+            } else {
+                " or use fewer beads"
+            }
+        )
+    })
 }
 
 /// The table of the derived quantities.
@@ -241,11 +288,25 @@ pub fn derived_table(d: &Derived, us: bool) -> QuantityTable {
             Dim::Time,
         );
     }
-    t.row("end time", Some(d.end_time_s), Dim::Time).row(
-        "expected steps (at least)",
+    if d.all_out_line_out_time_s.is_some() {
+        t.row(
+            "all-out line out by (free flight)",
+            d.all_out_line_out_time_s,
+            Dim::Time,
+        );
+    }
+    t.row(
+        "stiffest mode |lambda| (axial chain)",
+        Some(d.stiffest_mode_rad_s),
+        Dim::AngularRate,
+    )
+    .row("end time", Some(d.end_time_s), Dim::Time)
+    .row(
+        "estimated steps (stability bound)",
         Some(d.expected_steps.ceil()),
         Dim::Count,
-    );
+    )
+    .row("simulation.max_steps", Some(d.max_steps as f64), Dim::Count);
     t
 }
 
@@ -264,17 +325,25 @@ pub struct CheckArgs {
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let scenario = load_scenario(&args.scenario)?;
     simulation_of(&scenario)?;
-    let d = derive(scenario.config());
+    let d = derive(scenario.config())?;
+    let warning = max_steps_warning(&d);
+    if let Some(w) = &warning {
+        eprintln!("warning: {w}");
+    }
     if args.json {
         let mut v =
             serde_json::to_value(&d).map_err(|e| CliError::output("standard output", e.into()))?;
         v["scenario_name"] = scenario.name().into();
         v["valid"] = true.into();
+        v["warnings"] = warning.iter().cloned().collect::<Vec<_>>().into();
         println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else {
         println!(
-            "{}: valid ({} units)\n",
+            "{}: valid{} ({} units)\n",
             args.scenario.scenario.display(),
+            warning
+                .as_ref()
+                .map_or(String::new(), |w| format!(", but {w}")),
             scenario.units().as_str()
         );
         print!("{}", derived_table(&d, shows_us(scenario.units())).render());
@@ -304,7 +373,7 @@ mod tests {
     #[test]
     fn nominal_quantities() {
         let c = SystemConfig::frost1999_nominal();
-        let d = derive(&c);
+        let d = derive(&c).unwrap();
         assert_eq!(d.elements, 101);
         let l = c.tether.length_m / 100.0;
         assert!((d.interior_element_length_m - l).abs() < 1e-12);
@@ -314,6 +383,7 @@ mod tests {
         // Damping ratio 0.3 per element: the top mode has 0.6.
         assert!((d.top_mode_damping_ratio - 0.6).abs() < 1e-12);
         assert!(d.exit_stable_step_s.unwrap() < d.stable_step_s);
-        assert!(d.expected_steps > 0.0);
+        assert!(d.expected_steps > 0.0 && d.within_max_steps);
+        assert!(max_steps_warning(&d).is_none());
     }
 }
