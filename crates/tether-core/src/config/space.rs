@@ -66,7 +66,9 @@ pub struct SeveranceConfig {
 /// reverse of pop-out deployment). Scenario files: `[retrieval]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RetrievalConfig {
-    /// When hauling starts, s (>= 0). Before it the reel is locked.
+    /// When hauling starts, s (>= 0). Before it the reel is locked, whatever
+    /// the deployment: a pop-out line pays nothing out first. Hauling that
+    /// starts at or below the stop length stops at once.
     pub start_time_s: f64,
     /// The haul-in law.
     pub law: RetrievalLaw,

@@ -476,7 +476,13 @@ impl<'a> TetherOde<'a> {
         let nodes = p.nodes();
         let n = p.chain.elements;
         let joined = p.config.initial.separation_time_s > 0.0;
-        let reel = if joined || p.method == Method::FullyDeployed || p.retrieve_from_full {
+        // With a retrieval the reel is locked until hauling starts
+        // (`retrieval.start_time`): a pop-out line does not pay out first.
+        let reel = if joined
+            || p.method == Method::FullyDeployed
+            || p.retrieve_from_full
+            || p.space.retrieval.is_some()
+        {
             ReelMode::Locked
         } else {
             ReelMode::Running

@@ -3,10 +3,14 @@
 //!
 //! Events, watched once the bodies are apart:
 //! - `RetrievalStart`: g = t − t_start rising (at 0, applied before the
-//!   first step). The reel hauls in ([`crate::reel::ReelMode::Retrieving`];
+//!   first step). Until then the reel is locked (set up so in
+//!   [`crate::model::TetherOde::new`] and kept so at separation): a pop-out
+//!   line pays nothing out first. The reel hauls in ([`crate::reel::ReelMode::Retrieving`];
 //!   a rate law sets s' = −rate at once, a torque law drives the reel).
 //! - `RetrievalStop` (retrieving): line out falls to the stop length,
-//!   g = s − s_stop falling. The reel locks there (s' = 0).
+//!   g = s − s_stop falling. The reel locks there (s' = 0). A retrieval
+//!   that starts with no more line out than the stop length stops at once
+//!   (both events at the start time; the reel stays locked).
 //! - `Absorb` (retrieving, beads in the air): the exit element shrinks to
 //!   half the shortest exit length, g = (s − line beyond bead m) −
 //!   l_exit,min / 2 falling. The reel takes in the first airborne bead m:
@@ -100,11 +104,22 @@ impl Feature for Retrieval {
                     .retrieval
                     .expect("retrieval event without retrieval");
                 ode.mode.space.retrieval_started = true;
+                emit(EventName::RetrievalStart, String::new());
+                if run.ybuf[r] <= p.space.retrieval_stop_m {
+                    // Already at (or below) the stop length: nothing to
+                    // haul; the reel stays locked.
+                    ode.mode.reel = ReelMode::Locked;
+                    run.ybuf[r + 1] = 0.0;
+                    emit(
+                        EventName::RetrievalStop,
+                        format!("line out {:.4} m", run.ybuf[r]),
+                    );
+                    return;
+                }
                 ode.mode.reel = ReelMode::Retrieving;
                 if let RetrievalLaw::Rate { rate_m_s } = rt.law {
                     run.ybuf[r + 1] = -rate_m_s;
                 }
-                emit(EventName::RetrievalStart, String::new());
             }
             EventKind::RetrievalStop => {
                 ode.mode.reel = ReelMode::Locked;

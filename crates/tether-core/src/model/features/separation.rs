@@ -6,7 +6,8 @@
 //! and the reel is locked. Event `Separation`: the time reaches the
 //! separation time, g = t − t_sep (rising). The bodies then fly apart and
 //! the reel starts turning if the exit tension exceeds its resistance
-//! ([`super::reel::mode_at_rest`]).
+//! ([`super::reel::mode_at_rest`]), unless the scenario has a retrieval:
+//! then it stays locked until the retrieval starts.
 
 use super::Feature;
 use super::RunState;
@@ -41,7 +42,9 @@ impl Feature for Separation {
         obs: &mut dyn Observer,
     ) {
         ode.mode.joined = false;
-        if ode.p.method != Method::FullyDeployed {
+        // A fully deployed line stays locked; so does a reel waiting for
+        // its retrieval to start.
+        if ode.p.method != Method::FullyDeployed && ode.p.space.retrieval.is_none() {
             ode.mode.reel = super::reel::mode_at_rest(ode, &run.ybuf);
         }
         obs.on_event(&Event {
