@@ -24,6 +24,21 @@
 //! `d' − l'`, is the old one's in proportion to its length (with viscous
 //! damping `c = ηA/l` the damping force is then exactly continuous). The lead
 //! loses the bead's mass and keeps its velocity.
+//!
+//! # Initial state
+//! [`initial_state`] places the nodes along [`initial_direction`] from the
+//! lead: pop-out with every bead on the lead and the follower on it too (no
+//! line out); all-out with the initial line out s0 and fully deployed with the
+//! whole line, node i at `a_i s / L` (a_i its rest arc length from the lead).
+//! **Velocities**: pop-out beads have the lead's velocity and the follower its
+//! own; all-out and fully deployed nodes get the velocity **interpolated
+//! linearly in arc length** between the lead's and the follower's,
+//! `v_i = v_lead + (v_follower − v_lead) a_i / L`, so that a follower given a
+//! different initial velocity (`follower.initial_velocity`) starts the line
+//! stretching (or shortening) uniformly, at the same strain rate in every
+//! element, rather than with a velocity jump at the follower; with the
+//! default follower velocity (the release velocity) every node moves with the
+//! lead. A skip rope adds `speed · sin(π a_i / L) · direction`.
 
 use nalgebra::Vector3;
 

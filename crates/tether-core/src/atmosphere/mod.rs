@@ -43,8 +43,12 @@ pub struct AtmosphereState {
 #[serde(tag = "model", rename_all = "kebab-case")]
 pub enum Atmosphere {
     /// The U.S. Standard Atmosphere 1976, geometric altitude from -5 km to
-    /// 86 km (the simulator's fast path clamps to that range: above 86 km it
-    /// uses the 86 km values).
+    /// 86 km. A run must be released within that range (validation refuses
+    /// `release.altitude` outside it, as `tether atmosphere` refuses such
+    /// altitudes); a node that leaves it during the run (climbing above
+    /// 86 km, or below -5 km with `ground = false`) gets the values at the
+    /// nearer end (the simulator's fast path clamps: above 86 km the 86 km
+    /// air, below -5 km the -5 km air).
     Us1976,
     /// The same air at every altitude.
     Constant {

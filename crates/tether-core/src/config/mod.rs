@@ -485,6 +485,19 @@ impl SystemConfig {
                 "an altitude >= 0 (the ground is at z = 0)",
             )?;
         }
+        if matches!(self.environment.atmosphere, Atmosphere::Us1976) {
+            // As `tether atmosphere`: the standard ends at -5 km and 86 km.
+            use crate::atmosphere::{MAX_ALTITUDE_M, MIN_ALTITUDE_M};
+            check(
+                (MIN_ALTITUDE_M..=MAX_ALTITUDE_M).contains(&i.lead_position_m[2]),
+                "release.altitude",
+                i.lead_position_m[2],
+                "m",
+                "an altitude within [-5000 m, 86000 m], the range of the U.S. Standard \
+                 Atmosphere 1976 (atmosphere = \"us1976\"); beyond it use a constant \
+                 atmosphere or vacuum",
+            )?;
+        }
         let e = &self.environment;
         non_negative("environment.gravity", e.gravity_m_s2, "m/s^2")?;
         if let Frame::Orbital { mean_motion_rad_s } = e.frame {
