@@ -11,13 +11,20 @@
 use std::ffi::OsString;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 
-use crate::commands::{atmosphere, check, converge, envelope, optimize, plot, run};
+use crate::commands::{atmosphere, check, converge, envelope, optimize, plot, run, shell};
 use crate::exit::{exit_code, CliError};
 
-/// Simulator of two bodies joined by a tether paying out from a reel,
-/// dropped in the atmosphere (after Frost 1999).
+/// Simulator of two bodies joined by a tether paying out from a reel:
+/// dropped in the atmosphere (after Frost 1999), or near a space station
+/// whose panels the line can hit (space tethers).
+///
+/// Scenarios are TOML files (docs/scenario.md); `tether run` runs one,
+/// `tether check` validates it and estimates its cost, `envelope`,
+/// `optimize` and `converge` are the studies, `plot` draws a run's
+/// figures. Shell completions: `tether completions SHELL`; manual pages:
+/// `tether man`.
 #[derive(Debug, Clone, Parser)]
 #[command(name = "tether", version)]
 #[command(propagate_version = true, arg_required_else_help = true)]
@@ -46,6 +53,12 @@ pub enum Command {
     Converge(converge::ConvergeArgs),
     /// Draw the figures of a run from its run.mcap.
     Plot(plot::PlotArgs),
+    /// Print the shell completion script (bash, zsh, fish, elvish,
+    /// powershell) on standard output.
+    Completions(shell::CompletionsArgs),
+    /// Print the manual page (roff) on standard output, or write one page
+    /// per subcommand into a directory with --out.
+    Man(shell::ManArgs),
 }
 
 /// Parses `args` (program name first), runs the command, prints any error
@@ -84,13 +97,14 @@ pub fn dispatch(cli: &Cli) -> Result<(), CliError> {
         Command::Optimize(a) => optimize::optimize(a),
         Command::Converge(a) => converge::converge(a),
         Command::Plot(a) => plot::plot(a),
+        Command::Completions(a) => shell::completions(a, Cli::command()),
+        Command::Man(a) => shell::man(a, Cli::command()),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
     use std::path::PathBuf;
 
     #[test]

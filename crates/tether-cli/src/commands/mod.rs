@@ -10,6 +10,7 @@ pub mod envelope;
 pub mod optimize;
 pub mod plot;
 pub mod run;
+pub mod shell;
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -34,12 +35,13 @@ pub struct ScenarioArgs {
     pub set: Vec<String>,
 }
 
-/// Unit system of a command's input and table output.
+/// Unit system of a command's input, tables and figures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum UnitSystem {
-    /// SI: m, kg/m³, Pa, K, m/s.
+    /// SI: m, kg, N, s, m/s (the atmosphere: kg/m³, Pa, K).
     Si,
-    /// US customary: ft, slug/ft³, lbf/ft², °R, ft/s.
+    /// US customary: ft, slug, lbf, s, ft/s (the atmosphere: slug/ft³,
+    /// lbf/ft², °R).
     Us,
 }
 
