@@ -81,7 +81,9 @@ impl FromStr for Method {
 /// Settings of a study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConvergeOptions {
-    /// Bead counts.
+    /// Bead counts (default 10, 20, 50, 100: the study then finishes in
+    /// about half a minute on two cores; 200 beads all-out from zero line
+    /// out needs millions of steps).
     pub beads: Vec<usize>,
     /// Deployment methods.
     pub methods: Vec<Method>,
@@ -102,7 +104,7 @@ pub struct ConvergeOptions {
 impl Default for ConvergeOptions {
     fn default() -> Self {
         ConvergeOptions {
-            beads: vec![10, 20, 50, 100, 200],
+            beads: vec![10, 20, 50, 100],
             methods: vec![Method::PopOut, Method::AllOut],
             grid_rate_hz: 20.0,
             bin_s: 0.5,
@@ -179,21 +181,83 @@ fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
-/// Runs the study on `base` (its bead count and deployment replaced).
-pub fn run_convergence(base: &SystemConfig, opts: &ConvergeOptions) -> ConvergeStudy {
-    let cases: Vec<(Method, usize)> = opts
-        .methods
+/// A progress report of [`run_convergence_with`], from the worker thread
+/// doing the run (reports of parallel runs interleave).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ConvergeProgress<'a> {
+    /// A run is starting.
+    Started {
+        /// Index of the run in method-then-bead-count order.
+        index: usize,
+        /// Number of runs of the study.
+        total: usize,
+        /// Its bead count.
+        beads: usize,
+        /// Its deployment method.
+        method: Method,
+    },
+    /// A run has ended.
+    Finished {
+        /// Index of the run in method-then-bead-count order.
+        index: usize,
+        /// Number of runs of the study.
+        total: usize,
+        /// Its row (the position error is filled in once every run is done).
+        row: &'a ConvergeRow,
+    },
+}
+
+/// What is called with each [`ConvergeProgress`] (from worker threads).
+pub type ConvergeProgressHook<'a> = &'a (dyn Fn(ConvergeProgress<'_>) + Sync);
+
+/// The configuration of one run of the study: `base` with `beads` beads
+/// and `method`'s deployment.
+pub fn case_config(
+    base: &SystemConfig,
+    opts: &ConvergeOptions,
+    method: Method,
+    beads: usize,
+) -> SystemConfig {
+    let mut c = base.clone();
+    c.tether.beads = beads;
+    c.deployment = method.deployment(&base.deployment, opts.all_out_initial_line_out_m);
+    c
+}
+
+/// The runs of a study, (method, beads), in method-then-bead-count order.
+pub fn cases(opts: &ConvergeOptions) -> Vec<(Method, usize)> {
+    opts.methods
         .iter()
         .flat_map(|m| opts.beads.iter().map(move |b| (*m, *b)))
-        .collect();
+        .collect()
+}
+
+/// Runs the study on `base` (its bead count and deployment replaced).
+pub fn run_convergence(base: &SystemConfig, opts: &ConvergeOptions) -> ConvergeStudy {
+    run_convergence_with(base, opts, &|_| {})
+}
+
+/// As [`run_convergence`], reporting each run's start and end to
+/// `progress` ([`ConvergeProgress`]); the study is the same.
+pub fn run_convergence_with(
+    base: &SystemConfig,
+    opts: &ConvergeOptions,
+    progress: ConvergeProgressHook<'_>,
+) -> ConvergeStudy {
+    let cases = cases(opts);
+    let total = cases.len();
     let mut runs = run_indexed(
-        cases.len(),
+        total,
         opts.jobs,
         |i| {
             let (method, beads) = cases[i];
-            let mut c = base.clone();
-            c.tether.beads = beads;
-            c.deployment = method.deployment(&base.deployment, opts.all_out_initial_line_out_m);
+            progress(ConvergeProgress::Started {
+                index: i,
+                total,
+                beads,
+                method,
+            });
+            let c = case_config(base, opts, method, beads);
             let mut track = Track {
                 follower: Vec::new(),
                 bins: Vec::new(),
@@ -231,7 +295,13 @@ pub fn run_convergence(base: &SystemConfig, opts: &ConvergeOptions) -> ConvergeS
                 step_bins: track.bins,
             }
         },
-        |_, _| {},
+        |i, run: &ConvergeRun| {
+            progress(ConvergeProgress::Finished {
+                index: i,
+                total,
+                row: &run.row,
+            })
+        },
     );
     // Errors against the finest successful run of each method.
     for m in &opts.methods {

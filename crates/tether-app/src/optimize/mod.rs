@@ -236,10 +236,22 @@ impl<F: Fn(&[f64]) -> f64> CostFunction for FnCost<F> {
 
 type EvalLog = Arc<Mutex<Vec<(Vec<f64>, f64)>>>;
 
-/// Logs every evaluation of the wrapped cost.
+/// What is called after every cost evaluation of [`nelder_mead_observed`]
+/// (from the thread evaluating it), with the evaluation as it will appear
+/// in [`NmOutcome::evaluations`].
+pub type EvaluationHook<'a> = &'a (dyn Fn(&NmEvaluation) + Sync);
+
+/// Logs every evaluation of the wrapped cost and reports it to the hook.
 struct Logged<'a, C> {
     inner: &'a C,
     log: EvalLog,
+    /// Iteration marks (see [`IterMarks`]): the live iteration number.
+    marks: Arc<Mutex<Vec<usize>>>,
+    /// Points in the simplex (n + 1): the first evaluations are iteration 0.
+    vertices: usize,
+    /// The lowest cost so far.
+    best: Mutex<f64>,
+    on_eval: Option<EvaluationHook<'a>>,
 }
 
 impl<C: CostFunction<Param = Vec<f64>, Output = f64>> CostFunction for Logged<'_, C> {
@@ -249,10 +261,29 @@ impl<C: CostFunction<Param = Vec<f64>, Output = f64>> CostFunction for Logged<'_
         let c = self.inner.cost(p)?;
         // NaN would break the simplex ordering: treat it as very bad.
         let c = if c.is_nan() { f64::MAX } else { c };
-        self.log
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .push((p.clone(), c));
+        let k = {
+            let mut log = self.log.lock().unwrap_or_else(|e| e.into_inner());
+            log.push((p.clone(), c));
+            log.len() - 1
+        };
+        if let Some(hook) = self.on_eval {
+            let iteration = if k < self.vertices {
+                0
+            } else {
+                1 + self.marks.lock().map(|m| m.len()).unwrap_or(0) as u64
+            };
+            let best_cost = {
+                let mut b = self.best.lock().unwrap_or_else(|e| e.into_inner());
+                *b = b.min(c);
+                *b
+            };
+            hook(&NmEvaluation {
+                iteration,
+                param: p.clone(),
+                cost: c,
+                best_cost,
+            });
+        }
         Ok(c)
     }
 }
@@ -301,6 +332,34 @@ pub fn nelder_mead<C>(
 where
     C: CostFunction<Param = Vec<f64>, Output = f64>,
 {
+    nelder_mead_impl(cost, simplex, opts, None)
+}
+
+/// As [`nelder_mead`], calling `on_eval` after every cost evaluation (for
+/// progress reports: the front end decides how to show it; the library
+/// does no I/O). The hook sees the same iteration number and lowest cost
+/// so far as the evaluation's entry in [`NmOutcome::evaluations`].
+pub fn nelder_mead_observed<C>(
+    cost: &C,
+    simplex: Vec<Vec<f64>>,
+    opts: &NelderMeadOptions,
+    on_eval: EvaluationHook<'_>,
+) -> Result<NmOutcome, OptimizeError>
+where
+    C: CostFunction<Param = Vec<f64>, Output = f64>,
+{
+    nelder_mead_impl(cost, simplex, opts, Some(on_eval))
+}
+
+fn nelder_mead_impl<C>(
+    cost: &C,
+    simplex: Vec<Vec<f64>>,
+    opts: &NelderMeadOptions,
+    on_eval: Option<EvaluationHook<'_>>,
+) -> Result<NmOutcome, OptimizeError>
+where
+    C: CostFunction<Param = Vec<f64>, Output = f64>,
+{
     let dim = simplex.first().map_or(0, |p| p.len());
     if dim == 0 || simplex.len() != dim + 1 || simplex.iter().any(|p| p.len() != dim) {
         return Err(OptimizeError::Settings(format!(
@@ -313,6 +372,10 @@ where
     let problem = Logged {
         inner: cost,
         log: log.clone(),
+        marks: marks.clone(),
+        vertices: dim + 1,
+        best: Mutex::new(f64::INFINITY),
+        on_eval,
     };
     let solver = NelderMead::new(simplex)
         .with_sd_tolerance(opts.sd_tolerance)
@@ -506,6 +569,36 @@ pub fn optimize(
     )
 }
 
+/// Progress of [`optimize_config_with`]: one report after every cost
+/// evaluation (a simulation run) of a start, and a last one when the start
+/// ends. Reports of different starts arrive from their worker threads, in
+/// any order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OptimizeProgress {
+    /// Which start (0-based).
+    pub start: usize,
+    /// Number of starts.
+    pub starts: usize,
+    /// The start's Nelder–Mead iteration (0: the initial simplex); in the
+    /// last report, the iterations it took.
+    pub iteration: u64,
+    /// Most iterations per start ([`NelderMeadOptions::max_iters`]):
+    /// `starts × max_iters` bounds the total.
+    pub max_iters: u64,
+    /// Cost evaluations of this start so far.
+    pub evaluations: usize,
+    /// The cost J of the latest evaluation (in the last report, of the
+    /// start's best point).
+    pub cost: f64,
+    /// The lowest J of this start so far.
+    pub best_cost: f64,
+    /// Whether this is the start's last report.
+    pub finished: bool,
+}
+
+/// What is called with each [`OptimizeProgress`] (from worker threads).
+pub type OptimizeProgressHook<'a> = &'a (dyn Fn(&OptimizeProgress) + Sync);
+
 /// As [`optimize`], on an engine configuration, with options.
 pub fn optimize_config(
     base: &SystemConfig,
@@ -515,6 +608,23 @@ pub fn optimize_config(
     starts: usize,
     jobs: Option<usize>,
     opts: &OptimizeOptions,
+) -> Result<OptimizeResult, OptimizeError> {
+    optimize_config_with(base, law, limits, weights, starts, jobs, opts, &|_| {})
+}
+
+/// As [`optimize_config`], reporting progress to `progress` after every
+/// evaluation and at the end of each start ([`OptimizeProgress`]); the
+/// result is the same.
+#[allow(clippy::too_many_arguments)]
+pub fn optimize_config_with(
+    base: &SystemConfig,
+    law: Law,
+    limits: &Limits,
+    weights: [f64; 4],
+    starts: usize,
+    jobs: Option<usize>,
+    opts: &OptimizeOptions,
+    progress: OptimizeProgressHook<'_>,
 ) -> Result<OptimizeResult, OptimizeError> {
     if starts == 0 {
         return Err(OptimizeError::Settings(
@@ -550,7 +660,38 @@ pub fn optimize_config(
                 deviation_offset_m: offset,
                 log: Mutex::new(Vec::new()),
             };
-            let nm = nelder_mead(&cost, initial_simplex(&points[k], 0.25), &opts.nelder_mead);
+            let evaluations = std::sync::atomic::AtomicUsize::new(0);
+            let report = |e: &NmEvaluation| {
+                let n = evaluations.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(&OptimizeProgress {
+                    start: k,
+                    starts,
+                    iteration: e.iteration,
+                    max_iters: opts.nelder_mead.max_iters,
+                    evaluations: n,
+                    cost: e.cost,
+                    best_cost: e.best_cost,
+                    finished: false,
+                });
+            };
+            let nm = nelder_mead_observed(
+                &cost,
+                initial_simplex(&points[k], 0.25),
+                &opts.nelder_mead,
+                &report,
+            );
+            if let Ok(o) = &nm {
+                progress(&OptimizeProgress {
+                    start: k,
+                    starts,
+                    iteration: o.iterations,
+                    max_iters: opts.nelder_mead.max_iters,
+                    evaluations: o.evaluations.len(),
+                    cost: o.cost,
+                    best_cost: o.cost,
+                    finished: true,
+                });
+            }
             let log = cost.log.into_inner().unwrap_or_else(|e| e.into_inner());
             nm.map(|o| (o, log))
         },
@@ -709,5 +850,23 @@ mod tests {
             .windows(2)
             .all(|w| w[1].best_cost <= w[0].best_cost));
         assert!(r.evaluations.last().unwrap().iteration >= 1);
+    }
+
+    #[test]
+    fn evaluation_hook_sees_the_recorded_history() {
+        // The live reports (for progress bars) are the evaluations the
+        // outcome records afterwards: same points, iterations and costs.
+        let f = FnCost(|x: &[f64]| (x[0] - 1.0).powi(2) + 3.0 * (x[1] - 2.0).powi(2));
+        let opts = NelderMeadOptions {
+            max_iters: 40,
+            sd_tolerance: 1e-12,
+        };
+        let seen = Mutex::new(Vec::new());
+        let hook = |e: &NmEvaluation| seen.lock().unwrap().push(e.clone());
+        let r = nelder_mead_observed(&f, initial_simplex(&[0.0, 0.0], 0.4), &opts, &hook).unwrap();
+        let plain = nelder_mead(&f, initial_simplex(&[0.0, 0.0], 0.4), &opts).unwrap();
+        assert_eq!(r, plain, "the hook does not change the search");
+        assert_eq!(seen.into_inner().unwrap(), r.evaluations);
+        assert_eq!(r.iterations, 40);
     }
 }

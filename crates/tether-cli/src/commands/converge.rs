@@ -1,4 +1,4 @@
-//! `tether converge SCENARIO [--beads 10,20,50,100,200] [--deployment pop-out,all-out]
+//! `tether converge SCENARIO [--beads 10,20,50,100] [--deployment pop-out,all-out]
 //! [--initial-line-out L] [--jobs J] [--grid-rate HZ] [--out DIR] [--quiet]`
 //!
 //! The bead-count convergence study (Frost 1999, §3.1): writes
@@ -9,6 +9,16 @@
 //! accepted steps in the 0.5 s bin) and the figures
 //! `converge_position_error.png`, `converge_max_load.png`,
 //! `converge_steps.png` and `step_density_<method>.png` (figs. 4–8).
+//!
+//! Before the runs, each one's cost is estimated from DOPRI5's stability
+//! bound ([`tether_core::stability::estimate_steps`], as `tether check`
+//! prints it): a run estimated to exceed `simulation.max_steps` (it would
+//! fail) or [`EXPENSIVE_WORK`] element-steps (minutes of work) gets a
+//! warning on standard error, with the estimate. The defaults (10–100
+//! beads) finish in about half a minute on two cores; the thesis' 200-bead
+//! all-out run from zero line out needs millions of steps. A progress bar
+//! (standard error, a terminal, not `--quiet`) counts the runs and names
+//! the ones running.
 
 use std::io::{self, Write};
 use std::path::PathBuf;
@@ -20,7 +30,12 @@ use super::run::default_out_dir;
 use super::ScenarioArgs;
 use crate::exit::CliError;
 use crate::plot::{converge_figures, Display};
-use tether_app::converge::{run_convergence, ConvergeOptions, Method, CONVERGE_COLUMNS};
+use super::progress::progress_bar;
+use tether_app::converge::{
+    case_config, cases, run_convergence_with, ConvergeOptions, ConvergeProgress, Method,
+    CONVERGE_COLUMNS,
+};
+use tether_app::format::{format_number, Dim};
 use tether_app::output::atomic::AtomicOutputs;
 use tether_app::scenario::Units;
 
@@ -30,11 +45,14 @@ pub struct ConvergeArgs {
     /// Scenario and overrides.
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Bead counts, comma-separated (the largest is the reference).
+    /// Bead counts, comma-separated (the largest is the reference). The
+    /// default study takes about half a minute on two cores; 200 beads
+    /// all-out from zero line out takes far longer (a warning with the
+    /// estimate says so before it starts).
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "10,20,50,100,200",
+        default_value = "10,20,50,100",
         value_name = "N,..."
     )]
     pub beads: Vec<usize>,
@@ -60,9 +78,49 @@ pub struct ConvergeArgs {
     /// Output directory (default `./<scenario name>-converge/`).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// No table.
+    /// No table and no progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// A run the stability estimate predicts to be expensive: more estimated
+/// steps × elements than this (the 100-bead all-out run from zero line out,
+/// about 12 s, is 2.3e7) gets a warning before the study starts.
+pub const EXPENSIVE_WORK: f64 = 5e7;
+
+/// Warnings for the study's runs whose estimated steps
+/// ([`tether_core::stability::estimate_steps`]) exceed
+/// `simulation.max_steps` (they would fail) or whose estimated work
+/// (steps × elements) exceeds [`EXPENSIVE_WORK`].
+pub fn expensive_runs(base: &tether_core::SystemConfig, opts: &ConvergeOptions) -> Vec<String> {
+    let mut out = Vec::new();
+    for (method, beads) in cases(opts) {
+        let c = case_config(base, opts, method, beads);
+        let Ok(e) = tether_core::stability::estimate_steps(&c) else {
+            continue;
+        };
+        let steps = format_number(Some(e.steps.ceil()), Dim::Count);
+        let hint = match method {
+            Method::AllOut => "fewer beads, or more line out at the start (--initial-line-out)",
+            Method::PopOut => "fewer beads",
+        };
+        if e.steps > c.solver.max_steps as f64 {
+            out.push(format!(
+                "the {beads}-bead {method} run is estimated to need at least about {steps} steps \
+                 (DOPRI5's stability bound), more than simulation.max_steps = {}: it will fail; \
+                 use {hint}, or raise simulation.max_steps",
+                c.solver.max_steps
+            ));
+        } else if e.steps * (beads + 1) as f64 > EXPENSIVE_WORK {
+            out.push(format!(
+                "the {beads}-bead {method} run is estimated to need at least about {steps} steps \
+                 of {} elements (DOPRI5's stability bound; accuracy may ask for several times \
+                 more): expect it to take minutes; use {hint} for a quicker study",
+                beads + 1
+            ));
+        }
+    }
+    out
 }
 
 /// Runs `tether converge`.
@@ -94,13 +152,37 @@ pub fn converge(a: &ConvergeArgs) -> Result<(), CliError> {
         .out
         .clone()
         .unwrap_or_else(|| default_out_dir(&format!("{}-converge", s.name())));
-    if !a.quiet {
-        eprintln!(
-            "running {} cases ...",
-            opts.beads.len() * opts.methods.len()
-        );
+    for w in expensive_runs(s.config(), &opts) {
+        eprintln!("warning: {w}");
     }
-    let study = run_convergence(s.config(), &opts);
+    let total = opts.beads.len() * opts.methods.len();
+    if !a.quiet {
+        eprintln!("running {total} cases ...");
+    }
+    let bar = progress_bar(total as u64, a.quiet, "runs");
+    let running = std::sync::Mutex::new(Vec::<String>::new());
+    let study = run_convergence_with(s.config(), &opts, &|p| {
+        let mut r = running.lock().unwrap_or_else(|e| e.into_inner());
+        match p {
+            ConvergeProgress::Started { beads, method, .. } => r.push(format!("{beads} {method}")),
+            ConvergeProgress::Finished { row, .. } => {
+                let name = format!("{} {}", row.beads, row.deployment);
+                r.retain(|x| *x != name);
+                bar.println(format!(
+                    "{name}: {} in {:.1} s",
+                    row.error.as_deref().unwrap_or("done"),
+                    row.wall_time_s
+                ));
+                bar.inc(1);
+            }
+        }
+        bar.set_message(if r.is_empty() {
+            String::new()
+        } else {
+            format!("running {}", r.join(", "))
+        });
+    });
+    bar.finish_and_clear();
     let mut files = AtomicOutputs::new(&dir)?;
     let csv_path = dir.join("converge.csv");
     let f = files.create("converge.csv")?;
@@ -178,4 +260,43 @@ pub fn converge(a: &ConvergeArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    fn convergence_scenario() -> tether_app::scenario::Scenario {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenarios/frost1999/convergence.toml");
+        tether_app::scenario::Scenario::from_path(&p).unwrap()
+    }
+
+    #[derive(Debug, Parser)]
+    struct Wrap {
+        #[command(flatten)]
+        a: ConvergeArgs,
+    }
+
+    #[test]
+    fn default_study_is_not_predicted_expensive() {
+        // The command's defaults are the library's, and none of their runs
+        // is predicted to be expensive (the thesis' 200-bead all-out run
+        // from zero line out was, and took well over ten minutes).
+        let w = Wrap::try_parse_from(["converge", "x.toml"]).unwrap();
+        let opts = ConvergeOptions::default();
+        assert_eq!(w.a.beads, opts.beads);
+        assert_eq!(w.a.deployment, opts.methods);
+        let s = convergence_scenario();
+        assert_eq!(expensive_runs(s.config(), &opts), Vec::<String>::new());
+        let heavy = ConvergeOptions {
+            beads: vec![200],
+            methods: vec![Method::AllOut],
+            ..Default::default()
+        };
+        let w = expensive_runs(s.config(), &heavy);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].contains("200-bead all-out") && w[0].contains("minutes"), "{w:?}");
+    }
 }

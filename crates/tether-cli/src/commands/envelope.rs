@@ -16,21 +16,21 @@
 //! for line-out-rate): the law is `--law`, else the scenario's reel law,
 //! else line-out-rate.
 
-use std::io::{self, IsTerminal, Write};
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use tether_core::SystemConfig;
 
 use super::load_scenario;
+use super::progress::{optimize_bar, progress_bar};
 use super::run::default_out_dir;
 use super::ScenarioArgs;
 use crate::exit::CliError;
 use crate::plot::{envelope_figures, Display, EnvelopeCurve};
 use tether_app::optimize::{
-    law_for_limits, limits_from_arg, optimize_config, weights_of, Law, Limits, OptimizeOptions,
+    law_for_limits, limits_from_arg, optimize_config_with, weights_of, Law, Limits, OptimizeOptions,
     OptimizeResult,
 };
 use tether_app::output::atomic::AtomicOutputs;
@@ -110,23 +110,6 @@ pub struct EnvelopeArgs {
     /// No progress bar and no table.
     #[arg(long, short)]
     pub quiet: bool,
-}
-
-/// A progress bar on standard error, hidden with `quiet` or when standard
-/// error is not a terminal.
-pub fn progress_bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
-    let target = if !quiet && io::stderr().is_terminal() {
-        ProgressDrawTarget::stderr()
-    } else {
-        ProgressDrawTarget::hidden()
-    };
-    let bar = ProgressBar::with_draw_target(Some(len), target);
-    if let Ok(style) = ProgressStyle::with_template(&format!(
-        "{{bar:40}} {{pos}}/{{len}} {what}  [{{elapsed_precise}}, eta {{eta}}]"
-    )) {
-        bar.set_style(style);
-    }
-    bar
 }
 
 fn values_of(a: &EnvelopeArgs) -> Result<Vec<f64>, CliError> {
@@ -220,16 +203,35 @@ fn optimise_designs(
         ..Default::default()
     };
     let mut out = Vec::new();
-    for &v in &a.optimize_at {
-        if !a.quiet {
-            eprintln!("optimising the {law} law at {} = {v} ...", a.param);
+    let bar = optimize_bar(a.optimize_at.len(), a.starts, a.max_iters, a.quiet);
+    for (i, &v) in a.optimize_at.iter().enumerate() {
+        if i > 0 {
+            bar.next_optimisation();
+        }
+        let note = format!("optimising the {law} law at {} = {v} ...", a.param);
+        if bar.bar.is_hidden() {
+            if !a.quiet {
+                eprintln!("{note}");
+            }
+        } else {
+            bar.bar.println(note);
         }
         let mut sd = s.clone();
         apply_param(&mut sd, &a.param, v)?;
-        let r = optimize_config(sd.config(), law, limits, weights, a.starts, a.jobs, &opts)
-            .map_err(|e| CliError::Settings(format!("optimisation at {} = {v}: {e}", a.param)))?;
+        let r = optimize_config_with(
+            sd.config(),
+            law,
+            limits,
+            weights,
+            a.starts,
+            a.jobs,
+            &opts,
+            &|p| bar.report(p),
+        )
+        .map_err(|e| CliError::Settings(format!("optimisation at {} = {v}: {e}", a.param)))?;
         out.push((v, r));
     }
+    bar.bar.finish_and_clear();
     Ok(out)
 }
 

@@ -9,6 +9,7 @@ pub mod converge;
 pub mod envelope;
 pub mod optimize;
 pub mod plot;
+pub mod progress;
 pub mod run;
 pub mod shell;
 

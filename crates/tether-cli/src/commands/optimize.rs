@@ -10,6 +10,10 @@
 //! run's summary) and `history.csv` (one row per cost evaluation: `start`,
 //! `iteration`, `r1`, `r2` in the scenario's units, `cost`, `best_cost`).
 //!
+//! A progress bar on standard error (when it is a terminal, not with
+//! `--quiet`) counts the Nelder–Mead iterations of every start, with the
+//! runs made and the lowest J so far.
+//!
 //! Limits files are TOML with `max_accel_g`, `max_tss_s`,
 //! `max_tension_n` or `max_tension_lbf`, and `max_abs_deviation_m` or
 //! `max_abs_deviation_ft`.
@@ -20,12 +24,13 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use super::load_scenario;
+use super::progress::optimize_bar;
 use super::run::default_out_dir;
 use super::ScenarioArgs;
 use crate::exit::CliError;
 use crate::plot::Display;
 use tether_app::optimize::{
-    limits_from_arg, optimize_config, optimum_document, weights_of, DeviationReference, Law,
+    limits_from_arg, optimize_config_with, optimum_document, weights_of, DeviationReference, Law,
     NelderMeadOptions, OptimizeOptions, OptimizeResult,
 };
 use tether_app::output::atomic::AtomicOutputs;
@@ -78,7 +83,7 @@ pub struct OptimizeArgs {
     /// Output directory (default `./<scenario name>-optimize/`).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Print nothing but errors.
+    /// Print nothing but errors (no progress bar).
     #[arg(long, short)]
     pub quiet: bool,
 }
@@ -157,8 +162,19 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), CliError> {
     if !a.quiet {
         eprintln!("optimising the {} law from {} starts ...", a.law, a.starts);
     }
-    let r = optimize_config(s.config(), a.law, &limits, weights, a.starts, a.jobs, &opts)
-        .map_err(|e| CliError::Settings(e.to_string()))?;
+    let bar = optimize_bar(1, a.starts, a.max_iters, a.quiet);
+    let r = optimize_config_with(
+        s.config(),
+        a.law,
+        &limits,
+        weights,
+        a.starts,
+        a.jobs,
+        &opts,
+        &|p| bar.report(p),
+    );
+    bar.bar.finish_and_clear();
+    let r = r.map_err(|e| CliError::Settings(e.to_string()))?;
     let units = s.units();
     let mut files = AtomicOutputs::new(&dir)?;
     let json_path = dir.join("optimum.json");
