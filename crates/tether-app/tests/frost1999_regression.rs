@@ -2,17 +2,15 @@
 //! thesis studies, within the tolerances stated there (the table
 //! "Regression values").
 //!
-//! The 20-bead cases run in-process in any build (a few seconds in debug).
-//! The 100-bead cases take 2–4 s each in a release build but far longer in
-//! a debug build: in a debug build they run through the release binary
-//! `target/release/tether` when it is built and newer than every source
-//! file, and are skipped with a message otherwise (`cargo build --release
-//! -p tether-cli`, or `cargo test --release`, runs them).
+//! Every case runs in-process. The 20-bead cases take a few seconds in any
+//! build. The 100-bead (and 50-bead all-out) cases take 2–4 s each in a
+//! release build but far longer in a debug build: their tests are
+//! `#[ignore]`d in debug builds only (`cargo test --release`, what
+//! `scripts/test-all.sh` and CI run, runs them; so does
+//! `cargo test -- --include-ignored`). None returns early.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::SystemTime;
 
 use tether_app::optimize::{cost::ReelCost, Law, Limits, Transform};
 use tether_app::scenario::{apply_sets, Scenario};
@@ -52,97 +50,12 @@ fn in_process(name: &str, sets: &[&str]) -> Metrics {
     m
 }
 
-/// The newest modification time of the files under `dir`.
-fn newest(dir: &Path) -> SystemTime {
-    let mut t = SystemTime::UNIX_EPOCH;
-    if let Ok(rd) = std::fs::read_dir(dir) {
-        for e in rd.flatten() {
-            let p = e.path();
-            let m = if p.is_dir() {
-                newest(&p)
-            } else {
-                e.metadata()
-                    .and_then(|m| m.modified())
-                    .unwrap_or(SystemTime::UNIX_EPOCH)
-            };
-            t = t.max(m);
-        }
-    }
-    t
-}
-
-/// The release binary, when it is built and newer than the sources.
-fn fresh_release_binary() -> Result<PathBuf, String> {
-    let target =
-        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| repo().join("target"), PathBuf::from);
-    let bin = target.join("release/tether");
-    let built = std::fs::metadata(&bin)
-        .and_then(|m| m.modified())
-        .map_err(|_| format!("{} is not built", bin.display()))?;
-    let sources = [
-        "crates/tether-core/src",
-        "crates/tether-app/src",
-        "crates/tether-cli/src",
-        "crates/tether-cli/assets",
-    ]
-    .iter()
-    .map(|d| newest(&repo().join(d)))
-    .chain(std::fs::metadata(repo().join("Cargo.lock")).and_then(|m| m.modified()))
-    .max()
-    .unwrap_or(SystemTime::UNIX_EPOCH);
-    if built < sources {
-        return Err(format!("{} is older than the sources", bin.display()));
-    }
-    Ok(bin)
-}
-
-/// Runs a 100-bead case: in-process in a release build, through the
-/// release binary in a debug build; `None` (with a message) when neither
-/// is possible.
-fn heavy(name: &str, sets: &[&str]) -> Option<Metrics> {
-    if !cfg!(debug_assertions) {
-        return Some(in_process(name, sets));
-    }
-    let bin = match fresh_release_binary() {
-        Ok(b) => b,
-        Err(why) => {
-            eprintln!(
-                "SKIPPED {name} {sets:?}: a 100-bead run is too slow in a debug build and {why}; \
-                 run `cargo build --release -p tether-cli` or `cargo test --release`"
-            );
-            return None;
-        }
-    };
-    let dir = tempfile::tempdir().unwrap();
-    let beads = load(name, sets).config().tether.beads.to_string();
-    let mut args = vec![
-        "envelope".to_string(),
-        scenario_path(name).display().to_string(),
-        "--param".into(),
-        "tether.beads".into(),
-        "--values".into(),
-        beads,
-        "--quiet".into(),
-        "--jobs".into(),
-        "1".into(),
-        "--out".into(),
-        dir.path().display().to_string(),
-    ];
-    for s in sets {
-        args.push("--set".into());
-        args.push(s.to_string());
-    }
-    let o = Command::new(&bin).args(&args).output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut r = csv::Reader::from_path(dir.path().join("envelope.csv")).unwrap();
-    let h = r.headers().unwrap().clone();
-    let rec = r.records().next().unwrap().unwrap();
-    Some(
-        h.iter()
-            .zip(rec.iter())
-            .map(|(k, v)| (k.to_string(), v.parse::<f64>().ok()))
-            .collect(),
-    )
+/// Runs a 100-bead case in-process. They take 2–4 s each in a release
+/// build and far longer in a debug build, so the tests that use them are
+/// `#[ignore]`d in debug builds (`cargo test --release` runs them, and so
+/// does `--include-ignored` in any build); no test skips itself.
+fn heavy(name: &str, sets: &[&str]) -> Metrics {
+    in_process(name, sets)
 }
 
 fn get(m: &Metrics, k: &str) -> f64 {
@@ -232,10 +145,9 @@ fn nominal_20_beads() {
 
 /// Table 2 nominal case, 100 beads, pop-out, no reel resistance.
 #[test]
+#[cfg_attr(debug_assertions, ignore = "100-bead runs: slow in a debug build; cargo test --release runs them")]
 fn nominal_100_beads() {
-    let Some(m) = heavy("nominal", &[]) else {
-        return;
-    };
+    let m = heavy("nominal", &[]);
     let full = get(&m, "line_fully_out_time_s");
     assert!(
         full < 5.67,
@@ -289,16 +201,11 @@ fn nominal_100_beads() {
 
 /// Section 4.1 with the thesis' resistance parameters.
 #[test]
+#[cfg_attr(debug_assertions, ignore = "100-bead runs: slow in a debug build; cargo test --release runs them")]
 fn reel_laws_at_the_thesis_parameters() {
-    let Some(nominal) = heavy("nominal", &[]) else {
-        return;
-    };
-    let Some(rate) = heavy("reel-line-out-rate", &[]) else {
-        return;
-    };
-    let Some(line) = heavy("reel-line-out", &[]) else {
-        return;
-    };
+    let nominal = heavy("nominal", &[]);
+    let rate = heavy("reel-line-out-rate", &[]);
+    let line = heavy("reel-line-out", &[]);
     let t0 = get(&nominal, TRANSIENT_COLUMN);
     // Line-out-rate law: a plateau near 42 ft/s, slow pay-out.
     close(
@@ -377,10 +284,9 @@ fn reel_laws_at_the_thesis_parameters() {
 /// Section 3.2: drag ratio 5 at mass ratio 1 %; section 3.3: drag ratio 5
 /// at mass ratio 100 %.
 #[test]
+#[cfg_attr(debug_assertions, ignore = "100-bead runs: slow in a debug build; cargo test --release runs them")]
 fn drag_ratio_five() {
-    let Some(m) = heavy("drag-ratio-mass1pct", &["follower.drag_ratio=5"]) else {
-        return;
-    };
+    let m = heavy("drag-ratio-mass1pct", &["follower.drag_ratio=5"]);
     let loss = 100.0 * (1.0 - get(&m, "lead_range_m") / get(&m, "untethered_lead_range_m"));
     close("range loss at drag ratio 5 (%)", loss, 13.8, 0.3, false);
     close(
@@ -390,9 +296,7 @@ fn drag_ratio_five() {
         0.01,
         true,
     );
-    let Some(h) = heavy("drag-ratio-mass100pct", &["follower.drag_ratio=5"]) else {
-        return;
-    };
+    let h = heavy("drag-ratio-mass100pct", &["follower.drag_ratio=5"]);
     close(
         "mass 100 %: first snatch",
         get(&h, "snatch_time_s"),
@@ -419,16 +323,13 @@ fn drag_ratio_five() {
 /// Section 3.1: the all-out method predicts lower loads and takes many
 /// more steps than pop-out (50 beads).
 #[test]
+#[cfg_attr(debug_assertions, ignore = "100-bead runs: slow in a debug build; cargo test --release runs them")]
 fn deployment_methods_at_50_beads() {
-    let Some(pop) = heavy("convergence", &["tether.beads=50"]) else {
-        return;
-    };
-    let Some(all) = heavy(
+    let pop = heavy("convergence", &["tether.beads=50"]);
+    let all = heavy(
         "convergence",
         &["tether.beads=50", "deployment.method=all-out"],
-    ) else {
-        return;
-    };
+    );
     close(
         "pop-out max load (lbf)",
         get(&pop, "max_tension_n") / LBF,

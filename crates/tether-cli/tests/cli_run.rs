@@ -325,10 +325,7 @@ fn default_output_directory_is_named_after_the_scenario() {
 #[test]
 fn quickstart_scenario_runs() {
     let quickstart = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/quickstart.toml");
-    if !quickstart.exists() {
-        eprintln!("skipped: {} does not exist yet", quickstart.display());
-        return;
-    }
+    assert!(quickstart.exists(), "{} is shipped", quickstart.display());
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("q");
     let o = tether(

@@ -585,23 +585,28 @@ mod tests {
 
     #[test]
     fn summaries_read_back() {
-        let s = Summary {
-            line_fully_out_time_s: Some(5.5),
-            max_tension_n: 9000.0,
-            max_tension_element: 3,
-            steps_accepted: 12,
-            lead_impact_deviation_m: Some(-3.0),
-            contacts: 2,
-            first_contact_time_s: Some(0.25),
-            max_contact_force_n: Some(40.0),
-            time_in_contact_s: 1.5,
-            face_impacts: 1,
-            severance_time_s: Some(3.0),
-            beads_absorbed: 4,
-            wall_time_s: 0.5,
-            ..Default::default()
-        };
+        // Every field gets a value of its own (counts an integer, the rest
+        // a fraction), set by name from METRIC_COLUMNS: a field read back
+        // from the wrong index differs.
+        let template = serde_json::to_value(Summary::default()).unwrap();
+        let mut fields = serde_json::Map::new();
+        for (i, c) in METRIC_COLUMNS.iter().enumerate() {
+            let x = if template[*c].is_u64() {
+                serde_json::json!(i as u64 + 1)
+            } else {
+                serde_json::json!(i as f64 + 1.5)
+            };
+            fields.insert(c.to_string(), x);
+        }
+        let s: Summary = serde_json::from_value(serde_json::Value::Object(fields.clone())).unwrap();
+        let back = serde_json::to_value(summary_from_metrics(&metric_values(&s))).unwrap();
+        for c in METRIC_COLUMNS {
+            assert_eq!(back[*c], fields[*c], "{c} read back from the wrong column");
+        }
         assert_eq!(summary_from_metrics(&metric_values(&s)), s);
+        // Missing values: None for the optional fields, 0 for the others.
+        let empty = summary_from_metrics(&vec![None; METRIC_COLUMNS.len()]);
+        assert_eq!(empty, Summary::default());
     }
 
     #[test]
