@@ -145,7 +145,10 @@ fn nominal_20_beads() {
 
 /// Table 2 nominal case, 100 beads, pop-out, no reel resistance.
 #[test]
-#[cfg_attr(debug_assertions, ignore = "100-bead runs: slow in a debug build; cargo test --release runs them")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "100-bead runs: slow in a debug build; cargo test --release runs them"
+)]
 fn nominal_100_beads() {
     let m = heavy("nominal", &[]);
     let full = get(&m, "line_fully_out_time_s");
@@ -201,7 +204,10 @@ fn nominal_100_beads() {
 
 /// Section 4.1 with the thesis' resistance parameters.
 #[test]
-#[cfg_attr(debug_assertions, ignore = "100-bead runs: slow in a debug build; cargo test --release runs them")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "100-bead runs: slow in a debug build; cargo test --release runs them"
+)]
 fn reel_laws_at_the_thesis_parameters() {
     let nominal = heavy("nominal", &[]);
     let rate = heavy("reel-line-out-rate", &[]);
@@ -284,7 +290,10 @@ fn reel_laws_at_the_thesis_parameters() {
 /// Section 3.2: drag ratio 5 at mass ratio 1 %; section 3.3: drag ratio 5
 /// at mass ratio 100 %.
 #[test]
-#[cfg_attr(debug_assertions, ignore = "100-bead runs: slow in a debug build; cargo test --release runs them")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "100-bead runs: slow in a debug build; cargo test --release runs them"
+)]
 fn drag_ratio_five() {
     let m = heavy("drag-ratio-mass1pct", &["follower.drag_ratio=5"]);
     let loss = 100.0 * (1.0 - get(&m, "lead_range_m") / get(&m, "untethered_lead_range_m"));
@@ -323,7 +332,10 @@ fn drag_ratio_five() {
 /// Section 3.1: the all-out method predicts lower loads and takes many
 /// more steps than pop-out (50 beads).
 #[test]
-#[cfg_attr(debug_assertions, ignore = "100-bead runs: slow in a debug build; cargo test --release runs them")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "100-bead runs: slow in a debug build; cargo test --release runs them"
+)]
 fn deployment_methods_at_50_beads() {
     let pop = heavy("convergence", &["tether.beads=50"]);
     let all = heavy(

@@ -19,11 +19,7 @@ fn tether(args: &[&str]) -> Output {
 }
 
 fn json(o: &Output) -> Value {
-    assert!(
-        o.status.success(),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     serde_json::from_slice(&o.stdout).expect("JSON on stdout")
 }
 
@@ -33,11 +29,19 @@ fn val_check_estimate_is_of_the_order_of_the_steps_taken() {
     for (name, sets) in [
         (
             "all-out",
-            ["tether.beads=20", "simulation.end_time=6", "simulation.output_rate=10"],
+            [
+                "tether.beads=20",
+                "simulation.end_time=6",
+                "simulation.output_rate=10",
+            ],
         ),
         (
             "nominal",
-            ["tether.beads=20", "simulation.end_time=8", "simulation.output_rate=10"],
+            [
+                "tether.beads=20",
+                "simulation.end_time=8",
+                "simulation.output_rate=10",
+            ],
         ),
     ] {
         let path = scenario(name);
@@ -86,7 +90,10 @@ fn check_warns_when_the_run_cannot_finish_within_max_steps() {
     let first = out.lines().next().unwrap_or_default();
     assert!(first.contains("valid, but"), "{out}");
     assert!(first.contains("simulation.max_steps = 1000"), "{first}");
-    assert!(err.contains("warning:") && err.contains("max_steps"), "{err}");
+    assert!(
+        err.contains("warning:") && err.contains("max_steps"),
+        "{err}"
+    );
 
     args.push("--json");
     let v = json(&tether(&args));
@@ -97,7 +104,12 @@ fn check_warns_when_the_run_cannot_finish_within_max_steps() {
     // And the run does stop at the limit, as warned.
     let tmp = tempfile::tempdir().unwrap();
     let out_dir = tmp.path().join("r");
-    let mut run = vec!["run", path.to_str().unwrap(), "--out", out_dir.to_str().unwrap()];
+    let mut run = vec![
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ];
     for s in &base {
         run.extend(["--set", s]);
     }
@@ -114,7 +126,11 @@ fn check_warns_when_the_run_cannot_finish_within_max_steps() {
     let o = tether(&args);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(!out.contains("but"), "{out}");
-    assert!(o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 #[test]

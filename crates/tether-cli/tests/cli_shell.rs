@@ -55,9 +55,15 @@ fn man_page_renders() {
     assert!(page.contains(".SH NAME") && page.contains(".SH SYNOPSIS"));
     assert!(page.contains(".SH SUBCOMMANDS"), "{page}");
     for sub in SUBCOMMANDS {
-        assert!(page.contains(&format!("tether\\-{sub}")), "man page lacks {sub}");
+        assert!(
+            page.contains(&format!("tether\\-{sub}")),
+            "man page lacks {sub}"
+        );
     }
-    assert!(page.contains("space"), "the description names space tethers");
+    assert!(
+        page.contains("space"),
+        "the description names space tethers"
+    );
     // Every line is text or a roff request (no stray control characters).
     assert!(page.lines().all(|l| !l.contains('\0')));
 

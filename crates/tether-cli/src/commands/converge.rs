@@ -26,11 +26,11 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::load_scenario;
+use super::progress::progress_bar;
 use super::run::default_out_dir;
 use super::ScenarioArgs;
 use crate::exit::CliError;
 use crate::plot::{converge_figures, Display};
-use super::progress::progress_bar;
 use tether_app::converge::{
     case_config, cases, run_convergence_with, ConvergeOptions, ConvergeProgress, Method,
     CONVERGE_COLUMNS,
@@ -297,6 +297,9 @@ mod tests {
         };
         let w = expensive_runs(s.config(), &heavy);
         assert_eq!(w.len(), 1, "{w:?}");
-        assert!(w[0].contains("200-bead all-out") && w[0].contains("minutes"), "{w:?}");
+        assert!(
+            w[0].contains("200-bead all-out") && w[0].contains("minutes"),
+            "{w:?}"
+        );
     }
 }

@@ -30,8 +30,8 @@ use super::ScenarioArgs;
 use crate::exit::CliError;
 use crate::plot::{envelope_figures, Display, EnvelopeCurve};
 use tether_app::optimize::{
-    law_for_limits, limits_from_arg, optimize_config_with, weights_of, Law, Limits, OptimizeOptions,
-    OptimizeResult,
+    law_for_limits, limits_from_arg, optimize_config_with, weights_of, Law, Limits,
+    OptimizeOptions, OptimizeResult,
 };
 use tether_app::output::atomic::AtomicOutputs;
 use tether_app::scenario::{Scenario, Units};
