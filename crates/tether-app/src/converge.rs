@@ -8,6 +8,11 @@
 //! distance between its follower and the finest run's over the times both
 //! runs cover. Step times come from [`Observer::on_step`] and are binned for
 //! the step-density figures.
+//!
+//! [`run_convergence_with`] reports each run's start and end
+//! ([`ConvergeProgress`]) to a hook, for progress bars; [`case_config`]
+//! gives a run's configuration (e.g. to estimate its cost first with
+//! `tether_core::stability::estimate_steps`).
 
 use std::fmt;
 use std::str::FromStr;

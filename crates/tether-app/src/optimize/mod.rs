@@ -27,6 +27,12 @@
 //! The wrapper [`nelder_mead`] works on any argmin [`CostFunction`] over
 //! `Vec<f64>` (e.g. [`FnCost`] around a closure) and records every
 //! evaluation.
+//!
+//! **Progress**: [`optimize_config_with`] calls a hook with an
+//! [`OptimizeProgress`] after every cost evaluation (one simulation run) and
+//! at the end of each start, from the worker threads; the library does no
+//! I/O, the front end draws it (`tether optimize`'s progress bar).
+//! [`nelder_mead_observed`] is the same for one simplex.
 
 pub mod cost;
 pub mod limits;
