@@ -89,7 +89,7 @@ const FT: f64 = FOOT_M;
 
 /// The nominal case at 20 beads (the bead count of the envelope studies).
 #[test]
-fn nominal_20_beads() {
+fn regress_nominal_20_beads() {
     let m = in_process("nominal", &["tether.beads=20"]);
     close(
         "full-out time",
@@ -149,7 +149,7 @@ fn nominal_20_beads() {
     debug_assertions,
     ignore = "100-bead runs: slow in a debug build; cargo test --release runs them"
 )]
-fn nominal_100_beads() {
+fn regress_nominal_100_beads() {
     let m = heavy("nominal", &[]);
     let full = get(&m, "line_fully_out_time_s");
     assert!(
@@ -208,7 +208,7 @@ fn nominal_100_beads() {
     debug_assertions,
     ignore = "100-bead runs: slow in a debug build; cargo test --release runs them"
 )]
-fn reel_laws_at_the_thesis_parameters() {
+fn regress_reel_laws_at_the_thesis_parameters() {
     let nominal = heavy("nominal", &[]);
     let rate = heavy("reel-line-out-rate", &[]);
     let line = heavy("reel-line-out", &[]);
@@ -294,7 +294,7 @@ fn reel_laws_at_the_thesis_parameters() {
     debug_assertions,
     ignore = "100-bead runs: slow in a debug build; cargo test --release runs them"
 )]
-fn drag_ratio_five() {
+fn regress_drag_ratio_five() {
     let m = heavy("drag-ratio-mass1pct", &["follower.drag_ratio=5"]);
     let loss = 100.0 * (1.0 - get(&m, "lead_range_m") / get(&m, "untethered_lead_range_m"));
     close("range loss at drag ratio 5 (%)", loss, 13.8, 0.3, false);
@@ -336,7 +336,7 @@ fn drag_ratio_five() {
     debug_assertions,
     ignore = "100-bead runs: slow in a debug build; cargo test --release runs them"
 )]
-fn deployment_methods_at_50_beads() {
+fn regress_deployment_methods_at_50_beads() {
     let pop = heavy("convergence", &["tether.beads=50"]);
     let all = heavy(
         "convergence",
@@ -368,7 +368,7 @@ fn deployment_methods_at_50_beads() {
 /// The line-out optimum found at 20 beads beats the thesis' parameters on
 /// this model's cost (two runs, not the whole optimisation).
 #[test]
-fn line_out_optimum_beats_the_thesis_parameters() {
+fn regress_line_out_optimum_beats_the_thesis_parameters() {
     let s = load("nominal", &["tether.beads=20"]);
     let mut base = s.config().clone();
     base.reel.resistance = tether_core::reel::ResistanceLaw::None;

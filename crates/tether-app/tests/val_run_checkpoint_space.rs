@@ -24,7 +24,7 @@ fn bits(s: &Summary, r: &Recorder) -> (Vec<u8>, Vec<u8>) {
 }
 
 #[test]
-fn val_checkpoint_in_contact_resumes_bit_identical() {
+fn checkpoint_in_contact_resumes_bit_identical() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios/space/solar-panel-swing.toml");
     let scenario = Scenario::from_path(&path).unwrap();

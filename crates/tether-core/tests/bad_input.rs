@@ -557,7 +557,7 @@ fn build(what: &str, c: &SystemConfig) -> Result<Simulation, ConfigError> {
 }
 
 #[test]
-fn val_every_invalid_parameter_is_a_named_config_error() {
+fn every_invalid_parameter_is_a_named_config_error() {
     let mut failures = Vec::new();
     let all = cases();
     for (what, edit, key, value) in &all {
@@ -610,7 +610,7 @@ fn val_every_invalid_parameter_is_a_named_config_error() {
 /// The nominal configuration and the edge values just inside every range are
 /// accepted (so the checks above are not refusing everything).
 #[test]
-fn val_boundary_values_are_accepted() {
+fn boundary_values_are_accepted() {
     let edits: Vec<(&str, Edit)> = vec![
         ("nominal", Box::new(|_| {})),
         ("zero area", Box::new(|c| c.lead.reference_area_m2 = 0.0)),
@@ -667,7 +667,7 @@ fn val_boundary_values_are_accepted() {
 /// negative or non-finite drag coefficients, mismatched lengths and empty
 /// tables are refused by `DragTable::new`, naming the entry.
 #[test]
-fn val_bad_drag_tables_are_named_config_errors() {
+fn bad_drag_tables_are_named_config_errors() {
     let nan = f64::NAN;
     let cases: Vec<(Vec<f64>, Vec<f64>, &str)> = vec![
         (vec![0.0, 1.0, 0.5], vec![0.2, 0.3, 0.4], "mach[2]"),
@@ -695,7 +695,7 @@ fn val_bad_drag_tables_are_named_config_errors() {
 /// deserialisation: the serialised nominal case with its lead's Mach column
 /// made non-increasing fails to load, and the error names the entry.
 #[test]
-fn val_deserialised_bad_drag_table_is_refused() {
+fn deserialised_bad_drag_table_is_refused() {
     let c = SystemConfig::frost1999_nominal();
     let mut v = serde_json::to_value(&c).unwrap();
     let mach = v["lead"]["drag"]["mach"]
@@ -713,7 +713,7 @@ fn val_deserialised_bad_drag_table_is_refused() {
 /// A run-time option: a non-positive or NaN output rate is a named error
 /// from `run_recorded`, not a panic or an endless loop.
 #[test]
-fn val_bad_output_rate_is_a_named_error() {
+fn bad_output_rate_is_a_named_error() {
     let mut c = SystemConfig::frost1999_nominal();
     c.tether.beads = 2;
     c.solver.end_time_s = 0.1;
@@ -730,7 +730,7 @@ fn val_bad_output_rate_is_a_named_error() {
 /// one must either be refused or normalised properly (follower at distance
 /// L from the lead), never silently collapse the line to a point.
 #[test]
-fn val_huge_direction_vector_is_normalised_or_refused() {
+fn huge_direction_vector_is_normalised_or_refused() {
     let mut c = SystemConfig::frost1999_nominal();
     c.tether.beads = 2;
     c.deployment = Deployment::FullyDeployed {

@@ -140,7 +140,7 @@ fn run(sim: &Simulation) -> (u64, u64, Summary, Recorder) {
 }
 
 #[test]
-fn val_same_config_twice_is_bit_identical() {
+fn same_config_twice_is_bit_identical() {
     let c = config();
     let (hs1, hr1, s1, r1) = run(&Simulation::new(&c).unwrap());
     let (hs2, hr2, s2, r2) = run(&Simulation::new(&c).unwrap());
@@ -171,7 +171,7 @@ fn val_same_config_twice_is_bit_identical() {
 }
 
 #[test]
-fn val_four_threads_sharing_a_simulation_are_bit_identical() {
+fn four_threads_sharing_a_simulation_are_bit_identical() {
     let c = config();
     let sim = Simulation::new(&c).unwrap();
     let (hs, hr, _, _) = run(&sim);
@@ -198,7 +198,7 @@ fn val_four_threads_sharing_a_simulation_are_bit_identical() {
 /// are bit-identical. Extremes may differ (samples are extra observation
 /// points), so they are not compared.
 #[test]
-fn val_output_rate_does_not_change_the_trajectory() {
+fn output_rate_does_not_change_the_trajectory() {
     let c = config();
     let sim = Simulation::new(&c).unwrap();
     let only = sim.run_summary().unwrap();
@@ -248,7 +248,7 @@ fn val_output_rate_does_not_change_the_trajectory() {
 /// sampler, the event locator.) Checked at the state of a pop-out run in
 /// mid-deployment, with air, after several bead releases.
 #[test]
-fn val_rhs_has_no_hidden_state() {
+fn rhs_has_no_hidden_state() {
     let mut c = config();
     c.solver.end_time_s = 3.5;
     let p = Params::new(&c).unwrap();
@@ -365,7 +365,7 @@ fn space_config() -> SystemConfig {
 }
 
 #[test]
-fn val_space_run_with_contacts_is_bit_identical_across_threads() {
+fn space_run_with_contacts_is_bit_identical_across_threads() {
     let c = space_config();
     let sim = Simulation::new(&c).unwrap();
     let (hs, hr, s, _) = run(&sim);
@@ -390,7 +390,7 @@ fn val_space_run_with_contacts_is_bit_identical_across_threads() {
 }
 
 #[test]
-fn val_space_output_rate_does_not_change_the_trajectory() {
+fn space_output_rate_does_not_change_the_trajectory() {
     let mut c = space_config();
     // A slack drop onto the panel too, so a node comes to rest on a face.
     c.initial.follower_velocity_m_s = Some([4.0, 0.3, 0.0]);

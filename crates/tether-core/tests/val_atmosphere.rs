@@ -84,7 +84,7 @@ fn compare(csv: &str, name: &str, tolerance: f64) -> [(f64, f64); 4] {
 }
 
 #[test]
-fn matches_the_printed_table_within_0_1_percent() {
+fn val_matches_the_printed_table_within_0_1_percent() {
     let reference = rows(PRINTED);
     assert!(reference.len() >= 12);
     // Every layer of the model is represented (geopotential bases 0, 11, 20,
@@ -110,7 +110,7 @@ fn matches_the_printed_table_within_0_1_percent() {
 }
 
 #[test]
-fn printed_table_agrees_to_its_printed_digits() {
+fn val_printed_table_agrees_to_its_printed_digits() {
     // Tighter than the 0.1 % budget: apart from last-digit rounding, the
     // printed values and the computation agree to a few 1e-5.
     let worst = compare(PRINTED, "printed Table I (tight)", 1e-3);
@@ -120,7 +120,7 @@ fn printed_table_agrees_to_its_printed_digits() {
 }
 
 #[test]
-fn matches_the_independent_implementation_within_0_1_percent() {
+fn val_matches_the_independent_implementation_within_0_1_percent() {
     let worst = compare(INDEPENDENT, "ussa1976 0.3.4", 1e-3);
     // Pressure, density and speed of sound agree to the csv's rounding; the
     // temperature at 86 km differs by 4.2e-4 because the csv reports the
@@ -132,7 +132,7 @@ fn matches_the_independent_implementation_within_0_1_percent() {
 }
 
 #[test]
-fn table_matches_the_exact_function_within_1e_5() {
+fn val_table_matches_the_exact_function_within_1e_5() {
     let table = us1976_table();
     let mut worst_rho = (0.0_f64, 0.0);
     let mut worst_a = (0.0_f64, 0.0);

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 #[test]
-fn val_model_md_lists_every_feature_file() {
+fn model_md_lists_every_feature_file() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let doc = std::fs::read_to_string(root.join("../../docs/model.md")).expect("docs/model.md");
     let src = root.join("src");

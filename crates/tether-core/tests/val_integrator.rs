@@ -412,7 +412,7 @@ impl OdeSystem for Broken {
 }
 
 #[test]
-fn val_nan_rhs_reports_component() {
+fn nan_rhs_reports_component() {
     let m = Dopri5::new(1e-6, 1e-6).unwrap();
     let mut s = Stepper::new(&m, &mut Broken, 0.0, &[0.0, 0.0], 1.0).unwrap();
     let err = loop {
@@ -436,7 +436,7 @@ fn val_nan_rhs_reports_component() {
 }
 
 #[test]
-fn val_invalid_tolerances_name_parameter() {
+fn invalid_tolerances_name_parameter() {
     for bad in [0.0, -1.0, f64::NAN] {
         for (rtol, atol, which) in [(bad, 1e-6, "rtol"), (1e-6, bad, "atol")] {
             match Dopri5::new(rtol, atol) {
@@ -451,7 +451,7 @@ fn val_invalid_tolerances_name_parameter() {
 }
 
 #[test]
-fn val_reversed_or_infinite_interval_is_invalid() {
+fn reversed_or_infinite_interval_is_invalid() {
     let m = Dopri5::new(1e-6, 1e-6).unwrap();
     for (t0, t_end) in [
         (1.0, 1.0),

@@ -28,7 +28,7 @@ fn table_paths(doc: &str) -> Vec<String> {
 }
 
 #[test]
-fn val_where_each_piece_lives_matches_the_files() {
+fn where_each_piece_lives_matches_the_files() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let doc = std::fs::read_to_string(root.join("../../docs/model.md")).unwrap();
     let paths = table_paths(&doc);

@@ -59,7 +59,7 @@ fn released_beads<O: tether_core::Observer>(run: &Run<'_, O>) -> usize {
 }
 
 #[test]
-fn val_checkpoint_mid_pop_out_resumes_bit_identical() {
+fn checkpoint_mid_pop_out_resumes_bit_identical() {
     let c = drop_config();
     let sim = Simulation::new(&c).unwrap();
     let (s_ref, r_ref) = straight(&sim);
@@ -94,7 +94,7 @@ fn val_checkpoint_mid_pop_out_resumes_bit_identical() {
 }
 
 #[test]
-fn val_checkpoints_at_many_times_resume_bit_identical() {
+fn checkpoints_at_many_times_resume_bit_identical() {
     let c = drop_config();
     let sim = Simulation::new(&c).unwrap();
     let (s_ref, _) = straight(&sim);
@@ -113,7 +113,7 @@ fn val_checkpoints_at_many_times_resume_bit_identical() {
 }
 
 #[test]
-fn val_stepped_to_100_irregular_times_matches_straight_run() {
+fn stepped_to_100_irregular_times_matches_straight_run() {
     let c = drop_config();
     let sim = Simulation::new(&c).unwrap();
     let (s_ref, r_ref) = straight(&sim);
@@ -152,7 +152,7 @@ fn val_stepped_to_100_irregular_times_matches_straight_run() {
 /// The state read inside a step is the dense output: at a sample time it
 /// equals the sample the straight run recorded.
 #[test]
-fn val_state_read_between_steps_equals_the_recorded_sample() {
+fn state_read_between_steps_equals_the_recorded_sample() {
     let c = drop_config();
     let sim = Simulation::new(&c).unwrap();
     let (_, r_ref) = straight(&sim);
@@ -305,7 +305,7 @@ fn val_reel_brake_set_between_steps_stops_the_reel() {
 }
 
 #[test]
-fn val_bad_requests_are_errors() {
+fn bad_requests_are_errors() {
     let c = drop_config();
     let sim = Simulation::new(&c).unwrap();
     let mut run = sim.start(&RunOptions::default(), NoOutput).unwrap();
@@ -338,7 +338,7 @@ fn val_bad_requests_are_errors() {
 }
 
 #[test]
-fn val_corrupt_or_foreign_checkpoints_are_errors() {
+fn corrupt_or_foreign_checkpoints_are_errors() {
     let c = drop_config();
     let sim = Simulation::new(&c).unwrap();
     let mut run = sim.start(&RunOptions::default(), NoOutput).unwrap();

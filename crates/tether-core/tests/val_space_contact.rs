@@ -481,7 +481,7 @@ fn capstan_common(cr: &CapstanRun, label: &str) {
 ///
 /// Both cases run; a failure of either fails the test, naming it.
 #[test]
-fn capstan_static_wrap_holds_below_ratio_and_slips_above() {
+fn val_capstan_static_wrap_holds_below_ratio_and_slips_above() {
     let hold = std::panic::catch_unwind(|| capstan_case(0.8));
     let slip = std::panic::catch_unwind(|| capstan_case(1.5));
     let failed: Vec<&str> = [("hold (0.8 e^(μθ))", &hold), ("slip (1.5 e^(μθ))", &slip)]
@@ -651,7 +651,7 @@ fn follower_over_square_panel(
 /// fall). Bound 1e-6 relative: the line's pull changes the velocity by
 /// < 1e-6 m/s over the run, the event is located to 1e-12 s.
 #[test]
-fn bead_dropped_onto_panel_rebounds_with_restitution() {
+fn val_bead_dropped_onto_panel_rebounds_with_restitution() {
     let (z0, h, rc, l) = (1.0, 0.02, 0.6, 12.0);
     let v0 = V3::new(0.3, 0.1, -0.5);
     let mut c = follower_over_square_panel(V3::new(0.0, 0.0, z0), v0, l, G, h, rc);
@@ -785,7 +785,7 @@ fn pendulum_e0(c: &SystemConfig, rec: &Recorder, v0: Vec3) -> f64 {
 }
 
 /// The energy of the frictionless pendulum at sample `k` (see
-/// `energy_conserved_with_frictionless_edge_and_elastic_impacts`): the
+/// `val_energy_conserved_with_frictionless_edge_and_elastic_impacts`): the
 /// kinetic energy, plus gravity's (heights from `z0`), plus the elastic
 /// energy over the path through the contact points. Returns (total,
 /// elastic), J, and appends the contact points' y to `contact_y`.
@@ -866,7 +866,7 @@ fn pendulum_energy(
 /// non-conservative contact shows), that a contact was made, slid along the
 /// edge and was released, and that the follower bounced off the wall.
 #[test]
-fn energy_conserved_with_frictionless_edge_and_elastic_impacts() {
+fn val_energy_conserved_with_frictionless_edge_and_elastic_impacts() {
     let v0 = [4.0, 0.8, 0.0];
     let mut c = frictionless_pendulum(v0, true);
     c.solver.end_time_s = 2.0;
@@ -1178,7 +1178,7 @@ fn shortest_path_point(a: &V3, b: &V3, e0: &V3, e: &V3, len: f64) -> V3 {
 /// slacken it for moments). The pendulum swings with a y component so the
 /// contact moves along the edge (asserted: > 1 cm).
 #[test]
-fn contact_slides_along_frictionless_edge_to_shortest_path() {
+fn val_contact_slides_along_frictionless_edge_to_shortest_path() {
     let mut c = frictionless_pendulum([4.0, 0.8, 0.0], false);
     c.solver.end_time_s = 1.3;
     let sim = Simulation::new(&c).unwrap_or_else(|e| panic!("configuration rejected: {e}"));
@@ -1391,7 +1391,7 @@ fn line_passes_through(c: &SystemConfig, rec: &Recorder, k: usize) -> Option<Str
 /// the lead's leg at the end at the distance the line ran, and no piece of
 /// the line through the plate at any sample.
 #[test]
-fn line_runs_over_frictionless_edge_like_a_pulley_as_a_bead_passes() {
+fn val_line_runs_over_frictionless_edge_like_a_pulley_as_a_bead_passes() {
     let rho = 1.5;
     let s_end = 1.6;
     let (mut c, legs) = edge_legs(0.0);
@@ -1673,7 +1673,7 @@ fn contact_slips_off_a_corner_and_the_line_never_passes_through_the_panel() {
 /// never comes within the thickness over the face), and the line never
 /// passes through the panel.
 #[test]
-fn node_striking_a_panel_rim_rebounds_with_restitution() {
+fn val_node_striking_a_panel_rim_rebounds_with_restitution() {
     let (h, rc, l, x0, z0) = (0.02, 0.6, 12.0, -1.5, 0.005);
     let v0 = V3::new(0.4, 0.05, 0.0);
     let mut c = follower_over_square_panel(V3::new(x0, 0.0, z0), v0, l, 0.0, h, rc);

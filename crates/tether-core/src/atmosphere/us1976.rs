@@ -173,7 +173,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn layer_base_values_match_the_standard() {
+    fn val_layer_base_values_match_the_standard() {
         // Table 4 of the standard: base TM and P of each layer.
         let expected = [
             (0.0, 288.15, 101_325.0),
@@ -206,7 +206,7 @@ mod tests {
     }
 
     #[test]
-    fn top_of_range_matches_geopotential_top() {
+    fn val_top_of_range_matches_geopotential_top() {
         let h = geopotential_m(MAX_ALTITUDE_M);
         assert!((h - 84_852.0).abs() < 0.1, "{h}");
     }

@@ -413,7 +413,7 @@ mod tests {
     /// is allowed; changing them turns no space feature on; a configuration
     /// saved without them reads back with the defaults.
     #[test]
-    fn val_contact_parameters_are_checked_and_default() {
+    fn contact_parameters_are_checked_and_default() {
         let mut c = SpaceConfig::default();
         assert!(c.validate(4, 100.0).is_ok());
         c.contact.release_margin_thicknesses = -1.0;

@@ -121,7 +121,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn frictionless_edge_gives_equal_tension_equal_to_the_straight_line() {
+    fn val_frictionless_edge_gives_equal_tension_equal_to_the_straight_line() {
         let (ea, u) = (2.0e4, 5.0);
         let x = capstan_split(3.0, 2.5, u, 1.0).unwrap();
         let t1 = piece_tension(ea, 3.0, x);
@@ -132,7 +132,7 @@ mod tests {
     }
 
     #[test]
-    fn ratio_is_exactly_the_capstan_factor_across_a_range() {
+    fn val_ratio_is_exactly_the_capstan_factor_across_a_range() {
         for &k in &[1.0, 1.01, 1.5, 3.0, 20.0] {
             for &(sl1, sl2) in &[(1.0, 9.5), (5.0, 5.2), (9.0, 1.3)] {
                 let u = 10.0;
