@@ -9,7 +9,9 @@ pub mod converge;
 pub mod envelope;
 pub mod optimize;
 pub mod plot;
+pub mod progress;
 pub mod run;
+pub mod shell;
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -34,12 +36,13 @@ pub struct ScenarioArgs {
     pub set: Vec<String>,
 }
 
-/// Unit system of a command's input and table output.
+/// Unit system of a command's input, tables and figures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum UnitSystem {
-    /// SI: m, kg, N, s, m/s (atmosphere tables: kg/m³, Pa, K).
+    /// SI: m, kg, N, s, m/s (the atmosphere: kg/m³, Pa, K).
     Si,
-    /// US customary: ft, slug, lbf, s, ft/s (atmosphere tables: slug/ft³, lbf/ft², °R).
+    /// US customary: ft, slug, lbf, s, ft/s (the atmosphere: slug/ft³,
+    /// lbf/ft², °R).
     Us,
 }
 

@@ -66,7 +66,9 @@ pub struct SeveranceConfig {
 /// reverse of pop-out deployment). Scenario files: `[retrieval]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RetrievalConfig {
-    /// When hauling starts, s (>= 0). Before it the reel is locked.
+    /// When hauling starts, s (>= 0). Before it the reel is locked, whatever
+    /// the deployment: a pop-out line pays nothing out first. Hauling that
+    /// starts at or below the stop length stops at once.
     pub start_time_s: f64,
     /// The haul-in law.
     pub law: RetrievalLaw,
@@ -411,7 +413,7 @@ mod tests {
     /// is allowed; changing them turns no space feature on; a configuration
     /// saved without them reads back with the defaults.
     #[test]
-    fn val_contact_parameters_are_checked_and_default() {
+    fn contact_parameters_are_checked_and_default() {
         let mut c = SpaceConfig::default();
         assert!(c.validate(4, 100.0).is_ok());
         c.contact.release_margin_thicknesses = -1.0;
