@@ -238,9 +238,9 @@ fn optimise_designs(
         }
         let mut sd = s.clone();
         apply_param(&mut sd, &a.param, v)?;
-        let report = |d: usize, t: usize| bar.report(d, t);
-    let ctl = tether_app::control::Control::new().with_progress(&report);
-    let r = optimize_config_controlled(
+        let on_progress = |d: usize, t: usize| bar.report(d, t);
+        let ctl = tether_app::control::Control::new().with_progress(&on_progress);
+        let r = optimize_config_controlled(
             sd.config(),
             law,
             limits,

@@ -30,8 +30,8 @@ use super::ScenarioArgs;
 use crate::exit::CliError;
 use crate::plot::Display;
 use tether_app::optimize::{
-    limits_from_arg, optimize_config_controlled, optimum_document, weights_of, DeviationReference, Law,
-    NelderMeadOptions, OptimizeOptions, OptimizeResult,
+    limits_from_arg, optimize_config_controlled, optimum_document, weights_of, DeviationReference,
+    Law, NelderMeadOptions, OptimizeOptions, OptimizeResult,
 };
 use tether_app::output::atomic::AtomicOutputs;
 use tether_app::output::summary_json::write_json;
@@ -163,8 +163,8 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), CliError> {
         eprintln!("optimising the {} law from {} starts ...", a.law, a.starts);
     }
     let bar = optimize_bar(1, a.starts, a.max_iters, a.quiet);
-    let report = |d: usize, t: usize| bar.report(d, t);
-    let ctl = tether_app::control::Control::new().with_progress(&report);
+    let on_progress = |d: usize, t: usize| bar.report(d, t);
+    let ctl = tether_app::control::Control::new().with_progress(&on_progress);
     let r = optimize_config_controlled(
         s.config(),
         a.law,
