@@ -68,7 +68,9 @@ impl Method for AnyMethod {
     ) -> Result<Stepper, IntegrationError> {
         match self {
             AnyMethod::Dopri5(m) => m.start(sys, t0, y0, t_end).map(Stepper::Dopri5),
-            AnyMethod::Rosenbrock(m) => m.start(sys, t0, y0, t_end).map(Stepper::Rosenbrock),
+            AnyMethod::Rosenbrock(m) => m
+                .start(sys, t0, y0, t_end)
+                .map(|s| Stepper::Rosenbrock(Box::new(s))),
             AnyMethod::Auto(m) => m
                 .start(sys, t0, y0, t_end)
                 .map(|s| Stepper::Auto(Box::new(s))),
@@ -108,11 +110,15 @@ impl Method for AnyMethod {
 /// ```
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+// The variants' sizes differ (DOPRI5's state inline, the others boxed): the
+// run holds one stepper, so the size does not matter, and the explicit
+// method is not put behind an indirection.
+#[allow(clippy::large_enum_variant)]
 pub enum Stepper {
     /// A run of [`Dopri5`].
     Dopri5(Dopri5Stepper),
     /// A run of [`Rosenbrock`].
-    Rosenbrock(RosenbrockStepper),
+    Rosenbrock(Box<RosenbrockStepper>),
     /// A run of [`Auto`].
     Auto(Box<AutoStepper>),
 }

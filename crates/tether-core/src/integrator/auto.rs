@@ -194,7 +194,7 @@ impl AutoStepper {
     }
 
     /// Switches to the Rosenbrock method at the current DOPRI5 point.
-    fn to_rosenbrock<S: OdeSystem + ?Sized>(
+    fn switch_to_rosenbrock<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &mut S,
     ) -> Result<(), IntegrationError> {
@@ -215,7 +215,7 @@ impl AutoStepper {
         Ok(())
     }
 
-    fn to_dopri5(&mut self) {
+    fn switch_to_dopri5(&mut self) {
         let r = self.r.as_ref().expect("active");
         let (t, h, t_end) = (r.t(), r.h(), r.t_end());
         self.d.adopt(t, r.y(), r.dydt(), h, t_end, r.events());
@@ -263,13 +263,13 @@ impl MethodStepper for AutoStepper {
                     && self.recent_stiff() >= sw.stiff_steps
                     && self.d.f_valid() =>
             {
-                self.to_rosenbrock(sys)?
+                self.switch_to_rosenbrock(sys)?
             }
             Active::Rosenbrock
                 if self.explicit_count >= sw.explicit_steps
                     && self.r.as_ref().is_some_and(|r| r.f_valid()) =>
             {
-                self.to_dopri5()
+                self.switch_to_dopri5()
             }
             _ => {}
         }

@@ -368,7 +368,8 @@ impl TetherOde<'_> {
         // S = σ² I − σ Q − P (rows of a node that is not integrated: σ I).
         for b in 0..blocks {
             let moving = w.moving[b];
-            let parts: [(fn(&BlockTridiagonal, usize) -> &[f64], bool); 3] = [
+            type Get = fn(&BlockTridiagonal, usize) -> &[f64];
+            let parts: [(Get, bool); 3] = [
                 (BlockTridiagonal::diag, true),
                 (BlockTridiagonal::lower, b > 0),
                 (BlockTridiagonal::upper, b + 1 < blocks),
@@ -462,8 +463,8 @@ impl TetherOde<'_> {
             if b + 1 < blocks {
                 mul(w.q.upper(b), w.order[b + 1]);
             }
-            for j in 0..3 {
-                w.rhs[3 * b + j] -= acc[j];
+            for (j, a) in acc.iter().enumerate() {
+                w.rhs[3 * b + j] -= a;
                 if w.reel {
                     w.rhs[3 * b + j] -= w.col_q[3 * b + j] * rs;
                 }
