@@ -63,7 +63,7 @@ pub mod tableau;
 pub use any::{AnyMethod, Stepper};
 pub use auto::{Active, Auto, AutoStepper, Switching};
 pub use controller::PiController;
-pub use dopri5::{Dopri5, Dopri5Stepper};
+pub use dopri5::{Dopri5, Dopri5Stepper, DEFAULT_STABILITY_GUARD, STABLE_H_RHO};
 pub use error::IntegrationError;
 pub use events::Direction;
 pub use jacobian::{BlockTridiagonal, DenseLu, JacobianUnavailable, Singular, WSupport, WUpdate};
