@@ -357,8 +357,11 @@ fn regress_deployment_methods_at_50_beads() {
         true,
     );
     let steps = |m: &Metrics| get(m, "steps_accepted") + get(m, "steps_rejected");
+    // The short early line of all-out deployment is stiff: it costs more
+    // steps than pop-out (more than 5× under DOPRI5 alone; about 2× with
+    // the default automatic switching to the L-stable method).
     assert!(
-        steps(&all) > 5.0 * steps(&pop),
+        steps(&all) > 1.5 * steps(&pop),
         "all-out {} vs pop-out {} steps",
         steps(&all),
         steps(&pop)

@@ -25,6 +25,7 @@ fn json(o: &Output) -> Value {
 
 #[test]
 fn val_check_estimate_is_of_the_order_of_the_steps_taken() {
+    // DOPRI5 runs: the estimate is its stability bound.
     let tmp = tempfile::tempdir().unwrap();
     for (name, sets) in [
         (
@@ -33,6 +34,7 @@ fn val_check_estimate_is_of_the_order_of_the_steps_taken() {
                 "tether.beads=20",
                 "simulation.end_time=6",
                 "simulation.output_rate=10",
+                "simulation.integrator=\"dopri5\"",
             ],
         ),
         (
@@ -41,6 +43,7 @@ fn val_check_estimate_is_of_the_order_of_the_steps_taken() {
                 "tether.beads=20",
                 "simulation.end_time=8",
                 "simulation.output_rate=10",
+                "simulation.integrator=\"dopri5\"",
             ],
         ),
     ] {
@@ -77,7 +80,12 @@ fn val_check_estimate_is_of_the_order_of_the_steps_taken() {
 #[test]
 fn check_warns_when_the_run_cannot_finish_within_max_steps() {
     let path = scenario("all-out");
-    let base = ["tether.beads=20", "simulation.end_time=6"];
+    // The estimate is DOPRI5's stability bound: it holds a DOPRI5 run.
+    let base = [
+        "tether.beads=20",
+        "simulation.end_time=6",
+        "simulation.integrator=\"dopri5\"",
+    ];
     let mut args = vec!["check", path.to_str().unwrap()];
     for s in &base {
         args.extend(["--set", s]);

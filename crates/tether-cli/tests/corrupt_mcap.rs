@@ -120,7 +120,8 @@ fn a_corrupt_uncompressed_chunk_size_is_unreadable_mcap() {
             c.uncompressed_size_at,
         ] {
             let mut b = good.clone();
-            b[at] = 0xad;
+            // (A byte that is already 0xad gets the other value.)
+            b[at] = if good[at] == 0xad { 0x13 } else { 0xad };
             assert_unreadable(&b, &format!("chunk {i}, byte {at}"));
             if i == 0 {
                 plot_fails(tmp.path(), &b, &format!("byte {at}"));

@@ -349,10 +349,10 @@ fn corrupt_or_foreign_checkpoints_are_errors() {
         CheckpointError::NotACheckpoint
     );
     let mut v2 = bytes.clone();
-    v2[8] = 2;
+    v2[8] = 99;
     assert!(matches!(
         Checkpoint::from_bytes(&v2),
-        Err(CheckpointError::Version { found: 2, .. })
+        Err(CheckpointError::Version { found: 99, .. })
     ));
     // Every truncation is an error, never a panic.
     for len in (0..bytes.len()).step_by(97) {

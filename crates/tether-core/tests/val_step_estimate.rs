@@ -19,6 +19,8 @@ fn case(beads: usize, end_s: f64, deployment: Deployment) -> SystemConfig {
     c.tether.beads = beads;
     c.solver.end_time_s = end_s;
     c.deployment = deployment;
+    // The estimate is DOPRI5's stability bound.
+    c.solver.method = tether_core::integrator::MethodKind::Dopri5;
     c
 }
 

@@ -675,7 +675,13 @@ mod tests {
     #[test]
     fn metric_columns_are_the_summary_fields() {
         let v = serde_json::to_value(Summary::default()).unwrap();
-        let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
+        // Every field but the integrator's work report (not a metric).
+        let keys: Vec<&String> = v
+            .as_object()
+            .unwrap()
+            .keys()
+            .filter(|k| *k != "integrator")
+            .collect();
         assert_eq!(keys.len(), METRIC_COLUMNS.len());
         for c in METRIC_COLUMNS {
             assert!(v.get(*c).is_some(), "{c}");
@@ -700,7 +706,8 @@ mod tests {
         let template = serde_json::to_value(Summary::default()).unwrap();
         let mut fields = serde_json::Map::new();
         for (i, c) in METRIC_COLUMNS.iter().enumerate() {
-            let x = if template[*c].is_u64() {
+            // Counts and element indices (also the optional ones) are integers.
+            let x = if template[*c].is_u64() || c.ends_with("_element") {
                 serde_json::json!(i as u64 + 1)
             } else {
                 serde_json::json!(i as f64 + 1.5)

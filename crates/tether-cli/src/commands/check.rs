@@ -38,6 +38,9 @@
 //!   little line out). All-out from little line out is much stiffer at the
 //!   start (λ grows as L/s), which the estimate follows with a free-flight
 //!   model of the line out;
+//!   The bound is DOPRI5's: a run with `simulation.integrator = "auto"`
+//!   (the default) or `"rosenbrock"` takes the stiff phases with the
+//!   L-stable method and is not held to it (nor warned about it).
 //! - `simulation.max_steps`: when the estimate exceeds it the scenario is
 //!   "valid, but" the run would stop early, and `check` says so (and warns
 //!   on standard error).
@@ -172,7 +175,11 @@ pub fn derive(c: &SystemConfig) -> Result<Derived, ConfigError> {
         end_time_s: c.solver.end_time_s,
         expected_steps: estimate.steps,
         max_steps: c.solver.max_steps,
-        within_max_steps: estimate.steps <= c.solver.max_steps as f64,
+        // The bound is DOPRI5's: with the stiff method in the run
+        // (simulation.integrator = "auto" or "rosenbrock") the run is not
+        // held to it.
+        within_max_steps: c.solver.method != tether_core::integrator::MethodKind::Dopri5
+            || estimate.steps <= c.solver.max_steps as f64,
     };
     if matches!(c.deployment, Deployment::PopOut) {
         let lmin = c.solver.exit_min_length_fraction * l;
@@ -302,7 +309,7 @@ pub fn derived_table(d: &Derived, us: bool) -> QuantityTable {
     )
     .row("end time", Some(d.end_time_s), Dim::Time)
     .row(
-        "estimated steps (stability bound)",
+        "DOPRI5 steps at its stability bound",
         Some(d.expected_steps.ceil()),
         Dim::Count,
     )

@@ -581,7 +581,8 @@ mod tests {
         assert_eq!(line("deepest through a panel"), "—");
         assert_eq!(line("severance time"), "—");
         assert_eq!(line("beads absorbed"), "3");
-        // The Frost rows are all still there, in the same order.
+        // The drop-only rows (ranges, impacts, steady state, snatch) are
+        // left out of a space table; the others keep the drop table's order.
         let frost = summary_table(&s, false, false).render();
         let labels = |t: &str| -> Vec<String> {
             t.lines()
@@ -593,6 +594,22 @@ mod tests {
             .into_iter()
             .filter(|l| !SPACE_LABELS.contains(&l.as_str()))
             .collect();
-        assert_eq!(with, labels(&frost));
+        let frost = labels(&frost);
+        let mut rest = frost.iter();
+        for l in &with {
+            assert!(
+                rest.any(|f| f == l),
+                "{l} out of the drop table's order: {frost:?}"
+            );
+        }
+        for gone in [
+            "lead range",
+            "untethered lead range",
+            "time to steady state",
+            "snatch load",
+        ] {
+            assert!(!with.iter().any(|l| l == gone), "{gone} in a space table");
+        }
+        assert!(with.iter().any(|l| l == "max tension"));
     }
 }

@@ -62,6 +62,9 @@ pub(crate) struct ChainW {
     /// Per block: the node is integrated with `x' = v` (false: down/fixed,
     /// its rows are those of `σ I`).
     moving: Vec<bool>,
+    /// Per block: the node's acceleration comes from its forces (false: a
+    /// prescribed end, whose acceleration rows are zero).
+    accel: Vec<bool>,
     /// `P = M⁻¹ K`, 1/s², and `Q = M⁻¹ C`, 1/s, over `order`.
     p: BlockTridiagonal,
     q: BlockTridiagonal,
@@ -151,7 +154,13 @@ impl TetherOde<'_> {
             w.y_pert = vec![0.0; dim];
         }
         w.moving.clear();
+        w.accel.clear();
         for &i in &w.order {
+            w.accel.push(
+                !self.mode.joined
+                    && !self.mode.down[i]
+                    && (i != 0 && i != n || matches!(p.motion(i), EndMotion::Free)),
+            );
             let integrated = !self.mode.down[i]
                 && !matches!(
                     if i == 0 || i == n {
@@ -496,6 +505,17 @@ impl TetherOde<'_> {
             if next < blocks && w.order[next] == i {
                 let b = next;
                 next += 1;
+                if w.moving[b] && !w.accel[b] {
+                    // Zero acceleration rows (a prescribed end): u_v = r_v/σ
+                    // and u_x = (r_x + u_v)/σ exactly, so a constant
+                    // velocity stays bit for bit constant.
+                    for j in 0..3 {
+                        let uv = x[6 * i + 3 + j] * inv_sigma;
+                        x[6 * i + j] = (x[6 * i + j] + uv) * inv_sigma;
+                        x[6 * i + 3 + j] = uv;
+                    }
+                    continue;
+                }
                 if w.moving[b] {
                     for j in 0..3 {
                         let uq = w.rhs[3 * b + j];
