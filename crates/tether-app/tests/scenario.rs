@@ -1052,3 +1052,54 @@ fn controller_beta_and_method_are_checked_and_used() {
     apply_sets(&mut s, &["simulation.controller_beta=0.1".to_string()]).unwrap();
     assert_eq!(s.config().solver.controller_beta, 0.1);
 }
+
+#[test]
+fn integrator_key_chooses_the_method_and_reaches_the_summary() {
+    use tether_core::integrator::MethodKind;
+    // An unknown integrator is named with the choices.
+    let e = err(&format!("{BASE}[simulation]\nintegrator = \"rk4\"\n"));
+    assert_eq!(e.key.as_deref(), Some("simulation.integrator"), "{e}");
+    assert_eq!(e.line, Some(20), "{e}");
+    for choice in ["auto", "dopri5", "rosenbrock", "ros34pw2"] {
+        assert!(e.to_string().contains(choice), "{choice}: {e}");
+    }
+    for (name, kind) in [
+        ("auto", MethodKind::Auto),
+        ("dopri5", MethodKind::Dopri5),
+        ("rosenbrock", MethodKind::Rosenbrock),
+        ("ros34pw2", MethodKind::Rosenbrock),
+    ] {
+        let text = format!("{BASE}[simulation]\nend_time = 3\nintegrator = \"{name}\"\n");
+        let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+        assert_eq!(s.config().solver.method, kind, "{name}");
+        let summary = tether_core::Simulation::new(s.config())
+            .unwrap()
+            .run_summary()
+            .unwrap();
+        assert_eq!(summary.integrator.method, kind.as_str(), "{name}");
+        let ig = &summary.integrator;
+        // The methods' shares add up to the run's totals.
+        assert_eq!(
+            ig.dopri5.steps_accepted + ig.rosenbrock.steps_accepted,
+            summary.steps_accepted,
+            "{name}"
+        );
+        assert_eq!(
+            ig.dopri5.rhs_evals + ig.rosenbrock.rhs_evals,
+            summary.rhs_evals,
+            "{name}"
+        );
+        match kind {
+            MethodKind::Dopri5 => assert_eq!(ig.rosenbrock.steps_accepted, 0),
+            MethodKind::Rosenbrock => {
+                assert_eq!(ig.dopri5.steps_accepted, 0);
+                assert_eq!(ig.rosenbrock.jacobian_evals, ig.rosenbrock.steps_accepted);
+            }
+            MethodKind::Auto => {}
+        }
+    }
+    // The older key still works.
+    let text = format!("{BASE}[simulation]\nmethod = \"rosenbrock\"\n");
+    let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+    assert_eq!(s.config().solver.method, MethodKind::Rosenbrock);
+}

@@ -17,7 +17,8 @@
 //! state and call [`MethodStepper::restart`]. Steppers are `Clone` and
 //! serde-serialisable: a deserialised stepper continues bit for bit.
 //! Drivers hold the enums [`AnyMethod`] and [`Stepper`], chosen by
-//! [`MethodKind`] (`simulation.method` in scenario files).
+//! [`MethodKind`] (`simulation.integrator` in scenario files; default
+//! automatic switching).
 //!
 //! | file | what |
 //! |---|---|
