@@ -23,8 +23,10 @@ PRELUDE = """
 import sys, time
 import tether
 s = tether.Scenario.from_toml({scenario!r})
-# No ground, a day of flight: the work never ends by itself within the test.
-s.update({{"environment.ground": False, "simulation.end_time": 86400, "tether.beads": 40}})
+# No ground, a day of flight: the work never ends by itself within the test
+# (sampled rarely, so that a day's samples stay within the output bound).
+s.update({{"environment.ground": False, "simulation.end_time": 86400, "tether.beads": 40,
+           "simulation.output_rate": 0.01}})
 """
 
 EPILOGUE = """

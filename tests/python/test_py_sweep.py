@@ -40,8 +40,9 @@ def in_process() -> pd.DataFrame:
 def test_columns_and_rows(in_process: pd.DataFrame) -> None:
     df = in_process
     columns = list(df.columns)
-    assert columns[:2] == ["index", "stiffness"] and columns[-1] == "error"
-    assert columns[2 : 2 + len(tether.METRIC_COLUMNS)] == tether.METRIC_COLUMNS
+    assert columns[:3] == ["index", "stiffness", "units"] and columns[-1] == "error"
+    assert columns[3 : 3 + len(tether.METRIC_COLUMNS)] == tether.METRIC_COLUMNS
+    assert set(df["units"]) == {"si"}
     assert "transient_max_tension_n" in columns  # as tether envelope writes it
     assert df["index"].tolist() == list(range(len(VALUES)))
     assert df["stiffness"].tolist() == VALUES
@@ -49,7 +50,7 @@ def test_columns_and_rows(in_process: pd.DataFrame) -> None:
     bad = df[df["error"].notna()]
     assert bad["stiffness"].tolist() == [-1.0]
     assert "tether.stiffness" in bad["error"].iloc[0]
-    assert bad[columns[2:-1]].isna().all(axis=None)
+    assert bad[columns[3:-1]].isna().all(axis=None)
     assert (ok["max_tension_n"] > 0).all()
     # A stiffer line snatches harder.
     assert ok["snatch_load_n"].is_monotonic_increasing
@@ -98,6 +99,8 @@ def test_equals_cli_envelope_csv(tmp_path: Path, in_process: pd.DataFrame) -> No
         for i, (a, b) in enumerate(zip(csv[k], in_process[k])):
             if k == "error":
                 assert (a or None) == b, (k, i)
+            elif k == "units":
+                assert a == b, (k, i)
             elif a == "":
                 assert math.isnan(b), (k, i)
             else:
