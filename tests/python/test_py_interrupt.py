@@ -23,10 +23,11 @@ PRELUDE = """
 import sys, time
 import tether
 s = tether.Scenario.from_toml({scenario!r})
-# No ground, a day of flight: the work never ends by itself within the test
+# No ground, a day of flight with the explicit method (which the towed line
+# holds to small steps): the work never ends by itself within the test
 # (sampled rarely, so that a day's samples stay within the output bound).
 s.update({{"environment.ground": False, "simulation.end_time": 86400, "tether.beads": 40,
-           "simulation.output_rate": 0.01}})
+           "simulation.output_rate": 0.01, "simulation.integrator": "dopri5"}})
 """
 
 EPILOGUE = """
