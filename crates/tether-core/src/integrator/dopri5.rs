@@ -284,14 +284,14 @@ pub struct Dopri5Stepper {
 }
 
 /// `h_max = +inf` (no limit) as `None`, so that JSON can carry it.
-mod unbounded {
+pub(super) mod unbounded {
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-    pub(super) fn serialize<S: Serializer>(h: &f64, s: S) -> Result<S::Ok, S::Error> {
+    pub(crate) fn serialize<S: Serializer>(h: &f64, s: S) -> Result<S::Ok, S::Error> {
         (*h != f64::INFINITY).then_some(*h).serialize(s)
     }
 
-    pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
         Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
     }
 }
@@ -310,7 +310,7 @@ impl<'de> Deserialize<'de> for Dopri5Stepper {
     }
 }
 
-fn first_non_finite(v: &[f64]) -> Option<usize> {
+pub(super) fn first_non_finite(v: &[f64]) -> Option<usize> {
     v.iter().position(|x| !x.is_finite())
 }
 

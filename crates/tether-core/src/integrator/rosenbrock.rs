@@ -34,6 +34,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::controller::{initial_step, ERR_OLD_INIT};
+use super::dopri5::first_non_finite;
 use super::events::EventState;
 use super::hermite::Hermite;
 use super::jacobian::{DenseLu, WSupport};
@@ -271,18 +272,7 @@ pub struct RosenbrockStepper {
     scratch: Scratch,
 }
 
-/// `h_max = +inf` as `None`, so that JSON can carry it.
-mod unbounded {
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    pub(super) fn serialize<S: Serializer>(h: &f64, s: S) -> Result<S::Ok, S::Error> {
-        (*h != f64::INFINITY).then_some(*h).serialize(s)
-    }
-
-    pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
-    }
-}
+use super::dopri5::unbounded;
 
 #[derive(Clone, Debug, Default)]
 struct Scratch {
@@ -341,10 +331,6 @@ impl<'de> Deserialize<'de> for RosenbrockStepper {
         s.scratch = Scratch::new(s.kind, n);
         Ok(s)
     }
-}
-
-fn first_non_finite(v: &[f64]) -> Option<usize> {
-    v.iter().position(|x| !x.is_finite())
 }
 
 impl RosenbrockStepper {
