@@ -480,6 +480,108 @@ pub fn envelope_record(row: &SweepRow, design: Option<f64>, units: Units) -> Vec
     r
 }
 
+/// The columns of an `envelope.csv`: which key columns it has besides
+/// `index` and the (first) parameter. With none of them it is the
+/// one-parameter file of [`envelope_header`] (and [`TRANSIENT_COLUMN`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvelopeLayout {
+    /// The (first) parameter, the fast-varying one of a grid.
+    pub param: SweepParam,
+    /// The second parameter of a grid sweep (a column after the first).
+    pub param2: Option<SweepParam>,
+    /// A `design_value` column (`--optimize-at`).
+    pub design: bool,
+    /// A `deployment` column (`--deployment`: `pop-out` or `all-out`).
+    pub deployment: bool,
+    /// A [`TRANSIENT_COLUMN`] before `error`.
+    pub transient: bool,
+}
+
+impl EnvelopeLayout {
+    /// The layout of a one-parameter sweep of `p`.
+    pub fn one(p: &SweepParam, with_design: bool, transient: bool) -> Self {
+        EnvelopeLayout {
+            param: p.clone(),
+            param2: None,
+            design: with_design,
+            deployment: false,
+            transient,
+        }
+    }
+
+    /// The header: `index`, `design_value` (if any), `deployment` (if
+    /// any), the parameter, the second parameter (if any), [`UNITS_COLUMN`],
+    /// every metric, the transient load (if any), `error`.
+    pub fn header(&self) -> Vec<String> {
+        let mut h = vec!["index".to_string()];
+        if self.design {
+            h.push("design_value".to_string());
+        }
+        if self.deployment {
+            h.push(DEPLOYMENT_COLUMN.to_string());
+        }
+        h.push(self.param.name().to_string());
+        if let Some(p2) = &self.param2 {
+            h.push(p2.name().to_string());
+        }
+        h.push(UNITS_COLUMN.to_string());
+        h.extend(METRIC_COLUMNS.iter().map(|c| c.to_string()));
+        if self.transient {
+            h.push(TRANSIENT_COLUMN.to_string());
+        }
+        h.push("error".to_string());
+        h
+    }
+}
+
+/// The column of `envelope.csv` naming a row's deployment method
+/// (`pop-out` or `all-out`), written by `tether envelope --deployment`.
+pub const DEPLOYMENT_COLUMN: &str = "deployment";
+
+/// The key values of one `envelope.csv` row besides its index and first
+/// parameter value (each written only when the layout has its column).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RowKeys<'a> {
+    /// The design value (`--optimize-at`), scenario units.
+    pub design: Option<f64>,
+    /// The deployment method's name.
+    pub deployment: Option<&'a str>,
+    /// The second parameter's value, scenario units.
+    pub value2: Option<f64>,
+}
+
+/// One record of an `envelope.csv` of `layout` ([`EnvelopeLayout::header`]);
+/// `units`: the scenario's, in which the parameter values are.
+pub fn envelope_record_keys(
+    layout: &EnvelopeLayout,
+    row: &SweepRow,
+    keys: &RowKeys<'_>,
+    transient: Option<f64>,
+    units: Units,
+) -> Vec<String> {
+    let mut r = vec![row.index.to_string()];
+    if layout.design {
+        r.push(csv_number(keys.design));
+    }
+    if layout.deployment {
+        r.push(keys.deployment.unwrap_or("").to_string());
+    }
+    r.push(csv_number(Some(row.value)));
+    if layout.param2.is_some() {
+        r.push(csv_number(keys.value2));
+    }
+    r.push(units.as_str().to_string());
+    match &row.result {
+        Ok(s) => r.extend(metric_values(s).into_iter().map(csv_number)),
+        Err(_) => r.extend(METRIC_COLUMNS.iter().map(|_| String::new())),
+    }
+    if layout.transient {
+        r.push(csv_number(transient));
+    }
+    r.push(row.result.as_ref().err().cloned().unwrap_or_default());
+    r
+}
+
 /// Writes a whole sweep to `path` (see [`CsvSink`] for the format), through
 /// a temporary file renamed at the end.
 pub fn write_envelope_csv(
@@ -508,17 +610,19 @@ struct SinkState {
 /// (`.envelope.csv.XXXXXX.tmp`, a fresh name created exclusively) and renamed by [`finish`](Self::finish);
 /// dropping an unfinished sink removes the temporary.
 ///
-/// Columns: `index`, `design_value` (with `--optimize-at`), the parameter
-/// (named as on the command line, in the scenario's units), `units` (that
-/// unit system, `si` or `us`, on every row), every metric of
-/// [`METRIC_COLUMNS`] (SI, empty when it did not occur) and `error` (empty
-/// for a successful run).
+/// Columns ([`EnvelopeLayout::header`]): `index`, `design_value` (with
+/// `--optimize-at`), `deployment` (with `--deployment`), the parameter
+/// (named as on the command line, in the scenario's units), the second
+/// parameter of a grid sweep (likewise), `units` (that unit system, `si` or
+/// `us`, on every row), every metric of [`METRIC_COLUMNS`] (SI, empty when
+/// it did not occur), the transient line load (`tether envelope`) and
+/// `error` (empty for a successful run).
 pub struct CsvSink {
     state: Mutex<SinkState>,
     tmp: PathBuf,
     path: PathBuf,
     finished: bool,
-    transient: bool,
+    layout: EnvelopeLayout,
     units: Units,
 }
 
@@ -543,6 +647,13 @@ impl CsvSink {
         with_design: bool,
         transient: bool,
     ) -> io::Result<Self> {
+        Self::create_layout(path, &EnvelopeLayout::one(p, with_design, transient), units)
+    }
+
+    /// As [`create`](Self::create), with the columns of `layout` (a grid,
+    /// a deployment column; give the rows' keys to
+    /// [`push_keys`](Self::push_keys)).
+    pub fn create_layout(path: &Path, layout: &EnvelopeLayout, units: Units) -> io::Result<Self> {
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -560,12 +671,7 @@ impl CsvSink {
             .map_err(|e| e.error)?;
         crate::output::atomic::track(&tmp);
         let mut w = csv::Writer::from_writer(BufWriter::new(file));
-        let header = if transient {
-            envelope_header_transient(p, with_design)
-        } else {
-            envelope_header(p, with_design)
-        };
-        w.write_record(header).map_err(io::Error::other)?;
+        w.write_record(layout.header()).map_err(io::Error::other)?;
         Ok(CsvSink {
             state: Mutex::new(SinkState {
                 w: Some(w),
@@ -576,7 +682,7 @@ impl CsvSink {
             tmp,
             path: path.to_path_buf(),
             finished: false,
-            transient,
+            layout: layout.clone(),
             units,
         })
     }
@@ -596,15 +702,26 @@ impl CsvSink {
         design: Option<f64>,
         transient: Option<f64>,
     ) -> io::Result<()> {
+        let keys = RowKeys {
+            design,
+            ..Default::default()
+        };
+        self.push_keys(row, &keys, transient)
+    }
+
+    /// As [`push_transient`](Self::push_transient), with every key column
+    /// of the sink's layout ([`RowKeys`]).
+    pub fn push_keys(
+        &self,
+        row: &SweepRow,
+        keys: &RowKeys<'_>,
+        transient: Option<f64>,
+    ) -> io::Result<()> {
         let mut st = self.state.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(e) = &st.error {
             return Err(io::Error::new(e.kind(), e.to_string()));
         }
-        let mut rec = envelope_record(row, design, self.units);
-        if self.transient {
-            let at = rec.len() - 1;
-            rec.insert(at, csv_number(transient));
-        }
+        let rec = envelope_record_keys(&self.layout, row, keys, transient, self.units);
         st.pending.insert(row.index, rec);
         while let Some(rec) = {
             let next = st.next;

@@ -1,10 +1,24 @@
 //! `tether envelope SCENARIO --param NAME (--from A --to B --steps N | --values V,...)
+//! [--param2 NAME (--from2 A --to2 B --steps2 N | --values2 V,...)]
+//! [--deployment pop-out,all-out [--initial-line-out L]]
 //! [--jobs J] [--out DIR] [--limits SET|FILE] [--law LAW] [--optimize-at V,...] [--set ...] [--quiet]`
 //!
 //! Runs the scenario once per parameter value (in parallel), streams
 //! `envelope.csv` in parameter order as the runs finish, and draws one PNG
 //! per headline metric against the parameter (the allowable as a dashed line
 //! with `--limits`).
+//!
+//! With `--param2` the sweep is a grid: every value of `--param` for each
+//! value of `--param2` (the first parameter varies fastest in the file);
+//! the figures are then contour figures `contour_<metric>.png` over the
+//! two parameters (the allowable a thick red iso-line).
+//!
+//! With `--deployment pop-out,all-out` every point is run with each
+//! deployment method (`deployment.method`; all-out starting with
+//! `--initial-line-out` of line out, default the scenario's): one curve per
+//! method in each figure (Frost 1999, figs. 14, 15, 25, 26), or one contour
+//! panel per method side by side on one colour scale. `envelope.csv` gets a
+//! `deployment` column.
 //!
 //! With `--optimize-at V1,V2,...` (and `--law`), the reel law is first
 //! optimised at each design value ([`tether_app::optimize`]), then every design
@@ -13,7 +27,8 @@
 //! `envelope.csv` gets a `design_value` column.
 //!
 //! Bounds: at most [`MAX_SWEEP_VALUES`] (100,000) runs (`--steps`, or the
-//! count of `--values`, times the `--optimize-at` designs); a sweep in
+//! count of `--values`, times the `--param2` values, times the
+//! `--optimize-at` designs or `--deployment` methods); a sweep in
 //! which no value is valid for the parameter (e.g. `--param beads --values
 //! 2.5`) is a usage error (status 2) before any run; a single invalid value
 //! among valid ones is its row's `error`.
@@ -34,7 +49,8 @@ use super::progress::{optimize_bar, progress_bar};
 use super::run::default_out_dir;
 use super::ScenarioArgs;
 use crate::exit::CliError;
-use crate::plot::{envelope_figures, Display, EnvelopeCurve};
+use crate::plot::{envelope_figures, grid_figures, Display, EnvelopeCurve};
+use tether_app::converge::Method;
 use tether_app::optimize::{
     law_for_limits, limits_from_arg, optimize_config_controlled, weights_of, Law, Limits,
     OptimizeOptions, OptimizeResult,
@@ -42,8 +58,8 @@ use tether_app::optimize::{
 use tether_app::output::atomic::AtomicOutputs;
 use tether_app::scenario::{Scenario, Units};
 use tether_app::sweep::{
-    apply_param, linspace, run_indexed, run_point_transient, CsvSink, SweepParam, SweepRow,
-    ENVELOPE_FILE,
+    apply_param, linspace, run_indexed, run_point_transient, CsvSink, EnvelopeLayout, RowKeys,
+    SweepParam, SweepRow, ENVELOPE_FILE,
 };
 
 /// A change to a run's engine configuration (the optimised reel law).
@@ -78,6 +94,48 @@ pub struct EnvelopeArgs {
         value_name = "V,..."
     )]
     pub values: Vec<f64>,
+    /// The second parameter of a grid sweep (names as for --param): every
+    /// value of --param for each value of --param2; contour figures.
+    #[arg(long, value_name = "NAME")]
+    pub param2: Option<SweepParam>,
+    /// First value of --param2.
+    #[arg(long, allow_negative_numbers = true, requires_all = ["param2", "to2", "steps2"], conflicts_with = "values2")]
+    pub from2: Option<f64>,
+    /// Last value of --param2.
+    #[arg(long, allow_negative_numbers = true, requires_all = ["param2", "from2", "steps2"])]
+    pub to2: Option<f64>,
+    /// Number of values of --param2 from --from2 to --to2 (inclusive).
+    #[arg(long, requires_all = ["param2", "from2", "to2"])]
+    pub steps2: Option<usize>,
+    /// Explicit values of --param2, comma-separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        value_name = "V,...",
+        requires = "param2"
+    )]
+    pub values2: Vec<f64>,
+    /// Run every point with each of these deployment methods
+    /// (pop-out, all-out; comma-separated): one curve (or contour panel)
+    /// per method.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "METHOD,...",
+        conflicts_with = "optimize_at"
+    )]
+    pub deployment: Vec<Method>,
+    /// Line out at the start of the all-out runs of --deployment, in the
+    /// scenario's length unit (default: the scenario's own when it is
+    /// all-out, else 0).
+    #[arg(
+        long,
+        value_name = "LENGTH",
+        requires = "deployment",
+        allow_negative_numbers = true
+    )]
+    pub initial_line_out: Option<f64>,
     /// Worker threads (default: every core).
     #[arg(long, short)]
     pub jobs: Option<usize>,
@@ -92,12 +150,13 @@ pub struct EnvelopeArgs {
     #[arg(long, value_name = "LAW")]
     pub law: Option<Law>,
     /// Optimise the reel law at each of these design values, then sweep
-    /// each design off-design.
+    /// each design off-design (not with --param2 or --deployment).
     #[arg(
         long,
         value_delimiter = ',',
         allow_hyphen_values = true,
-        value_name = "V,..."
+        value_name = "V,...",
+        conflicts_with = "param2"
     )]
     pub optimize_at: Vec<f64>,
     /// Cost weights C1..C4 for --optimize-at.
@@ -123,54 +182,121 @@ pub struct EnvelopeArgs {
 /// `--values`), and of runs (values times `--optimize-at` designs).
 pub const MAX_SWEEP_VALUES: usize = 100_000;
 
-fn values_of(a: &EnvelopeArgs) -> Result<Vec<f64>, CliError> {
-    let v = match (a.from, a.to, a.steps) {
+/// The values of one parameter: `--from A --to B --steps N` or `--values`
+/// (`flag`: the parameter's option names, for messages).
+fn values_from(
+    range: (Option<f64>, Option<f64>, Option<usize>),
+    values: &[f64],
+    flags: (&str, &str),
+) -> Result<Vec<f64>, CliError> {
+    let (steps_flag, param_flag) = flags;
+    let v = match range {
         (Some(f), Some(t), Some(n)) => {
             if n == 0 || n > MAX_SWEEP_VALUES {
                 return Err(CliError::Settings(format!(
-                    "--steps {n}: expected a number of values from 1 to {MAX_SWEEP_VALUES}"
+                    "{steps_flag} {n}: expected a number of values from 1 to {MAX_SWEEP_VALUES}"
                 )));
             }
             linspace(f, t, n)
         }
-        _ => a.values.clone(),
+        _ => values.to_vec(),
     };
-    let designs = a.optimize_at.len().max(1);
-    if v.len().saturating_mul(designs) > MAX_SWEEP_VALUES {
-        return Err(CliError::Settings(format!(
-            "{} values x {designs} designs: at most {MAX_SWEEP_VALUES} runs per sweep",
-            v.len()
-        )));
-    }
     if v.is_empty() {
-        return Err(CliError::Settings(
-            "give the values: --from A --to B --steps N, or --values V1,V2,...".into(),
-        ));
+        let s = if param_flag == "--param" { "" } else { "2" };
+        return Err(CliError::Settings(format!(
+            "give the values of {param_flag}: --from{s} A --to{s} B --steps{s} N, or --values{s} V1,V2,..."
+        )));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
         return Err(CliError::Settings(format!(
-            "parameter values must be finite, got {x}"
+            "{param_flag} values must be finite, got {x}"
         )));
     }
     Ok(v)
+}
+
+/// The values of --param and of --param2 (one `None` without a grid),
+/// within the run bound.
+fn values_of(a: &EnvelopeArgs) -> Result<(Vec<f64>, Vec<Option<f64>>), CliError> {
+    let v = values_from((a.from, a.to, a.steps), &a.values, ("--steps", "--param"))?;
+    let v2: Vec<Option<f64>> = match &a.param2 {
+        Some(p2) => {
+            if *p2 == a.param {
+                return Err(CliError::Settings(format!(
+                    "--param2 {p2}: the second parameter of a grid must differ from --param"
+                )));
+            }
+            values_from(
+                (a.from2, a.to2, a.steps2),
+                &a.values2,
+                ("--steps2", "--param2"),
+            )?
+            .into_iter()
+            .map(Some)
+            .collect()
+        }
+        None => vec![None],
+    };
+    let curves = a.optimize_at.len().max(a.deployment.len()).max(1);
+    let total = v.len().saturating_mul(v2.len()).saturating_mul(curves);
+    if total > MAX_SWEEP_VALUES {
+        return Err(CliError::Settings(format!(
+            "{} x {} values x {curves} designs or methods = {total} runs: at most {MAX_SWEEP_VALUES} runs per sweep",
+            v.len(),
+            v2.len()
+        )));
+    }
+    Ok((v, v2))
+}
+
+/// Checks that `p` exists in the scenario and that some of `values` is
+/// valid for it (a usage error before any run otherwise; `flag` names the
+/// option).
+fn check_param(s: &Scenario, p: &SweepParam, values: &[f64], flag: &str) -> Result<(), CliError> {
+    // A parameter the scenario does not have fails here, before any run
+    // (probing with its current value, so that a bad sweep value is only
+    // that row's error).
+    let probe = p.current(s).unwrap_or(values[0]);
+    apply_param(&mut s.clone(), p, probe)?;
+    // A sweep in which no value is valid is a usage error, found before
+    // any run (this stops at the first valid value).
+    if !values
+        .iter()
+        .any(|v| apply_param(&mut s.clone(), p, *v).is_ok())
+    {
+        let e = apply_param(&mut s.clone(), p, values[0])
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        return Err(CliError::Settings(format!(
+            "no value of {flag} {p} is valid (the first: {p} = {}: {e})",
+            values[0]
+        )));
+    }
+    Ok(())
 }
 
 fn io_err(path: &Path) -> impl Fn(io::Error) -> CliError + '_ {
     move |e| CliError::output(path, e)
 }
 
-/// Prints a table of the headline metrics of each row.
+/// One row of the printed table: its key values (design, method, second
+/// parameter), the row and its transient line load.
+type TableRow<'a> = (Vec<String>, &'a SweepRow, Option<f64>);
+
+/// Prints a table of the headline metrics of each row, after the key
+/// columns named `keys`.
 fn print_rows(
     out: &mut impl Write,
     p: &SweepParam,
     units: Units,
-    rows: &[(Option<f64>, &SweepRow, Option<f64>)],
+    keys: &[String],
+    rows: &[TableRow<'_>],
 ) -> io::Result<()> {
     let d = Display(units);
-    let design = rows.iter().any(|(d, _, _)| d.is_some());
     let mut head = String::new();
-    if design {
-        head.push_str(&format!("{:>12} ", "design"));
+    for k in keys {
+        head.push_str(&format!("{k:>12} "));
     }
     head.push_str(&format!(
         "{:>12} {:>14} {:>14} {:>10} {:>9} {:>12} {:>10}",
@@ -184,10 +310,10 @@ fn print_rows(
     ));
     writeln!(out, "{head}")?;
     let f = |x: Option<f64>, prec: usize| x.map_or("—".to_string(), |v| format!("{v:.prec$}"));
-    for (dv, r, tr) in rows {
+    for (kv, r, tr) in rows {
         let mut line = String::new();
-        if design {
-            line.push_str(&format!("{:>12} ", f(*dv, 4)));
+        for k in kv {
+            line.push_str(&format!("{k:>12} "));
         }
         line.push_str(&format!("{:>12}", format!("{}", r.value)));
         match &r.result {
@@ -260,27 +386,33 @@ fn optimise_designs(
 /// Runs `tether envelope`.
 pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
     let s = load_scenario(&a.scenario)?;
-    let values = values_of(a)?;
-    // A parameter the scenario does not have fails here, before any run
-    // (probing with its current value, so that a bad sweep value is only
-    // that row's error).
-    let probe = a.param.current(&s).unwrap_or(values[0]);
-    apply_param(&mut s.clone(), &a.param, probe)?;
-    // A sweep in which no value is valid is a usage error, found before
-    // any run (this stops at the first valid value).
-    if !values
-        .iter()
-        .any(|v| apply_param(&mut s.clone(), &a.param, *v).is_ok())
-    {
-        let e = apply_param(&mut s.clone(), &a.param, values[0])
-            .err()
-            .map(|e| e.to_string())
-            .unwrap_or_default();
-        return Err(CliError::Settings(format!(
-            "no value of --param {} is valid (the first: {} = {}: {e})",
-            a.param, a.param, values[0]
-        )));
+    let (values, values2) = values_of(a)?;
+    check_param(&s, &a.param, &values, "--param")?;
+    if let Some(p2) = &a.param2 {
+        let v2: Vec<f64> = values2.iter().flatten().copied().collect();
+        check_param(&s, p2, &v2, "--param2")?;
     }
+    let mut methods: Vec<Method> = Vec::new();
+    for m in &a.deployment {
+        if methods.contains(m) {
+            return Err(CliError::Settings(format!(
+                "--deployment {m} is given twice: expected each method once (pop-out, all-out)"
+            )));
+        }
+        methods.push(*m);
+    }
+    let initial_line_out_m = match a.initial_line_out {
+        Some(x) if !(x.is_finite() && x >= 0.0) => {
+            return Err(CliError::Settings(format!(
+                "--initial-line-out {x}: expected a finite length >= 0"
+            )))
+        }
+        Some(x) => Some(match s.units() {
+            Units::Si => x,
+            Units::Us => x * tether_core::units::FOOT_M,
+        }),
+        None => None,
+    };
     let law = law_for_limits(a.law, s.config());
     let optimise = !a.optimize_at.is_empty();
     if optimise && a.law.is_none() {
@@ -312,10 +444,8 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
     } else {
         Vec::new()
     };
-    // The runs: every value, once per design (or once).
-    let n_designs = designs.len().max(1);
-    let nv = values.len();
-    let total = n_designs * nv;
+    // The curves (one per design, or per deployment method, or one), each
+    // over every value of --param2 (or once), each over every value.
     let hooks: Vec<Hook> = if optimise {
         designs
             .iter()
@@ -324,20 +454,64 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
                 Box::new(move |c: &mut SystemConfig| c.reel.resistance = resistance.clone()) as Hook
             })
             .collect()
+    } else if !methods.is_empty() {
+        methods
+            .iter()
+            .map(|&m| {
+                Box::new(move |c: &mut SystemConfig| {
+                    c.deployment = m.deployment(&c.deployment, initial_line_out_m)
+                }) as Hook
+            })
+            .collect()
     } else {
         vec![Box::new(|_: &mut SystemConfig| {})]
     };
+    let n_curves = hooks.len();
+    let (nv, n2) = (values.len(), values2.len());
+    let total = n_curves * n2 * nv;
+    // The base scenario of each value of --param2 (an invalid value is the
+    // error of its rows).
+    let bases: Vec<Result<Scenario, String>> = values2
+        .iter()
+        .map(|v2| match (&a.param2, v2) {
+            (Some(p2), Some(v)) => {
+                let mut b = s.clone();
+                apply_param(&mut b, p2, *v)
+                    .map(|_| b)
+                    .map_err(|e| format!("{p2} = {v}: {e}"))
+            }
+            _ => Ok(s.clone()),
+        })
+        .collect();
+    let split = |k: usize| (k / (n2 * nv), (k / nv) % n2, k % nv);
+    let keys_of = |k: usize| {
+        let (c, j, _) = split(k);
+        RowKeys {
+            design: designs.get(c).map(|(v, _)| *v),
+            deployment: methods.get(c).map(|m| m.name()),
+            value2: values2[j],
+        }
+    };
+    let layout = EnvelopeLayout {
+        param: a.param.clone(),
+        param2: a.param2.clone(),
+        design: optimise,
+        deployment: !methods.is_empty(),
+        transient: true,
+    };
     let csv_path = dir.join(ENVELOPE_FILE);
-    let sink = CsvSink::create_with(&csv_path, &a.param, s.units(), optimise, true)
-        .map_err(io_err(&csv_path))?;
+    let sink = CsvSink::create_layout(&csv_path, &layout, s.units()).map_err(io_err(&csv_path))?;
     let bar = progress_bar(total as u64, a.quiet, "runs");
     let write_error: Mutex<Option<io::Error>> = Mutex::new(None);
     let results = run_indexed(
         total,
         a.jobs,
         |k| {
-            let (d, i) = (k / nv, k % nv);
-            let r = run_point_transient(&s, &a.param, values[i], hooks[d].as_ref());
+            let (c, j, i) = split(k);
+            let r = match &bases[j] {
+                Ok(base) => run_point_transient(base, &a.param, values[i], hooks[c].as_ref()),
+                Err(e) => Err(e.clone()),
+            };
             let transient = r.as_ref().ok().map(|(_, t)| *t);
             let row = SweepRow {
                 index: k,
@@ -347,8 +521,7 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
             (row, transient)
         },
         |k, (row, transient)| {
-            let design = designs.get(k / nv).map(|(v, _)| *v);
-            if let Err(e) = sink.push_transient(row, design, *transient) {
+            if let Err(e) = sink.push_keys(row, &keys_of(k), *transient) {
                 write_error
                     .lock()
                     .unwrap_or_else(|p| p.into_inner())
@@ -364,21 +537,33 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
     }
     sink.finish(total).map_err(io_err(&csv_path))?;
 
-    // Figures: one curve per design.
-    let curves: Vec<EnvelopeCurve> = (0..n_designs)
-        .map(|d| EnvelopeCurve {
-            label: designs
-                .get(d)
-                .map(|(v, _)| format!("design {} = {v}", a.param))
-                .unwrap_or_default(),
-            rows: rows[d * nv..(d + 1) * nv]
-                .iter()
-                .map(|r| SweepRow {
-                    index: r.index - d * nv,
-                    ..r.clone()
-                })
-                .collect(),
-            transient: transients[d * nv..(d + 1) * nv].to_vec(),
+    // Figures: one curve per design or method (and per --param2 value).
+    let curves: Vec<EnvelopeCurve> = (0..n_curves * n2)
+        .map(|g| {
+            let keys = keys_of(g * nv);
+            let mut label: Vec<String> = Vec::new();
+            if let Some(v) = keys.design {
+                label.push(format!("design {} = {v}", a.param));
+            }
+            if let Some(m) = keys.deployment {
+                label.push(m.to_string());
+            }
+            if let (Some(p2), Some(v2)) = (&a.param2, keys.value2) {
+                label.push(format!("{p2} = {v2}"));
+            }
+            EnvelopeCurve {
+                label: label.join(", "),
+                rows: rows[g * nv..(g + 1) * nv]
+                    .iter()
+                    .map(|r| SweepRow {
+                        index: r.index - g * nv,
+                        ..r.clone()
+                    })
+                    .collect(),
+                transient: transients[g * nv..(g + 1) * nv].to_vec(),
+                deployment: keys.deployment.map(str::to_string),
+                value2: keys.value2,
+            }
         })
         .collect();
     let note = if optimise {
@@ -386,20 +571,46 @@ pub fn envelope(a: &EnvelopeArgs) -> Result<(), CliError> {
     } else {
         String::new()
     };
-    let figures = envelope_figures(&dir, &a.param, units, &curves, limits.as_ref(), &note)
-        .map_err(CliError::Settings)?;
+    let figures = match &a.param2 {
+        Some(p2) => grid_figures(&dir, &a.param, p2, units, &curves, limits.as_ref(), &note),
+        None => envelope_figures(&dir, &a.param, units, &curves, limits.as_ref(), &note),
+    }
+    .map_err(CliError::Settings)?;
 
     let failed = rows.iter().filter(|r| r.result.is_err()).count();
     if !a.quiet {
         // Written in one piece, so that a closed or full standard output
         // is one error (see `print_out`).
         let mut out: Vec<u8> = Vec::new();
-        let table: Vec<(Option<f64>, &SweepRow, Option<f64>)> = rows
+        let mut key_names: Vec<String> = Vec::new();
+        if optimise {
+            key_names.push("design".into());
+        }
+        if !methods.is_empty() {
+            key_names.push("deployment".into());
+        }
+        if let Some(p2) = &a.param2 {
+            key_names.push(p2.name().to_string());
+        }
+        let table: Vec<TableRow<'_>> = rows
             .iter()
             .enumerate()
-            .map(|(k, r)| (designs.get(k / nv).map(|(v, _)| *v), r, transients[k]))
+            .map(|(k, r)| {
+                let kv = keys_of(k);
+                let mut v: Vec<String> = Vec::new();
+                if let Some(d) = kv.design {
+                    v.push(format!("{d:.4}"));
+                }
+                if let Some(m) = kv.deployment {
+                    v.push(m.to_string());
+                }
+                if let Some(x) = kv.value2 {
+                    v.push(format!("{x}"));
+                }
+                (v, r, transients[k])
+            })
             .collect();
-        let _ = print_rows(&mut out, &a.param, units, &table);
+        let _ = print_rows(&mut out, &a.param, units, &key_names, &table);
         let _ = writeln!(
             out,
             "\n{total} runs, {failed} failed; wrote {}",

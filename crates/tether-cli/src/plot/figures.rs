@@ -33,7 +33,13 @@ pub enum SeriesKind {
     Cross,
     /// A dashed polyline.
     Dashed,
+    /// A filled bar from 0 to each point's y, [`BAR_WIDTH`] wide in x
+    /// units and centred on its x (for categories at x = 1, 2, …).
+    Bars,
 }
+
+/// The width of a [`SeriesKind::Bars`] bar, x units.
+pub const BAR_WIDTH: f64 = 0.6;
 
 /// One series of a chart.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,6 +106,10 @@ pub struct Chart {
     pub y_range: Option<(f64, f64)>,
     /// Whether to draw the legend (when any series has a label).
     pub legend: bool,
+    /// Category names of a bar chart: the x axis then runs from 0.5 to
+    /// n + 0.5 and category k (1-based) is written under x = k instead of
+    /// the numbers.
+    pub x_categories: Vec<String>,
 }
 
 /// The palette (colour-blind-safe Okabe–Ito order, then greys).
@@ -176,7 +186,9 @@ fn span(values: impl Iterator<Item = f64>, log: bool, from_zero: bool) -> (f64, 
 
 impl Chart {
     fn ranges(&self) -> ((f64, f64), (f64, f64)) {
-        let x = self.x_range.unwrap_or_else(|| {
+        let categories =
+            (!self.x_categories.is_empty()).then(|| (0.5, self.x_categories.len() as f64 + 0.5));
+        let x = self.x_range.or(categories).unwrap_or_else(|| {
             span(
                 self.series
                     .iter()
@@ -282,6 +294,28 @@ where
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let l = Layout::of(small);
+    let cats = &c.x_categories;
+    let x_tick = |v: &f64| -> String {
+        if cats.is_empty() {
+            return tick(*v);
+        }
+        let k = v.round();
+        if (v - k).abs() < 1e-9 && k >= 1.0 && k <= cats.len() as f64 {
+            cats[k as usize - 1].clone()
+        } else {
+            String::new()
+        }
+    };
+    let x_labels = if cats.is_empty() {
+        if small {
+            4
+        } else {
+            8
+        }
+    } else {
+        // Ticks at the halves and the wholes: every category is labelled.
+        2 * cats.len() + 2
+    };
     let (title_size, label_size, margin) = (l.title, l.label, l.margin);
     let mut chart = ChartBuilder::on(area)
         .caption(&c.title, ("sans-serif", title_size))
@@ -296,11 +330,11 @@ where
         .y_desc(c.y_label.as_str())
         .label_style(("sans-serif", label_size))
         .axis_desc_style(("sans-serif", label_size))
-        .x_labels(if small { 4 } else { 8 })
+        .x_labels(x_labels)
         .y_labels(if small { 4 } else { 8 })
         .light_line_style(TRANSPARENT)
         .bold_line_style(RGBColor(225, 225, 225))
-        .x_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&x_tick)
         .y_label_formatter(&|v| tick(*v))
         .draw()
         .map_err(err)?;
@@ -336,6 +370,14 @@ where
                         .draw_series(seg.iter().map(|p| Circle::new(*p, 3, col.filled())))
                         .map_err(err)?,
                 ),
+                SeriesKind::Bars => Some(
+                    chart
+                        .draw_series(seg.iter().map(|p| {
+                            let h = BAR_WIDTH / 2.0;
+                            Rectangle::new([(p.0 - h, 0.0), (p.0 + h, p.1)], col.filled())
+                        }))
+                        .map_err(err)?,
+                ),
                 SeriesKind::Cross => Some(
                     chart
                         .draw_series(seg.iter().map(|p| Cross::new(*p, 5, col.stroke_width(2))))
@@ -368,7 +410,10 @@ where
                             vec![(x + 6, y), (x + 8, y)],
                             RGBColor(200, 0, 0).stroke_width(6),
                         ),
-                        SeriesKind::Markers | SeriesKind::Square | SeriesKind::Cross => {
+                        SeriesKind::Markers
+                        | SeriesKind::Square
+                        | SeriesKind::Cross
+                        | SeriesKind::Bars => {
                             PathElement::new(vec![(x + 6, y), (x + 8, y)], col.stroke_width(6))
                         }
                         _ => PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2)),
@@ -611,7 +656,7 @@ fn temp_path(path: &Path) -> Result<PathBuf, String> {
         .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-fn render(
+pub(crate) fn render(
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,

@@ -1,19 +1,29 @@
 //! Figures: PNG line charts drawn with plotters and an embedded font
 //! ([`font`]), generic chart types ([`figures`]), a run read back from its
-//! MCAP file ([`mcap_read`]), and the figure sets of `tether plot`,
-//! `tether envelope` and `tether converge`.
+//! MCAP file ([`mcap_read`]), the figure sets of one run or of several runs
+//! overlaid ([`runs`], `tether plot`), the untethered lead of a run
+//! ([`untethered`]), and the figures of `tether envelope` and
+//! `tether converge`.
 //!
 //! Figures use the scenario's units (US customary for a `units = "us"`
 //! scenario: ft, ft/s, lbf), as the thesis' figures do.
 
+pub mod contour;
 pub mod figures;
 pub mod font;
 pub mod mcap_read;
+pub mod runs;
+pub mod untethered;
 
 use std::path::{Path, PathBuf};
 
 pub use figures::{write_chart, write_panels, write_stacked, Chart, HLine, Series, SeriesKind};
 pub use mcap_read::{read_run, RunRecord};
+pub use runs::{
+    frame_indices, overlay_figures, plot_overlay, plot_run, plot_run_with, run_figures,
+    space_figures, write_figures, Figure, LabelledRun, OVERLAY_FIGURES, RUN_FIGURES, SPACE_FIGURES,
+};
+pub use untethered::untethered_lead;
 
 use tether_core::units::{FOOT_M, POUND_FORCE_N};
 
@@ -71,548 +81,6 @@ impl Display {
             "N"
         }
     }
-}
-
-/// The file names `tether plot` writes.
-pub const RUN_FIGURES: [&str; 5] = [
-    "shape_sequence.png",
-    "trajectory.png",
-    "line_out.png",
-    "speeds.png",
-    "tension_ends.png",
-];
-
-/// The sample indices of the shape-sequence frames (about 12): two during
-/// pay-out, the snatch, seven every 0.5 s after it, one midway and the
-/// last sample; 12 evenly spaced samples when there is no snatch.
-pub fn frame_indices(times: &[f64], full_out_s: Option<f64>, snatch_s: Option<f64>) -> Vec<usize> {
-    let Some(&t_end) = times.last() else {
-        return Vec::new();
-    };
-    let wanted: Vec<f64> = match snatch_s {
-        Some(ts) => {
-            let full = full_out_s.unwrap_or(ts);
-            let mut w = vec![0.4 * full, 0.97 * full, ts];
-            w.extend((1..=7).map(|k| ts + 0.5 * k as f64));
-            let after = ts + 3.5;
-            w.push(after + 0.5 * (t_end - after));
-            w.push(t_end);
-            w
-        }
-        None => (0..12).map(|k| t_end * k as f64 / 11.0).collect(),
-    };
-    let mut out: Vec<usize> = Vec::new();
-    for t in wanted {
-        let t = t.clamp(times[0], t_end);
-        let i = nearest(times, t);
-        if !out.contains(&i) {
-            out.push(i);
-        }
-    }
-    out.sort_unstable();
-    out
-}
-
-/// The index of the sample nearest to `t` (`times` sorted, not empty).
-fn nearest(times: &[f64], t: f64) -> usize {
-    match times.binary_search_by(|x| x.total_cmp(&t)) {
-        Ok(i) => i,
-        Err(0) => 0,
-        Err(i) if i >= times.len() => times.len() - 1,
-        Err(i) => {
-            if (times[i] - t).abs() < (t - times[i - 1]).abs() {
-                i
-            } else {
-                i - 1
-            }
-        }
-    }
-}
-
-/// Node positions of a sample: lead, beads (one on the reel sits at the
-/// lead), follower.
-fn nodes(lead: [f64; 3], beads: &[Option<[f64; 3]>], follower: [f64; 3]) -> Vec<[f64; 3]> {
-    let mut v = vec![lead];
-    v.extend(beads.iter().map(|b| b.unwrap_or(lead)));
-    v.push(follower);
-    v
-}
-
-/// The file names `tether plot` writes for a space-tether run
-/// ([`RunRecord::is_space`]).
-pub const SPACE_FIGURES: [&str; 6] = [
-    "shape_sequence.png",
-    "shape_sequence_xy.png",
-    "contacts.png",
-    "contact_positions.png",
-    "line_out.png",
-    "tension_ends.png",
-];
-
-/// Writes the figures of a run into `dir`; returns their paths. A space
-/// run ([`RunRecord::is_space`]) gets [`SPACE_FIGURES`], a drop
-/// [`RUN_FIGURES`].
-pub fn plot_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf>, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    if rec.is_space() {
-        return plot_space_run(rec, dir, units);
-    }
-    let d = Display(units);
-    let n = rec.samples();
-    let (lu, su, fu) = (d.length_unit(), d.speed_unit(), d.force_unit());
-    let times: Vec<f64> = rec.lead.time_s[..n].to_vec();
-    let mut written = Vec::new();
-    let mut put = |name: &str, r: Result<(), String>| -> Result<(), String> {
-        r?;
-        written.push(dir.join(name));
-        Ok(())
-    };
-
-    // Tether shape sequence, relative to the lead.
-    let snatch = rec.event("snatch");
-    let full = rec.event("line-fully-out");
-    // Frames while the bodies fly: up to the last sample before the first
-    // ground impact (after it the line lies on the ground, an empty frame).
-    let flying = rec
-        .event("ground-impact")
-        .map_or(times.len(), |ti| times.partition_point(|&t| t < ti))
-        .max(1)
-        .min(times.len());
-    let frames = frame_indices(&times[..flying], full, snatch);
-    let mut panels = Vec::new();
-    let (mut xs, mut zs) = (Vec::new(), Vec::new());
-    let mut shapes = Vec::new();
-    for &i in &frames {
-        let lead = rec.lead.position_m[i];
-        let nd = nodes(lead, &rec.beads[i].1, rec.follower.position_m[i]);
-        let rel: Vec<(f64, f64)> = nd
-            .iter()
-            .map(|p| (d.length(p[0] - lead[0]), d.length(p[2] - lead[2])))
-            .collect();
-        xs.extend(rel.iter().map(|p| p.0));
-        zs.extend(rel.iter().map(|p| p.1));
-        let e = rec.tension[i]
-            .max_tension_element
-            .min(rel.len().saturating_sub(2));
-        let diamond = if rec.tension[i].max_tension_n > 0.0 && rel.len() >= 2 {
-            vec![(
-                (rel[e].0 + rel[e + 1].0) / 2.0,
-                (rel[e].1 + rel[e + 1].1) / 2.0,
-            )]
-        } else {
-            Vec::new()
-        };
-        shapes.push((i, rel, diamond));
-    }
-    let range = |v: &[f64]| {
-        let lo = v
-            .iter()
-            .copied()
-            .filter(|x| x.is_finite())
-            .fold(f64::INFINITY, f64::min);
-        let hi = v
-            .iter()
-            .copied()
-            .filter(|x| x.is_finite())
-            .fold(f64::NEG_INFINITY, f64::max);
-        let pad = 0.06 * (hi - lo).max(1.0);
-        (lo - pad, hi + pad)
-    };
-    let (xr, zr) = (range(&xs), range(&zs));
-    for (k, (i, rel, diamond)) in shapes.into_iter().enumerate() {
-        let t = times[i];
-        let mark = if snatch.map(|ts| nearest(&times, ts)) == Some(i) {
-            " - snatch"
-        } else {
-            ""
-        };
-        let lead_pt = vec![rel[0]];
-        let follower_pt = vec![*rel.last().expect("two nodes at least")];
-        panels.push(Chart {
-            title: format!("frame {}: t = {t:.2} s{mark}", k + 1),
-            x_label: format!("x - x_lead ({lu})"),
-            y_label: format!("z - z_lead ({lu})"),
-            series: vec![
-                Series::line("line", rel, 0),
-                Series::line("lead", lead_pt, 6).with_kind(SeriesKind::Square),
-                Series::line("follower", follower_pt, 4).with_kind(SeriesKind::Markers),
-                Series::line("max tension", diamond, 1).with_kind(SeriesKind::Diamond),
-            ],
-            x_range: Some(xr),
-            y_range: Some(zr),
-            equal_aspect: true,
-            legend: k == 0,
-            ..Default::default()
-        });
-    }
-    let cols = 4;
-    let rows = panels.len().div_ceil(cols).max(1);
-    put(
-        RUN_FIGURES[0],
-        write_panels(
-            &dir.join(RUN_FIGURES[0]),
-            "Tether shape sequence (lead at the origin, equal scales; diamond: maximum tension)",
-            &panels,
-            rows,
-            cols,
-        ),
-    )?;
-
-    // Altitude against range.
-    let track = |b: &mcap_read::BodyTrack| -> Vec<(f64, f64)> {
-        let p0 = rec.lead.position_m[0];
-        b.position_m[..n]
-            .iter()
-            .map(|p| {
-                (
-                    d.length(((p[0] - p0[0]).powi(2) + (p[1] - p0[1]).powi(2)).sqrt()),
-                    d.length(p[2]),
-                )
-            })
-            .collect()
-    };
-    put(
-        RUN_FIGURES[1],
-        write_chart(
-            &dir.join(RUN_FIGURES[1]),
-            &Chart {
-                title: "Altitude against range".into(),
-                x_label: format!("range ({lu})"),
-                y_label: format!("altitude ({lu})"),
-                series: vec![
-                    Series::line("lead", track(&rec.lead), 0),
-                    Series::line("follower", track(&rec.follower), 1).with_kind(SeriesKind::Dashed),
-                ],
-                y_from_zero: true,
-                legend: true,
-                ..Default::default()
-            },
-        ),
-    )?;
-
-    // Line out and line-out rate.
-    let lo: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.1))).collect();
-    let rate: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.2))).collect();
-    put(
-        RUN_FIGURES[2],
-        write_stacked(
-            &dir.join(RUN_FIGURES[2]),
-            &[
-                Chart {
-                    title: "Line out".into(),
-                    x_label: "time (s)".into(),
-                    y_label: format!("line out ({lu})"),
-                    series: vec![Series::line("", lo, 0)],
-                    y_from_zero: true,
-                    ..Default::default()
-                },
-                Chart {
-                    title: "Line-out rate".into(),
-                    x_label: "time (s)".into(),
-                    y_label: format!("line-out rate ({su})"),
-                    series: vec![Series::line("", rate, 1)],
-                    y_from_zero: true,
-                    ..Default::default()
-                },
-            ],
-        ),
-    )?;
-
-    // Speeds.
-    let speed = |b: &mcap_read::BodyTrack| -> Vec<(f64, f64)> {
-        (0..n)
-            .map(|i| (b.time_s[i], d.length(b.speed_m_s[i])))
-            .collect()
-    };
-    put(
-        RUN_FIGURES[3],
-        write_chart(
-            &dir.join(RUN_FIGURES[3]),
-            &Chart {
-                title: "Speed of the lead and the follower".into(),
-                x_label: "time (s)".into(),
-                y_label: format!("speed ({su})"),
-                series: vec![
-                    Series::line("lead", speed(&rec.lead), 0),
-                    Series::line("follower", speed(&rec.follower), 1),
-                ],
-                y_from_zero: true,
-                legend: true,
-                ..Default::default()
-            },
-        ),
-    )?;
-
-    // Tension at both ends.
-    let ends = |f: fn(&mcap_read::TensionSample) -> f64| -> Vec<(f64, f64)> {
-        rec.tension[..n]
-            .iter()
-            .map(|t| (t.time_s, d.force(f(t))))
-            .collect()
-    };
-    put(
-        RUN_FIGURES[4],
-        write_chart(
-            &dir.join(RUN_FIGURES[4]),
-            &Chart {
-                title: "Tension at both ends of the line".into(),
-                x_label: "time (s)".into(),
-                y_label: format!("tension ({fu})"),
-                series: vec![
-                    Series::line("element at the lead", ends(|t| t.lead_end_n), 0),
-                    Series::line("element at the follower", ends(|t| t.follower_end_n), 1),
-                ],
-                y_from_zero: true,
-                legend: true,
-                ..Default::default()
-            },
-        ),
-    )?;
-    Ok(written)
-}
-
-/// The line and the panels at about 12 times in one view (`axes`: the two
-/// coordinates drawn, 0 = x, 1 = y, 2 = z), absolute positions at equal
-/// scale.
-fn space_shapes(
-    rec: &RunRecord,
-    d: Display,
-    axes: (usize, usize),
-    title: &str,
-    path: &Path,
-) -> Result<(), String> {
-    let n = rec.samples();
-    let times: Vec<f64> = rec.lead.time_s[..n].to_vec();
-    let frames = frame_indices(&times, None, None);
-    let names = ["x", "y", "z"];
-    let lu = d.length_unit();
-    let quads = rec.quads();
-    let pr = |p: &[f64; 3]| (d.length(p[axes.0]), d.length(p[axes.1]));
-    let mut all: Vec<(f64, f64)> = Vec::new();
-    for q in &quads {
-        all.extend(q.1.iter().map(pr));
-    }
-    let mut shapes = Vec::new();
-    for &i in &frames {
-        let nd = nodes(
-            rec.lead.position_m[i],
-            &rec.beads[i].1,
-            rec.follower.position_m[i],
-        );
-        let pts: Vec<(f64, f64)> = nd.iter().map(pr).collect();
-        all.extend(pts.iter().copied());
-        shapes.push((i, pts));
-    }
-    let span = |v: Vec<f64>| {
-        let lo = v
-            .iter()
-            .copied()
-            .filter(|x| x.is_finite())
-            .fold(f64::INFINITY, f64::min);
-        let hi = v
-            .iter()
-            .copied()
-            .filter(|x| x.is_finite())
-            .fold(f64::NEG_INFINITY, f64::max);
-        let pad = 0.06 * (hi - lo).max(1e-3);
-        (lo - pad, hi + pad)
-    };
-    let xr = span(all.iter().map(|p| p.0).collect());
-    let yr = span(all.iter().map(|p| p.1).collect());
-    let mut panels = Vec::new();
-    for (k, (i, pts)) in shapes.into_iter().enumerate() {
-        let mut series = Vec::new();
-        for (qi, q) in quads.iter().enumerate() {
-            let mut outline: Vec<(f64, f64)> = q.1.iter().map(pr).collect();
-            outline.push(outline[0]);
-            let label = if qi == 0 { "panels" } else { "" };
-            series.push(Series::line(label, outline, 7));
-        }
-        let lead = vec![pts[0]];
-        let follower = vec![*pts.last().expect("two nodes at least")];
-        series.push(Series::line("line", pts, 0));
-        series.push(Series::line("lead", lead, 6).with_kind(SeriesKind::Square));
-        series.push(Series::line("follower", follower, 4).with_kind(SeriesKind::Markers));
-        panels.push(Chart {
-            title: format!("frame {}: t = {:.2} s", k + 1, times[i]),
-            x_label: format!("{} ({lu})", names[axes.0]),
-            y_label: format!("{} ({lu})", names[axes.1]),
-            series,
-            x_range: Some(xr),
-            y_range: Some(yr),
-            equal_aspect: true,
-            legend: k == 0,
-            ..Default::default()
-        });
-    }
-    let cols = 4;
-    let rows = panels.len().div_ceil(cols).max(1);
-    write_panels(path, title, &panels, rows, cols)
-}
-
-/// The figures of a space-tether run ([`SPACE_FIGURES`]).
-fn plot_space_run(rec: &RunRecord, dir: &Path, units: Units) -> Result<Vec<PathBuf>, String> {
-    let d = Display(units);
-    let n = rec.samples();
-    let (lu, su, fu) = (d.length_unit(), d.speed_unit(), d.force_unit());
-    let mut written = Vec::new();
-    let mut put = |name: &str, r: Result<(), String>| -> Result<(), String> {
-        r?;
-        written.push(dir.join(name));
-        Ok(())
-    };
-    put(
-        SPACE_FIGURES[0],
-        space_shapes(
-            rec,
-            d,
-            (0, 2),
-            "Line and panels in the orbit plane (x along-track, z radial; equal scales)",
-            &dir.join(SPACE_FIGURES[0]),
-        ),
-    )?;
-    put(
-        SPACE_FIGURES[1],
-        space_shapes(
-            rec,
-            d,
-            (0, 1),
-            "Line and panels seen from above (x along-track, y cross-track; equal scales)",
-            &dir.join(SPACE_FIGURES[1]),
-        ),
-    )?;
-    // Contact force and the number of active contacts.
-    let force: Vec<(f64, f64)> = rec
-        .contacts
-        .iter()
-        .map(|c| (c.time_s, d.force(c.contact_force_n)))
-        .collect();
-    let active: Vec<(f64, f64)> = rec
-        .contacts
-        .iter()
-        .map(|c| (c.time_s, c.contacts.len() as f64))
-        .collect();
-    put(
-        SPACE_FIGURES[2],
-        write_stacked(
-            &dir.join(SPACE_FIGURES[2]),
-            &[
-                Chart {
-                    title: "Contact force (sum of the magnitudes)".into(),
-                    x_label: "time (s)".into(),
-                    y_label: format!("contact force ({fu})"),
-                    series: vec![Series::line("", force, 0)],
-                    y_from_zero: true,
-                    ..Default::default()
-                },
-                Chart {
-                    title: "Active edge contacts".into(),
-                    x_label: "time (s)".into(),
-                    y_label: "contacts".into(),
-                    series: vec![Series::line("", active, 1)],
-                    y_from_zero: true,
-                    ..Default::default()
-                },
-            ],
-        ),
-    )?;
-    // Where each contact is along its edge: distance from the edge's first
-    // corner, one colour per (quad, edge).
-    let quads = rec.quads();
-    type EdgeTrack = ((usize, usize), Vec<(f64, f64)>);
-    let mut by_edge: Vec<EdgeTrack> = Vec::new();
-    for c in &rec.contacts {
-        for &(q, e, p) in &c.contacts {
-            let Some((_, corners)) = quads.get(q) else {
-                continue;
-            };
-            let a = corners[e % 4];
-            let s = ((p[0] - a[0]).powi(2) + (p[1] - a[1]).powi(2) + (p[2] - a[2]).powi(2)).sqrt();
-            match by_edge.iter_mut().find(|(k, _)| *k == (q, e)) {
-                Some((_, v)) => v.push((c.time_s, d.length(s))),
-                None => by_edge.push(((q, e), vec![(c.time_s, d.length(s))])),
-            }
-        }
-    }
-    let series = by_edge
-        .into_iter()
-        .enumerate()
-        .map(|(k, ((q, e), pts))| {
-            let name = quads.get(q).map_or("", |x| x.0.as_str());
-            Series::line(format!("{name} (quad {q}), edge {e}"), pts, k)
-                .with_kind(SeriesKind::Markers)
-        })
-        .collect::<Vec<_>>();
-    let any = !series.is_empty();
-    put(
-        SPACE_FIGURES[3],
-        write_chart(
-            &dir.join(SPACE_FIGURES[3]),
-            &Chart {
-                title: if any {
-                    "Contact positions along the edges".into()
-                } else {
-                    "Contact positions along the edges (no contact)".into()
-                },
-                x_label: "time (s)".into(),
-                y_label: format!("distance from the edge's first corner ({lu})"),
-                series,
-                y_from_zero: true,
-                legend: any,
-                ..Default::default()
-            },
-        ),
-    )?;
-    let lo: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.1))).collect();
-    let rate: Vec<(f64, f64)> = rec.reel[..n].iter().map(|r| (r.0, d.length(r.2))).collect();
-    put(
-        SPACE_FIGURES[4],
-        write_stacked(
-            &dir.join(SPACE_FIGURES[4]),
-            &[
-                Chart {
-                    title: "Line out".into(),
-                    x_label: "time (s)".into(),
-                    y_label: format!("line out ({lu})"),
-                    series: vec![Series::line("", lo, 0)],
-                    y_from_zero: true,
-                    ..Default::default()
-                },
-                Chart {
-                    title: "Line-out rate".into(),
-                    x_label: "time (s)".into(),
-                    y_label: format!("line-out rate ({su})"),
-                    series: vec![Series::line("", rate, 1)],
-                    ..Default::default()
-                },
-            ],
-        ),
-    )?;
-    let ends = |f: fn(&mcap_read::TensionSample) -> f64| -> Vec<(f64, f64)> {
-        rec.tension[..n]
-            .iter()
-            .map(|t| (t.time_s, d.force(f(t))))
-            .collect()
-    };
-    put(
-        SPACE_FIGURES[5],
-        write_chart(
-            &dir.join(SPACE_FIGURES[5]),
-            &Chart {
-                title: "Tension at both ends of the line".into(),
-                x_label: "time (s)".into(),
-                y_label: format!("tension ({fu})"),
-                series: vec![
-                    Series::line("element at the lead", ends(|t| t.lead_end_n), 0),
-                    Series::line("element at the follower", ends(|t| t.follower_end_n), 1),
-                ],
-                y_from_zero: true,
-                legend: true,
-                ..Default::default()
-            },
-        ),
-    )?;
-    Ok(written)
 }
 
 /// The metrics `tether envelope` draws, one figure each.
@@ -698,6 +166,12 @@ pub struct EnvelopeCurve {
     pub rows: Vec<SweepRow>,
     /// The transient line load of each row, N (empty: no such figure).
     pub transient: Vec<Option<f64>>,
+    /// The deployment method of the curve's runs (`--deployment`), if the
+    /// sweep had one.
+    pub deployment: Option<String>,
+    /// The second parameter's value of the curve (one curve per value of a
+    /// grid sweep's second parameter), scenario units.
+    pub value2: Option<f64>,
 }
 
 /// Writes `<metric>.png` for each of [`HEADLINE_METRICS`] (and
@@ -786,12 +260,91 @@ pub fn envelope_figures(
     Ok(out)
 }
 
+/// Writes a contour figure `contour_<metric>.png` ([`figure_name`]) for
+/// each of [`HEADLINE_METRICS`] (and the transient line load when the
+/// curves have it) of a grid sweep over `param` (x) and `param2` (y): the
+/// curves are the rows of the grid (one per value of `param2`, in
+/// [`EnvelopeCurve::value2`]); curves of different deployment methods are
+/// side-by-side panels on one colour scale. The allowable of `limits` is a
+/// thick red iso-line.
+pub fn grid_figures(
+    dir: &Path,
+    param: &SweepParam,
+    param2: &SweepParam,
+    units: Units,
+    curves: &[EnvelopeCurve],
+    limits: Option<&Limits>,
+    title_note: &str,
+) -> Result<Vec<PathBuf>, String> {
+    let d = Display(units);
+    let mut groups: Vec<(Option<String>, Vec<&EnvelopeCurve>)> = Vec::new();
+    for c in curves {
+        match groups.iter_mut().find(|(m, _)| *m == c.deployment) {
+            Some((_, v)) => v.push(c),
+            None => groups.push((c.deployment.clone(), vec![c])),
+        }
+    }
+    let with_transient = curves
+        .iter()
+        .any(|c| c.transient.iter().any(|t| t.is_some()));
+    let names = HEADLINE_METRICS
+        .iter()
+        .copied()
+        .chain(with_transient.then_some(TRANSIENT_COLUMN));
+    let mut out = Vec::new();
+    for name in names {
+        let (title, z_label, conv, limit) = metric_axis(name, d, limits);
+        let panels: Vec<contour::Contour> = groups
+            .iter()
+            .map(|(method, cs)| contour::Contour {
+                title: method.clone().unwrap_or_default(),
+                x_label: param.label(units),
+                y_label: param2.label(units),
+                xs: cs
+                    .first()
+                    .map(|c| c.rows.iter().map(|r| r.value).collect())
+                    .unwrap_or_default(),
+                ys: cs.iter().map(|c| c.value2.unwrap_or(f64::NAN)).collect(),
+                z: cs
+                    .iter()
+                    .map(|c| {
+                        c.rows
+                            .iter()
+                            .enumerate()
+                            .map(|(i, r)| {
+                                let v = if name == TRANSIENT_COLUMN {
+                                    c.transient.get(i).copied().flatten()
+                                } else {
+                                    r.result.as_ref().ok().and_then(|s| metric(s, name))
+                                };
+                                v.map_or(f64::NAN, &conv)
+                            })
+                            .collect()
+                    })
+                    .collect(),
+            })
+            .collect();
+        let title = if title_note.is_empty() {
+            title
+        } else {
+            format!("{title} {title_note}")
+        };
+        let path = dir.join(format!("contour_{}.png", figure_name(name, d)));
+        contour::write_contours(&path, &title, &z_label, &panels, limit.map(&conv))?;
+        out.push(path);
+    }
+    Ok(out)
+}
+
 /// An `envelope.csv` read back: the parameter and one curve per design
-/// value (one curve without `design_value`).
+/// value, deployment method and value of a grid's second parameter (one
+/// curve for a plain one-parameter sweep).
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvelopeTable {
-    /// The parameter (the third or second column's name).
+    /// The parameter (the first parameter column's name).
     pub param: SweepParam,
+    /// The second parameter of a grid sweep (the column after the first).
+    pub param2: Option<SweepParam>,
     /// The unit system of the parameter column (the `units` column; `None`
     /// for a file written before it existed).
     pub units: Option<Units>,
@@ -799,7 +352,13 @@ pub struct EnvelopeTable {
     pub curves: Vec<EnvelopeCurve>,
 }
 
-/// Reads an `envelope.csv` written by `tether envelope`.
+/// Reads an `envelope.csv` written by `tether envelope`: the one-parameter
+/// format (`index`, optional `design_value`, the parameter, `units`, the
+/// metrics, `error`), with a `deployment` column after `design_value` and a
+/// second parameter column after the first when the sweep had them
+/// ([`tether_app::sweep::EnvelopeLayout`]). The parameter columns are the
+/// ones between the key columns and `units` (a file without `units`,
+/// written before it existed, has one).
 pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
     let shown = path.display().to_string();
     let bytes = tether_app::input::read_capped(path, tether_app::input::TEXT_LIMIT_BYTES)
@@ -808,12 +367,23 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
     let h = r.headers().map_err(|e| format!("{shown}: {e}"))?.clone();
     let col = |name: &str| h.iter().position(|c| c == name);
     let design = col("design_value");
-    let p_col = if design.is_some() { 2 } else { 1 };
-    let param: SweepParam = h
-        .get(p_col)
-        .ok_or_else(|| format!("{shown}: not an envelope.csv (too few columns)"))?
-        .parse()
-        .map_err(|e| format!("{shown}: {e}"))?;
+    let deployment = col(tether_app::sweep::DEPLOYMENT_COLUMN);
+    let units_col = col(tether_app::sweep::UNITS_COLUMN);
+    let p_col = 1 + usize::from(design.is_some()) + usize::from(deployment.is_some());
+    let p2_col = units_col.filter(|&u| u == p_col + 2).map(|_| p_col + 1);
+    if units_col.is_some_and(|u| u != p_col + 1 && u != p_col + 2) {
+        return Err(format!(
+            "{shown}: not an envelope.csv (expected one or two parameter columns before `units`)"
+        ));
+    }
+    let parse_param = |i: usize| -> Result<SweepParam, String> {
+        h.get(i)
+            .ok_or_else(|| format!("{shown}: not an envelope.csv (too few columns)"))?
+            .parse()
+            .map_err(|e| format!("{shown}: {e}"))
+    };
+    let param = parse_param(p_col)?;
+    let param2 = p2_col.map(parse_param).transpose()?;
     let metric_cols: Vec<Option<usize>> = tether_app::sweep::METRIC_COLUMNS
         .iter()
         .map(|m| col(m))
@@ -834,14 +404,22 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
         ));
     }
     let transient = col(TRANSIENT_COLUMN);
-    let units_col = col(tether_app::sweep::UNITS_COLUMN);
     let mut units: Option<Units> = None;
     let error = col("error").expect("checked");
-    let mut curves: Vec<(Option<f64>, EnvelopeCurve)> = Vec::new();
-    for rec in r.records() {
+    type Key = (Option<f64>, Option<String>, Option<f64>);
+    let mut curves: Vec<(Key, EnvelopeCurve)> = Vec::new();
+    for (line, rec) in r.records().enumerate() {
         let rec = rec.map_err(|e| format!("{shown}: {e}"))?;
         let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok());
         let dv = design.and_then(num);
+        let method = deployment
+            .and_then(|i| rec.get(i))
+            .filter(|m| !m.is_empty())
+            .map(str::to_string);
+        if let Some(m) = &method {
+            m.parse::<tether_app::converge::Method>()
+                .map_err(|e| format!("{shown}: row {}: {e}", line + 1))?;
+        }
         if let Some(u) = units_col.and_then(|i| rec.get(i)) {
             let u = Units::parse(u)
                 .ok_or_else(|| format!("{shown}: units {u:?} (expected \"si\" or \"us\")"))?;
@@ -852,6 +430,12 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
         }
         let value =
             num(p_col).ok_or_else(|| format!("{shown}: a row without a parameter value"))?;
+        let value2 = match p2_col {
+            Some(c) => Some(num(c).ok_or_else(|| {
+                format!("{shown}: a row without a value of the second parameter")
+            })?),
+            None => None,
+        };
         let err = rec.get(error).unwrap_or("");
         let result = if err.is_empty() {
             let v: Vec<Option<f64>> = metric_cols.iter().map(|c| c.and_then(num)).collect();
@@ -859,15 +443,26 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
         } else {
             Err(err.to_string())
         };
-        if curves.last().is_none_or(|(d, _)| *d != dv) {
+        let key: Key = (dv, method.clone(), value2);
+        if curves.last().is_none_or(|(k, _)| *k != key) {
+            let mut label: Vec<String> = Vec::new();
+            if let Some(d) = dv {
+                label.push(format!("design {param} = {d}"));
+            }
+            if let Some(m) = &method {
+                label.push(m.clone());
+            }
+            if let (Some(p2), Some(v2)) = (&param2, value2) {
+                label.push(format!("{p2} = {v2}"));
+            }
             curves.push((
-                dv,
+                key,
                 EnvelopeCurve {
-                    label: dv
-                        .map(|d| format!("design {param} = {d}"))
-                        .unwrap_or_default(),
+                    label: label.join(", "),
                     rows: Vec::new(),
                     transient: Vec::new(),
+                    deployment: method,
+                    value2,
                 },
             ));
         }
@@ -881,6 +476,7 @@ pub fn read_envelope_csv(path: &Path) -> Result<EnvelopeTable, String> {
     }
     Ok(EnvelopeTable {
         param,
+        param2,
         units,
         curves: curves.into_iter().map(|(_, c)| c).collect(),
     })
