@@ -14,6 +14,11 @@ fn nominal() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/frost1999/nominal.toml")
 }
 
+/// The nominal scenario's path as text (lives for the whole test run).
+fn nominal_str() -> &'static str {
+    Box::leak(nominal().to_str().unwrap().to_string().into_boxed_str())
+}
+
 fn tether(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_tether"))
         .args(args)
@@ -39,7 +44,7 @@ fn grid_sweep_rows_are_the_points_and_contours_are_drawn() {
     let out = d.path().join("grid");
     let mut args = vec![
         "envelope",
-        nominal().to_str().unwrap(),
+        nominal_str(),
         "--param",
         "drag-ratio",
         "--values",
@@ -133,7 +138,7 @@ fn deployment_methods_are_curves_of_one_sweep() {
     let run = |dir: &Path, extra: &[&str]| {
         let mut args = vec![
             "envelope",
-            nominal().to_str().unwrap(),
+            nominal_str(),
             "--param",
             "stiffness",
             "--values",
@@ -219,7 +224,7 @@ fn bad_grids_are_usage_errors_before_any_run() {
     let fails = |extra: &[&str], text: &str| {
         let mut args = vec![
             "envelope",
-            nominal().to_str().unwrap(),
+            nominal_str(),
             "--param",
             "drag-ratio",
             "--values",

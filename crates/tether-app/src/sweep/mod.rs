@@ -882,6 +882,63 @@ mod tests {
         assert_eq!(fs::read_dir(d.path()).unwrap().count(), 1);
     }
 
+    /// The one-parameter layout is the file of earlier versions; the key
+    /// columns of a grid with both methods sit where the readers look.
+    #[test]
+    fn layouts_keep_the_one_parameter_format() {
+        let p = SweepParam::DragRatio;
+        for design in [false, true] {
+            assert_eq!(
+                EnvelopeLayout::one(&p, design, false).header(),
+                envelope_header(&p, design)
+            );
+            assert_eq!(
+                EnvelopeLayout::one(&p, design, true).header(),
+                envelope_header_transient(&p, design)
+            );
+        }
+        let row = SweepRow {
+            index: 3,
+            value: 1.5,
+            result: Ok(Summary::default()),
+        };
+        let keys = RowKeys {
+            design: Some(2.0),
+            ..Default::default()
+        };
+        let one = EnvelopeLayout::one(&p, true, false);
+        assert_eq!(
+            envelope_record_keys(&one, &row, &keys, None, Units::Us),
+            envelope_record(&row, Some(2.0), Units::Us)
+        );
+        let grid = EnvelopeLayout {
+            param: p.clone(),
+            param2: Some(SweepParam::MassRatio),
+            design: false,
+            deployment: true,
+            transient: true,
+        };
+        let h = grid.header();
+        assert_eq!(
+            &h[..5],
+            ["index", "deployment", "drag-ratio", "mass-ratio", "units"]
+        );
+        assert_eq!(&h[h.len() - 2..], [TRANSIENT_COLUMN, "error"]);
+        let keys = RowKeys {
+            deployment: Some("all-out"),
+            value2: Some(0.05),
+            ..Default::default()
+        };
+        let failed = SweepRow {
+            result: Err("bad".into()),
+            ..row
+        };
+        let r = envelope_record_keys(&grid, &failed, &keys, None, Units::Si);
+        assert_eq!(r.len(), h.len());
+        assert_eq!(&r[..5], ["3", "all-out", "1.5", "0.05", "si"]);
+        assert_eq!(r.last().unwrap(), "bad");
+    }
+
     #[test]
     fn unfinished_sink_leaves_nothing() {
         let d = tempfile::tempdir().unwrap();
