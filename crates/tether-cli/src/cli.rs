@@ -45,14 +45,16 @@ pub enum Command {
     Check(crate::commands::check::CheckArgs),
     /// Print the U.S. Standard Atmosphere 1976 at one or more altitudes.
     Atmosphere(atmosphere::AtmosphereArgs),
-    /// Sweep one parameter: envelope.csv and a figure per headline metric
-    /// (optionally with reel laws optimised at design values).
+    /// Sweep one parameter, or a grid of two (--param2, contour figures):
+    /// envelope.csv and a figure per headline metric (optionally per
+    /// deployment method, or with reel laws optimised at design values).
     Envelope(envelope::EnvelopeArgs),
     /// Optimise the reel resistance law's R1, R2 (Nelder–Mead).
     Optimize(optimize::OptimizeArgs),
     /// Bead-count convergence study: converge.csv and figures.
     Converge(converge::ConvergeArgs),
-    /// Draw the figures of a run from its run.mcap.
+    /// Draw the figures of a run from its run.mcap, of several runs
+    /// overlaid, or of an envelope.csv.
     Plot(plot::PlotArgs),
     /// Print the shell completion script (bash, zsh, fish, elvish,
     /// powershell) on standard output.

@@ -164,13 +164,18 @@ fn val_overlay_draws_the_records_of_the_three_reel_cases() {
             assert!(close(follower_end[i].1, t.follower_end_n / LBF, 1e-12));
         }
         // The bars are the summary's values: transient load (the larger of
-        // the deployment and snatch loads), acceleration, time to steady
-        // state.
+        // the deployment and snatch loads; the largest tension of a run
+        // whose line neither pays out nor snatches), acceleration, time to
+        // steady state.
         let s = summary(&dirs[k]);
-        let transient = s["deployment_max_tension_n"]
-            .as_f64()
-            .unwrap_or(0.0)
-            .max(s["snatch_load_n"].as_f64().unwrap_or(0.0));
+        let (dep, snatch) = (
+            s["deployment_max_tension_n"].as_f64(),
+            s["snatch_load_n"].as_f64(),
+        );
+        let transient = match (dep, snatch) {
+            (None, None) => s["max_tension_n"].as_f64().unwrap(),
+            _ => dep.unwrap_or(0.0).max(snatch.unwrap_or(0.0)),
+        };
         let bar = |chart: usize| fig("maxima.png").charts()[chart].series[k].clone();
         assert_eq!(bar(0).points, vec![((k + 1) as f64, transient / LBF)]);
         assert_eq!(
