@@ -842,6 +842,38 @@ mod tests {
         );
     }
 
+    /// Two bars of heights 1 and 3 on categories 1 and 2: each is filled
+    /// from the zero line up, the second three times as tall, and the
+    /// categories are named under them.
+    #[test]
+    fn val_bars_are_drawn_to_their_values() {
+        let c = Chart {
+            series: vec![
+                Series::line("a", vec![(1.0, 1.0)], 0).with_kind(SeriesKind::Bars),
+                Series::line("b", vec![(2.0, 3.0)], 1).with_kind(SeriesKind::Bars),
+            ],
+            y_from_zero: true,
+            x_categories: vec!["a".into(), "b".into()],
+            ..Default::default()
+        };
+        let buf = raster(&c);
+        let height = |col: RGBColor| -> (u32, u32, usize) {
+            let rows = rows_of(&buf, col);
+            let all: Vec<u32> = rows.iter().flatten().copied().collect();
+            let cols = rows.iter().filter(|r| !r.is_empty()).count();
+            (*all.iter().min().unwrap(), *all.iter().max().unwrap(), cols)
+        };
+        let (top_a, bottom_a, width_a) = height(color(0));
+        let (top_b, bottom_b, width_b) = height(color(1));
+        // Both stand on the zero line; b is three times as tall as a.
+        assert!(bottom_a.abs_diff(bottom_b) <= 1, "{bottom_a} {bottom_b}");
+        let (ha, hb) = ((bottom_a - top_a + 1) as f64, (bottom_b - top_b + 1) as f64);
+        assert!((hb / ha - 3.0).abs() < 0.05, "heights {ha} {hb}");
+        // The same width, BAR_WIDTH of a category's spacing.
+        assert!(width_a.abs_diff(width_b) <= 1);
+        assert!(c.ranges().0 == (0.5, 2.5));
+    }
+
     #[test]
     fn writes_png() {
         let d = tempfile::tempdir().unwrap();
