@@ -203,7 +203,7 @@ fn range_altitude(d: Display, origin: [f64; 3], pos: &[[f64; 3]]) -> Vec<(f64, f
 
 /// Altitude against range of every run's lead (solid) and follower
 /// (dashed), each from its own lead's release point, and of each untethered
-/// lead given (grey, dash-dotted look: dashed grey).
+/// lead given (dashed grey).
 pub fn trajectory_chart(runs: &[LabelledRun<'_>], untethered: &[BodyTrack], d: Display) -> Chart {
     let n = runs.len();
     let lu = d.length_unit();
