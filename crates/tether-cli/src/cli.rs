@@ -48,7 +48,7 @@ pub enum Command {
     /// Sweep one parameter, or a grid of two (--param2, contour figures):
     /// envelope.csv and a figure per headline metric (optionally per
     /// deployment method, or with reel laws optimised at design values).
-    Envelope(envelope::EnvelopeArgs),
+    Envelope(Box<envelope::EnvelopeArgs>),
     /// Optimise the reel resistance law's R1, R2 (Nelder–Mead).
     Optimize(optimize::OptimizeArgs),
     /// Bead-count convergence study: converge.csv and figures.

@@ -242,7 +242,7 @@ fn plot_several(a: &PlotArgs) -> Result<(), CliError> {
         for (p, r) in a.mcap.iter().zip(&recs) {
             let u = untethered_of(p, r)?;
             // Runs released alike share one untethered lead.
-            if !free.iter().any(|f| *f == u) {
+            if !free.contains(&u) {
                 free.push(u);
             }
         }

@@ -187,7 +187,7 @@ fn span(values: impl Iterator<Item = f64>, log: bool, from_zero: bool) -> (f64, 
 impl Chart {
     fn ranges(&self) -> ((f64, f64), (f64, f64)) {
         let categories =
-            (!self.x_categories.is_empty()).then(|| (0.5, self.x_categories.len() as f64 + 0.5));
+            (!self.x_categories.is_empty()).then_some((0.5, self.x_categories.len() as f64 + 0.5));
         let x = self.x_range.or(categories).unwrap_or_else(|| {
             span(
                 self.series
