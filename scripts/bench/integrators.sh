@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Step counts, evaluations, Jacobians and user CPU time per integrator
 # (docs/benchmarks.md, "Stiff integration"): pop-out and all-out deployment
-# of the nominal drop at 10-200 beads, the MoorDyn-style tow case and a long
-# steady tow, each with simulation.integrator = dopri5 / rosenbrock / auto.
+# of the nominal drop at 10-200 beads (all-out from zero line out), each with
+# simulation.integrator = dopri5 / rosenbrock / rodas4p / auto.
 #
 # Usage: scripts/bench/integrators.sh [TETHER_BIN] [--quick]
 # Prints one table row per run: case, beads, integrator, accepted, rejected,
@@ -34,7 +34,7 @@ PY
   fi
 }
 for b in $beads_list; do
-  for m in dopri5 rosenbrock auto; do
+  for m in dopri5 rosenbrock rodas4p auto; do
     run pop-out scenarios/frost1999/nominal.toml "$b" "$m"
     run "all-out from 0" scenarios/frost1999/all-out.toml "$b" "$m" deployment.initial_line_out=0
   done

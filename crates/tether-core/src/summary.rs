@@ -1,9 +1,22 @@
 //! The summary of a run: every metric in SI units, `None` where the thing
 //! measured did not happen (the line never fully out, no impact, …).
 //!
-//! Extremes (maximum tension, acceleration, line-out rate) are taken at every
-//! accepted integration step (and the event points), not at output samples,
-//! so the summary does not depend on the output rate.
+//! Extremes are taken at every accepted integration step and event point,
+//! not at output samples, so the summary does not depend on the output
+//! rate; the tension maxima (`max_tension_n`, `snatch_load_n`,
+//! `deployment_max_tension_n`) and `max_follower_accel_g` also between
+//! them, on the integrator's dense output. A smooth quantity can peak
+//! inside a step above both its ends only where the points turn down (the
+//! step falls after a rising one) or its rise slows by more than half; on
+//! such a step, when either end is at least 80 % of the running maximum it
+//! could raise (the open snatch window's peak, the deployment load before
+//! the lock, else the run's maximum; the follower's acceleration
+//! likewise), the right-hand side is evaluated on the dense output at the
+//! step's midpoint and, if that is the step's largest value, at the vertex
+//! of the parabola through the three values. A peak inside a long step is
+//! so found rather than clipped (peaks between accepted points are a few
+//! per cent above them at the documented tolerances; the 80 % margin
+//! covers 25 %). The line-out rate is taken at the points only.
 //!
 //! **Time to steady state** is defined as follows. From the time the line is
 //! fully out until the first ground impact of the lead or follower (or the end
@@ -26,8 +39,8 @@
 //! `snatch_time_s`), when the bodies have sprung back together — or
 //! earlier, when an end body reaches the ground or the line is cut. The
 //! **snatch load** `snatch_load_n` is the largest element tension in that
-//! window, taken at the same points as `max_tension_n` (every accepted step
-//! and event point), with its time and element; `max_tension_n` stays the
+//! window, taken as `max_tension_n` is (every accepted step and event point,
+//! and the dense output between them), with its time and element; `max_tension_n` stays the
 //! largest tension of the whole run (e.g. the tow at the lead's impact, or a
 //! later re-snatch). The window is bounded by the motion of the bodies, not
 //! by a time or a tension threshold, so it fits a stiff line (a short cycle)
@@ -162,14 +175,20 @@ pub struct Summary {
 /// `steps_accepted`, `steps_rejected` and `rhs_evals`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct IntegratorReport {
-    /// `"auto"`, `"dopri5"` or `"rosenbrock"`.
+    /// `"auto"`, `"dopri5"`, `"rosenbrock"` or `"rodas4p"`.
     pub method: String,
     /// Switches between the methods (automatic switching only).
     pub switches: u64,
     /// Dormand–Prince 5(4)'s share.
     pub dopri5: MethodReport,
-    /// The Rosenbrock-W method's (ROS34PW2) share.
+    /// The Rosenbrock method's share (ROS34PW2, or RODAS4P under
+    /// `"rodas4p"`).
     pub rosenbrock: MethodReport,
+    /// Right-hand-side evaluations spent searching the dense output for
+    /// the maxima between accepted points (module documentation), besides
+    /// the methods' own.
+    #[serde(default)]
+    pub maxima_rhs_evals: u64,
 }
 
 /// One method's share of a run's integration work.
@@ -268,6 +287,18 @@ pub(crate) struct SnatchTracker {
     last: Option<(f64, f64)>,
 }
 
+/// The largest tension (0 if none is positive) and its element.
+pub(crate) fn max_element(tensions: &[f64]) -> (f64, usize) {
+    let (mut tmax, mut imax) = (0.0, 0usize);
+    for (i, &t) in tensions.iter().enumerate() {
+        if t > tmax {
+            tmax = t;
+            imax = i;
+        }
+    }
+    (tmax, imax)
+}
+
 /// Running extremes and times, updated by the driver.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct Tracker {
@@ -281,6 +312,20 @@ pub(crate) struct Tracker {
     /// Largest tension so far before the line is fully out, N (becomes
     /// `deployment_max_tension_n` at the lock).
     pub deploy_max: f64,
+    /// Largest element tension (N) and follower acceleration (m/s²) at the
+    /// last point observed: the search of the dense output for maxima
+    /// between points starts from them.
+    #[serde(default)]
+    pub last_extremes: (f64, f64),
+    /// Their rates of change over the last step (secants), N/s and m/s³.
+    #[serde(default)]
+    pub last_slopes: (f64, f64),
+    /// Time of the last point observed, s.
+    #[serde(default)]
+    pub last_point_time: f64,
+    /// Right-hand-side evaluations spent on that search.
+    #[serde(default)]
+    pub extremes_evals: u64,
 }
 
 impl Tracker {
@@ -294,6 +339,54 @@ impl Tracker {
             last_rel_speed: 0.0,
             snatch: SnatchTracker::default(),
             deploy_max: 0.0,
+            last_extremes: (0.0, 0.0),
+            last_slopes: (0.0, 0.0),
+            last_point_time: 0.0,
+            extremes_evals: 0,
+        }
+    }
+
+    /// The running maximum of the tension that a point now could raise:
+    /// the open snatch window's peak, else the deployment load before the
+    /// lock, else the run's maximum, N.
+    pub fn tension_reference(&self) -> f64 {
+        match self.snatch.phase {
+            SnatchPhase::Stretching { .. } | SnatchPhase::Recoiling { .. } => self.snatch.peak.0,
+            _ if self.lock_time.is_none() => self.deploy_max,
+            _ => self.s.max_tension_n,
+        }
+    }
+
+    /// The running maximum of the follower's acceleration, m/s².
+    pub fn accel_reference(&self) -> f64 {
+        self.s.max_follower_accel_g * STANDARD_GRAVITY_M_S2
+    }
+
+    /// Records a point between two observed points (the dense output):
+    /// it may raise the maxima (tension, its window's peak, the deployment
+    /// load, the follower's acceleration) but does not move the snatch
+    /// phases, which follow the observed points.
+    pub fn observe_between(&mut self, t: f64, tensions: &[f64], follower_accel: f64) {
+        let (tmax, imax) = max_element(tensions);
+        if tmax > self.s.max_tension_n {
+            self.s.max_tension_n = tmax;
+            self.s.max_tension_time_s = t;
+            self.s.max_tension_element = imax;
+        }
+        if self.lock_time.is_none() && tmax > self.deploy_max {
+            self.deploy_max = tmax;
+        }
+        let sn = &mut self.snatch;
+        if matches!(
+            sn.phase,
+            SnatchPhase::Stretching { .. } | SnatchPhase::Recoiling { .. }
+        ) && tmax > sn.peak.0
+        {
+            sn.peak = (tmax, t, imax);
+        }
+        let g = follower_accel / STANDARD_GRAVITY_M_S2;
+        if g > self.s.max_follower_accel_g {
+            self.s.max_follower_accel_g = g;
         }
     }
 
@@ -306,13 +399,16 @@ impl Tracker {
         line_out_rate: f64,
         rel_speed: f64,
     ) {
-        let (mut tmax, mut imax) = (0.0, 0usize);
-        for (i, &t) in tensions.iter().enumerate() {
-            if t > tmax {
-                tmax = t;
-                imax = i;
-            }
-        }
+        let (tmax, imax) = max_element(tensions);
+        let (t0, a0) = self.last_extremes;
+        let dt = t - self.last_point_time;
+        self.last_slopes = if dt > 0.0 {
+            ((tmax - t0) / dt, (follower_accel - a0) / dt)
+        } else {
+            self.last_slopes
+        };
+        self.last_extremes = (tmax, follower_accel);
+        self.last_point_time = t;
         if tmax > self.s.max_tension_n {
             self.s.max_tension_n = tmax;
             self.s.max_tension_time_s = t;

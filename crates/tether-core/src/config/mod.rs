@@ -10,7 +10,7 @@ use crate::atmosphere::Atmosphere;
 use crate::drag_table::DragTable;
 use crate::error::ConfigError;
 use crate::integrator::{
-    AnyMethod, Auto, Dopri5, IntegrationError, MethodKind, PiController, Rosenbrock,
+    AnyMethod, Auto, Dopri5, IntegrationError, MethodKind, PiController, Rosenbrock, RosenbrockKind,
 };
 use crate::reel::ResistanceLaw;
 use crate::units::{mass_from_weight_lbf, FOOT_M, POUND_FORCE_N, STANDARD_GRAVITY_M_S2};
@@ -258,8 +258,14 @@ impl SolverConfig {
                 }
                 Ok(AnyMethod::Dopri5(m))
             }
-            MethodKind::Rosenbrock => {
+            MethodKind::Rosenbrock | MethodKind::Rodas4p => {
+                let kind = if self.method == MethodKind::Rodas4p {
+                    RosenbrockKind::Rodas4p
+                } else {
+                    RosenbrockKind::Ros34pw2
+                };
                 let mut m = Rosenbrock::new(self.rtol, self.atol)
+                    .map(|m| m.with_kind(kind))
                     .and_then(|m| m.with_max_steps(self.max_steps))
                     .map_err(map)?;
                 if let Some(h) = self.max_step_s {

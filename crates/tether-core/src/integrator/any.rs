@@ -28,7 +28,7 @@ impl AnyMethod {
     pub fn kind(&self) -> MethodKind {
         match self {
             AnyMethod::Dopri5(_) => MethodKind::Dopri5,
-            AnyMethod::Rosenbrock(_) => MethodKind::Rosenbrock,
+            AnyMethod::Rosenbrock(m) => m.kind().into(),
             AnyMethod::Auto(_) => MethodKind::Auto,
         }
     }
@@ -163,7 +163,7 @@ impl Stepper {
     pub fn kind(&self) -> MethodKind {
         match self {
             Stepper::Dopri5(_) => MethodKind::Dopri5,
-            Stepper::Rosenbrock(_) => MethodKind::Rosenbrock,
+            Stepper::Rosenbrock(s) => s.kind().into(),
             Stepper::Auto(_) => MethodKind::Auto,
         }
     }

@@ -202,19 +202,29 @@ pub enum MethodKind {
     /// The Rosenbrock-W method ROS34PW2 ([`Rosenbrock`](super::Rosenbrock);
     /// `"rosenbrock"`, also accepted as `"ros34pw2"`).
     Rosenbrock,
+    /// The order-4 Rosenbrock method RODAS4P ([`Rosenbrock`](super::Rosenbrock)
+    /// with [`RosenbrockKind::Rodas4p`](super::RosenbrockKind::Rodas4p);
+    /// `"rodas4p"`).
+    Rodas4p,
 }
 
 impl MethodKind {
     /// Every method, in the order of their scenario names.
-    pub const ALL: [MethodKind; 3] = [MethodKind::Auto, MethodKind::Dopri5, MethodKind::Rosenbrock];
+    pub const ALL: [MethodKind; 4] = [
+        MethodKind::Auto,
+        MethodKind::Dopri5,
+        MethodKind::Rosenbrock,
+        MethodKind::Rodas4p,
+    ];
 
     /// Every name accepted in scenario files, with the method it means
     /// (the methods' own names as aliases).
-    pub const NAMES: [(&'static str, MethodKind); 4] = [
+    pub const NAMES: [(&'static str, MethodKind); 5] = [
         ("auto", MethodKind::Auto),
         ("dopri5", MethodKind::Dopri5),
         ("rosenbrock", MethodKind::Rosenbrock),
         ("ros34pw2", MethodKind::Rosenbrock),
+        ("rodas4p", MethodKind::Rodas4p),
     ];
 
     /// The name used in scenario files, e.g. `"dopri5"`.
@@ -223,6 +233,7 @@ impl MethodKind {
             MethodKind::Auto => "auto",
             MethodKind::Dopri5 => "dopri5",
             MethodKind::Rosenbrock => "rosenbrock",
+            MethodKind::Rodas4p => "rodas4p",
         }
     }
 

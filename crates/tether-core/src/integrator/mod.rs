@@ -24,7 +24,7 @@
 //! |---|---|
 //! | `method.rs` | the [`Method`] and [`MethodStepper`] traits, [`MethodKind`], [`AnyMethod`], [`Stepper`], [`StepOutcome`] |
 //! | `dopri5.rs` | Dormand–Prince 5(4): [`Dopri5`] and [`Dopri5Stepper`] |
-//! | `tableau.rs` | the published tableaux: Butcher ([`tableau::DOPRI5`], exact rationals, with stability polynomials and radii) and Rosenbrock-W ([`tableau::ROS34PW2`]) |
+//! | `tableau.rs` | the published tableaux: Butcher ([`tableau::DOPRI5`], exact rationals, with stability polynomials and radii) and Rosenbrock ([`tableau::ROS34PW2`], [`tableau::RODAS4P`]) |
 //! | `controller.rs` | Hairer's PI step-size controller ([`PiController`]) and the initial step `HINIT` |
 //! | `dense.rs` | DOPRI5's continuous extension (`CONTD5`) |
 //! | `events.rs` | event detection and root location on the dense output ([`Direction`]) |

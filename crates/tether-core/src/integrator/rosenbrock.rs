@@ -11,14 +11,19 @@
 //! The order of a W-method holds for any `W`, so parts of the Jacobian
 //! may be left out (the bead chain leaves out drag and contacts).
 //!
-//! - Method: [`ROS34PW2`](super::tableau::ROS34PW2) (Rang & Angermann
-//!   2005), order 3, embedded order 2, L-stable, stiffly accurate.
+//! - Methods ([`RosenbrockKind`]): [`ROS34PW2`](super::tableau::ROS34PW2)
+//!   (Rang & Angermann 2005), order 3, embedded order 2, a W-method (the
+//!   default); [`RODAS4P`](super::tableau::RODAS4P) (Steinebach 1995),
+//!   order 4, embedded order 3, whose order 4 needs the exact Jacobian.
+//!   Both L-stable and stiffly accurate.
 //! - `∂f/∂t` is taken as zero: the systems here do not depend on `t`
-//!   explicitly between events (a W-method's order conditions then hold).
+//!   explicitly between events (a W-method's order conditions then hold;
+//!   RODAS4P's hold for autonomous systems with the exact Jacobian).
 //! - Error: the RMS norm of `Σ e_i u_i` scaled by `atol + rtol max(|y|,
 //!   |y_new|)`, as DOPRI5's.
 //! - Step-size control: Gustafsson's PI controller, `h_new = h · safety ·
-//!   err^(−0.7/q) · err_old^(0.4/q)`, `q = 3` (embedded order + 1),
+//!   err^(−0.7/q) · err_old^(0.4/q)`, `q` = embedded order + 1 (3 for
+//!   ROS34PW2, 4 for RODAS4P),
 //!   clamped to `[0.2, 6] h`; after a rejection `h · max(0.2, safety ·
 //!   err^(−1/q))` and no growth in the next step. A singular `σ I − W` or a
 //!   non-finite stage rejects the step with `h / 4`.
@@ -39,28 +44,90 @@ use super::events::EventState;
 use super::hermite::Hermite;
 use super::jacobian::{DenseLu, WSupport};
 use super::method::{Method, MethodStepper, StepOutcome};
-use super::tableau::{RosenbrockCoefficients, RosenbrockTableau, ROS34PW2};
+use super::tableau::{RosenbrockCoefficients, RODAS4P, ROS34PW2};
 use super::{IntegrationError, OdeSystem, Stats, Tolerances};
 
-/// Largest number of stages of the tableaux here.
-const MAX_STAGES: usize = 4;
+/// Most stages of the tableaux here.
+const MAX_STAGES: usize = 6;
 
-/// Which Rosenbrock-W tableau a [`Rosenbrock`] uses.
+/// Which Rosenbrock tableau a [`Rosenbrock`] uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RosenbrockKind {
-    /// [`ROS34PW2`](super::tableau::ROS34PW2), order 3(2).
+    /// [`ROS34PW2`](super::tableau::ROS34PW2): 4 stages, order 3(2), a
+    /// W-method (its order holds for any `W`).
     #[default]
     Ros34pw2,
+    /// [`RODAS4P`](super::tableau::RODAS4P): 6 stages, order 4(3) with the
+    /// exact Jacobian (not a W-method).
+    Rodas4p,
 }
 
 impl RosenbrockKind {
-    /// The published tableau.
-    pub fn tableau(self) -> &'static RosenbrockTableau<MAX_STAGES> {
+    /// Every tableau.
+    pub const ALL: [RosenbrockKind; 2] = [RosenbrockKind::Ros34pw2, RosenbrockKind::Rodas4p];
+
+    /// The tableau's published name, e.g. `"ROS34PW2"`.
+    pub fn name(self) -> &'static str {
         match self {
-            RosenbrockKind::Ros34pw2 => &ROS34PW2,
+            RosenbrockKind::Ros34pw2 => ROS34PW2.name,
+            RosenbrockKind::Rodas4p => RODAS4P.name,
         }
     }
+
+    /// Number of stages (linear solves per step attempt).
+    pub fn stages(self) -> usize {
+        match self {
+            RosenbrockKind::Ros34pw2 => ROS34PW2.stages(),
+            RosenbrockKind::Rodas4p => RODAS4P.stages(),
+        }
+    }
+
+    /// Order of the solution and of the embedded solution.
+    pub fn orders(self) -> (u32, u32) {
+        match self {
+            RosenbrockKind::Ros34pw2 => (ROS34PW2.order, ROS34PW2.embedded_order),
+            RosenbrockKind::Rodas4p => (RODAS4P.order, RODAS4P.embedded_order),
+        }
+    }
+
+    /// The transformed coefficients, with zero stages past
+    /// [`RosenbrockKind::stages`].
+    fn coefficients(self) -> RosenbrockCoefficients<MAX_STAGES> {
+        match self {
+            RosenbrockKind::Ros34pw2 => pad(ROS34PW2.transformed()),
+            RosenbrockKind::Rodas4p => pad(RODAS4P.transformed()),
+        }
+    }
+}
+
+impl From<RosenbrockKind> for super::MethodKind {
+    fn from(k: RosenbrockKind) -> Self {
+        match k {
+            RosenbrockKind::Ros34pw2 => super::MethodKind::Rosenbrock,
+            RosenbrockKind::Rodas4p => super::MethodKind::Rodas4p,
+        }
+    }
+}
+
+/// `c` with zero coefficients for the stages past its own.
+fn pad<const S: usize>(c: RosenbrockCoefficients<S>) -> RosenbrockCoefficients<MAX_STAGES> {
+    let mut p = RosenbrockCoefficients {
+        gamma: c.gamma,
+        alpha_sum: [0.0; MAX_STAGES],
+        a: [[0.0; MAX_STAGES]; MAX_STAGES],
+        c: [[0.0; MAX_STAGES]; MAX_STAGES],
+        m: [0.0; MAX_STAGES],
+        e: [0.0; MAX_STAGES],
+    };
+    for i in 0..S {
+        p.alpha_sum[i] = c.alpha_sum[i];
+        p.m[i] = c.m[i];
+        p.e[i] = c.e[i];
+        p.a[i][..S].copy_from_slice(&c.a[i]);
+        p.c[i][..S].copy_from_slice(&c.c[i]);
+    }
+    p
 }
 
 /// The step-size controller's constants (Gustafsson's PI controller).
@@ -74,12 +141,12 @@ struct Control {
 }
 
 impl Control {
-    fn for_tableau(t: &RosenbrockTableau<MAX_STAGES>) -> Self {
+    fn for_kind(kind: RosenbrockKind) -> Self {
         Self {
             safety: 0.9,
             fac_min: 0.2,
             fac_max: 6.0,
-            inv_q: 1.0 / (t.embedded_order + 1) as f64,
+            inv_q: 1.0 / (kind.orders().1 + 1) as f64,
         }
     }
 
@@ -118,7 +185,7 @@ pub struct Rosenbrock {
 }
 
 impl Rosenbrock {
-    /// ROS34PW2 with tolerances `rtol` (finite, in `[1e-14, 1]`) and `atol`
+    /// ROS34PW2 (change with [`Rosenbrock::with_kind`]) with tolerances `rtol` (finite, in `[1e-14, 1]`) and `atol`
     /// (finite, `> 0`); no step-size limit, automatic initial step, at most
     /// 10 000 000 step attempts.
     pub fn new(rtol: f64, atol: f64) -> Result<Self, IntegrationError> {
@@ -213,7 +280,7 @@ impl Method for Rosenbrock {
     type Stepper = RosenbrockStepper;
 
     fn name(&self) -> &'static str {
-        self.kind.tableau().name
+        self.kind.name()
     }
 
     fn tolerances(&self) -> Tolerances {
@@ -278,7 +345,7 @@ use super::dopri5::unbounded;
 struct Scratch {
     coef: Option<RosenbrockCoefficients<MAX_STAGES>>,
     control: Option<Control>,
-    u: [Vec<f64>; MAX_STAGES],
+    u: Vec<Vec<f64>>,
     y_stage: Vec<f64>,
     f_stage: Vec<f64>,
     y_new: Vec<f64>,
@@ -291,11 +358,10 @@ struct Scratch {
 
 impl Scratch {
     fn new(kind: RosenbrockKind, n: usize) -> Self {
-        let t = kind.tableau();
         Self {
-            coef: Some(t.transformed()),
-            control: Some(Control::for_tableau(t)),
-            u: std::array::from_fn(|_| vec![0.0; n]),
+            coef: Some(kind.coefficients()),
+            control: Some(Control::for_kind(kind)),
+            u: vec![vec![0.0; n]; kind.stages()],
             y_stage: vec![0.0; n],
             f_stage: vec![0.0; n],
             y_new: vec![0.0; n],
@@ -480,6 +546,11 @@ impl RosenbrockStepper {
         self.f_valid
     }
 
+    /// The tableau this run uses.
+    pub fn kind(&self) -> RosenbrockKind {
+        self.kind
+    }
+
     /// The spectral-radius bound of the last `W`, 1/s (0 before the first
     /// step).
     pub fn spectral_radius_bound(&self) -> f64 {
@@ -542,7 +613,7 @@ impl RosenbrockStepper {
         let n = self.n;
         let sc = &mut self.scratch;
         let coef = sc.coef.expect("coefficients are set with the scratch");
-        let s = self.kind.tableau().stages();
+        let s = self.kind.stages();
         let sigma = 1.0 / (h * coef.gamma);
         let support = sc.support.unwrap_or(WSupport::None);
         let factored = match support {

@@ -656,3 +656,120 @@ pub const ROS34PW2: RosenbrockTableau<4> = RosenbrockTableau {
         2.1793326075422950e-01,
     ],
 };
+
+/// RODAS4P (Steinebach 1995, also "RODASP"): a 6-stage Rosenbrock method of
+/// order 4 with an embedded method of order 3; L-stable and stiffly
+/// accurate (both the solution and the embedded solution are stage
+/// values: `y_new = y + Σ a_6j u_j + u_6`, the error estimate is `u_6`).
+/// Order 4 needs the exact Jacobian (it is not a W-method); with an
+/// approximate `W` the order drops, which is why
+/// [`RosenbrockTableau::w_method`] is false.
+///
+/// Steinebach published the method in the transformed form (the
+/// coefficients `a_ij`, `c_ij`, `γ` and the stage times, as in Hairer's
+/// `rodas.f`, where RODAS4P is its third coefficient set). The values
+/// here are that form converted to the form of [`RosenbrockTableau`] in
+/// 40-digit arithmetic (`Γ = (diag(1/γ) − C)⁻¹`, `α = a Γ`, `b = m Γ`)
+/// and rounded to 17 digits; a test checks that
+/// [`RosenbrockTableau::transformed`] gives the published decimals back
+/// and that the published `γ_i = Σ_j γ_ij` (0.25, −0.5, −0.023504,
+/// −0.0362, 0, 0) follow.
+#[allow(clippy::excessive_precision)]
+pub const RODAS4P: RosenbrockTableau<6> = RosenbrockTableau {
+    name: "RODAS4P",
+    source: "G. Steinebach, \"Order-reduction of ROW-methods for DAEs and method of lines \
+             applications\", Preprint 1741, FB Mathematik, TH Darmstadt (1995); transformed \
+             coefficients as in E. Hairer, rodas.f (RODAS4P coefficient set)",
+    order: 4,
+    embedded_order: 3,
+    w_method: false,
+    gamma: 0.25,
+    alpha: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [7.5000000000000000e-01, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [
+            8.6120400814155132e-02,
+            1.2387959918584487e-01,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            7.7493453550732516e-01,
+            1.4926515495087028e-01,
+            -2.9419969045819550e-01,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            5.3087466826461451e+00,
+            1.3308921400372704e+00,
+            -5.3741378116555651e+00,
+            -2.6550101102785023e-01,
+            0.0,
+            0.0,
+        ],
+        [
+            -1.7644376487744868e+00,
+            -4.7475655720630344e-01,
+            2.3696918469158055e+00,
+            6.1950235906498352e-01,
+            2.5000000000000000e-01,
+            0.0,
+        ],
+    ],
+    gamma_ij: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-7.5000000000000000e-01, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [
+            -1.3551240081415505e-01,
+            -1.3799159918584489e-01,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            -1.2569840048950807e+00,
+            -2.5014471050642584e-01,
+            1.2209287154015063e+00,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            -7.0731843314206317e+00,
+            -1.8056486972435737e+00,
+            7.7438296585713706e+00,
+            8.8500337009283370e-01,
+            0.0,
+            0.0,
+        ],
+        [
+            1.6840692779853743e+00,
+            4.1826594361385699e-01,
+            -1.8814062168730106e+00,
+            -1.1378614758336444e-01,
+            -3.5714285714285732e-01,
+            0.0,
+        ],
+    ],
+    b: [
+        -8.0368370789112603e-02,
+        -5.6490613592446476e-02,
+        4.8828563004279502e-01,
+        5.0571621148161905e-01,
+        -1.0714285714285732e-01,
+        2.5000000000000000e-01,
+    ],
+    b_hat: [
+        -1.7644376487744868e+00,
+        -4.7475655720630344e-01,
+        2.3696918469158055e+00,
+        6.1950235906498352e-01,
+        2.5000000000000000e-01,
+        0.0,
+    ],
+};

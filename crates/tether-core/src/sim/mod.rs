@@ -184,6 +184,11 @@ impl Simulation {
     }
 }
 
+/// The follower's acceleration magnitude in `f(t, y)`, m/s².
+fn follower_accel(d: &[f64], n: usize) -> f64 {
+    Vector3::new(d[6 * n + 3], d[6 * n + 4], d[6 * n + 5]).norm()
+}
+
 /// Largest number of output samples a run may produce.
 pub const MAX_SAMPLES: f64 = 1e8;
 
@@ -204,7 +209,7 @@ impl RunState {
             }
         };
         let r = ode.p.reel_index();
-        let af = Vector3::new(d[6 * n + 3], d[6 * n + 4], d[6 * n + 5]).norm();
+        let af = follower_accel(d, n);
         let rate = if ode.p.method == Method::FullyDeployed {
             0.0
         } else {
@@ -219,6 +224,100 @@ impl RunState {
                 *m = Some(f);
             }
         }
+    }
+
+    /// Searches the dense output of the step just taken, `(t_prev, t)`,
+    /// for maxima of the tension and the follower's acceleration between
+    /// its ends (see the [`summary`](crate::summary) module): called
+    /// before the point at `t` is observed. `end` is `f(t, y(t))` when
+    /// the integrator has it with the model's scratch at that evaluation.
+    /// Leaves the model's scratch at `(t, y(t))`.
+    pub(crate) fn search_between(
+        &mut self,
+        ode: &mut TetherOde<'_>,
+        st: &Stepper,
+        end: Option<&[f64]>,
+    ) {
+        const MARGIN: f64 = 0.8;
+        let (t0, t1) = (st.t_prev(), st.t());
+        if !(t1 > t0) || t0 < self.last_point_s {
+            return;
+        }
+        let n = ode.p.chain.elements;
+        let (end_t, end_a) = match end {
+            Some(d) if ode.last_rhs_time() == t1 => {
+                (crate::summary::max_element(ode.tensions()).0, follower_accel(d, n))
+            }
+            _ => {
+                ode.rhs(t1, st.y(), &mut self.dbuf);
+                self.tracker.extremes_evals += 1;
+                (crate::summary::max_element(ode.tensions()).0, follower_accel(&self.dbuf, n))
+            }
+        };
+        let (start_t, start_a) = self.tracker.last_extremes;
+        let (slope_t, slope_a) = self.tracker.last_slopes;
+        // A smooth quantity can peak inside the step above both its ends only
+        // if the step ends falling after a rise (the points turned down) or
+        // its rise slowed down by more than half.
+        let h = t1 - t0;
+        let may_peak = |a: f64, b: f64, before: f64| {
+            let now = (b - a) / h;
+            (now < 0.0 && before > 0.0) || (now >= 0.0 && now < 0.5 * before)
+        };
+        let tension_due = start_t.max(end_t) > 0.0
+            && start_t.max(end_t) >= MARGIN * self.tracker.tension_reference()
+            && may_peak(start_t, end_t, slope_t);
+        let accel_due = start_a.max(end_a) >= MARGIN * self.tracker.accel_reference()
+            && may_peak(start_a, end_a, slope_a);
+        if !(tension_due || accel_due) {
+            return;
+        }
+        // The midpoint, then the vertex of the parabola through the ends and
+        // the midpoint of whichever quantity peaks there.
+        let mid = 0.5 * (t0 + t1);
+        let (mid_t, mid_a) = self.eval_between(ode, st, mid);
+        let vertex = |a: f64, m: f64, b: f64| -> Option<f64> {
+            let curv = a - 2.0 * m + b;
+            (m > a.max(b) && curv < 0.0).then(|| {
+                let s = 0.5 * (a - b) / curv; // in half-steps from the midpoint
+                mid + s.clamp(-1.0, 1.0) * 0.5 * (t1 - t0)
+            })
+        };
+        let mut probes = [None, None];
+        if tension_due {
+            probes[0] = vertex(start_t, mid_t, end_t);
+        }
+        if accel_due {
+            probes[1] = vertex(start_a, mid_a, end_a);
+        }
+        if let (Some(a), Some(b)) = (probes[0], probes[1]) {
+            if a == b {
+                probes[1] = None;
+            }
+        }
+        for tv in probes.into_iter().flatten() {
+            if tv > t0 && tv < t1 {
+                self.eval_between(ode, st, tv);
+            }
+        }
+        // Leave the model's scratch at the step's end, as the features and
+        // the observation of the point expect.
+        ode.rhs(t1, st.y(), &mut self.dbuf);
+        self.tracker.extremes_evals += 1;
+    }
+
+    /// Evaluates the dense output at `t` and records its tension and
+    /// follower acceleration as a point between points.
+    fn eval_between(&mut self, ode: &mut TetherOde<'_>, st: &Stepper, t: f64) -> (f64, f64) {
+        let n = ode.p.chain.elements;
+        st.dense_eval(t, &mut self.sbuf);
+        let y = std::mem::take(&mut self.sbuf);
+        ode.rhs(t, &y, &mut self.dbuf);
+        self.sbuf = y;
+        self.tracker.extremes_evals += 1;
+        let a = follower_accel(&self.dbuf, n);
+        self.tracker.observe_between(t, ode.tensions(), a);
+        (crate::summary::max_element(ode.tensions()).0, a)
     }
 
     /// Emits every sample due in the last step (or the one at t = 0).

@@ -548,6 +548,8 @@ impl<'s, O: Observer> Run<'s, O> {
         let accepted_point =
             !cut && matches!(outcome, StepOutcome::Accepted | StepOutcome::Finished);
         run.ybuf.copy_from_slice(stepper.y());
+        // Maxima between the step's ends, on its dense output.
+        run.search_between(ode, stepper, accepted_point.then(|| stepper.dydt()));
         // The features' measurements at the point reached.
         for f in p.features.iter() {
             f.at_point(ode, run, t, observer);
@@ -651,6 +653,7 @@ impl<'s, O: Observer> Run<'s, O> {
         let span = self.stepper.t();
         let mut r = IntegratorReport {
             method: self.stepper.kind().as_str().to_string(),
+            maxima_rhs_evals: self.st.tracker.extremes_evals,
             ..Default::default()
         };
         match &self.stepper {
