@@ -20,7 +20,7 @@ run() { # dir integrator tol
     >/dev/null 2>"$OUT/$1.err"
 }
 run ref dopri5 1e-10
-printf '| integrator | tol | steps | rhs evals | snatch load % | snatch time ms | follower impact ms | follower range m | max accel % | targets met |\n|---|---|---|---|---|---|---|---|---|---|\n'
+printf '| integrator | tol | steps | rhs evals | snatch load %% | snatch time ms | follower impact ms | follower range m | max accel %% | targets met |\n|---|---|---|---|---|---|---|---|---|---|\n'
 for m in dopri5 rosenbrock rodas4p auto; do
   for tol in 1e-3 1e-4 1e-5 1e-6 1e-7 1e-8; do
     if run "$m-$tol" "$m" "$tol"; then

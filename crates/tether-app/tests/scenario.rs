@@ -1060,7 +1060,7 @@ fn integrator_key_chooses_the_method_and_reaches_the_summary() {
     let e = err(&format!("{BASE}[simulation]\nintegrator = \"rk4\"\n"));
     assert_eq!(e.key.as_deref(), Some("simulation.integrator"), "{e}");
     assert_eq!(e.line, Some(20), "{e}");
-    for choice in ["auto", "dopri5", "rosenbrock", "ros34pw2"] {
+    for choice in ["auto", "dopri5", "rosenbrock", "ros34pw2", "rodas4p"] {
         assert!(e.to_string().contains(choice), "{choice}: {e}");
     }
     for (name, kind) in [
@@ -1068,6 +1068,7 @@ fn integrator_key_chooses_the_method_and_reaches_the_summary() {
         ("dopri5", MethodKind::Dopri5),
         ("rosenbrock", MethodKind::Rosenbrock),
         ("ros34pw2", MethodKind::Rosenbrock),
+        ("rodas4p", MethodKind::Rodas4p),
     ] {
         let text = format!("{BASE}[simulation]\nend_time = 3\nintegrator = \"{name}\"\n");
         let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
@@ -1091,9 +1092,16 @@ fn integrator_key_chooses_the_method_and_reaches_the_summary() {
         );
         match kind {
             MethodKind::Dopri5 => assert_eq!(ig.rosenbrock.steps_accepted, 0),
-            MethodKind::Rosenbrock => {
+            MethodKind::Rosenbrock | MethodKind::Rodas4p => {
                 assert_eq!(ig.dopri5.steps_accepted, 0);
                 assert_eq!(ig.rosenbrock.jacobian_evals, ig.rosenbrock.steps_accepted);
+                // One solve per stage: 4 for ROS34PW2, 6 for RODAS4P.
+                let stages = if kind == MethodKind::Rodas4p { 6 } else { 4 };
+                assert_eq!(
+                    ig.rosenbrock.linear_solves,
+                    stages * (ig.rosenbrock.steps_accepted + ig.rosenbrock.steps_rejected),
+                    "{name}"
+                );
             }
             MethodKind::Auto => {}
         }
@@ -1102,4 +1110,27 @@ fn integrator_key_chooses_the_method_and_reaches_the_summary() {
     let text = format!("{BASE}[simulation]\nmethod = \"rosenbrock\"\n");
     let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
     assert_eq!(s.config().solver.method, MethodKind::Rosenbrock);
+}
+
+/// Tolerances too loose to resolve the line's elements at the release
+/// point are warned about (the nominal drop at 1e-3 allows 7.6 m of
+/// position error against 3.0 m elements, and its deployment load comes
+/// out 15× too high); the shipped scenarios' own tolerances are not.
+#[test]
+fn loose_tolerances_that_cannot_resolve_the_line_are_warned() {
+    let warned = |s: &Scenario| {
+        s.warnings()
+            .iter()
+            .any(|w| w.contains("position error") && w.contains("simulation.rtol"))
+    };
+    let mut s = Scenario::from_path(&nominal_path()).unwrap();
+    assert!(!warned(&s), "{:?}", s.warnings());
+    s.set("simulation.rtol=1e-3").unwrap();
+    s.set("simulation.atol=1e-3").unwrap();
+    assert!(warned(&s), "{:?}", s.warnings());
+    let w = s.warnings().iter().find(|w| w.contains("position error")).unwrap();
+    assert!(w.contains("7.621 m") && w.contains("3.018 m"), "{w}");
+    s.set("simulation.rtol=1e-5").unwrap();
+    s.set("simulation.atol=1e-5").unwrap();
+    assert!(!warned(&s), "{:?}", s.warnings());
 }

@@ -512,6 +512,9 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
     Simulation::new(&config).map_err(|e| engine_problem(&e, doc, &r.info))?;
     check_output_size(end_time_s, output_rate_hz, config.tether.beads)
         .map_err(|e| engine_problem(&e, doc, &r.info))?;
+    if let Some(w) = tolerance_warning(&config) {
+        r.info.warnings.push(w);
+    }
     Ok(Built {
         config,
         name,
@@ -519,6 +522,32 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         units,
         output_rate_hz,
         info: r.info,
+    })
+}
+
+/// The warning of tolerances too loose to resolve the line: the error
+/// norm allows each position an error of `atol + rtol |x|`, which at the
+/// release point (|x| up to the altitude) must stay below a tenth of an
+/// element's length, or the elements' stretch — the line's tension — is
+/// not resolved (the nominal drop at rtol = atol = 1e-3, 7.6 m against
+/// 3.0 m elements: deployment load 3293 N against 218 N).
+pub fn tolerance_warning(c: &SystemConfig) -> Option<String> {
+    let scale = c
+        .initial
+        .lead_position_m
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let element = c.tether.length_m / (c.tether.beads + 1) as f64;
+    let allowed = c.solver.atol + c.solver.rtol * scale;
+    (allowed > 0.1 * element).then(|| {
+        let rtol_max = (0.1 * element - c.solver.atol).max(0.0) / scale.max(f64::MIN_POSITIVE);
+        format!(
+            "simulation.rtol = {} and simulation.atol = {} allow a position error of {:.3} m \
+             at the release point ({:.0} m from the origin), more than a tenth of an element's \
+             length ({:.3} m): the elements' stretch is not resolved and line tensions (the \
+             deployment load, peaks between steps) may be far off; use rtol ≤ {:.1e}",
+            c.solver.rtol, c.solver.atol, allowed, scale, element, rtol_max
+        )
     })
 }
 
