@@ -1128,7 +1128,11 @@ fn loose_tolerances_that_cannot_resolve_the_line_are_warned() {
     s.set("simulation.rtol=1e-3").unwrap();
     s.set("simulation.atol=1e-3").unwrap();
     assert!(warned(&s), "{:?}", s.warnings());
-    let w = s.warnings().iter().find(|w| w.contains("position error")).unwrap();
+    let w = s
+        .warnings()
+        .iter()
+        .find(|w| w.contains("position error"))
+        .unwrap();
     assert!(w.contains("7.621 m") && w.contains("3.018 m"), "{w}");
     s.set("simulation.rtol=1e-5").unwrap();
     s.set("simulation.atol=1e-5").unwrap();

@@ -29,11 +29,20 @@ fn regress_maxima_between_steps_match_the_tight_reference() {
         s.max_follower_accel_g,
     ];
     for (i, (g, r)) in got.iter().zip(REFERENCE).enumerate() {
-        let what = ["deployment load", "snatch load", "snatch load time", "max accel"][i];
+        let what = [
+            "deployment load",
+            "snatch load",
+            "snatch load time",
+            "max accel",
+        ][i];
         let tol = if i == 2 { 1e-4 } else { 2e-3 * r };
         assert!((g - r).abs() <= tol, "{what}: {g} against {r}");
     }
     // The search is cheap: a fraction of a per cent of the run's work.
     let extra = s.integrator.maxima_rhs_evals;
-    assert!(extra > 0 && extra * 100 < s.rhs_evals, "{extra} of {}", s.rhs_evals);
+    assert!(
+        extra > 0 && extra * 100 < s.rhs_evals,
+        "{extra} of {}",
+        s.rhs_evals
+    );
 }

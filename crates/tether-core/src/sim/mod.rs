@@ -245,13 +245,17 @@ impl RunState {
         }
         let n = ode.p.chain.elements;
         let (end_t, end_a) = match end {
-            Some(d) if ode.last_rhs_time() == t1 => {
-                (crate::summary::max_element(ode.tensions()).0, follower_accel(d, n))
-            }
+            Some(d) if ode.last_rhs_time() == t1 => (
+                crate::summary::max_element(ode.tensions()).0,
+                follower_accel(d, n),
+            ),
             _ => {
                 ode.rhs(t1, st.y(), &mut self.dbuf);
                 self.tracker.extremes_evals += 1;
-                (crate::summary::max_element(ode.tensions()).0, follower_accel(&self.dbuf, n))
+                (
+                    crate::summary::max_element(ode.tensions()).0,
+                    follower_accel(&self.dbuf, n),
+                )
             }
         };
         let (start_t, start_a) = self.tracker.last_extremes;
