@@ -362,7 +362,8 @@ impl Tracker {
         self.s.max_follower_accel_g * STANDARD_GRAVITY_M_S2
     }
 
-    /// Records a point between two observed points (the dense output):
+    /// Records a point between two observed points (the dense output;
+    /// [`Tracker::observe`] records its points' maxima through it too):
     /// it may raise the maxima (tension, its window's peak, the deployment
     /// load, the follower's acceleration) but does not move the snatch
     /// phases, which follow the observed points.
@@ -409,29 +410,15 @@ impl Tracker {
         };
         self.last_extremes = (tmax, follower_accel);
         self.last_point_time = t;
-        if tmax > self.s.max_tension_n {
-            self.s.max_tension_n = tmax;
-            self.s.max_tension_time_s = t;
-            self.s.max_tension_element = imax;
-        }
-        if self.lock_time.is_none() && tmax > self.deploy_max {
-            self.deploy_max = tmax;
-        }
+        self.observe_between(t, tensions, follower_accel);
         let sn = &mut self.snatch;
         match sn.phase {
-            SnatchPhase::Stretching { .. } | SnatchPhase::Recoiling { .. } if tmax > sn.peak.0 => {
-                sn.peak = (tmax, t, imax);
-            }
             SnatchPhase::Settled if tmax == 0.0 => sn.phase = SnatchPhase::Slack,
             SnatchPhase::Slack if tmax > 0.0 => {
                 sn.phase = SnatchPhase::Stretching { event: false };
                 sn.peak = (tmax, t, imax);
             }
             _ => {}
-        }
-        let g = follower_accel / STANDARD_GRAVITY_M_S2;
-        if g > self.s.max_follower_accel_g {
-            self.s.max_follower_accel_g = g;
         }
         if line_out_rate > self.s.max_line_out_rate_m_s {
             self.s.max_line_out_rate_m_s = line_out_rate;

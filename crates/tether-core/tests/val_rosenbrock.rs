@@ -63,18 +63,7 @@ fn val_ros34pw2_order_conditions() {
 #[test]
 fn val_ros34pw2_is_l_stable_and_stiffly_accurate() {
     let t = &ROS34PW2;
-    assert!(t.stability_at_infinity(&t.b).abs() < 1e-14);
-    for k in 0..=2000 {
-        let y = 10f64.powf(-3.0 + 9.0 * k as f64 / 2000.0);
-        for z in [
-            Complex::new(0.0, y),
-            Complex::new(-y, y),
-            Complex::new(-y, 0.1 * y),
-        ] {
-            let r = t.stability_function(&t.b, z).norm();
-            assert!(r <= 1.0 + 1e-12, "|R({z})| = {r}");
-        }
-    }
+    assert_l_stable(t);
     let far = t.stability_function(&t.b, Complex::new(-1e12, 0.0)).norm();
     assert!(far < 1e-9, "R(-1e12) = {far}");
     for j in 0..4 {

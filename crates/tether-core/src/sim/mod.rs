@@ -240,7 +240,7 @@ impl RunState {
     ) {
         const MARGIN: f64 = 0.8;
         let (t0, t1) = (st.t_prev(), st.t());
-        if !(t1 > t0) || t0 < self.last_point_s {
+        if t1 <= t0 || t0 < self.last_point_s {
             return;
         }
         let n = ode.p.chain.elements;
@@ -250,8 +250,9 @@ impl RunState {
                 follower_accel(d, n),
             ),
             _ => {
+                // (Not counted: the point's own evaluation, which a run read
+                // between steps may have displaced from the scratch.)
                 ode.rhs(t1, st.y(), &mut self.dbuf);
-                self.tracker.extremes_evals += 1;
                 (
                     crate::summary::max_element(ode.tensions()).0,
                     follower_accel(&self.dbuf, n),
