@@ -42,6 +42,28 @@ pub struct Sample {
     pub bead_position_m: Vec<[f64; 3]>,
     /// Velocity of every bead, m/s, laid out like `bead_position_m`.
     pub bead_velocity_m_s: Vec<[f64; 3]>,
+    /// Acceleration of every bead, m/s², laid out like `bead_position_m`
+    /// (NaN for a bead not yet released). Node states: empty unless the
+    /// observer asks for them ([`Observer::wants_node_states`]).
+    #[serde(default)]
+    pub bead_acceleration_m_s2: Vec<[f64; 3]>,
+    /// Air drag on every node, N: n + 1 triples, node 0 the lead, node j
+    /// bead j, node n the follower; the line drag of the elements meeting
+    /// there, plus the body drag on the two end bodies (definition in
+    /// `model::diagnostics`); NaN for a bead not yet released, 0 in vacuum.
+    /// A node state (empty unless asked for).
+    #[serde(default)]
+    pub node_drag_n: Vec<[f64; 3]>,
+    /// Engineering strain (d − l)/l of every element against its current
+    /// rest length l, indexed like `tension_n` (negative when slack); NaN
+    /// for an element not in the air or cut. A node state (empty unless
+    /// asked for).
+    #[serde(default)]
+    pub strain: Vec<f64>,
+    /// Strain rate dε/dt of every element, 1/s, laid out like `strain`. A
+    /// node state (empty unless asked for).
+    #[serde(default)]
+    pub strain_rate_1_s: Vec<f64>,
     /// Largest element tension, N.
     pub max_tension_n: f64,
     /// Index of the element carrying it.
@@ -196,6 +218,14 @@ pub trait Observer {
     fn should_stop(&mut self) -> bool {
         false
     }
+    /// Whether the samples should carry the node states (default: no):
+    /// [`Sample::bead_acceleration_m_s2`], [`Sample::node_drag_n`],
+    /// [`Sample::strain`] and [`Sample::strain_rate_1_s`]. Asked at every
+    /// output time; without them those vectors are empty and the samples
+    /// cost what they did before. They do not change the run.
+    fn wants_node_states(&self) -> bool {
+        false
+    }
 }
 
 /// A borrowed observer observes for its owner (so a caller can keep its
@@ -215,6 +245,9 @@ impl<T: Observer + ?Sized> Observer for &mut T {
     }
     fn should_stop(&mut self) -> bool {
         (**self).should_stop()
+    }
+    fn wants_node_states(&self) -> bool {
+        (**self).wants_node_states()
     }
 }
 
@@ -246,6 +279,26 @@ pub struct Recorder {
     pub bead_position_m: Vec<[f64; 3]>,
     /// Velocity of every bead, m/s, laid out like `bead_position_m`.
     pub bead_velocity_m_s: Vec<[f64; 3]>,
+    /// Bead accelerations, m/s², laid out like `bead_position_m` (only when
+    /// [`Recorder::node_states`]; empty otherwise).
+    #[serde(default)]
+    pub bead_acceleration_m_s2: Vec<[f64; 3]>,
+    /// Drag on every node, N: `beads + 2` triples per output time
+    /// (lead, beads, follower), row-major (only when
+    /// [`Recorder::node_states`]).
+    #[serde(default)]
+    pub node_drag_n: Vec<[f64; 3]>,
+    /// Element strains: `elements` values per output time, row-major (only
+    /// when [`Recorder::node_states`]).
+    #[serde(default)]
+    pub strain: Vec<f64>,
+    /// Element strain rates, 1/s, laid out like `strain`.
+    #[serde(default)]
+    pub strain_rate_1_s: Vec<f64>,
+    /// Whether to ask for and record the node states
+    /// ([`Observer::wants_node_states`]; default false).
+    #[serde(default)]
+    pub node_states: bool,
     /// Largest tension at each output time, N.
     pub max_tension_n: Vec<f64>,
     /// Element carrying it.
@@ -284,6 +337,13 @@ impl Observer for Recorder {
         self.bead_position_m.extend_from_slice(&s.bead_position_m);
         self.bead_velocity_m_s
             .extend_from_slice(&s.bead_velocity_m_s);
+        if self.node_states {
+            self.bead_acceleration_m_s2
+                .extend_from_slice(&s.bead_acceleration_m_s2);
+            self.node_drag_n.extend_from_slice(&s.node_drag_n);
+            self.strain.extend_from_slice(&s.strain);
+            self.strain_rate_1_s.extend_from_slice(&s.strain_rate_1_s);
+        }
         self.max_tension_n.push(s.max_tension_n);
         self.max_tension_element.push(s.max_tension_element);
         self.tension_lead_end_n.push(s.tension_lead_end_n);
@@ -297,6 +357,9 @@ impl Observer for Recorder {
     }
     fn on_step(&mut self, _t0: f64, t1: f64) {
         self.step_times_s.push(t1);
+    }
+    fn wants_node_states(&self) -> bool {
+        self.node_states
     }
 }
 
@@ -323,5 +386,9 @@ impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
     /// Stops when either asks to.
     fn should_stop(&mut self) -> bool {
         self.0.should_stop() | self.1.should_stop()
+    }
+    /// When either wants them.
+    fn wants_node_states(&self) -> bool {
+        self.0.wants_node_states() || self.1.wants_node_states()
     }
 }

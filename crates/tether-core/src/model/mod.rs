@@ -33,6 +33,8 @@
 
 use nalgebra::Vector3;
 
+mod diagnostics;
+pub(crate) use diagnostics::NodeStates;
 pub(crate) mod features;
 pub mod space;
 mod stiff;

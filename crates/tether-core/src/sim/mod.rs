@@ -246,14 +246,16 @@ impl RunState {
                 st.dense_eval(ts.max(st.t_prev()), &mut self.sbuf);
             }
             let y = std::mem::take(&mut self.sbuf);
-            self.fill_sample(ode, ts, &y);
+            self.fill_sample(ode, ts, &y, obs.wants_node_states());
             self.sbuf = y;
             obs.on_sample(&self.sample);
             self.next_sample += 1;
         }
     }
 
-    fn fill_sample(&mut self, ode: &mut TetherOde<'_>, t: f64, y: &[f64]) {
+    /// The sample at time `t` (s), state `y`; with the node states when
+    /// `nodes` (else their vectors are left empty).
+    fn fill_sample(&mut self, ode: &mut TetherOde<'_>, t: f64, y: &[f64], nodes: bool) {
         let p = ode.p;
         let n = p.chain.elements;
         ode.rhs(t, y, &mut self.dbuf);
@@ -309,6 +311,31 @@ impl RunState {
         } else {
             s.tension_n[n - 1]
         };
+        if nodes {
+            let d = &self.dbuf;
+            s.bead_acceleration_m_s2.resize(n - 1, [f64::NAN; 3]);
+            for j in 1..n {
+                s.bead_acceleration_m_s2[j - 1] = if ode.is_released(j) {
+                    [d[6 * j + 3], d[6 * j + 4], d[6 * j + 5]]
+                } else {
+                    [f64::NAN; 3]
+                };
+            }
+            ode.node_states(
+                t,
+                y,
+                crate::model::NodeStates {
+                    strain: &mut s.strain,
+                    strain_rate_1_s: &mut s.strain_rate_1_s,
+                    node_drag_n: &mut s.node_drag_n,
+                },
+            );
+        } else {
+            s.bead_acceleration_m_s2.clear();
+            s.node_drag_n.clear();
+            s.strain.clear();
+            s.strain_rate_1_s.clear();
+        }
         s.contacts.clear();
         s.contact_force_n = 0.0;
         for (c, tr) in ode.contact_trials() {
