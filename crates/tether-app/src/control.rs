@@ -155,6 +155,9 @@ impl<O: Observer> Observer for Stoppable<'_, O> {
     fn should_stop(&mut self) -> bool {
         self.stop.is_some_and(|f| f.load(Ordering::Relaxed)) || self.inner.should_stop()
     }
+    fn wants_node_states(&self) -> bool {
+        self.inner.wants_node_states()
+    }
 }
 
 #[cfg(test)]

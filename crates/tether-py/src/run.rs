@@ -87,6 +87,28 @@ pub struct PyRunResult {
     /// Element tensions, N, shape (T, E); element 0 at the lead.
     #[pyo3(get)]
     tension: Py<PyArray2<f64>>,
+    /// Bead velocities, m/s, shape (T, N, 3), NaN before release.
+    #[pyo3(get)]
+    bead_velocity: Py<PyArray3<f64>>,
+    /// Bead accelerations, m/s², shape (T, N, 3), NaN before release; None
+    /// unless run with `nodes=True`.
+    #[pyo3(get)]
+    bead_acceleration: Option<Py<PyArray3<f64>>>,
+    /// Air drag on every node, N, shape (T, N + 2, 3): node 0 the lead,
+    /// node j bead j, node N + 1 the follower (line drag, plus body drag at
+    /// the ends); NaN for a bead on the reel; None unless `nodes=True`.
+    #[pyo3(get)]
+    node_drag: Option<Py<PyArray3<f64>>>,
+    /// Element strain (d − l)/l, shape (T, E), NaN for an element not in
+    /// the air; None unless `nodes=True`.
+    #[pyo3(get)]
+    strain: Option<Py<PyArray2<f64>>>,
+    /// Element strain rate, 1/s, shape (T, E); None unless `nodes=True`.
+    #[pyo3(get)]
+    strain_rate: Option<Py<PyArray2<f64>>>,
+    /// Whether the node states were recorded (`tether.run(…, nodes=True)`).
+    #[pyo3(get)]
+    has_nodes: bool,
     /// The reel.
     #[pyo3(get)]
     reel: Py<PyReel>,
@@ -160,6 +182,17 @@ impl PyRunResult {
     fn contacts_to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let data = copies(py, &self.contact_columns)?;
         py.import("pandas")?.getattr("DataFrame")?.call1((data,))
+    }
+
+    /// The run as an `xarray.Dataset` with dimensions `time` × `node`
+    /// (0 = the lead, 1…N the beads, N + 1 the follower), `element`
+    /// (0…E − 1 from the lead) and `component` (x, y, z); units in each
+    /// variable's `units` attribute. Needs xarray (ImportError otherwise).
+    fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        py.import("tether._xarray")?
+            .getattr("to_dataset")?
+            .call1((slf,))
     }
 
     fn __len__(&self, py: Python<'_>) -> usize {
@@ -262,6 +295,33 @@ pub(crate) fn build(
         .collect();
     let beads = Array3::from_shape_vec((t, n, 3), beads_flat)
         .map_err(|x| errors::tether_error(format!("bead array: {x}")))?;
+    let array3 = |v: &[[f64; 3]], width: usize, what: &str| -> PyResult<Py<PyArray3<f64>>> {
+        let flat: Vec<f64> = v.iter().flat_map(|x| x.iter().copied()).collect();
+        Ok(Array3::from_shape_vec((t, width, 3), flat)
+            .map_err(|x| errors::tether_error(format!("{what} array: {x}")))?
+            .into_pyarray(py)
+            .frozen()
+            .unbind())
+    };
+    let array2 = |v: &[f64], what: &str| -> PyResult<Py<PyArray2<f64>>> {
+        Ok(Array2::from_shape_vec((t, e), v.to_vec())
+            .map_err(|x| errors::tether_error(format!("{what} array: {x}")))?
+            .into_pyarray(py)
+            .frozen()
+            .unbind())
+    };
+    let bead_velocity = array3(&rec.bead_velocity_m_s, n, "bead velocity")?;
+    let has_nodes = rec.node_states;
+    let (bead_acceleration, node_drag, strain, strain_rate) = if has_nodes {
+        (
+            Some(array3(&rec.bead_acceleration_m_s2, n, "bead acceleration")?),
+            Some(array3(&rec.node_drag_n, n + 2, "node drag")?),
+            Some(array2(&rec.strain, "strain")?),
+            Some(array2(&rec.strain_rate_1_s, "strain rate")?),
+        )
+    } else {
+        (None, None, None, None)
+    };
     let events = PyList::empty(py);
     for ev in &rec.events {
         events.append(PyTuple::new(
@@ -370,6 +430,12 @@ pub(crate) fn build(
         follower: body(py, &rec.follower)?,
         beads: beads.into_pyarray(py).frozen().unbind(),
         tension: tension.into_pyarray(py).frozen().unbind(),
+        bead_velocity,
+        bead_acceleration,
+        node_drag,
+        strain,
+        strain_rate,
+        has_nodes,
         reel: Py::new(
             py,
             PyReel {
@@ -408,6 +474,15 @@ pub(crate) fn run_setup(
     scenario: &Bound<'_, PyScenario>,
     output_rate: Option<f64>,
 ) -> PyResult<RunSetup> {
+    run_setup_with(scenario, output_rate, false)
+}
+
+/// [`run_setup`]; with `nodes` the output bound counts the node states.
+pub(crate) fn run_setup_with(
+    scenario: &Bound<'_, PyScenario>,
+    output_rate: Option<f64>,
+    nodes: bool,
+) -> PyResult<RunSetup> {
     let (config, name, scenario_json, rate) = {
         let s = crate::scenario::read(scenario)?;
         let s = s.inner();
@@ -421,8 +496,13 @@ pub(crate) fn run_setup(
     let structure = !config.space.quads.is_empty();
     // An output rate given here overrides the scenario's: the same memory
     // bound as the scenario's own (a ScenarioError naming output_rate).
-    tether_app::scenario::check_output_size(config.solver.end_time_s, rate, config.tether.beads)
-        .map_err(errors::from_config)?;
+    let (end, beads) = (config.solver.end_time_s, config.tether.beads);
+    if nodes {
+        tether_app::scenario::check_output_size_with_nodes(end, rate, beads)
+    } else {
+        tether_app::scenario::check_output_size(end, rate, beads)
+    }
+    .map_err(errors::from_config)?;
     let opts = RunOptions {
         reference_lead: true,
         ..RunOptions::with_output_rate(rate).map_err(errors::from_config)?
@@ -439,15 +519,18 @@ pub(crate) fn run_setup(
 /// Runs a scenario and records it.
 ///
 /// `output_rate` is the sample rate in Hz (None: the scenario's
-/// `simulation.output_rate`). The simulation runs without the GIL; Ctrl-C
-/// (on the main thread) stops it within a few milliseconds and raises
-/// `KeyboardInterrupt`.
+/// `simulation.output_rate`). `nodes=True` also records every node's and
+/// element's state (`bead_acceleration`, `node_drag`, `strain`,
+/// `strain_rate`; the files of `tether run --nodes`). The simulation runs
+/// without the GIL; Ctrl-C (on the main thread) stops it within a few
+/// milliseconds and raises `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(signature = (scenario, output_rate = None))]
+#[pyo3(signature = (scenario, output_rate = None, nodes = false))]
 pub fn run(
     py: Python<'_>,
     scenario: &Bound<'_, PyScenario>,
     output_rate: Option<f64>,
+    nodes: bool,
 ) -> PyResult<PyRunResult> {
     let RunSetup {
         config,
@@ -455,7 +538,7 @@ pub fn run(
         scenario_json,
         structure,
         opts,
-    } = run_setup(scenario, output_rate)?;
+    } = run_setup_with(scenario, output_rate, nodes)?;
     let stop = AtomicBool::new(false);
     let outcome = interruptible(
         py,
@@ -463,7 +546,10 @@ pub fn run(
         None,
         move |ctl| -> Result<(Summary, Recorder), tether_core::SimError> {
             let sim = Simulation::new(&config)?;
-            let mut rec = Recorder::default();
+            let mut rec = Recorder {
+                node_states: nodes,
+                ..Default::default()
+            };
             let summary = sim.run(&opts, &mut ctl.observer(&mut rec))?;
             Ok((summary, rec))
         },

@@ -56,6 +56,9 @@ impl Observer for Stoppable {
     fn should_stop(&mut self) -> bool {
         self.stop.load(Ordering::Relaxed)
     }
+    fn wants_node_states(&self) -> bool {
+        self.rec.wants_node_states()
+    }
 }
 
 self_cell::self_cell!(

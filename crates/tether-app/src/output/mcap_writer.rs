@@ -16,6 +16,7 @@
 //! | `/scene` | `foxglove.SceneUpdate` | entity `tether` in frame `world`: the line strip lead → released beads → follower, and the two bodies as spheres; with a structure also the entities `structure` (the quads, outlined and named) and `contacts` (contact points, force arrows, labels) — see [`foxglove`] |
 //! | `/log` | `foxglove.Log` | every event once more, for Foxglove's Log panel: `timestamp`, `level` (2 = info; 3 = warning for `line-through-panel`), `message` ("snatch-load (…) at 6.76 s"), `name` = `tether` |
 //! | `/tf` | `foxglove.FrameTransform` | two per sample: frames `lead` and `follower` in `world` (translation = the body's position, identity rotation), so the 3D panel's display frame can follow a body |
+//! | `/nodes` (`tether run --nodes` only) | `tether.Nodes` | `time_s`; `position`, `velocity`, `acceleration`, `drag` of node 0 (the lead), the beads 1..n−1 and node n (the follower), `{x, y, z}` or `null` while a bead is on the reel; `strain`, `strain_rate_1_s` of elements 0..n−1 (number, or `null` for one not in the air) — see [`nodes_schema`] |
 //! | `/contacts` (structure only) | `tether.Contacts` | `time_s`, `active`, `contact_force_n` (sum of magnitudes), `contacts`: one object per active contact with `id`, `quad`, `quad_name`, `edge`, `element`, `point`, `force` (`{x, y, z}`, of the tether on the structure), `force_n` (magnitude), `sliding` |
 //!
 //! The schemas of the `foxglove.*` topics are Foxglove's published files,
@@ -60,6 +61,12 @@ pub const TOPICS: [&str; 9] = [
 pub const CONTACTS_TOPIC: &str = "/contacts";
 /// Schema name of [`CONTACTS_TOPIC`].
 pub const CONTACTS_SCHEMA_NAME: &str = "tether.Contacts";
+
+/// The topic of the node states, added by [`McapRun::add_nodes_topic`]
+/// (`tether run --nodes`) after the others.
+pub const NODES_TOPIC: &str = "/nodes";
+/// Schema name of [`NODES_TOPIC`].
+pub const NODES_SCHEMA_NAME: &str = "tether.Nodes";
 
 /// The topics of a run, in channel order: [`TOPICS`], and
 /// [`CONTACTS_TOPIC`] when `structure` (the scenario has quads).
@@ -171,6 +178,17 @@ struct BeadsMsg {
     time_s: f64,
     released: usize,
     positions: Vec<Option<Xyz>>,
+}
+
+#[derive(Serialize)]
+struct NodesMsg {
+    time_s: f64,
+    position: Vec<Option<Xyz>>,
+    velocity: Vec<Option<Xyz>>,
+    acceleration: Vec<Option<Xyz>>,
+    drag: Vec<Option<Xyz>>,
+    strain: Vec<Option<f64>>,
+    strain_rate_1_s: Vec<Option<f64>>,
 }
 
 #[derive(Serialize)]
@@ -345,6 +363,37 @@ pub fn contacts_schema() -> Value {
     )
 }
 
+/// The JSON schema of [`NODES_TOPIC`], schema name [`NODES_SCHEMA_NAME`].
+pub fn nodes_schema() -> Value {
+    let nodes = |d: &str, item: &str| {
+        json!({
+            "type": "array",
+            "description": format!("{d} of node 0 (the lead), beads 1..n-1 from the lead and node n (the follower); null for a bead on the reel"),
+            "items": {"anyOf": [vec3(item), {"type": "null"}]},
+        })
+    };
+    let elements = |d: &str| {
+        json!({
+            "type": "array",
+            "description": format!("{d} of element 0 (leaving the lead) to n-1; null for an element not in the air or cut"),
+            "items": {"anyOf": [{"type": "number"}, {"type": "null"}]},
+        })
+    };
+    schema(
+        NODES_SCHEMA_NAME,
+        "State of every node and element at one sample (tether run --nodes)",
+        json!({
+            "time_s": num("Simulated time, s"),
+            "position": nodes("Position, m,", "Position, m"),
+            "velocity": nodes("Velocity, m/s,", "Velocity, m/s"),
+            "acceleration": nodes("Acceleration, m/s^2,", "Acceleration, m/s^2"),
+            "drag": nodes("Air drag on the node, N (line drag of the elements meeting there, plus the body drag at the two ends),", "Drag, N"),
+            "strain": elements("Engineering strain (d - l)/l against the current rest length l"),
+            "strain_rate_1_s": elements("Strain rate, 1/s,"),
+        }),
+    )
+}
+
 /// Facts written into the file besides the messages.
 #[derive(Debug, Clone)]
 pub struct McapInfo {
@@ -373,9 +422,10 @@ enum Channel {
     Log,
     Tf,
     Contacts,
+    Nodes,
 }
 
-const CHANNELS: usize = 10;
+const CHANNELS: usize = 11;
 
 /// Streams a run into an MCAP file.
 pub struct McapRun<W: Write + Seek> {
@@ -389,6 +439,8 @@ pub struct McapRun<W: Write + Seek> {
     quad_names: Vec<String>,
     /// The structure entity (re-sent with each scene), when there are quads.
     structure: Option<SceneEntity>,
+    /// Whether [`NODES_TOPIC`] was added.
+    nodes: bool,
 }
 
 fn to_io(e: mcap::McapError) -> io::Error {
@@ -447,7 +499,28 @@ impl<W: Write + Seek> McapRun<W> {
             points: Vec::new(),
             quad_names: info.quads.iter().map(|q| q.name.clone()).collect(),
             structure: structure.then(|| foxglove::structure_entity(0, &info.quads, &info.style)),
+            nodes: false,
         })
+    }
+
+    /// Adds the channel [`NODES_TOPIC`] (schema [`nodes_schema`]) after the
+    /// others: every sample then also writes its node states there. Call it
+    /// before the first sample; a second call does nothing.
+    pub fn add_nodes_topic(&mut self) -> io::Result<()> {
+        if self.nodes {
+            return Ok(());
+        }
+        let data = serde_json::to_vec(&nodes_schema())?;
+        let sid = self
+            .w
+            .add_schema(NODES_SCHEMA_NAME, SCHEMA_ENCODING, &data)
+            .map_err(to_io)?;
+        self.channel_ids[Channel::Nodes as usize] = self
+            .w
+            .add_channel(sid, NODES_TOPIC, MESSAGE_ENCODING, &BTreeMap::new())
+            .map_err(to_io)?;
+        self.nodes = true;
+        Ok(())
     }
 
     fn emit<T: Serialize>(&mut self, ch: Channel, t_ns: u64, msg: &T) -> io::Result<()> {
@@ -573,6 +646,30 @@ impl<W: Write + Seek> McapRun<W> {
             self.buf.clear();
             serde_json::to_writer(&mut self.buf, &msg)?;
             self.emit_buf(Channel::Contacts, t)?;
+        }
+        if self.nodes {
+            let n = s.tension_n.len();
+            let xyz = |v: [f64; 3]| v.iter().all(|c| c.is_finite()).then(|| Xyz::from(v));
+            let num = |x: f64| x.is_finite().then_some(x);
+            let states: Vec<[[f64; 3]; 4]> = (0..=n)
+                .map(|i| super::nodes_csv::node_state(s, i))
+                .collect();
+            let pick = |k: usize| states.iter().map(|st| xyz(st[k])).collect();
+            let element = |v: &[f64]| {
+                (0..n)
+                    .map(|e| num(v.get(e).copied().unwrap_or(f64::NAN)))
+                    .collect()
+            };
+            let msg = NodesMsg {
+                time_s: s.time_s,
+                position: pick(0),
+                velocity: pick(1),
+                acceleration: pick(2),
+                drag: pick(3),
+                strain: element(&s.strain),
+                strain_rate_1_s: element(&s.strain_rate_1_s),
+            };
+            self.emit(Channel::Nodes, t, &msg)?;
         }
         Ok(())
     }

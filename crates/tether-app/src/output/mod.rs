@@ -8,7 +8,11 @@
 //!   a Foxglove 3D scene ([`mcap_writer`], [`foxglove`]);
 //! - [`CONTACTS_FILE`] (`contacts.csv`), only when the scenario has a
 //!   structure (quads): one row per active edge contact per sample
-//!   ([`timeseries_csv::ContactsCsv`]).
+//!   ([`timeseries_csv::ContactsCsv`]);
+//! - [`NODES_FILE`] (`nodes.csv`) and [`ELEMENTS_FILE`] (`elements.csv`),
+//!   only on request (`tether run --nodes`, [`RunOutput::create_with_nodes`]):
+//!   one row per node / element per sample ([`nodes_csv`]); `run.mcap`
+//!   then has the topic `/nodes` too.
 //!
 //! [`RunOutput`] is the [`Observer`] that streams a run into the CSV and MCAP
 //! files as it goes (nothing is buffered but the events), in a private
@@ -20,6 +24,7 @@
 pub mod atomic;
 pub mod foxglove;
 pub mod mcap_writer;
+pub mod nodes_csv;
 pub mod summary_json;
 pub mod timeseries_csv;
 
@@ -33,6 +38,7 @@ use tether_core::{Event, Observer, Sample};
 
 use self::atomic::AtomicOutputs;
 use self::mcap_writer::{McapInfo, McapRun};
+use self::nodes_csv::{ElementsCsv, NodesCsv};
 use self::timeseries_csv::{ContactsCsv, TimeseriesCsv};
 use crate::error::AppError;
 
@@ -44,6 +50,10 @@ pub const TIMESERIES_FILE: &str = "timeseries.csv";
 pub const MCAP_FILE: &str = "run.mcap";
 /// File name of the contact table (scenarios with a structure only).
 pub const CONTACTS_FILE: &str = "contacts.csv";
+/// File name of the node table (`tether run --nodes` only).
+pub const NODES_FILE: &str = "nodes.csv";
+/// File name of the element table (`tether run --nodes` only).
+pub const ELEMENTS_FILE: &str = "elements.csv";
 /// Every output file of a run without a structure.
 pub const OUTPUT_FILES: [&str; 3] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE];
 
@@ -51,7 +61,14 @@ pub const OUTPUT_FILES: [&str; 3] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE];
 /// replaces each of them, removing one that the new run does not write
 /// (e.g. `contacts.csv` of an earlier run with a structure), and never
 /// touches a file with another name ([`atomic`]).
-pub const RUN_OWNED_FILES: [&str; 4] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE, CONTACTS_FILE];
+pub const RUN_OWNED_FILES: [&str; 6] = [
+    SUMMARY_FILE,
+    TIMESERIES_FILE,
+    MCAP_FILE,
+    CONTACTS_FILE,
+    NODES_FILE,
+    ELEMENTS_FILE,
+];
 
 /// The output files of a run: [`OUTPUT_FILES`], and [`CONTACTS_FILE`] when
 /// the scenario has a structure (quads).
@@ -73,6 +90,7 @@ pub struct RunOutput {
     csv: Option<TimeseriesCsv<BufWriter<File>>>,
     contacts: Option<ContactsCsv<BufWriter<File>>>,
     mcap: Option<McapRun<BufWriter<File>>>,
+    nodes: Option<(NodesCsv<BufWriter<File>>, ElementsCsv<BufWriter<File>>)>,
     events: Vec<Event>,
     error: Option<AppError>,
     csv_path: PathBuf,
@@ -85,6 +103,14 @@ impl RunOutput {
     /// Creates `dir` if needed and opens the staged CSV and MCAP files
     /// (and `contacts.csv` when `info` has a structure).
     pub fn create(dir: &Path, info: &McapInfo) -> Result<Self, AppError> {
+        Self::create_with_nodes(dir, info, false)
+    }
+
+    /// As [`create`](Self::create); with `nodes` also the staged
+    /// `nodes.csv` and `elements.csv` and the MCAP topic `/nodes`, and the
+    /// run is asked for its node states
+    /// ([`Observer::wants_node_states`]).
+    pub fn create_with_nodes(dir: &Path, info: &McapInfo, nodes: bool) -> Result<Self, AppError> {
         let structure = !info.quads.is_empty();
         let mut files = AtomicOutputs::with_owned(dir, &RUN_OWNED_FILES)?;
         let csv_path = dir.join(TIMESERIES_FILE);
@@ -103,12 +129,26 @@ impl RunOutput {
             None
         };
         let mcap_file = files.create(MCAP_FILE)?;
-        let mcap = McapRun::new(BufWriter::new(mcap_file), info)
+        let mut mcap = McapRun::new(BufWriter::new(mcap_file), info)
             .map_err(|e| AppError::output(&mcap_path, e))?;
+        let nodes = if nodes {
+            mcap.add_nodes_topic()
+                .map_err(|e| AppError::output(&mcap_path, e))?;
+            let np = dir.join(NODES_FILE);
+            let ep = dir.join(ELEMENTS_FILE);
+            let n = NodesCsv::new(BufWriter::new(files.create(NODES_FILE)?))
+                .map_err(|e| AppError::output(&np, e))?;
+            let e = ElementsCsv::new(BufWriter::new(files.create(ELEMENTS_FILE)?))
+                .map_err(|e| AppError::output(&ep, e))?;
+            Some((n, e))
+        } else {
+            None
+        };
         Ok(RunOutput {
             csv: Some(csv),
             contacts,
             mcap: Some(mcap),
+            nodes,
             events: Vec::new(),
             error: None,
             csv_path,
@@ -148,6 +188,7 @@ impl RunOutput {
             csv,
             contacts,
             mcap,
+            nodes,
             error,
             csv_path,
             contacts_path,
@@ -160,6 +201,7 @@ impl RunOutput {
             drop(csv);
             drop(contacts);
             drop(mcap);
+            drop(nodes);
             return Err(e);
         }
         let sync = |w: BufWriter<File>| -> io::Result<()> {
@@ -180,6 +222,15 @@ impl RunOutput {
             m.finish()
                 .and_then(sync)
                 .map_err(|e| AppError::output(&mcap_path, e))?;
+        }
+        if let Some((n, e)) = nodes {
+            let dir = files.dir().to_path_buf();
+            n.finish()
+                .and_then(sync)
+                .map_err(|x| AppError::output(dir.join(NODES_FILE), x))?;
+            e.finish()
+                .and_then(sync)
+                .map_err(|x| AppError::output(dir.join(ELEMENTS_FILE), x))?;
         }
         let summary_path = files.dir().join(SUMMARY_FILE);
         let mut w = BufWriter::new(files.create(SUMMARY_FILE)?);
@@ -215,8 +266,23 @@ impl Observer for RunOutput {
             if let Err(e) = m.write_sample(s) {
                 let p = self.mcap_path.clone();
                 self.fail(p, e);
+                return;
             }
         }
+        if let Some((n, e)) = self.nodes.as_mut() {
+            let r = n
+                .write_sample(s)
+                .map_err(|x| (NODES_FILE, x))
+                .and_then(|_| e.write_sample(s).map_err(|x| (ELEMENTS_FILE, x)));
+            if let Err((name, x)) = r {
+                let p = self.files.dir().join(name);
+                self.fail(p, x);
+            }
+        }
+    }
+
+    fn wants_node_states(&self) -> bool {
+        self.nodes.is_some()
     }
 
     fn on_event(&mut self, e: &Event) {

@@ -17,6 +17,7 @@ use tether_core::drag_table::DragTable;
 use tether_core::integrator::MethodKind;
 use tether_core::reel::ResistanceLaw;
 use tether_core::units::STANDARD_GRAVITY_M_S2;
+use tether_core::wind::{GustTable, WindProfile};
 use tether_core::{ConfigError, Simulation, SystemConfig};
 
 use super::engine_errors::{engine_problem, Info};
@@ -339,10 +340,107 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
             }
         }
     };
+    let wind_profile = match env.choice(
+        "wind_profile",
+        &["uniform", "power-law", "log", "table"],
+        "uniform",
+    )? {
+        "power-law" => {
+            let why = "only used when wind_profile = \"log\"";
+            r.warn_unused(&env, "wind_roughness_length", why);
+            WindProfile::PowerLaw {
+                reference_altitude_m: r
+                    .qty(&env, "wind_reference_altitude", Q::Length)?
+                    .ok_or_else(|| {
+                        env.missing(
+                            "wind_reference_altitude",
+                            " (required when wind_profile = \"power-law\")",
+                        )
+                    })?,
+                exponent: r
+                    .qty(&env, "wind_exponent", Q::Dimensionless)?
+                    .unwrap_or(1.0 / 7.0),
+            }
+        }
+        "log" => {
+            let why = "only used when wind_profile = \"power-law\"";
+            r.warn_unused(&env, "wind_exponent", why);
+            WindProfile::Log {
+                reference_altitude_m: r
+                    .qty(&env, "wind_reference_altitude", Q::Length)?
+                    .ok_or_else(|| {
+                        env.missing(
+                            "wind_reference_altitude",
+                            " (required when wind_profile = \"log\")",
+                        )
+                    })?,
+                roughness_length_m: r
+                    .qty(&env, "wind_roughness_length", Q::Length)?
+                    .unwrap_or(0.03),
+            }
+        }
+        other => {
+            let laws = "only used when wind_profile = \"power-law\" or \"log\"";
+            r.warn_unused(&env, "wind_reference_altitude", laws);
+            r.warn_unused(&env, "wind_exponent", laws);
+            r.warn_unused(&env, "wind_roughness_length", laws);
+            if other == "table" {
+                let rows = env.tables("wind_table")?;
+                if rows.is_empty() {
+                    return Err(env.missing(
+                        "wind_table",
+                        " (required when wind_profile = \"table\": \
+                         [{ altitude = …, wind = [x, y, z] }, …])",
+                    ));
+                }
+                let (mut altitude_m, mut wind_m_s) = (Vec::new(), Vec::new());
+                for row in rows {
+                    row.check_keys(&keys_of("environment.wind_table"))?;
+                    altitude_m.push(r.required(&row, "altitude", Q::Length)?);
+                    wind_m_s.push(
+                        r.vector(&row, "wind", 3, Q::Speed)?
+                            .map(vec3)
+                            .ok_or_else(|| row.missing("wind", " ([x, y, z])"))?,
+                    );
+                }
+                WindProfile::Table {
+                    altitude_m,
+                    wind_m_s,
+                }
+            } else {
+                r.warn_unused(
+                    &env,
+                    "wind_table",
+                    "only used when wind_profile = \"table\"",
+                );
+                WindProfile::Uniform
+            }
+        }
+    };
+    let gust = {
+        let rows = env.tables("gust")?;
+        if rows.is_empty() {
+            None
+        } else {
+            let (mut time_s, mut wind_m_s) = (Vec::new(), Vec::new());
+            for row in rows {
+                row.check_keys(&keys_of("environment.gust"))?;
+                time_s.push(r.required(&row, "time", Q::Time)?);
+                wind_m_s.push(
+                    r.vector(&row, "wind", 3, Q::Speed)?
+                        .map(vec3)
+                        .ok_or_else(|| row.missing("wind", " ([x, y, z])"))?,
+                );
+            }
+            Some(GustTable { time_s, wind_m_s })
+        }
+    };
     let environment = Environment {
         frame,
         gravity_m_s2,
         atmosphere,
+        wind_profile,
+        gust,
         wind_m_s: r.vector(&env, "wind", 3, Q::Speed)?.map_or([0.0; 3], vec3),
         // The orbital frame has no ground plane.
         ground: env.boolean("ground")?.unwrap_or(flat),
@@ -535,6 +633,31 @@ pub fn sample_bytes(beads: usize) -> f64 {
     3.0 * (512.0 + 32.0 * (beads as f64 + 1.0))
 }
 
+/// About how many bytes the node states add to one output sample of a run
+/// with `beads` beads (`tether run --nodes`, Python's `tether.run(…,
+/// nodes=True)`): 768 per element, an upper bound of what `nodes.csv`,
+/// `elements.csv` and the MCAP topic `/nodes` take on disk (full-precision
+/// numbers: about 270 + 95 + 280 bytes; the quickstart run measures about
+/// 310 in all; the Python arrays take less).
+pub fn node_sample_bytes(beads: usize) -> f64 {
+    768.0 * (beads as f64 + 1.0)
+}
+
+/// [`check_output_size`] for a run that also records the node states:
+/// samples of [`sample_bytes`] + [`node_sample_bytes`] each.
+pub fn check_output_size_with_nodes(
+    end_time_s: f64,
+    output_rate_hz: f64,
+    beads: usize,
+) -> Result<(), ConfigError> {
+    check_size(
+        end_time_s,
+        output_rate_hz,
+        sample_bytes(beads) + node_sample_bytes(beads),
+        " with the node states",
+    )
+}
+
 /// The samples of a run: `end_time_s` × `output_rate_hz` + 1.
 pub fn sample_count(end_time_s: f64, output_rate_hz: f64) -> f64 {
     (end_time_s.max(0.0) * output_rate_hz).floor() + 1.0
@@ -551,8 +674,18 @@ pub fn check_output_size(
     output_rate_hz: f64,
     beads: usize,
 ) -> Result<(), ConfigError> {
+    check_size(end_time_s, output_rate_hz, sample_bytes(beads), "")
+}
+
+/// The check of [`check_output_size`] with `per` bytes a sample; `what`
+/// qualifies the samples in the message.
+fn check_size(
+    end_time_s: f64,
+    output_rate_hz: f64,
+    per: f64,
+    what: &str,
+) -> Result<(), ConfigError> {
     let n = sample_count(end_time_s, output_rate_hz);
-    let per = sample_bytes(beads);
     if n * per <= MAX_SAMPLE_BYTES {
         return Ok(());
     }
@@ -562,7 +695,7 @@ pub fn check_output_size(
         format!("{output_rate_hz} Hz"),
         format!(
             "at most {} Hz for this scenario: {end_time_s} s at {output_rate_hz} Hz is {n:.3e} \
-             samples of about {} each ({} in all), more than the {} that a run's samples may use",
+             samples{what} of about {} each ({} in all), more than the {} that a run's samples may use",
             round_down_3(max_rate),
             crate::input::format_bytes(per as u64),
             crate::input::format_bytes((n * per).min(u64::MAX as f64) as u64),

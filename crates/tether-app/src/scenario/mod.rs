@@ -43,7 +43,10 @@ use toml_edit::{Document, DocumentMut, Item, Value};
 use tether_core::{ConfigError, SystemConfig};
 
 use build::Built;
-pub use build::{check_output_size, sample_bytes, sample_count, MAX_SAMPLE_BYTES};
+pub use build::{
+    check_output_size, check_output_size_with_nodes, node_sample_bytes, sample_bytes, sample_count,
+    MAX_SAMPLE_BYTES,
+};
 use errors::{At, Problem};
 pub use errors::{ErrorKind, ScenarioError};
 use overrides::Override;

@@ -145,7 +145,30 @@ const ENVIRONMENT: &[KeySpec] = &[
     num("density", Q::Density, None),
     num("speed_of_sound", Q::Speed, None),
     key("wind", Kind::Vec(3), Some(Q::Speed), Some(0.0)),
+    text("wind_profile"),
+    num("wind_reference_altitude", Q::Length, None),
+    num("wind_exponent", Q::Dimensionless, Some(1.0 / 7.0)),
+    num("wind_roughness_length", Q::Length, Some(0.03)),
+    key(
+        "wind_table",
+        Kind::TableArray("environment.wind_table"),
+        None,
+        None,
+    ),
+    key("gust", Kind::TableArray("environment.gust"), None, None),
     key("ground", Kind::Bool, None, None),
+];
+
+/// One point of `environment.wind_table`.
+const WIND_TABLE: &[KeySpec] = &[
+    num("altitude", Q::Length, None),
+    key("wind", Kind::Vec(3), Some(Q::Speed), None),
+];
+
+/// One point of `environment.gust`.
+const GUST: &[KeySpec] = &[
+    num("time", Q::Time, None),
+    key("wind", Kind::Vec(3), Some(Q::Speed), None),
 ];
 
 const RELEASE: &[KeySpec] = &[
@@ -261,6 +284,8 @@ pub(crate) const REEL_TABLE: &[&str] = &["against", "x", "resistance"];
 pub(crate) const TABLES: &[(&str, &[KeySpec])] = &[
     ("simulation", SIMULATION),
     ("environment", ENVIRONMENT),
+    ("environment.wind_table", WIND_TABLE),
+    ("environment.gust", GUST),
     ("release", RELEASE),
     ("lead", BODY),
     ("follower", BODY),

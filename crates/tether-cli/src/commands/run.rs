@@ -1,7 +1,9 @@
-//! `tether run SCENARIO [--out DIR] [--set KEY=VALUE]... [--json] [--quiet]`
+//! `tether run SCENARIO [--out DIR] [--set KEY=VALUE]... [--nodes] [--json] [--quiet]`
 //!
 //! Loads the scenario, applies the overrides, runs it and writes
-//! `summary.json`, `timeseries.csv` and `run.mcap` into the output directory
+//! `summary.json`, `timeseries.csv` and `run.mcap` (with `--nodes` also
+//! `nodes.csv`, `elements.csv` and the MCAP topic `/nodes`: every node's
+//! and element's state at every sample) into the output directory
 //! (default `./<scenario name>/` under the current directory, created if
 //! missing). The files appear only when the run has succeeded: they are
 //! written into a private staging directory and committed together at the
@@ -46,6 +48,13 @@ pub struct RunArgs {
     /// in the current directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Also write every node's and element's state at every sample:
+    /// nodes.csv (position, velocity, acceleration and air drag of every
+    /// node), elements.csv (tension, strain and strain rate of every
+    /// element) and the run.mcap topic /nodes. Adds about 0.8 kB per
+    /// element per sample on disk.
+    #[arg(long)]
+    pub nodes: bool,
     /// Print summary.json to standard output instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -131,6 +140,14 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             ..o
         })
         .map_err(|e| CliError::Scenario(scenario.config_error(&e)))?;
+    if args.nodes {
+        tether_app::scenario::check_output_size_with_nodes(
+            config.solver.end_time_s,
+            scenario.output_rate_hz(),
+            config.tether.beads,
+        )
+        .map_err(|e| CliError::Scenario(scenario.config_error(&e)))?;
+    }
     let dir = args
         .out
         .clone()
@@ -155,7 +172,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         ),
         quads: config.space.quads.clone(),
     };
-    let mut out = RunOutput::create(&dir, &info)?;
+    let mut out = RunOutput::create_with_nodes(&dir, &info, args.nodes)?;
     let mut progress = Progress::new(config.solver.end_time_s, !args.quiet);
     let result = sim.run(&opts, &mut Tee(&mut out, &mut progress));
     progress.bar.finish_and_clear();

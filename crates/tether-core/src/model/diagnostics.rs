@@ -37,7 +37,7 @@ pub(crate) struct NodeStates<'a> {
 
 impl TetherOde<'_> {
     /// Fills `out` for the state `y` at time `t` (s).
-    pub(crate) fn node_states(&self, _t: f64, y: &[f64], out: NodeStates<'_>) {
+    pub(crate) fn node_states(&self, t: f64, y: &[f64], out: NodeStates<'_>) {
         let p = self.p;
         let n = p.chain.elements;
         let (s, rate) = self.line_out(y);
@@ -75,7 +75,7 @@ impl TetherOde<'_> {
                 if air {
                     for (node, x, v) in [(spec.a, pa, va), (spec.b, pb, vb)] {
                         let rho = p.env.air_density(&x);
-                        let f = p.line_drag.on_node(rho, l, &u, &(v - p.env.wind(&x)));
+                        let f = p.line_drag.on_node(rho, l, &u, &(v - p.env.wind_at(&x, t)));
                         for j in 0..3 {
                             drag[node][j] += f[j];
                         }
@@ -91,7 +91,7 @@ impl TetherOde<'_> {
                     i == n,
                     a.density_kg_m3,
                     a.speed_of_sound_m_s,
-                    &(vel(y, i) - p.env.wind(&x)),
+                    &(vel(y, i) - p.env.wind_at(&x, t)),
                 );
                 for j in 0..3 {
                     drag[i][j] += f[j];

@@ -795,19 +795,25 @@ impl OdeSystem for TetherOde<'_> {
         if !fast_beads && !mode.joined {
             dydt[6 * m..6 * n].fill(0.0);
         }
-        let (wind_m_s, atmosphere, us1976) = match &p.env {
+        let (atmosphere, us1976) = match &p.env {
             EnvironmentModel::FlatEarth {
-                wind_m_s,
-                atmosphere,
-                us1976,
-                ..
-            } => (wind_m_s, atmosphere, *us1976),
-            EnvironmentModel::Hill {
-                wind_m_s,
-                atmosphere,
-                ..
-            } => (wind_m_s, atmosphere, None),
+                atmosphere, us1976, ..
+            } => (atmosphere, *us1976),
+            EnvironmentModel::Hill { atmosphere, .. } => (atmosphere, None),
         };
+        // The wind: W₀ (plus the gust now) at every node, or a profile in
+        // altitude evaluated per node (`crate::wind`).
+        let (wind_m_s, wind_profile, gust) = p.env.wind_parts();
+        let gust_now = gust.map(|g| g.at(t));
+        let wind = match gust_now {
+            None => [wind_m_s.x, wind_m_s.y, wind_m_s.z],
+            Some(g) => [wind_m_s.x + g[0], wind_m_s.y + g[1], wind_m_s.z + g[2]],
+        };
+        let profile = (!wind_profile.is_uniform()).then(|| sweep::WindAtAltitude {
+            profile: wind_profile,
+            base_m_s: [wind_m_s.x, wind_m_s.y, wind_m_s.z],
+            gust_m_s: gust_now.unwrap_or([0.0; 3]),
+        });
 
         // Node forces of this evaluation: applied forces in their windows
         // and a host's external forces (nothing to do while all are off).
@@ -874,7 +880,8 @@ impl OdeSystem for TetherOde<'_> {
         };
 
         let sweep = Sweep {
-            wind: [wind_m_s.x, wind_m_s.y, wind_m_s.z],
+            wind,
+            wind_profile: profile,
             field: uniform_field.unwrap_or([0.0; 3]),
             drag: LineDragCoefficients::new(&p.line_drag),
             k_scale,
@@ -969,7 +976,7 @@ impl OdeSystem for TetherOde<'_> {
                     i == n,
                     air.density_kg_m3,
                     air.speed_of_sound_m_s,
-                    &(vi - p.env.wind(&pi)),
+                    &(vi - p.env.wind_at(&pi, t)),
                 );
             }
             if mode.joined {
@@ -1244,7 +1251,7 @@ mod tests {
         let mut force = vec![Vector3::zeros(); nodes];
         let mut tension = vec![0.0; n];
         let air = |i: usize| p.env.air(&pos(y, i));
-        let v_air = |i: usize| vel(y, i) - p.env.wind(&pos(y, i));
+        let v_air = |i: usize| vel(y, i) - p.env.wind_at(&pos(y, i), t_s);
         let ed = p.config.space.electrodynamic;
         let mut exit_tension = 0.0;
         for k in 0..ode.elements_in_air() {

@@ -92,10 +92,24 @@ pub(super) struct Special {
     pub cut: bool,
 }
 
+/// A wind that varies with altitude: the profile, W₀ and the gust now.
+pub(super) struct WindAtAltitude<'a> {
+    /// The profile.
+    pub profile: &'a crate::wind::WindProfile,
+    /// W₀, m/s.
+    pub base_m_s: [f64; 3],
+    /// The gust at this evaluation's time, m/s.
+    pub gust_m_s: [f64; 3],
+}
+
 /// The constants of one element sweep (one right-hand-side evaluation).
 pub(super) struct Sweep<'a> {
-    /// Wind, m/s.
+    /// Wind at every node (W₀ plus the gust now), m/s, unless
+    /// `wind_profile` is given.
     pub wind: [f64; 3],
+    /// The wind against altitude, evaluated at each node (None: `wind`
+    /// everywhere).
+    pub wind_profile: Option<WindAtAltitude<'a>>,
     /// Uniform field acceleration, m/s² (used for free beads only).
     pub field: [f64; 3],
     /// Line drag, folded.
@@ -140,11 +154,14 @@ impl Sweep<'_> {
         next: &ElementForce,
     ) -> [f64; 3] {
         if A::HAS_AIR {
-            let w = [
-                v[0] - self.wind[0],
-                v[1] - self.wind[1],
-                v[2] - self.wind[2],
-            ];
+            let wind = match &self.wind_profile {
+                None => self.wind,
+                Some(wp) => {
+                    let w = wp.profile.at(&wp.base_m_s, p[2]);
+                    std::array::from_fn(|j| w[j] + wp.gust_m_s[j])
+                }
+            };
+            let w = [v[0] - wind[0], v[1] - wind[1], v[2] - wind[2]];
             let f = self.drag.with_tension(air.density(p[2]), &w, prev, next);
             if GENERAL && self.ed.is_some() {
                 std::array::from_fn(|j| f[j] + prev.extra_b[j] + next.extra_a[j])

@@ -156,6 +156,23 @@ class Result:
     @property
     def tension(self) -> npt.NDArray[_F64]: ...
     @property
+    def bead_velocity(self) -> npt.NDArray[_F64]:
+        """Bead velocities, m/s, (T, N, 3); NaN before release."""
+    @property
+    def bead_acceleration(self) -> Optional[npt.NDArray[_F64]]:
+        """Bead accelerations, m/s², (T, N, 3); None unless ``run(…, nodes=True)``."""
+    @property
+    def node_drag(self) -> Optional[npt.NDArray[_F64]]:
+        """Air drag on every node, N, (T, N + 2, 3): lead, beads, follower; None unless ``nodes=True``."""
+    @property
+    def strain(self) -> Optional[npt.NDArray[_F64]]:
+        """Element strain (d − l)/l, (T, E); None unless ``nodes=True``."""
+    @property
+    def strain_rate(self) -> Optional[npt.NDArray[_F64]]:
+        """Element strain rate, 1/s, (T, E); None unless ``nodes=True``."""
+    @property
+    def has_nodes(self) -> bool: ...
+    @property
     def reel(self) -> Reel: ...
     @property
     def tension_lead_end(self) -> npt.NDArray[_F64]: ...
@@ -177,9 +194,11 @@ class Result:
     def events(self) -> List[Tuple[float, str, str]]: ...
     def to_pandas(self) -> pandas.DataFrame: ...
     def contacts_to_pandas(self) -> pandas.DataFrame: ...
+    def to_xarray(self) -> Any:
+        """An ``xarray.Dataset`` (dims time × node / element × component); needs xarray."""
     def __len__(self) -> int: ...
 
-def run(scenario: Scenario, output_rate: Optional[float] = None) -> Result: ...
+def run(scenario: Scenario, output_rate: Optional[float] = None, nodes: bool = False) -> Result: ...
 @final
 class Run:
     """A run in progress: stepped, read, driven and checkpointed from Python."""
