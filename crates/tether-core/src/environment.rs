@@ -12,6 +12,7 @@ use nalgebra::Vector3;
 use crate::atmosphere::{us1976_table, Atmosphere, Us1976Table};
 use crate::config::{Environment, Frame};
 use crate::forces::field::Field;
+use crate::wind::{GustTable, WindProfile};
 
 /// Air at a point: density, speed of sound and wind.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,8 +33,12 @@ pub enum EnvironmentModel {
         gravity_m_s2: f64,
         /// Atmosphere model.
         atmosphere: Atmosphere,
-        /// Constant wind, m/s.
+        /// Wind W₀, m/s (see [`crate::wind`]).
         wind_m_s: Vector3<f64>,
+        /// How the wind varies with altitude.
+        wind_profile: WindProfile,
+        /// Gust added to the wind, against time.
+        gust: Option<GustTable>,
         /// The shared US 1976 table when the atmosphere is US 1976 (looked up
         /// once here rather than at every evaluation).
         us1976: Option<&'static Us1976Table>,
@@ -49,6 +54,8 @@ pub enum EnvironmentModel {
         atmosphere: Atmosphere,
         /// Air velocity relative to the frame, m/s.
         wind_m_s: Vector3<f64>,
+        /// Gust added to it, against time.
+        gust: Option<GustTable>,
     },
 }
 
@@ -60,12 +67,15 @@ impl EnvironmentModel {
                 mean_motion_rad_s,
                 atmosphere: e.atmosphere.clone(),
                 wind_m_s: Vector3::from(e.wind_m_s),
+                gust: e.gust.clone(),
             };
         }
         EnvironmentModel::FlatEarth {
             gravity_m_s2: e.gravity_m_s2,
             atmosphere: e.atmosphere.clone(),
             wind_m_s: Vector3::from(e.wind_m_s),
+            wind_profile: e.wind_profile.clone(),
+            gust: e.gust.clone(),
             us1976: matches!(e.atmosphere, Atmosphere::Us1976).then(us1976_table),
         }
     }
@@ -118,12 +128,35 @@ impl EnvironmentModel {
         self.air(p_m).density_kg_m3
     }
 
-    /// Wind velocity at position `_p_m`, m/s.
+    /// Wind velocity at position `p_m` and time `t_s`, m/s: the profile's
+    /// wind at the altitude `p_m[2]` plus the gust at `t_s`
+    /// ([`crate::wind`]); exactly W₀ with the uniform profile and no gust.
     #[inline]
-    pub fn wind(&self, _p_m: &Vector3<f64>) -> Vector3<f64> {
+    pub fn wind_at(&self, p_m: &Vector3<f64>, t_s: f64) -> Vector3<f64> {
+        let (w, profile, gust) = self.wind_parts();
+        let mut w = if profile.is_uniform() {
+            *w
+        } else {
+            Vector3::from(profile.at(&[w.x, w.y, w.z], p_m[2]))
+        };
+        if let Some(g) = gust {
+            w += Vector3::from(g.at(t_s));
+        }
+        w
+    }
+
+    /// W₀, m/s, the profile and the gust.
+    #[inline]
+    pub fn wind_parts(&self) -> (&Vector3<f64>, &WindProfile, Option<&GustTable>) {
+        const UNIFORM: &WindProfile = &WindProfile::Uniform;
         match self {
-            EnvironmentModel::FlatEarth { wind_m_s, .. }
-            | EnvironmentModel::Hill { wind_m_s, .. } => *wind_m_s,
+            EnvironmentModel::FlatEarth {
+                wind_m_s,
+                wind_profile,
+                gust,
+                ..
+            } => (wind_m_s, wind_profile, gust.as_ref()),
+            EnvironmentModel::Hill { wind_m_s, gust, .. } => (wind_m_s, UNIFORM, gust.as_ref()),
         }
     }
 

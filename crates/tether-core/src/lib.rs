@@ -47,6 +47,7 @@ pub mod summary;
 pub mod table;
 pub mod tension;
 pub mod units;
+pub mod wind;
 
 pub use config::SystemConfig;
 pub use error::{ConfigError, SimError};

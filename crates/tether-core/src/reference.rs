@@ -30,7 +30,7 @@ impl OdeSystem for FreeBody<'_> {
         6
     }
 
-    fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) {
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let p = Vector3::new(y[0], y[1], y[2]);
         let v = Vector3::new(y[3], y[4], y[5]);
         let air = self.env.air(&p);
@@ -40,7 +40,7 @@ impl OdeSystem for FreeBody<'_> {
             self.area_m2,
             air.density_kg_m3,
             air.speed_of_sound_m_s,
-            &(v - self.env.wind(&p)),
+            &(v - self.env.wind_at(&p, t)),
         );
         let a = self.env.field_acceleration(&p, &v) + d / self.mass_kg;
         dydt[..3].copy_from_slice(v.as_slice());

@@ -181,8 +181,17 @@ pub struct Environment {
     pub gravity_m_s2: f64,
     /// Atmosphere model (default US 1976).
     pub atmosphere: Atmosphere,
-    /// Constant wind velocity, m/s (default zero).
+    /// Wind velocity W₀, m/s (default zero): the wind everywhere with the
+    /// uniform profile, the wind at the reference altitude with a power or
+    /// log law ([`crate::wind`]).
     pub wind_m_s: Vec3,
+    /// How the wind varies with altitude (default uniform: `wind_m_s`
+    /// everywhere).
+    #[serde(default)]
+    pub wind_profile: crate::wind::WindProfile,
+    /// A gust added to the wind, against time (default none).
+    #[serde(default)]
+    pub gust: Option<crate::wind::GustTable>,
     /// Whether the ground plane z = 0 stops bodies and beads (default true).
     pub ground: bool,
 }
@@ -545,6 +554,17 @@ impl SystemConfig {
         }
         e.atmosphere.validate()?;
         finite_vec("environment.wind", &e.wind_m_s, "m/s")?;
+        e.wind_profile.validate()?;
+        if !e.wind_profile.is_uniform() && e.frame != Frame::FlatEarth {
+            return Err(ConfigError::new(
+                "environment.wind_profile",
+                "a profile in the orbital frame",
+                "\"uniform\" in the orbital frame (a profile is against the altitude above a flat Earth)",
+            ));
+        }
+        if let Some(g) = &e.gust {
+            g.validate()?;
+        }
         self.solver.validate()?;
         positive(
             "steady_state.band",
@@ -620,6 +640,8 @@ impl SystemConfig {
                 gravity_m_s2: STANDARD_GRAVITY_M_S2,
                 atmosphere: Atmosphere::Us1976,
                 wind_m_s: [0.0; 3],
+                wind_profile: crate::wind::WindProfile::Uniform,
+                gust: None,
                 ground: true,
             },
             solver: SolverConfig::default(),
