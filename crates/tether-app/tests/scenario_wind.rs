@@ -31,7 +31,11 @@ radius = 0.05
 ";
 
 fn scenario(env: &str) -> Result<Scenario, tether_app::scenario::ScenarioError> {
-    Scenario::from_str(&format!("{BASE}[environment]\n{env}\n"), "t.toml", Path::new("."))
+    Scenario::from_str(
+        &format!("{BASE}[environment]\n{env}\n"),
+        "t.toml",
+        Path::new("."),
+    )
 }
 
 #[test]
@@ -47,7 +51,8 @@ fn wind_laws_tables_and_gusts_are_read() {
             exponent: 0.2
         }
     );
-    let s = scenario("wind = [10, 0, 0]\nwind_profile = \"log\"\nwind_reference_altitude = 10").unwrap();
+    let s = scenario("wind = [10, 0, 0]\nwind_profile = \"log\"\nwind_reference_altitude = 10")
+        .unwrap();
     assert_eq!(
         s.config().environment.wind_profile,
         WindProfile::Log {
@@ -81,9 +86,12 @@ fn wind_laws_tables_and_gusts_are_read() {
         })
     );
     // A parameter of another law is ignored with a warning.
-    let s = scenario("wind_profile = \"log\"\nwind_reference_altitude = 10\nwind_exponent = 0.2").unwrap();
+    let s = scenario("wind_profile = \"log\"\nwind_reference_altitude = 10\nwind_exponent = 0.2")
+        .unwrap();
     assert!(
-        s.warnings().iter().any(|w| w.contains("environment.wind_exponent")),
+        s.warnings()
+            .iter()
+            .any(|w| w.contains("environment.wind_exponent")),
         "{:?}",
         s.warnings()
     );
@@ -92,7 +100,10 @@ fn wind_laws_tables_and_gusts_are_read() {
 #[test]
 fn bad_wind_keys_are_refused_naming_them() {
     let cases: [(&str, &str); 6] = [
-        ("wind_profile = \"power-law\"", "environment.wind_reference_altitude"),
+        (
+            "wind_profile = \"power-law\"",
+            "environment.wind_reference_altitude",
+        ),
         ("wind_profile = \"table\"", "environment.wind_table"),
         ("wind_profile = \"cubic\"", "environment.wind_profile"),
         (
@@ -106,7 +117,9 @@ fn bad_wind_keys_are_refused_naming_them() {
         ("gust = [{ time = 2 }]", "environment.gust[0].wind"),
     ];
     for (env, key) in cases {
-        let e = scenario(env).err().unwrap_or_else(|| panic!("accepted: {env}"));
+        let e = scenario(env)
+            .err()
+            .unwrap_or_else(|| panic!("accepted: {env}"));
         let text = e.to_string();
         assert!(text.contains(key), "{env}: {text}");
         assert!(e.line.is_some(), "{env}: no line in {text}");

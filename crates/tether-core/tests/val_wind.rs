@@ -105,13 +105,26 @@ fn check(c: &SystemConfig) -> (f64, f64) {
         .unwrap();
     let (n, b) = (rn.elements, rn.beads);
     let interior = c.tether.length_m / c.tether.beads as f64;
-    let rest = |e: usize| if e == 0 || e == n - 1 { 0.5 * interior } else { interior };
+    let rest = |e: usize| {
+        if e == 0 || e == n - 1 {
+            0.5 * interior
+        } else {
+            interior
+        }
+    };
     let m = c.tether.linear_density_kg_m * interior;
     let g = c.environment.gravity_m_s2;
-    let Atmosphere::Constant { density_kg_m3: rho, .. } = c.environment.atmosphere else {
+    let Atmosphere::Constant {
+        density_kg_m3: rho, ..
+    } = c.environment.atmosphere
+    else {
         unreachable!()
     };
-    let (d, csf, cfp) = (c.tether.diameter_m, c.tether.skin_friction_cd, c.tether.flat_plate_cd);
+    let (d, csf, cfp) = (
+        c.tether.diameter_m,
+        c.tether.skin_friction_cd,
+        c.tether.flat_plate_cd,
+    );
     let (mut max_drag, mut w_lo, mut w_hi): (f64, f64, f64) = (0.0, f64::MAX, 0.0);
     for i in 0..rn.time_s.len() {
         let t = rn.time_s[i];
@@ -144,8 +157,9 @@ fn check(c: &SystemConfig) -> (f64, f64) {
                 let vnorm = sub(vr, vpar);
                 let q = -0.5 * rho * d * 0.5 * rest(e);
                 for k in 0..3 {
-                    let drag = q * (std::f64::consts::PI * csf * along.abs() * vpar[k]
-                        + cfp * norm(vnorm) * vnorm[k]);
+                    let drag = q
+                        * (std::f64::consts::PI * csf * along.abs() * vpar[k]
+                            + cfp * norm(vnorm) * vnorm[k]);
                     max_drag = max_drag.max(drag.abs());
                     f[k] += tension * u[k] + drag;
                 }
@@ -174,7 +188,10 @@ fn val_power_law_wind_acts_at_each_beads_altitude() {
         None,
     );
     let (drag, spread) = check(&c);
-    assert!(drag > 0.1 && spread > 1.0, "drag {drag} N, wind spread {spread} m/s");
+    assert!(
+        drag > 0.1 && spread > 1.0,
+        "drag {drag} N, wind spread {spread} m/s"
+    );
 }
 
 #[test]
@@ -187,7 +204,10 @@ fn val_log_law_wind_acts_at_each_beads_altitude() {
         None,
     );
     let (drag, spread) = check(&c);
-    assert!(drag > 0.1 && spread > 1.0, "drag {drag} N, wind spread {spread} m/s");
+    assert!(
+        drag > 0.1 && spread > 1.0,
+        "drag {drag} N, wind spread {spread} m/s"
+    );
 }
 
 #[test]
@@ -203,5 +223,8 @@ fn val_tabulated_wind_and_gust_act_in_altitude_and_time() {
         }),
     );
     let (drag, spread) = check(&c);
-    assert!(drag > 0.1 && spread > 5.0, "drag {drag} N, wind spread {spread} m/s");
+    assert!(
+        drag > 0.1 && spread > 5.0,
+        "drag {drag} N, wind spread {spread} m/s"
+    );
 }

@@ -80,6 +80,9 @@ pub fn output_files(structure: bool) -> Vec<&'static str> {
     v
 }
 
+/// The staged `nodes.csv` and `elements.csv` of a run with node states.
+type NodeTables = (NodesCsv<BufWriter<File>>, ElementsCsv<BufWriter<File>>);
+
 /// Streams a run's samples and events into the output files.
 ///
 /// Observer methods cannot fail, so the first write error is kept and
@@ -90,7 +93,7 @@ pub struct RunOutput {
     csv: Option<TimeseriesCsv<BufWriter<File>>>,
     contacts: Option<ContactsCsv<BufWriter<File>>>,
     mcap: Option<McapRun<BufWriter<File>>>,
-    nodes: Option<(NodesCsv<BufWriter<File>>, ElementsCsv<BufWriter<File>>)>,
+    nodes: Option<NodeTables>,
     events: Vec<Event>,
     error: Option<AppError>,
     csv_path: PathBuf,
