@@ -1103,3 +1103,77 @@ fn integrator_key_chooses_the_method_and_reaches_the_summary() {
     let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
     assert_eq!(s.config().solver.method, MethodKind::Rosenbrock);
 }
+
+/// `tether.law`: a tabulated strain–tension curve inline (tensions in the
+/// scenario's force unit; EA defaults to the table's steepest slope), its
+/// errors at the offending point, and the viscoelastic law's coefficient.
+#[test]
+fn tether_law_table_and_viscoelastic() {
+    use tether_core::config::AxialLaw;
+    // Line 15 of BASE is `stiffness = 50000`.
+    let text = edit(
+        15,
+        "law = \"table\"\ntension_table = { strain = [0, 0.01, 0.03], tension = [0, 50, 300] }",
+    );
+    let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+    let t = &s.config().tether;
+    assert_eq!(
+        t.axial_law,
+        AxialLaw::Table {
+            strain: vec![0.0, 0.01, 0.03],
+            tension_n: vec![0.0, 50.0, 300.0]
+        }
+    );
+    assert!(
+        (t.axial_stiffness_n - 12_500.0).abs() < 1e-9,
+        "{}",
+        t.axial_stiffness_n
+    );
+    // In US units the tensions are in lbf.
+    let us = nominal_text().replace(
+        "stiffness = 62500",
+        "law = \"table\"\ntension_table = { strain = [0, 0.01], tension = [0, 625] }",
+    );
+    let s = Scenario::from_str(&us, "n.toml", Path::new(".")).unwrap();
+    match &s.config().tether.axial_law {
+        AxialLaw::Table { tension_n, .. } => {
+            assert!((tension_n[1] - 625.0 * POUND_FORCE_N).abs() < 1e-9)
+        }
+        other => panic!("{other:?}"),
+    }
+    let bad = text.replace("tension = [0, 50, 300]", "tension = [0, 50, 40]");
+    let e = err(&bad);
+    assert_at(&e, "t.toml", 16, 63, "tether.tension_table.tension[2]");
+    assert!(e.message.contains("monotone"), "{e}");
+    let bad = text.replace("strain = [0, 0.01, 0.03]", "strain = [0, 0.03, 0.01]");
+    assert_at(
+        &err(&bad),
+        "t.toml",
+        16,
+        38,
+        "tether.tension_table.strain[2]",
+    );
+    let e = err(&edit(15, "stiffness = 50000\nlaw = \"table\""));
+    assert_eq!(e.kind, ErrorKind::Missing, "{e}");
+    assert!(e.to_string().contains("tension_table"), "{e}");
+    let e = err(&edit(15, "stiffness = 50000\nlaw = \"cubic\""));
+    assert_eq!(e.key.as_deref(), Some("tether.law"), "{e}");
+    let s = Scenario::from_str(
+        &edit(
+            15,
+            "stiffness = 50000\nlaw = \"viscoelastic\"\nstiffening = 2.5",
+        ),
+        "t.toml",
+        Path::new("."),
+    )
+    .unwrap();
+    assert_eq!(
+        s.config().tether.axial_law,
+        AxialLaw::Viscoelastic { stiffening: 2.5 }
+    );
+    let e = err(&edit(
+        15,
+        "stiffness = 50000\nlaw = \"viscoelastic\"\nstiffening = -2",
+    ));
+    assert_eq!(e.key.as_deref(), Some("tether.stiffening"), "{e}");
+}

@@ -8,10 +8,10 @@ use toml_edit::{Item, Table};
 
 use tether_core::atmosphere::Atmosphere;
 use tether_core::config::{
-    unit_vector, AppliedForceConfig, BodyConfig, Damping, Deployment, ElectrodynamicConfig,
-    EndMotion, Environment, ForceTarget, InitialConditions, QuadConfig, ReelConfig,
-    RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SolverConfig, SpaceConfig,
-    SteadyStateConfig, TetherConfig, Vec3,
+    unit_vector, AppliedForceConfig, AxialLaw, BodyConfig, Damping, Deployment,
+    ElectrodynamicConfig, EndMotion, Environment, ForceTarget, InitialConditions, QuadConfig,
+    ReelConfig, RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SolverConfig,
+    SpaceConfig, SteadyStateConfig, TetherConfig, Vec3,
 };
 use tether_core::drag_table::DragTable;
 use tether_core::integrator::MethodKind;
@@ -423,7 +423,40 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         None => return Err(Reader::neither(&t, "linear_density", "linear_weight")),
     };
     let diameter_m = r.required(&t, "diameter", Q::Length)?;
-    let axial_stiffness_n = r.required(&t, "stiffness", Q::Force)?;
+    let law = t.choice("law", &["linear", "table", "viscoelastic"], "linear")?;
+    let tension_table =
+        tables::tension_table(&t, r.units, r.base_dir, &mut r.info.csv, &mut r.info.labels)?;
+    let stiffening = r.qty(&t, "stiffening", Q::Dimensionless)?;
+    let axial_law = match law {
+        "table" => {
+            let (strain, tension_n) = tension_table
+                .ok_or_else(|| t.missing("tension_table", " (required when law = \"table\")"))?;
+            AxialLaw::Table { strain, tension_n }
+        }
+        other => {
+            if tension_table.is_some() {
+                r.warn_unused(&t, "tension_table", "only used with law = \"table\"");
+            }
+            if other == "viscoelastic" {
+                AxialLaw::Viscoelastic {
+                    stiffening: stiffening.unwrap_or(0.0),
+                }
+            } else {
+                AxialLaw::Linear
+            }
+        }
+    };
+    if law != "viscoelastic" {
+        r.warn_unused(&t, "stiffening", "only used with law = \"viscoelastic\"");
+    }
+    let axial_stiffness_n = match &axial_law {
+        // The table's steepest slope unless given.
+        AxialLaw::Table { strain, tension_n } => match r.qty(&t, "stiffness", Q::Force)? {
+            Some(ea) => ea,
+            None => AxialLaw::table_max_slope_n(strain, tension_n),
+        },
+        _ => r.required(&t, "stiffness", Q::Force)?,
+    };
     let damping = match r.either(
         &t,
         ("damping_ratio", Q::Dimensionless),
@@ -443,6 +476,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         skin_friction_cd: t.number("skin_friction_coefficient")?.unwrap_or(0.007),
         flat_plate_cd: t.number("flat_plate_coefficient")?.unwrap_or(1.1),
         beads: usize::try_from(beads).unwrap_or(usize::MAX),
+        axial_law,
     };
 
     // [deployment]

@@ -7,7 +7,7 @@ use toml_edit::{Array, Document, DocumentMut, Item, Table, Value};
 
 use super::errors::{ErrorKind, ScenarioError};
 use super::read::{describe, raw_text};
-use super::schema::{self, KeySpec, Kind, DRAG_TABLE, REEL_TABLE};
+use super::schema::{self, KeySpec, Kind, DRAG_TABLE, REEL_TABLE, TENSION_TABLE};
 use super::spans::{
     find_in_item, parse_path_spans, path_string, position, segs, Aim, Position, Seg,
 };
@@ -272,7 +272,9 @@ fn check_path(path: &[(Seg, Range<usize>)], o: &Override) -> Result<(), Scenario
                     }
                 }
             }
-            Kind::DragTable | Kind::ReelTable => check_table_path(spec, rest, o)?,
+            Kind::DragTable | Kind::ReelTable | Kind::TensionTable => {
+                check_table_path(spec, rest, o)?
+            }
             _ => {
                 if let Some((_, r)) = rest.first() {
                     return Err(too_deep(
@@ -292,10 +294,10 @@ fn check_table_path(
     rest: &[(Seg, Range<usize>)],
     o: &Override,
 ) -> Result<(), ScenarioError> {
-    let allowed = if spec.kind == Kind::DragTable {
-        DRAG_TABLE
-    } else {
-        REEL_TABLE
+    let allowed = match spec.kind {
+        Kind::DragTable => DRAG_TABLE,
+        Kind::TensionTable => TENSION_TABLE,
+        _ => REEL_TABLE,
     };
     let off = o.key_span.start;
     let fail = |r: &Range<usize>, kind, message: String| {

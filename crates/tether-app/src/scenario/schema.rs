@@ -36,6 +36,8 @@ pub(crate) enum Kind {
     DragTable,
     /// A reel resistance table `{ against, x, resistance }` or a CSV file name.
     ReelTable,
+    /// A strain–tension table `{ strain, tension }` or a CSV file name.
+    TensionTable,
     /// An array of tables (`[[structure.quad]]`, or an inline array of
     /// inline tables), each with the keys of the schema table of this name
     /// in [`TABLES`].
@@ -179,6 +181,9 @@ const TETHER: &[KeySpec] = &[
     num("skin_friction_coefficient", Q::Dimensionless, Some(0.007)),
     num("flat_plate_coefficient", Q::Dimensionless, Some(1.1)),
     key("beads", Kind::Int, None, Some(100.0)),
+    text("law"),
+    key("tension_table", Kind::TensionTable, None, None),
+    num("stiffening", Q::Dimensionless, Some(0.0)),
 ];
 
 const REEL: &[KeySpec] = &[
@@ -256,6 +261,8 @@ const RETRIEVAL: &[KeySpec] = &[
 pub(crate) const DRAG_TABLE: &[&str] = &["mach", "cd"];
 /// Keys of an inline reel table.
 pub(crate) const REEL_TABLE: &[&str] = &["against", "x", "resistance"];
+/// Keys of an inline strain–tension table.
+pub(crate) const TENSION_TABLE: &[&str] = &["strain", "tension"];
 
 /// Every table of the schema, by name.
 pub(crate) const TABLES: &[(&str, &[KeySpec])] = &[

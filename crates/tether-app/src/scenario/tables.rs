@@ -1,6 +1,7 @@
-//! Tables in scenarios: a body's drag curve `drag = { mach, cd }` and the
-//! reel's tabulated resistance `table = { against, x, resistance }`, given
-//! inline or as a CSV file (path relative to the scenario file).
+//! Tables in scenarios: a body's drag curve `drag = { mach, cd }`, the
+//! reel's tabulated resistance `table = { against, x, resistance }` and the
+//! tether's strain–tension curve `tension_table = { strain, tension }`,
+//! given inline or as a CSV file (path relative to the scenario file).
 
 use std::path::Path;
 
@@ -11,7 +12,7 @@ use tether_core::ConfigError;
 
 use super::errors::{io_message, At, ErrorKind, Problem};
 use super::read::{self, raw_text, Tab};
-use super::schema::{DRAG_TABLE, REEL_TABLE};
+use super::schema::{DRAG_TABLE, REEL_TABLE, TENSION_TABLE};
 use super::spans::{position, Position};
 use super::units::{Quantity, Units};
 
@@ -455,6 +456,59 @@ pub(crate) fn reel_table(
     } else {
         ResistanceLaw::TableRate { table }
     }))
+}
+
+/// Reads the tether's `tension_table` (strain, dimensionless; tension in
+/// the scenario's force unit) as SI columns, checked by
+/// [`AxialLaw::check_table`](tether_core::config::AxialLaw::check_table).
+/// `None` when absent. Records the unit label of the tension column.
+pub(crate) fn tension_table(
+    tether: &Tab,
+    units: Units,
+    base_dir: &Path,
+    csv: &mut Vec<CsvTable>,
+    labels: &mut Vec<(String, &'static str)>,
+) -> Result<Option<(Vec<f64>, Vec<f64>)>, Problem> {
+    let path = "tether.tension_table";
+    let src = source(
+        tether,
+        "tension_table",
+        path,
+        "a table { strain = [...], tension = [...] }",
+    )?;
+    let (strain, tension, origin) = match src {
+        None => return Ok(None),
+        Some(Source::Inline(tab)) => {
+            tab.check_keys(TENSION_TABLE)?;
+            let strain = required(&tab, "strain", None)?;
+            let tension = required(&tab, "tension", None)?;
+            (strain, tension, Ok(tab))
+        }
+        Some(Source::File(name)) => {
+            let (table, [strain, tension]) = read_csv(
+                &base_dir.join(name),
+                path,
+                "strain-tension table",
+                ["strain", "tension"],
+            )?;
+            (strain, tension, Err(table))
+        }
+    };
+    let force_unit = Quantity::Force.unit(units);
+    labels.push((format!("{path}.tension"), force_unit));
+    let column_units = [("tension", force_unit)];
+    let f = Quantity::Force.to_si(units);
+    let tension: Vec<f64> = tension.iter().map(|v| v * f).collect();
+    let checked = tether_core::config::AxialLaw::check_table(&strain, &tension);
+    match origin {
+        Ok(tab) => checked.map_err(|e| inline_table_problem(&e, &tab, &column_units))?,
+        Err(csv_table) => {
+            let r = checked.map_err(|e| csv_table_problem(&e, &csv_table, &column_units));
+            csv.push(csv_table);
+            r?
+        }
+    }
+    Ok(Some((strain, tension)))
 }
 
 #[cfg(test)]

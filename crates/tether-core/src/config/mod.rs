@@ -95,6 +95,171 @@ pub struct TetherConfig {
     pub flat_plate_cd: f64,
     /// Number of beads n−1 between the two bodies (>= 1); elements = beads + 1.
     pub beads: usize,
+    /// The elements' axial law: strain → tension (default linear, `T = EA ε`
+    /// plus the damping term; see [`AxialLaw`]).
+    #[serde(default, skip_serializing_if = "AxialLaw::is_linear")]
+    pub axial_law: AxialLaw,
+}
+
+/// The axial law of the tether elements: the tension `T` of an element of
+/// strain `ε = k (d − l) / EA` (with `k` the element's stiffness EA/l, so
+/// `ε = (d − l)/l` for an element of its full rest length) and strain rate
+/// `ε̇`. Every law carries no compression (`T = 0` for `ε <= 0`) and is
+/// clamped at zero (the damping term never makes an element push).
+///
+/// | law | tension |
+/// |---|---|
+/// | linear (default) | `T = EA ε + c (ḋ − l̇)` (today's Voigt element) |
+/// | table | `T = T_tab(ε) + c (ḋ − l̇)`, `T_tab` piecewise linear through the table |
+/// | viscoelastic | `T = EA (ε + α ε²/2) + (1 + α ε) c (ḋ − l̇)` |
+///
+/// `c` is the element's damping coefficient (from `tether.damping_ratio` or
+/// `tether.damping_coefficient`, with EA as the reference stiffness).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum AxialLaw {
+    /// `T = EA ε` (the tension-only Voigt element; default).
+    #[default]
+    Linear,
+    /// A measured strain–tension curve, piecewise linear between its
+    /// points. The strains start at 0 and increase strictly, the tensions
+    /// start at 0 and never decrease, and the last segment has a positive
+    /// slope; beyond the last point the curve is extended with the slope of
+    /// its last segment.
+    Table {
+        /// Strains, dimensionless (first 0, strictly increasing).
+        strain: Vec<f64>,
+        /// Tensions at those strains, N (first 0, non-decreasing).
+        tension_n: Vec<f64>,
+    },
+    /// A Kelvin–Voigt element whose stiffness and damping vary with strain
+    /// in proportion: tangent stiffness `EA (1 + α ε)`, damping
+    /// `(1 + α ε) c`, so `T = EA (ε + α ε²/2) + (1 + α ε) c (ḋ − l̇)`.
+    Viscoelastic {
+        /// Stiffening coefficient α, dimensionless (> −1, so the tangent
+        /// stiffness stays positive up to 100 % strain; 0 = linear Voigt).
+        stiffening: f64,
+    },
+}
+
+impl AxialLaw {
+    /// Whether this is the default linear law.
+    pub fn is_linear(&self) -> bool {
+        matches!(self, AxialLaw::Linear)
+    }
+
+    /// Checks the law (the error names `tether.tension_table` or
+    /// `tether.stiffening`, the value and what is expected).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        match self {
+            AxialLaw::Linear => Ok(()),
+            AxialLaw::Viscoelastic { stiffening } => check(
+                stiffening.is_finite() && *stiffening > -1.0,
+                "tether.stiffening",
+                *stiffening,
+                "",
+                "a finite value > -1 (the tangent stiffness EA (1 + stiffening * strain) must \
+                 stay positive up to 100 % strain)",
+            ),
+            AxialLaw::Table { strain, tension_n } => {
+                Self::check_table(strain, tension_n).map_err(|e| e.within("tether.tension_table"))
+            }
+        }
+    }
+
+    /// Checks a strain–tension table (strains dimensionless, tensions N);
+    /// the error's key is `strain[i]` or `tension[i]` (or empty for the
+    /// table as a whole).
+    pub fn check_table(strain: &[f64], tension_n: &[f64]) -> Result<(), ConfigError> {
+        if strain.len() != tension_n.len() {
+            return Err(ConfigError::new(
+                "tension",
+                format!("{} strains and {} tensions", strain.len(), tension_n.len()),
+                "as many tensions as strains",
+            ));
+        }
+        if strain.len() < 2 {
+            return Err(ConfigError::new(
+                "strain",
+                format!("{} point(s)", strain.len()),
+                "at least 2 points (strain 0, tension 0 first)",
+            ));
+        }
+        for (i, (&e, &t)) in strain.iter().zip(tension_n).enumerate() {
+            check(
+                e.is_finite(),
+                &format!("strain[{i}]"),
+                e,
+                "",
+                "a finite number",
+            )?;
+            check(
+                t.is_finite(),
+                &format!("tension[{i}]"),
+                t,
+                "N",
+                "a finite number",
+            )?;
+        }
+        check(
+            strain[0] == 0.0,
+            "strain[0]",
+            strain[0],
+            "",
+            "0 (the table starts unstretched)",
+        )?;
+        check(
+            tension_n[0] == 0.0,
+            "tension[0]",
+            tension_n[0],
+            "N",
+            "0 (no tension at zero strain)",
+        )?;
+        for i in 1..strain.len() {
+            check(
+                strain[i] > strain[i - 1],
+                &format!("strain[{i}]"),
+                strain[i],
+                "",
+                &format!(
+                    "a strain above the previous one ({}): strains must increase strictly",
+                    strain[i - 1]
+                ),
+            )?;
+            check(
+                tension_n[i] >= tension_n[i - 1],
+                &format!("tension[{i}]"),
+                tension_n[i],
+                "N",
+                &format!(
+                    "a tension >= the previous one ({} N): the law must be monotone",
+                    tension_n[i - 1]
+                ),
+            )?;
+        }
+        let last = strain.len() - 1;
+        check(
+            tension_n[last] > tension_n[last - 1],
+            &format!("tension[{last}]"),
+            tension_n[last],
+            "N",
+            &format!(
+                "a tension above the previous one ({} N): the last segment's slope is the \
+                 extrapolation beyond the table and must be positive",
+                tension_n[last - 1]
+            ),
+        )
+    }
+
+    /// The largest slope dT/dε of a table, N (the default EA of the table
+    /// law).
+    pub fn table_max_slope_n(strain: &[f64], tension_n: &[f64]) -> f64 {
+        strain
+            .windows(2)
+            .zip(tension_n.windows(2))
+            .map(|(e, t)| (t[1] - t[0]) / (e[1] - e[0]))
+            .fold(0.0, f64::max)
+    }
 }
 
 /// The reel on the lead body.
@@ -465,6 +630,15 @@ impl SystemConfig {
         }
         non_negative("tether.skin_friction_coefficient", t.skin_friction_cd, "")?;
         non_negative("tether.flat_plate_coefficient", t.flat_plate_cd, "")?;
+        t.axial_law.validate()?;
+        if !t.axial_law.is_linear() && !self.space.quads.is_empty() {
+            return Err(ConfigError::new(
+                "tether.law",
+                "a non-linear law with structure quads",
+                "tether.law = \"linear\" when the scenario has [[structure.quad]] (elements over \
+                 edge contacts use the linear law)",
+            ));
+        }
         if t.beads < 1 || t.beads > 100_000 {
             return Err(ConfigError::new(
                 "tether.beads",
@@ -601,6 +775,7 @@ impl SystemConfig {
                 skin_friction_cd: 0.007,
                 flat_plate_cd: 1.1,
                 beads: 100,
+                axial_law: AxialLaw::Linear,
             },
             reel: ReelConfig {
                 radius_m: 0.25 * FOOT_M,

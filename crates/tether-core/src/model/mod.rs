@@ -54,6 +54,7 @@ use crate::forces::ForceModels;
 use crate::geometry::ElementGeometry;
 use crate::integrator::{Direction, JacobianUnavailable, OdeSystem, WSupport, WUpdate};
 use crate::reel::{Reel, ReelMode};
+#[cfg(test)]
 use crate::tension::voigt_tension;
 use sweep::{ModelAir, NoAir, Sweep, TableAir};
 
@@ -407,6 +408,7 @@ impl Params {
             line_drag: has_air.then_some(line_drag),
             tension: Tension {
                 axial_stiffness_n: t.axial_stiffness_n,
+                law: crate::forces::tension::Law::new(&t.axial_law, t.axial_stiffness_n),
             },
             applied: AppliedForces::new(&config.space.applied_forces, chain.elements),
             electrodynamic: config.space.electrodynamic.map(|e| Electrodynamic {
@@ -635,7 +637,7 @@ impl<'a> TetherOde<'a> {
             &vel(y, spec.b),
         );
         let (k, c) = self.stiffness_and_damping(spec, bead_mass);
-        let t = voigt_tension(
+        let t = self.p.forces.tension.law.tension(
             k,
             c,
             spec.rest_m,
@@ -882,6 +884,7 @@ impl OdeSystem for TetherOde<'_> {
             inv_bead_mass: 1.0 / bead_mass,
             divide: uniform_field.is_none(),
             ed: forces.electrodynamic.as_ref(),
+            law: (!forces.tension.law.is_linear()).then_some(&forces.tension.law),
             contact_element: &contact_element,
         };
         let exit_spec = (k_exit, c_exit, exit.rest_m, exit.rest_rate_m_s);

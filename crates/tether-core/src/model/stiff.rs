@@ -8,8 +8,10 @@
 //! the equations are `q' = q̇`, `q̇' = a(q, q̇)`, so
 //! `J = [[0, I], [P, Q]]` with `P = ∂a/∂q`, `Q = ∂a/∂q̇`. In `W`:
 //! - every taut straight element's spring-damper, analytic
-//!   ([`element_jacobian`]: `K = ∂F_a/∂x_b` including the geometric stiffness
-//!   `T/d (I − u uᵀ)`, and `C = ∂F_a/∂v_b`), divided by the node masses:
+//!   ([`element_jacobian`](crate::forces::tension::element_jacobian):
+//!   `K = ∂F_a/∂x_b` including the geometric stiffness `T/d (I − u uᵀ)`,
+//!   and `C = ∂F_a/∂v_b`; under a non-linear axial law with the law's local
+//!   slopes `∂T/∂d`, `∂T/∂ḋ`), divided by the node masses:
 //!   3×3 blocks coupling each node to its neighbours (the exit element
 //!   couples the lead to the first airborne bead);
 //! - the reel while it runs or retrieves (while it is locked or stalled,
@@ -47,7 +49,6 @@
 //! step, and an explicit step must then still be stable.
 
 use crate::config::EndMotion;
-use crate::forces::tension::element_jacobian;
 use crate::integrator::{BlockTridiagonal, JacobianUnavailable, OdeSystem, WUpdate};
 use crate::reel::ReelMode;
 
@@ -210,6 +211,9 @@ impl TetherOde<'_> {
             }
             let (kk, cc) = self.stiffness_and_damping(&spec, bead_mass);
             {
+                // The law's steepest tangent (1 for the linear law).
+                let (rk, rc) = p.forces.tension.law.taut_ratios();
+                let (kk, cc) = (kk * rk, cc * rc);
                 let r3 = 2.0 * 3f64.sqrt();
                 let inv_a = 1.0 / self.node_mass(spec.a, s);
                 let inv_b = 1.0 / self.node_mass(spec.b, s);
@@ -232,7 +236,17 @@ impl TetherOde<'_> {
                 vel(y, spec.b),
             );
             let (pa, va, pb, vb) = (pa.into(), va.into(), pb.into(), vb.into());
-            let jac = element_jacobian(&pa, &va, &pb, &vb, kk, cc, spec.rest_m, spec.rest_rate_m_s);
+            let law = &p.forces.tension.law;
+            let jac = p.forces.tension.jacobian(
+                &pa,
+                &va,
+                &pb,
+                &vb,
+                kk,
+                cc,
+                spec.rest_m,
+                spec.rest_rate_m_s,
+            );
             if jac.stiffness_n_m == [[0.0; 3]; 3] && jac.damping_n_s_m == [[0.0; 3]; 3] {
                 continue;
             }
@@ -247,6 +261,14 @@ impl TetherOde<'_> {
                 let u: [f64; 3] = std::array::from_fn(|j| dp[j] / d);
                 let dv: [f64; 3] = std::array::from_fn(|j| vb[j] - va[j]);
                 let rr = u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2];
+                // The law's local slopes (k and c for the linear law).
+                let (kk, cc) = if law.is_linear() {
+                    (kk, cc)
+                } else {
+                    let (_, kt, ct) =
+                        law.evaluate(kk, cc, d - spec.rest_m, rr - spec.rest_rate_m_s);
+                    (kt, ct)
+                };
                 let dt_dx = std::array::from_fn(|j| kk * u[j] + cc * (dv[j] - rr * u[j]) / d);
                 let dt_dv = std::array::from_fn(|j| cc * u[j]);
                 exit_dt = Some((dt_dx, dt_dv, ib));

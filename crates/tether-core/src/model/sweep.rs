@@ -19,8 +19,8 @@
 //! table, any other model) and per pass kind (free beads, or forces kept
 //! for the node pass), so the inner loop has no model branches; the models
 //! that may be off are compiled out too (`GENERAL`: the electrodynamic
-//! force, unit vectors by division, or an element handed to the contact
-//! solver or cut this evaluation); with `GENERAL` each is one predictable
+//! force, unit vectors by division, a non-linear axial law, or an element
+//! handed to the contact solver or cut this evaluation); with `GENERAL` each is one predictable
 //! branch.
 
 use nalgebra::Vector3;
@@ -30,7 +30,7 @@ use crate::atmosphere::{Atmosphere, Us1976Table};
 use crate::forces::edge_contact::{self, ContactElement};
 use crate::forces::electrodynamic::Electrodynamic;
 use crate::forces::line_drag::LineDragCoefficients;
-use crate::forces::tension::{self, ElementForce};
+use crate::forces::tension::{self, ElementForce, Law};
 
 /// How the element sweep gets the air density at a node: one
 /// implementation per atmosphere, so that the sweep is compiled once for
@@ -114,6 +114,8 @@ pub(super) struct Sweep<'a> {
     pub divide: bool,
     /// The electrodynamic model, when on.
     pub ed: Option<&'a Electrodynamic>,
+    /// The elements' axial law when it is not the linear one.
+    pub law: Option<&'a Law>,
     /// The contact solver's view of a special element `(global index,
     /// k-th in the air)`: stiffness, damping, rest length and rate.
     pub contact_element: &'a dyn Fn(usize, &[f64]) -> Option<ContactElement>,
@@ -199,10 +201,15 @@ impl Sweep<'_> {
                 );
             }
         }
-        let mut f = if self.divide {
-            tension::element::<true>(pa, va, pb, vb, k, c, rest, rest_rate)
-        } else {
-            tension::element::<false>(pa, va, pb, vb, k, c, rest, rest_rate)
+        let mut f = match (self.law, self.divide) {
+            (None, true) => tension::element::<true>(pa, va, pb, vb, k, c, rest, rest_rate),
+            (None, false) => tension::element::<false>(pa, va, pb, vb, k, c, rest, rest_rate),
+            (Some(law), true) => {
+                tension::element_law::<true>(law, pa, va, pb, vb, k, c, rest, rest_rate)
+            }
+            (Some(law), false) => {
+                tension::element_law::<false>(law, pa, va, pb, vb, k, c, rest, rest_rate)
+            }
         };
         if let Some(ed) = self.ed {
             let half = ed.half_on_piece(&Vector3::from(*pa), &Vector3::from(*pb));
@@ -232,7 +239,8 @@ impl Sweep<'_> {
         exit: (f64, f64, f64, f64),
         fast: bool,
     ) -> f64 {
-        let general = self.divide || self.ed.is_some() || !sc.special.is_empty();
+        let general =
+            self.divide || self.ed.is_some() || self.law.is_some() || !sc.special.is_empty();
         match (fast, general) {
             (true, false) => {
                 self.elements::<A, true, false>(air, p, y, dydt, sc, mode, first, exit)
