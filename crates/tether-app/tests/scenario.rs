@@ -1177,3 +1177,43 @@ fn tether_law_table_and_viscoelastic() {
     ));
     assert_eq!(e.key.as_deref(), Some("tether.stiffening"), "{e}");
 }
+
+/// `tether.bending_stiffness` (N·m², lbf·ft² in US units) and the clamp
+/// tangents: read, converted, and refused where they cannot act.
+#[test]
+fn tether_bending_keys() {
+    let fixed = BASE
+        .replace(
+            "[lead]\nmass = 100",
+            "[lead]\nmass = 100\nmotion = \"fixed\"",
+        )
+        .replace("velocity = [100, 0, 0]", "velocity = [0, 0, 0]")
+        + "[deployment]\nmethod = \"fully-deployed\"\ndirection = [1, 0, 0]\n";
+    let text = fixed.replace(
+        "beads = 10",
+        "beads = 10\nbending_stiffness = 20\nlead_tangent = [2, 0, 0]",
+    );
+    let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+    let t = &s.config().tether;
+    assert_eq!(t.bending_stiffness_n_m2, 20.0);
+    assert_eq!(t.lead_tangent, Some([2.0, 0.0, 0.0]));
+    let us = nominal_text().replace(
+        "stiffness = 62500",
+        "stiffness = 62500\nbending_stiffness = 3",
+    );
+    let e = Scenario::from_str(&us, "n.toml", Path::new(".")).unwrap_err();
+    // The nominal case deploys by pop-out: no bending there.
+    assert_eq!(e.key.as_deref(), Some("tether.bending_stiffness"), "{e}");
+    assert!(e.message.contains("fully-deployed"), "{e}");
+    let e = err(&text.replace("lead_tangent", "follower_tangent"));
+    assert_eq!(e.key.as_deref(), Some("tether.follower_tangent"), "{e}");
+    let e = err(&text.replace("[2, 0, 0]", "[0, 0, 0]"));
+    assert_eq!(e.key.as_deref(), Some("tether.lead_tangent"), "{e}");
+    let e = err(&text.replace("bending_stiffness = 20", "bending_stiffness = -1"));
+    assert_eq!(e.key.as_deref(), Some("tether.bending_stiffness"), "{e}");
+    // lbf·ft² in US units.
+    let s =
+        Scenario::from_str(&format!("units = \"us\"\n{text}"), "t.toml", Path::new(".")).unwrap();
+    let want = 20.0 * POUND_FORCE_N * FOOT_M * FOOT_M;
+    assert!((s.config().tether.bending_stiffness_n_m2 - want).abs() < 1e-12 * want);
+}

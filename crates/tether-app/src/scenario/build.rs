@@ -477,6 +477,13 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         flat_plate_cd: t.number("flat_plate_coefficient")?.unwrap_or(1.1),
         beads: usize::try_from(beads).unwrap_or(usize::MAX),
         axial_law,
+        bending_stiffness_n_m2: r
+            .qty(&t, "bending_stiffness", Q::BendingStiffness)?
+            .unwrap_or(0.0),
+        lead_tangent: r.vector(&t, "lead_tangent", 3, Q::Dimensionless)?.map(vec3),
+        follower_tangent: r
+            .vector(&t, "follower_tangent", 3, Q::Dimensionless)?
+            .map(vec3),
     };
 
     // [deployment]

@@ -184,6 +184,14 @@ const TETHER: &[KeySpec] = &[
     text("law"),
     key("tension_table", Kind::TensionTable, None, None),
     num("stiffening", Q::Dimensionless, Some(0.0)),
+    num("bending_stiffness", Q::BendingStiffness, Some(0.0)),
+    key("lead_tangent", Kind::Vec(3), Some(Q::Dimensionless), None),
+    key(
+        "follower_tangent",
+        Kind::Vec(3),
+        Some(Q::Dimensionless),
+        None,
+    ),
 ];
 
 const REEL: &[KeySpec] = &[

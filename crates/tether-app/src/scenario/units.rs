@@ -70,6 +70,8 @@ pub(crate) enum Quantity {
     ForcePerSpeedSquared,
     /// N·m / lbf·ft (the retrieval drive torque).
     Torque,
+    /// N·m² / lbf·ft² (bending stiffness EI).
+    BendingStiffness,
     /// A in both systems (the electrodynamic current).
     Current,
     /// T in both systems (the magnetic field).
@@ -97,6 +99,7 @@ impl Quantity {
             Quantity::ForcePerLength => POUND_FORCE_N / FOOT_M,
             Quantity::ForcePerSpeedSquared => POUND_FORCE_N / (FOOT_M * FOOT_M),
             Quantity::Torque => POUND_FORCE_N * FOOT_M,
+            Quantity::BendingStiffness => POUND_FORCE_N * FOOT_M * FOOT_M,
         }
     }
 
@@ -118,6 +121,7 @@ impl Quantity {
             Quantity::ForceTime => ("N s", "lbf s"),
             Quantity::ForcePerSpeedSquared => ("N/(m/s)^2", "lbf/(ft/s)^2"),
             Quantity::Torque => ("N m", "lbf ft"),
+            Quantity::BendingStiffness => ("N m^2", "lbf ft^2"),
             Quantity::Current => ("A", "A"),
             Quantity::MagneticField => ("T", "T"),
         };

@@ -99,6 +99,24 @@ pub struct TetherConfig {
     /// plus the damping term; see [`AxialLaw`]).
     #[serde(default, skip_serializing_if = "AxialLaw::is_linear")]
     pub axial_law: AxialLaw,
+    /// Bending stiffness EI, N·m² (>= 0; default 0 = no bending; see
+    /// [`forces::bending`](crate::forces::bending)). Needs a fully deployed
+    /// line.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub bending_stiffness_n_m2: f64,
+    /// Clamp tangent at the lead (node 0): the direction the line leaves a
+    /// fixed lead in (dimensionless, normalised; default none = a free
+    /// hinge). Needs `bending_stiffness_n_m2 > 0` and a fixed lead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lead_tangent: Option<Vec3>,
+    /// Clamp tangent at the follower (node n), as `lead_tangent`: the
+    /// direction the line leaves a fixed follower in, into the line.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub follower_tangent: Option<Vec3>,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The axial law of the tether elements: the tension `T` of an element of
@@ -631,6 +649,42 @@ impl SystemConfig {
         non_negative("tether.skin_friction_coefficient", t.skin_friction_cd, "")?;
         non_negative("tether.flat_plate_coefficient", t.flat_plate_cd, "")?;
         t.axial_law.validate()?;
+        non_negative(
+            "tether.bending_stiffness",
+            t.bending_stiffness_n_m2,
+            "N m^2",
+        )?;
+        if t.bending_stiffness_n_m2 > 0.0
+            && (!matches!(self.deployment, Deployment::FullyDeployed { .. })
+                || self.space.retrieval.is_some())
+        {
+            return Err(ConfigError::new(
+                "tether.bending_stiffness",
+                format!("{} N m^2", t.bending_stiffness_n_m2),
+                "0 unless deployment.method = \"fully-deployed\" without retrieval (bending acts \
+                 between the elements of a fully deployed line)",
+            ));
+        }
+        for (key, tangent, body) in [
+            ("tether.lead_tangent", &t.lead_tangent, &self.lead),
+            (
+                "tether.follower_tangent",
+                &t.follower_tangent,
+                &self.follower,
+            ),
+        ] {
+            if let Some(c) = tangent {
+                direction(key, tangent)?;
+                if t.bending_stiffness_n_m2 <= 0.0 || !matches!(body.motion, EndMotion::Fixed) {
+                    return Err(ConfigError::new(
+                        key,
+                        format!("{c:?}"),
+                        "a clamp tangent only at a fixed end (motion = \"fixed\") of a line \
+                         with tether.bending_stiffness > 0",
+                    ));
+                }
+            }
+        }
         if !t.axial_law.is_linear() && !self.space.quads.is_empty() {
             return Err(ConfigError::new(
                 "tether.law",
@@ -776,6 +830,9 @@ impl SystemConfig {
                 flat_plate_cd: 1.1,
                 beads: 100,
                 axial_law: AxialLaw::Linear,
+                bending_stiffness_n_m2: 0.0,
+                lead_tangent: None,
+                follower_tangent: None,
             },
             reel: ReelConfig {
                 radius_m: 0.25 * FOOT_M,

@@ -7,7 +7,8 @@
 //! | field (gravity; the Hill-frame terms) | [`field`] | every mass |
 //! | body drag | [`projectile_drag`] | the two end bodies |
 //! | line drag | [`line_drag`] | both nodes of every element |
-//! | tension (axial Voigt spring-damper) | [`tension`] | both nodes of every element |
+//! | tension (axial Voigt spring-damper, or a non-linear axial law) | [`tension`] | both nodes of every element |
+//! | bending stiffness EI (optional) | [`bending`] | each node and its two neighbours |
 //! | applied forces | [`applied`] | the nodes named in the scenario |
 //! | external force (a host simulator's input) | [`external`] | any node |
 //! | electrodynamic force I ℓ × B | [`electrodynamic`] | both nodes of every element |
@@ -24,6 +25,7 @@
 //! list costs nothing in the sweep.
 
 pub mod applied;
+pub mod bending;
 pub mod edge_contact;
 pub mod electrodynamic;
 pub mod external;
@@ -93,6 +95,8 @@ pub struct ForceModels {
     pub line_drag: Option<line_drag::LineDrag>,
     /// The axial spring-damper of every element.
     pub tension: tension::Tension,
+    /// Bending stiffness (off while EI = 0).
+    pub bending: Option<bending::Bending>,
     /// Applied forces of the scenario.
     pub applied: applied::AppliedForces,
     /// The electrodynamic force.
@@ -109,6 +113,9 @@ impl ForceModels {
     /// and always available).
     pub fn list(&self) -> Vec<&dyn ForceModel> {
         let mut v: Vec<&dyn ForceModel> = vec![&self.tension];
+        if let Some(m) = &self.bending {
+            v.push(m);
+        }
         if let Some(m) = &self.edge_contacts {
             v.push(m);
         }

@@ -410,6 +410,14 @@ impl Params {
                 axial_stiffness_n: t.axial_stiffness_n,
                 law: crate::forces::tension::Law::new(&t.axial_law, t.axial_stiffness_n),
             },
+            bending: (t.bending_stiffness_n_m2 > 0.0).then(|| crate::forces::bending::Bending {
+                stiffness_n_m2: t.bending_stiffness_n_m2,
+                clamp: [&t.lead_tangent, &t.follower_tangent].map(|c| {
+                    c.as_ref()
+                        .and_then(crate::config::unit_vector)
+                        .map(|u| [u.x, u.y, u.z])
+                }),
+            }),
             applied: AppliedForces::new(&config.space.applied_forces, chain.elements),
             electrodynamic: config.space.electrodynamic.map(|e| Electrodynamic {
                 current_a: e.current_a,
@@ -791,7 +799,9 @@ impl OdeSystem for TetherOde<'_> {
         // acceleration in the sweep; a field that varies from node to node
         // (the orbital frame) is added in the node pass below.
         let uniform_field = forces.field.uniform();
-        let fast_beads = !mode.joined && uniform_field.is_some();
+        // Bending couples second neighbours: beads then wait for the node
+        // pass.
+        let fast_beads = !mode.joined && uniform_field.is_some() && forces.bending.is_none();
         if !fast_beads && !mode.joined {
             dydt[6 * m..6 * n].fill(0.0);
         }
@@ -915,6 +925,11 @@ impl OdeSystem for TetherOde<'_> {
                 fast_beads,
             ),
         };
+
+        // Bending (a fully deployed line: every node in the air).
+        if let Some(b) = &forces.bending {
+            b.add_forces(y, &p.chain.rest_length_m, &mut sc.force);
+        }
 
         // Free beads that had their acceleration in the sweep: node forces
         // as F/m.

@@ -23,7 +23,9 @@
 //!   `∂s''/∂(x, v)` analytic through the exit element's tension (`∂s''/∂T`
 //!   by a difference of the reel law alone).
 //!
-//! Left out (a W-method keeps its order with any `W`): drag on the line and
+//! Left out (a W-method keeps its order with any `W`): bending (it couples
+//! second neighbours; its spectral-radius bound is added to the reported
+//! one), drag on the line and
 //! the bodies, the field (gravity is constant; the Hill-frame terms vary at
 //! the orbital rate), applied and external forces, elements over edge
 //! contacts and cut elements, the face constraint of resting nodes, the
@@ -380,6 +382,21 @@ impl TetherOde<'_> {
             let sp = w.row_p.iter().map(|v| v.abs()).sum::<f64>() + w.p_ss.abs();
             let sq = w.row_q.iter().map(|v| v.abs()).sum::<f64>() + w.q_ss.abs();
             rho = rho.max(sq + sp.sqrt());
+        }
+        // Bending is not in W (it couples second neighbours): its own bound
+        // is added (see forces::bending).
+        if let Some(b) = &p.forces.bending {
+            let min_mass = p
+                .chain
+                .bead_mass_kg
+                .min(self.node_mass(0, s))
+                .min(self.node_mass(n, s));
+            let min_rest = p
+                .chain
+                .rest_length_m
+                .iter()
+                .fold(f64::INFINITY, |m, l| m.min(*l));
+            rho += b.spectral_radius_bound(min_mass, min_rest);
         }
         WUpdate {
             rhs_evals,
