@@ -1217,3 +1217,31 @@ fn tether_bending_keys() {
     let want = 20.0 * POUND_FORCE_N * FOOT_M * FOOT_M;
     assert!((s.config().tether.bending_stiffness_n_m2 - want).abs() < 1e-12 * want);
 }
+
+/// `environment.ground_contact = "contact"` and its coefficients (US units
+/// convert the slip speed); "stop" (the default) warns about them; a
+/// contact without a ground is refused.
+#[test]
+fn environment_ground_contact_keys() {
+    let text = format!(
+        "{BASE}[environment]\nground_contact = \"contact\"\nground_friction = 0.3\n\
+         ground_slip_speed = 0.02\n"
+    );
+    let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+    let g = s.config().environment.ground_contact.unwrap();
+    assert_eq!((g.friction, g.slip_speed_m_s), (0.3, 0.02));
+    assert_eq!((g.frequency_hz, g.damping_ratio), (50.0, 1.0));
+    let s =
+        Scenario::from_str(&format!("units = \"us\"\n{text}"), "t.toml", Path::new(".")).unwrap();
+    let g = s.config().environment.ground_contact.unwrap();
+    assert!((g.slip_speed_m_s - 0.02 * FOOT_M).abs() < 1e-15);
+    let stop = text.replace("\"contact\"", "\"stop\"");
+    let s = Scenario::from_str(&stop, "t.toml", Path::new(".")).unwrap();
+    assert_eq!(s.config().environment.ground_contact, None);
+    let e = err(&text.replace("ground_friction = 0.3", "ground_friction = -0.3"));
+    assert_eq!(e.key.as_deref(), Some("environment.ground_friction"), "{e}");
+    let e = err(&format!("{text}ground = false\n"));
+    assert_eq!(e.key.as_deref(), Some("environment.ground_contact"), "{e}");
+    let e = err(&text.replace("\"contact\"", "\"sticky\""));
+    assert_eq!(e.key.as_deref(), Some("environment.ground_contact"), "{e}");
+}

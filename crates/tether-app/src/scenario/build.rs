@@ -9,9 +9,9 @@ use toml_edit::{Item, Table};
 use tether_core::atmosphere::Atmosphere;
 use tether_core::config::{
     unit_vector, AppliedForceConfig, AxialLaw, BodyConfig, Damping, Deployment,
-    ElectrodynamicConfig, EndMotion, Environment, ForceTarget, InitialConditions, QuadConfig,
-    ReelConfig, RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SolverConfig,
-    SpaceConfig, SteadyStateConfig, TetherConfig, Vec3,
+    ElectrodynamicConfig, EndMotion, Environment, ForceTarget, GroundContactConfig,
+    InitialConditions, QuadConfig, ReelConfig, RetrievalConfig, RetrievalLaw, SeveranceConfig,
+    SkipRopeConfig, SolverConfig, SpaceConfig, SteadyStateConfig, TetherConfig, Vec3,
 };
 use tether_core::drag_table::DragTable;
 use tether_core::integrator::MethodKind;
@@ -339,6 +339,33 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
             }
         }
     };
+    let ground_keys = [
+        ("ground_frequency", Q::Frequency),
+        ("ground_damping_ratio", Q::Dimensionless),
+        ("ground_friction", Q::Dimensionless),
+        ("ground_slip_speed", Q::Speed),
+    ];
+    let mut ground_values = [None; 4];
+    for (v, (key, q)) in ground_values.iter_mut().zip(ground_keys) {
+        *v = r.qty(&env, key, q)?;
+    }
+    let ground_contact = match env.choice("ground_contact", &["stop", "contact"], "stop")? {
+        "contact" => {
+            let d = GroundContactConfig::default();
+            Some(GroundContactConfig {
+                frequency_hz: ground_values[0].unwrap_or(d.frequency_hz),
+                damping_ratio: ground_values[1].unwrap_or(d.damping_ratio),
+                friction: ground_values[2].unwrap_or(d.friction),
+                slip_speed_m_s: ground_values[3].unwrap_or(d.slip_speed_m_s),
+            })
+        }
+        _ => {
+            for (key, _) in ground_keys {
+                r.warn_unused(&env, key, "only used with ground_contact = \"contact\"");
+            }
+            None
+        }
+    };
     let environment = Environment {
         frame,
         gravity_m_s2,
@@ -346,6 +373,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         wind_m_s: r.vector(&env, "wind", 3, Q::Speed)?.map_or([0.0; 3], vec3),
         // The orbital frame has no ground plane.
         ground: env.boolean("ground")?.unwrap_or(flat),
+        ground_contact,
     };
 
     // [release]

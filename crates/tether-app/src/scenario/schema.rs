@@ -148,6 +148,11 @@ const ENVIRONMENT: &[KeySpec] = &[
     num("speed_of_sound", Q::Speed, None),
     key("wind", Kind::Vec(3), Some(Q::Speed), Some(0.0)),
     key("ground", Kind::Bool, None, None),
+    text("ground_contact"),
+    num("ground_frequency", Q::Frequency, Some(50.0)),
+    num("ground_damping_ratio", Q::Dimensionless, Some(1.0)),
+    num("ground_friction", Q::Dimensionless, Some(0.5)),
+    num("ground_slip_speed", Q::Speed, Some(0.01)),
 ];
 
 const RELEASE: &[KeySpec] = &[

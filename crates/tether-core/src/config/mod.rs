@@ -368,6 +368,38 @@ pub struct Environment {
     pub wind_m_s: Vec3,
     /// Whether the ground plane z = 0 stops bodies and beads (default true).
     pub ground: bool,
+    /// How the ground acts (`environment.ground_contact`): `None` (default)
+    /// = a node that reaches it stops there for good (an event); `Some` = a
+    /// penalty contact with friction and lift-off
+    /// ([`forces::ground_contact`](crate::forces::ground_contact)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_contact: Option<GroundContactConfig>,
+}
+
+/// The ground as a stiff damped contact with regularised Coulomb friction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GroundContactConfig {
+    /// Natural frequency f of a node on the contact, Hz (> 0; default 50):
+    /// stiffness m (2π f)² per node of mass m.
+    pub frequency_hz: f64,
+    /// Damping ratio ζ of the normal contact (>= 0; default 1).
+    pub damping_ratio: f64,
+    /// Coulomb friction coefficient μ (>= 0; default 0.5).
+    pub friction: f64,
+    /// Slip speed v_ε of the friction's regularisation, m/s (> 0; default
+    /// 0.01).
+    pub slip_speed_m_s: f64,
+}
+
+impl Default for GroundContactConfig {
+    fn default() -> Self {
+        GroundContactConfig {
+            frequency_hz: 50.0,
+            damping_ratio: 1.0,
+            friction: 0.5,
+            slip_speed_m_s: 0.01,
+        }
+    }
 }
 
 /// Integration settings.
@@ -730,6 +762,20 @@ impl SystemConfig {
             finite_vec("follower.initial_velocity", v, "m/s")?;
         }
         non_negative("release.separation_time", i.separation_time_s, "s")?;
+        if let Some(g) = &self.environment.ground_contact {
+            check(
+                self.environment.ground,
+                "environment.ground_contact",
+                0.0,
+                "",
+                "\"stop\" (the default) when environment.ground = false",
+            )
+            .map_err(|e| ConfigError::new(e.key, "\"contact\"", e.expected))?;
+            positive("environment.ground_frequency", g.frequency_hz, "Hz")?;
+            non_negative("environment.ground_damping_ratio", g.damping_ratio, "")?;
+            non_negative("environment.ground_friction", g.friction, "")?;
+            positive("environment.ground_slip_speed", g.slip_speed_m_s, "m/s")?;
+        }
         if self.environment.ground {
             check(
                 i.lead_position_m[2] >= 0.0,
@@ -853,6 +899,7 @@ impl SystemConfig {
                 atmosphere: Atmosphere::Us1976,
                 wind_m_s: [0.0; 3],
                 ground: true,
+                ground_contact: None,
             },
             solver: SolverConfig::default(),
             steady_state: SteadyStateConfig::default(),

@@ -9,6 +9,7 @@
 //! | line drag | [`line_drag`] | both nodes of every element |
 //! | tension (axial Voigt spring-damper, or a non-linear axial law) | [`tension`] | both nodes of every element |
 //! | bending stiffness EI (optional) | [`bending`] | each node and its two neighbours |
+//! | ground contact (optional; default: the stop-on-impact event) | [`ground_contact`] | a node below z = 0 |
 //! | applied forces | [`applied`] | the nodes named in the scenario |
 //! | external force (a host simulator's input) | [`external`] | any node |
 //! | electrodynamic force I ℓ × B | [`electrodynamic`] | both nodes of every element |
@@ -31,6 +32,7 @@ pub mod electrodynamic;
 pub mod external;
 pub mod face_contact;
 pub mod field;
+pub mod ground_contact;
 pub mod line_drag;
 pub mod projectile_drag;
 pub mod tension;
@@ -97,6 +99,8 @@ pub struct ForceModels {
     pub tension: tension::Tension,
     /// Bending stiffness (off while EI = 0).
     pub bending: Option<bending::Bending>,
+    /// The ground as a penalty contact (off: the ground event, or no ground).
+    pub ground_contact: Option<ground_contact::GroundContact>,
     /// Applied forces of the scenario.
     pub applied: applied::AppliedForces,
     /// The electrodynamic force.
@@ -133,6 +137,9 @@ impl ForceModels {
             v.push(m);
         }
         if let Some(m) = &self.face_contacts {
+            v.push(m);
+        }
+        if let Some(m) = &self.ground_contact {
             v.push(m);
         }
         v

@@ -418,6 +418,16 @@ impl Params {
                         .map(|u| [u.x, u.y, u.z])
                 }),
             }),
+            ground_contact: config
+                .environment
+                .ground_contact
+                .filter(|_| config.environment.ground)
+                .map(|g| crate::forces::ground_contact::GroundContact {
+                    omega_rad_s: 2.0 * std::f64::consts::PI * g.frequency_hz,
+                    damping_ratio: g.damping_ratio,
+                    friction: g.friction,
+                    slip_speed_m_s: g.slip_speed_m_s,
+                }),
             applied: AppliedForces::new(&config.space.applied_forces, chain.elements),
             electrodynamic: config.space.electrodynamic.map(|e| Electrodynamic {
                 current_a: e.current_a,
@@ -801,7 +811,10 @@ impl OdeSystem for TetherOde<'_> {
         let uniform_field = forces.field.uniform();
         // Bending couples second neighbours: beads then wait for the node
         // pass.
-        let fast_beads = !mode.joined && uniform_field.is_some() && forces.bending.is_none();
+        let fast_beads = !mode.joined
+            && uniform_field.is_some()
+            && forces.bending.is_none()
+            && forces.ground_contact.is_none();
         if !fast_beads && !mode.joined {
             dydt[6 * m..6 * n].fill(0.0);
         }
@@ -978,6 +991,10 @@ impl OdeSystem for TetherOde<'_> {
             }
             if external {
                 f += Vector3::from(self.inputs.external_force_n[i]);
+            }
+            if let Some(g) = &forces.ground_contact {
+                let gc = g.on_node(mass, &[pi.x, pi.y, pi.z], &[vi.x, vi.y, vi.z]);
+                f += Vector3::from(gc);
             }
             if let (Some(body), true) = (&forces.body_drag, is_end) {
                 let air = p.env.air(&pi);

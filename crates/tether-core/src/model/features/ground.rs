@@ -6,6 +6,11 @@
 //! longer integrated; an end body's impact time and point go to the
 //! summary (ranges, impact times) and close the steady-state window. The
 //! run ends when every free end body is down.
+//!
+//! This is the default (`environment.ground_contact = "stop"`); with
+//! `"contact"` the feature is off and the ground acts through the penalty
+//! contact with friction of
+//! [`forces::ground_contact`](crate::forces::ground_contact).
 
 use super::Feature;
 use super::RunState;

@@ -170,7 +170,7 @@ impl FeatureSet {
         }
         set.add(reel::ReelLock);
         set.add(snatch::Snatch);
-        if p.config.environment.ground {
+        if p.config.environment.ground && p.forces.ground_contact.is_none() {
             set.add(ground::Ground);
         }
         // The space features are watched only while any space feature is on.
