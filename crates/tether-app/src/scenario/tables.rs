@@ -458,6 +458,9 @@ pub(crate) fn reel_table(
     }))
 }
 
+/// A strain–tension table's columns: strains (dimensionless), tensions (N).
+pub(crate) type StrainTension = (Vec<f64>, Vec<f64>);
+
 /// Reads the tether's `tension_table` (strain, dimensionless; tension in
 /// the scenario's force unit) as SI columns, checked by
 /// [`AxialLaw::check_table`](tether_core::config::AxialLaw::check_table).
@@ -468,7 +471,7 @@ pub(crate) fn tension_table(
     base_dir: &Path,
     csv: &mut Vec<CsvTable>,
     labels: &mut Vec<(String, &'static str)>,
-) -> Result<Option<(Vec<f64>, Vec<f64>)>, Problem> {
+) -> Result<Option<StrainTension>, Problem> {
     let path = "tether.tension_table";
     let src = source(
         tether,

@@ -533,6 +533,7 @@ mod tests {
         let vb = [-0.3, 2.0, 0.7];
         let jac = Tension {
             axial_stiffness_n: 2.0e4,
+            law: Law::Linear,
         }
         .element_jacobian(
             &[0.1, -0.2, 0.3],
@@ -593,6 +594,7 @@ mod tests {
     fn val_strain_limit_finds_the_first_element_above_ea() {
         let t = Tension {
             axial_stiffness_n: 100.0,
+            law: Law::Linear,
         };
         assert_eq!(t.strain_limit(&[10.0, 100.0, 99.0]), None);
         assert_eq!(t.strain_limit(&[10.0, 150.0, 200.0]), Some((1, 150.0)));

@@ -54,8 +54,6 @@ use crate::forces::ForceModels;
 use crate::geometry::ElementGeometry;
 use crate::integrator::{Direction, JacobianUnavailable, OdeSystem, WSupport, WUpdate};
 use crate::reel::{Reel, ReelMode};
-#[cfg(test)]
-use crate::tension::voigt_tension;
 use sweep::{ModelAir, NoAir, Sweep, TableAir};
 
 /// All-out: masses and stiffness use at least this fraction of L as line out,
