@@ -9,7 +9,7 @@
 //! That is the default linear law; `tether.law` may replace the elastic part
 //! by a tabulated strain–tension curve or a viscoelastic element whose
 //! stiffness and damping vary with strain ([`Law`], from
-//! [`AxialLaw`](crate::config::AxialLaw)). The strain of an element is
+//! [`AxialLaw`]). The strain of an element is
 //! `ε = k (d − l) / EA` (`= (d − l)/l` for an element of its full length),
 //! and every law hands its local slopes `∂T/∂d`, `∂T/∂ḋ` to the Jacobian
 //! ([`Law::evaluate`], [`element_jacobian_law`]), so the stiff integrator's
