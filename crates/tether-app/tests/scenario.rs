@@ -1138,3 +1138,145 @@ fn loose_tolerances_that_cannot_resolve_the_line_are_warned() {
     s.set("simulation.atol=1e-5").unwrap();
     assert!(!warned(&s), "{:?}", s.warnings());
 }
+
+/// `tether.law`: a tabulated strain–tension curve inline (tensions in the
+/// scenario's force unit; EA defaults to the table's steepest slope), its
+/// errors at the offending point, and the viscoelastic law's coefficient.
+#[test]
+fn tether_law_table_and_viscoelastic() {
+    use tether_core::config::AxialLaw;
+    // Line 15 of BASE is `stiffness = 50000`.
+    let text = edit(
+        15,
+        "law = \"table\"\ntension_table = { strain = [0, 0.01, 0.03], tension = [0, 50, 300] }",
+    );
+    let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+    let t = &s.config().tether;
+    assert_eq!(
+        t.axial_law,
+        AxialLaw::Table {
+            strain: vec![0.0, 0.01, 0.03],
+            tension_n: vec![0.0, 50.0, 300.0]
+        }
+    );
+    assert!(
+        (t.axial_stiffness_n - 12_500.0).abs() < 1e-9,
+        "{}",
+        t.axial_stiffness_n
+    );
+    // In US units the tensions are in lbf.
+    let us = nominal_text().replace(
+        "stiffness = 62500",
+        "law = \"table\"\ntension_table = { strain = [0, 0.01], tension = [0, 625] }",
+    );
+    let s = Scenario::from_str(&us, "n.toml", Path::new(".")).unwrap();
+    match &s.config().tether.axial_law {
+        AxialLaw::Table { tension_n, .. } => {
+            assert!((tension_n[1] - 625.0 * POUND_FORCE_N).abs() < 1e-9)
+        }
+        other => panic!("{other:?}"),
+    }
+    let bad = text.replace("tension = [0, 50, 300]", "tension = [0, 50, 40]");
+    let e = err(&bad);
+    assert_at(&e, "t.toml", 16, 63, "tether.tension_table.tension[2]");
+    assert!(e.message.contains("monotone"), "{e}");
+    let bad = text.replace("strain = [0, 0.01, 0.03]", "strain = [0, 0.03, 0.01]");
+    assert_at(
+        &err(&bad),
+        "t.toml",
+        16,
+        38,
+        "tether.tension_table.strain[2]",
+    );
+    let e = err(&edit(15, "stiffness = 50000\nlaw = \"table\""));
+    assert_eq!(e.kind, ErrorKind::Missing, "{e}");
+    assert!(e.to_string().contains("tension_table"), "{e}");
+    let e = err(&edit(15, "stiffness = 50000\nlaw = \"cubic\""));
+    assert_eq!(e.key.as_deref(), Some("tether.law"), "{e}");
+    let s = Scenario::from_str(
+        &edit(
+            15,
+            "stiffness = 50000\nlaw = \"viscoelastic\"\nstiffening = 2.5",
+        ),
+        "t.toml",
+        Path::new("."),
+    )
+    .unwrap();
+    assert_eq!(
+        s.config().tether.axial_law,
+        AxialLaw::Viscoelastic { stiffening: 2.5 }
+    );
+    let e = err(&edit(
+        15,
+        "stiffness = 50000\nlaw = \"viscoelastic\"\nstiffening = -2",
+    ));
+    assert_eq!(e.key.as_deref(), Some("tether.stiffening"), "{e}");
+}
+
+/// `tether.bending_stiffness` (N·m², lbf·ft² in US units) and the clamp
+/// tangents: read, converted, and refused where they cannot act.
+#[test]
+fn tether_bending_keys() {
+    let fixed = BASE
+        .replace(
+            "[lead]\nmass = 100",
+            "[lead]\nmass = 100\nmotion = \"fixed\"",
+        )
+        .replace("velocity = [100, 0, 0]", "velocity = [0, 0, 0]")
+        + "[deployment]\nmethod = \"fully-deployed\"\ndirection = [1, 0, 0]\n";
+    let text = fixed.replace(
+        "beads = 10",
+        "beads = 10\nbending_stiffness = 20\nlead_tangent = [2, 0, 0]",
+    );
+    let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+    let t = &s.config().tether;
+    assert_eq!(t.bending_stiffness_n_m2, 20.0);
+    assert_eq!(t.lead_tangent, Some([2.0, 0.0, 0.0]));
+    let us = nominal_text().replace(
+        "stiffness = 62500",
+        "stiffness = 62500\nbending_stiffness = 3",
+    );
+    let e = Scenario::from_str(&us, "n.toml", Path::new(".")).unwrap_err();
+    // The nominal case deploys by pop-out: no bending there.
+    assert_eq!(e.key.as_deref(), Some("tether.bending_stiffness"), "{e}");
+    assert!(e.message.contains("fully-deployed"), "{e}");
+    let e = err(&text.replace("lead_tangent", "follower_tangent"));
+    assert_eq!(e.key.as_deref(), Some("tether.follower_tangent"), "{e}");
+    let e = err(&text.replace("[2, 0, 0]", "[0, 0, 0]"));
+    assert_eq!(e.key.as_deref(), Some("tether.lead_tangent"), "{e}");
+    let e = err(&text.replace("bending_stiffness = 20", "bending_stiffness = -1"));
+    assert_eq!(e.key.as_deref(), Some("tether.bending_stiffness"), "{e}");
+    // lbf·ft² in US units.
+    let s =
+        Scenario::from_str(&format!("units = \"us\"\n{text}"), "t.toml", Path::new(".")).unwrap();
+    let want = 20.0 * POUND_FORCE_N * FOOT_M * FOOT_M;
+    assert!((s.config().tether.bending_stiffness_n_m2 - want).abs() < 1e-12 * want);
+}
+
+/// `environment.ground_contact = "contact"` and its coefficients (US units
+/// convert the slip speed); "stop" (the default) warns about them; a
+/// contact without a ground is refused.
+#[test]
+fn environment_ground_contact_keys() {
+    let text = format!(
+        "{BASE}[environment]\nground_contact = \"contact\"\nground_friction = 0.3\n\
+         ground_slip_speed = 0.02\n"
+    );
+    let s = Scenario::from_str(&text, "t.toml", Path::new(".")).unwrap();
+    let g = s.config().environment.ground_contact.unwrap();
+    assert_eq!((g.friction, g.slip_speed_m_s), (0.3, 0.02));
+    assert_eq!((g.frequency_hz, g.damping_ratio), (50.0, 1.0));
+    let s =
+        Scenario::from_str(&format!("units = \"us\"\n{text}"), "t.toml", Path::new(".")).unwrap();
+    let g = s.config().environment.ground_contact.unwrap();
+    assert!((g.slip_speed_m_s - 0.02 * FOOT_M).abs() < 1e-15);
+    let stop = text.replace("\"contact\"", "\"stop\"");
+    let s = Scenario::from_str(&stop, "t.toml", Path::new(".")).unwrap();
+    assert_eq!(s.config().environment.ground_contact, None);
+    let e = err(&text.replace("ground_friction = 0.3", "ground_friction = -0.3"));
+    assert_eq!(e.key.as_deref(), Some("environment.ground_friction"), "{e}");
+    let e = err(&format!("{text}ground = false\n"));
+    assert_eq!(e.key.as_deref(), Some("environment.ground_contact"), "{e}");
+    let e = err(&text.replace("\"contact\"", "\"sticky\""));
+    assert_eq!(e.key.as_deref(), Some("environment.ground_contact"), "{e}");
+}

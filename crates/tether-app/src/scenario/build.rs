@@ -8,10 +8,10 @@ use toml_edit::{Item, Table};
 
 use tether_core::atmosphere::Atmosphere;
 use tether_core::config::{
-    unit_vector, AppliedForceConfig, BodyConfig, Damping, Deployment, ElectrodynamicConfig,
-    EndMotion, Environment, ForceTarget, InitialConditions, QuadConfig, ReelConfig,
-    RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SolverConfig, SpaceConfig,
-    SteadyStateConfig, TetherConfig, Vec3,
+    unit_vector, AppliedForceConfig, AxialLaw, BodyConfig, Damping, Deployment,
+    ElectrodynamicConfig, EndMotion, Environment, ForceTarget, GroundContactConfig,
+    InitialConditions, QuadConfig, ReelConfig, RetrievalConfig, RetrievalLaw, SeveranceConfig,
+    SkipRopeConfig, SolverConfig, SpaceConfig, SteadyStateConfig, TetherConfig, Vec3,
 };
 use tether_core::drag_table::DragTable;
 use tether_core::integrator::MethodKind;
@@ -435,6 +435,33 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
             Some(GustTable { time_s, wind_m_s })
         }
     };
+    let ground_keys = [
+        ("ground_frequency", Q::Frequency),
+        ("ground_damping_ratio", Q::Dimensionless),
+        ("ground_friction", Q::Dimensionless),
+        ("ground_slip_speed", Q::Speed),
+    ];
+    let mut ground_values = [None; 4];
+    for (v, (key, q)) in ground_values.iter_mut().zip(ground_keys) {
+        *v = r.qty(&env, key, q)?;
+    }
+    let ground_contact = match env.choice("ground_contact", &["stop", "contact"], "stop")? {
+        "contact" => {
+            let d = GroundContactConfig::default();
+            Some(GroundContactConfig {
+                frequency_hz: ground_values[0].unwrap_or(d.frequency_hz),
+                damping_ratio: ground_values[1].unwrap_or(d.damping_ratio),
+                friction: ground_values[2].unwrap_or(d.friction),
+                slip_speed_m_s: ground_values[3].unwrap_or(d.slip_speed_m_s),
+            })
+        }
+        _ => {
+            for (key, _) in ground_keys {
+                r.warn_unused(&env, key, "only used with ground_contact = \"contact\"");
+            }
+            None
+        }
+    };
     let environment = Environment {
         frame,
         gravity_m_s2,
@@ -444,6 +471,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         wind_m_s: r.vector(&env, "wind", 3, Q::Speed)?.map_or([0.0; 3], vec3),
         // The orbital frame has no ground plane.
         ground: env.boolean("ground")?.unwrap_or(flat),
+        ground_contact,
     };
 
     // [release]
@@ -521,7 +549,40 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         None => return Err(Reader::neither(&t, "linear_density", "linear_weight")),
     };
     let diameter_m = r.required(&t, "diameter", Q::Length)?;
-    let axial_stiffness_n = r.required(&t, "stiffness", Q::Force)?;
+    let law = t.choice("law", &["linear", "table", "viscoelastic"], "linear")?;
+    let tension_table =
+        tables::tension_table(&t, r.units, r.base_dir, &mut r.info.csv, &mut r.info.labels)?;
+    let stiffening = r.qty(&t, "stiffening", Q::Dimensionless)?;
+    let axial_law = match law {
+        "table" => {
+            let (strain, tension_n) = tension_table
+                .ok_or_else(|| t.missing("tension_table", " (required when law = \"table\")"))?;
+            AxialLaw::Table { strain, tension_n }
+        }
+        other => {
+            if tension_table.is_some() {
+                r.warn_unused(&t, "tension_table", "only used with law = \"table\"");
+            }
+            if other == "viscoelastic" {
+                AxialLaw::Viscoelastic {
+                    stiffening: stiffening.unwrap_or(0.0),
+                }
+            } else {
+                AxialLaw::Linear
+            }
+        }
+    };
+    if law != "viscoelastic" {
+        r.warn_unused(&t, "stiffening", "only used with law = \"viscoelastic\"");
+    }
+    let axial_stiffness_n = match &axial_law {
+        // The table's steepest slope unless given.
+        AxialLaw::Table { strain, tension_n } => match r.qty(&t, "stiffness", Q::Force)? {
+            Some(ea) => ea,
+            None => AxialLaw::table_max_slope_n(strain, tension_n),
+        },
+        _ => r.required(&t, "stiffness", Q::Force)?,
+    };
     let damping = match r.either(
         &t,
         ("damping_ratio", Q::Dimensionless),
@@ -541,6 +602,14 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         skin_friction_cd: t.number("skin_friction_coefficient")?.unwrap_or(0.007),
         flat_plate_cd: t.number("flat_plate_coefficient")?.unwrap_or(1.1),
         beads: usize::try_from(beads).unwrap_or(usize::MAX),
+        axial_law,
+        bending_stiffness_n_m2: r
+            .qty(&t, "bending_stiffness", Q::BendingStiffness)?
+            .unwrap_or(0.0),
+        lead_tangent: r.vector(&t, "lead_tangent", 3, Q::Dimensionless)?.map(vec3),
+        follower_tangent: r
+            .vector(&t, "follower_tangent", 3, Q::Dimensionless)?
+            .map(vec3),
     };
 
     // [deployment]

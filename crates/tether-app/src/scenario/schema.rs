@@ -36,6 +36,8 @@ pub(crate) enum Kind {
     DragTable,
     /// A reel resistance table `{ against, x, resistance }` or a CSV file name.
     ReelTable,
+    /// A strain–tension table `{ strain, tension }` or a CSV file name.
+    TensionTable,
     /// An array of tables (`[[structure.quad]]`, or an inline array of
     /// inline tables), each with the keys of the schema table of this name
     /// in [`TABLES`].
@@ -157,6 +159,11 @@ const ENVIRONMENT: &[KeySpec] = &[
     ),
     key("gust", Kind::TableArray("environment.gust"), None, None),
     key("ground", Kind::Bool, None, None),
+    text("ground_contact"),
+    num("ground_frequency", Q::Frequency, Some(50.0)),
+    num("ground_damping_ratio", Q::Dimensionless, Some(1.0)),
+    num("ground_friction", Q::Dimensionless, Some(0.5)),
+    num("ground_slip_speed", Q::Speed, Some(0.01)),
 ];
 
 /// One point of `environment.wind_table`.
@@ -202,6 +209,17 @@ const TETHER: &[KeySpec] = &[
     num("skin_friction_coefficient", Q::Dimensionless, Some(0.007)),
     num("flat_plate_coefficient", Q::Dimensionless, Some(1.1)),
     key("beads", Kind::Int, None, Some(100.0)),
+    text("law"),
+    key("tension_table", Kind::TensionTable, None, None),
+    num("stiffening", Q::Dimensionless, Some(0.0)),
+    num("bending_stiffness", Q::BendingStiffness, Some(0.0)),
+    key("lead_tangent", Kind::Vec(3), Some(Q::Dimensionless), None),
+    key(
+        "follower_tangent",
+        Kind::Vec(3),
+        Some(Q::Dimensionless),
+        None,
+    ),
 ];
 
 const REEL: &[KeySpec] = &[
@@ -279,6 +297,8 @@ const RETRIEVAL: &[KeySpec] = &[
 pub(crate) const DRAG_TABLE: &[&str] = &["mach", "cd"];
 /// Keys of an inline reel table.
 pub(crate) const REEL_TABLE: &[&str] = &["against", "x", "resistance"];
+/// Keys of an inline strain–tension table.
+pub(crate) const TENSION_TABLE: &[&str] = &["strain", "tension"];
 
 /// Every table of the schema, by name.
 pub(crate) const TABLES: &[(&str, &[KeySpec])] = &[

@@ -95,6 +95,189 @@ pub struct TetherConfig {
     pub flat_plate_cd: f64,
     /// Number of beads n−1 between the two bodies (>= 1); elements = beads + 1.
     pub beads: usize,
+    /// The elements' axial law: strain → tension (default linear, `T = EA ε`
+    /// plus the damping term; see [`AxialLaw`]).
+    #[serde(default, skip_serializing_if = "AxialLaw::is_linear")]
+    pub axial_law: AxialLaw,
+    /// Bending stiffness EI, N·m² (>= 0; default 0 = no bending; see
+    /// [`forces::bending`](crate::forces::bending)). Needs a fully deployed
+    /// line.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub bending_stiffness_n_m2: f64,
+    /// Clamp tangent at the lead (node 0): the direction the line leaves a
+    /// fixed lead in (dimensionless, normalised; default none = a free
+    /// hinge). Needs `bending_stiffness_n_m2 > 0` and a fixed lead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lead_tangent: Option<Vec3>,
+    /// Clamp tangent at the follower (node n), as `lead_tangent`: the
+    /// direction the line leaves a fixed follower in, into the line.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub follower_tangent: Option<Vec3>,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// The axial law of the tether elements: the tension `T` of an element of
+/// strain `ε = k (d − l) / EA` (with `k` the element's stiffness EA/l, so
+/// `ε = (d − l)/l` for an element of its full rest length) and strain rate
+/// `ε̇`. Every law carries no compression (`T = 0` for `ε <= 0`) and is
+/// clamped at zero (the damping term never makes an element push).
+///
+/// | law | tension |
+/// |---|---|
+/// | linear (default) | `T = EA ε + c (ḋ − l̇)` (today's Voigt element) |
+/// | table | `T = T_tab(ε) + c (ḋ − l̇)`, `T_tab` piecewise linear through the table |
+/// | viscoelastic | `T = EA (ε + α ε²/2) + (1 + α ε) c (ḋ − l̇)` |
+///
+/// `c` is the element's damping coefficient (from `tether.damping_ratio` or
+/// `tether.damping_coefficient`, with EA as the reference stiffness).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum AxialLaw {
+    /// `T = EA ε` (the tension-only Voigt element; default).
+    #[default]
+    Linear,
+    /// A measured strain–tension curve, piecewise linear between its
+    /// points. The strains start at 0 and increase strictly, the tensions
+    /// start at 0 and never decrease, and the last segment has a positive
+    /// slope; beyond the last point the curve is extended with the slope of
+    /// its last segment.
+    Table {
+        /// Strains, dimensionless (first 0, strictly increasing).
+        strain: Vec<f64>,
+        /// Tensions at those strains, N (first 0, non-decreasing).
+        tension_n: Vec<f64>,
+    },
+    /// A Kelvin–Voigt element whose stiffness and damping vary with strain
+    /// in proportion: tangent stiffness `EA (1 + α ε)`, damping
+    /// `(1 + α ε) c`, so `T = EA (ε + α ε²/2) + (1 + α ε) c (ḋ − l̇)`.
+    Viscoelastic {
+        /// Stiffening coefficient α, dimensionless (> −1, so the tangent
+        /// stiffness stays positive up to 100 % strain; 0 = linear Voigt).
+        stiffening: f64,
+    },
+}
+
+impl AxialLaw {
+    /// Whether this is the default linear law.
+    pub fn is_linear(&self) -> bool {
+        matches!(self, AxialLaw::Linear)
+    }
+
+    /// Checks the law (the error names `tether.tension_table` or
+    /// `tether.stiffening`, the value and what is expected).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        match self {
+            AxialLaw::Linear => Ok(()),
+            AxialLaw::Viscoelastic { stiffening } => check(
+                stiffening.is_finite() && *stiffening > -1.0,
+                "tether.stiffening",
+                *stiffening,
+                "",
+                "a finite value > -1 (the tangent stiffness EA (1 + stiffening * strain) must \
+                 stay positive up to 100 % strain)",
+            ),
+            AxialLaw::Table { strain, tension_n } => {
+                Self::check_table(strain, tension_n).map_err(|e| e.within("tether.tension_table"))
+            }
+        }
+    }
+
+    /// Checks a strain–tension table (strains dimensionless, tensions N);
+    /// the error's key is `strain[i]` or `tension[i]` (or empty for the
+    /// table as a whole).
+    pub fn check_table(strain: &[f64], tension_n: &[f64]) -> Result<(), ConfigError> {
+        if strain.len() != tension_n.len() {
+            return Err(ConfigError::new(
+                "tension",
+                format!("{} strains and {} tensions", strain.len(), tension_n.len()),
+                "as many tensions as strains",
+            ));
+        }
+        if strain.len() < 2 {
+            return Err(ConfigError::new(
+                "strain",
+                format!("{} point(s)", strain.len()),
+                "at least 2 points (strain 0, tension 0 first)",
+            ));
+        }
+        for (i, (&e, &t)) in strain.iter().zip(tension_n).enumerate() {
+            check(
+                e.is_finite(),
+                &format!("strain[{i}]"),
+                e,
+                "",
+                "a finite number",
+            )?;
+            check(
+                t.is_finite(),
+                &format!("tension[{i}]"),
+                t,
+                "N",
+                "a finite number",
+            )?;
+        }
+        check(
+            strain[0] == 0.0,
+            "strain[0]",
+            strain[0],
+            "",
+            "0 (the table starts unstretched)",
+        )?;
+        check(
+            tension_n[0] == 0.0,
+            "tension[0]",
+            tension_n[0],
+            "N",
+            "0 (no tension at zero strain)",
+        )?;
+        for i in 1..strain.len() {
+            check(
+                strain[i] > strain[i - 1],
+                &format!("strain[{i}]"),
+                strain[i],
+                "",
+                &format!(
+                    "a strain above the previous one ({}): strains must increase strictly",
+                    strain[i - 1]
+                ),
+            )?;
+            check(
+                tension_n[i] >= tension_n[i - 1],
+                &format!("tension[{i}]"),
+                tension_n[i],
+                "N",
+                &format!(
+                    "a tension >= the previous one ({} N): the law must be monotone",
+                    tension_n[i - 1]
+                ),
+            )?;
+        }
+        let last = strain.len() - 1;
+        check(
+            tension_n[last] > tension_n[last - 1],
+            &format!("tension[{last}]"),
+            tension_n[last],
+            "N",
+            &format!(
+                "a tension above the previous one ({} N): the last segment's slope is the \
+                 extrapolation beyond the table and must be positive",
+                tension_n[last - 1]
+            ),
+        )
+    }
+
+    /// The largest slope dT/dε of a table, N (the default EA of the table
+    /// law).
+    pub fn table_max_slope_n(strain: &[f64], tension_n: &[f64]) -> f64 {
+        strain
+            .windows(2)
+            .zip(tension_n.windows(2))
+            .map(|(e, t)| (t[1] - t[0]) / (e[1] - e[0]))
+            .fold(0.0, f64::max)
+    }
 }
 
 /// The reel on the lead body.
@@ -194,6 +377,38 @@ pub struct Environment {
     pub gust: Option<crate::wind::GustTable>,
     /// Whether the ground plane z = 0 stops bodies and beads (default true).
     pub ground: bool,
+    /// How the ground acts (`environment.ground_contact`): `None` (default)
+    /// = a node that reaches it stops there for good (an event); `Some` = a
+    /// penalty contact with friction and lift-off
+    /// ([`forces::ground_contact`](crate::forces::ground_contact)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_contact: Option<GroundContactConfig>,
+}
+
+/// The ground as a stiff damped contact with regularised Coulomb friction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GroundContactConfig {
+    /// Natural frequency f of a node on the contact, Hz (> 0; default 50):
+    /// stiffness m (2π f)² per node of mass m.
+    pub frequency_hz: f64,
+    /// Damping ratio ζ of the normal contact (>= 0; default 1).
+    pub damping_ratio: f64,
+    /// Coulomb friction coefficient μ (>= 0; default 0.5).
+    pub friction: f64,
+    /// Slip speed v_ε of the friction's regularisation, m/s (> 0; default
+    /// 0.01).
+    pub slip_speed_m_s: f64,
+}
+
+impl Default for GroundContactConfig {
+    fn default() -> Self {
+        GroundContactConfig {
+            frequency_hz: 50.0,
+            damping_ratio: 1.0,
+            friction: 0.5,
+            slip_speed_m_s: 0.01,
+        }
+    }
 }
 
 /// Integration settings.
@@ -480,6 +695,51 @@ impl SystemConfig {
         }
         non_negative("tether.skin_friction_coefficient", t.skin_friction_cd, "")?;
         non_negative("tether.flat_plate_coefficient", t.flat_plate_cd, "")?;
+        t.axial_law.validate()?;
+        non_negative(
+            "tether.bending_stiffness",
+            t.bending_stiffness_n_m2,
+            "N m^2",
+        )?;
+        if t.bending_stiffness_n_m2 > 0.0
+            && (!matches!(self.deployment, Deployment::FullyDeployed { .. })
+                || self.space.retrieval.is_some())
+        {
+            return Err(ConfigError::new(
+                "tether.bending_stiffness",
+                format!("{} N m^2", t.bending_stiffness_n_m2),
+                "0 unless deployment.method = \"fully-deployed\" without retrieval (bending acts \
+                 between the elements of a fully deployed line)",
+            ));
+        }
+        for (key, tangent, body) in [
+            ("tether.lead_tangent", &t.lead_tangent, &self.lead),
+            (
+                "tether.follower_tangent",
+                &t.follower_tangent,
+                &self.follower,
+            ),
+        ] {
+            if let Some(c) = tangent {
+                direction(key, tangent)?;
+                if t.bending_stiffness_n_m2 <= 0.0 || !matches!(body.motion, EndMotion::Fixed) {
+                    return Err(ConfigError::new(
+                        key,
+                        format!("{c:?}"),
+                        "a clamp tangent only at a fixed end (motion = \"fixed\") of a line \
+                         with tether.bending_stiffness > 0",
+                    ));
+                }
+            }
+        }
+        if !t.axial_law.is_linear() && !self.space.quads.is_empty() {
+            return Err(ConfigError::new(
+                "tether.law",
+                "a non-linear law with structure quads",
+                "tether.law = \"linear\" when the scenario has [[structure.quad]] (elements over \
+                 edge contacts use the linear law)",
+            ));
+        }
         if t.beads < 1 || t.beads > 100_000 {
             return Err(ConfigError::new(
                 "tether.beads",
@@ -517,6 +777,20 @@ impl SystemConfig {
             finite_vec("follower.initial_velocity", v, "m/s")?;
         }
         non_negative("release.separation_time", i.separation_time_s, "s")?;
+        if let Some(g) = &self.environment.ground_contact {
+            check(
+                self.environment.ground,
+                "environment.ground_contact",
+                0.0,
+                "",
+                "\"stop\" (the default) when environment.ground = false",
+            )
+            .map_err(|e| ConfigError::new(e.key, "\"contact\"", e.expected))?;
+            positive("environment.ground_frequency", g.frequency_hz, "Hz")?;
+            non_negative("environment.ground_damping_ratio", g.damping_ratio, "")?;
+            non_negative("environment.ground_friction", g.friction, "")?;
+            positive("environment.ground_slip_speed", g.slip_speed_m_s, "m/s")?;
+        }
         if self.environment.ground {
             check(
                 i.lead_position_m[2] >= 0.0,
@@ -627,6 +901,10 @@ impl SystemConfig {
                 skin_friction_cd: 0.007,
                 flat_plate_cd: 1.1,
                 beads: 100,
+                axial_law: AxialLaw::Linear,
+                bending_stiffness_n_m2: 0.0,
+                lead_tangent: None,
+                follower_tangent: None,
             },
             reel: ReelConfig {
                 radius_m: 0.25 * FOOT_M,
@@ -649,6 +927,7 @@ impl SystemConfig {
                 wind_profile: crate::wind::WindProfile::Uniform,
                 gust: None,
                 ground: true,
+                ground_contact: None,
             },
             solver: SolverConfig::default(),
             steady_state: SteadyStateConfig::default(),

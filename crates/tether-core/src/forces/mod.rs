@@ -7,7 +7,9 @@
 //! | field (gravity; the Hill-frame terms) | [`field`] | every mass |
 //! | body drag | [`projectile_drag`] | the two end bodies |
 //! | line drag | [`line_drag`] | both nodes of every element |
-//! | tension (axial Voigt spring-damper) | [`tension`] | both nodes of every element |
+//! | tension (axial Voigt spring-damper, or a non-linear axial law) | [`tension`] | both nodes of every element |
+//! | bending stiffness EI (optional) | [`bending`] | each node and its two neighbours |
+//! | ground contact (optional; default: the stop-on-impact event) | [`ground_contact`] | a node below z = 0 |
 //! | applied forces | [`applied`] | the nodes named in the scenario |
 //! | external force (a host simulator's input) | [`external`] | any node |
 //! | electrodynamic force I ℓ × B | [`electrodynamic`] | both nodes of every element |
@@ -24,11 +26,13 @@
 //! list costs nothing in the sweep.
 
 pub mod applied;
+pub mod bending;
 pub mod edge_contact;
 pub mod electrodynamic;
 pub mod external;
 pub mod face_contact;
 pub mod field;
+pub mod ground_contact;
 pub mod line_drag;
 pub mod projectile_drag;
 pub mod tension;
@@ -93,6 +97,10 @@ pub struct ForceModels {
     pub line_drag: Option<line_drag::LineDrag>,
     /// The axial spring-damper of every element.
     pub tension: tension::Tension,
+    /// Bending stiffness (off while EI = 0).
+    pub bending: Option<bending::Bending>,
+    /// The ground as a penalty contact (off: the ground event, or no ground).
+    pub ground_contact: Option<ground_contact::GroundContact>,
     /// Applied forces of the scenario.
     pub applied: applied::AppliedForces,
     /// The electrodynamic force.
@@ -109,6 +117,9 @@ impl ForceModels {
     /// and always available).
     pub fn list(&self) -> Vec<&dyn ForceModel> {
         let mut v: Vec<&dyn ForceModel> = vec![&self.tension];
+        if let Some(m) = &self.bending {
+            v.push(m);
+        }
         if let Some(m) = &self.edge_contacts {
             v.push(m);
         }
@@ -126,6 +137,9 @@ impl ForceModels {
             v.push(m);
         }
         if let Some(m) = &self.face_contacts {
+            v.push(m);
+        }
+        if let Some(m) = &self.ground_contact {
             v.push(m);
         }
         v

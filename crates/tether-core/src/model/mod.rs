@@ -56,7 +56,6 @@ use crate::forces::ForceModels;
 use crate::geometry::ElementGeometry;
 use crate::integrator::{Direction, JacobianUnavailable, OdeSystem, WSupport, WUpdate};
 use crate::reel::{Reel, ReelMode};
-use crate::tension::voigt_tension;
 use sweep::{ModelAir, NoAir, Sweep, TableAir};
 
 /// All-out: masses and stiffness use at least this fraction of L as line out,
@@ -409,7 +408,26 @@ impl Params {
             line_drag: has_air.then_some(line_drag),
             tension: Tension {
                 axial_stiffness_n: t.axial_stiffness_n,
+                law: crate::forces::tension::Law::new(&t.axial_law, t.axial_stiffness_n),
             },
+            bending: (t.bending_stiffness_n_m2 > 0.0).then(|| crate::forces::bending::Bending {
+                stiffness_n_m2: t.bending_stiffness_n_m2,
+                clamp: [&t.lead_tangent, &t.follower_tangent].map(|c| {
+                    c.as_ref()
+                        .and_then(crate::config::unit_vector)
+                        .map(|u| [u.x, u.y, u.z])
+                }),
+            }),
+            ground_contact: config
+                .environment
+                .ground_contact
+                .filter(|_| config.environment.ground)
+                .map(|g| crate::forces::ground_contact::GroundContact {
+                    omega_rad_s: 2.0 * std::f64::consts::PI * g.frequency_hz,
+                    damping_ratio: g.damping_ratio,
+                    friction: g.friction,
+                    slip_speed_m_s: g.slip_speed_m_s,
+                }),
             applied: AppliedForces::new(&config.space.applied_forces, chain.elements),
             electrodynamic: config.space.electrodynamic.map(|e| Electrodynamic {
                 current_a: e.current_a,
@@ -637,7 +655,7 @@ impl<'a> TetherOde<'a> {
             &vel(y, spec.b),
         );
         let (k, c) = self.stiffness_and_damping(spec, bead_mass);
-        let t = voigt_tension(
+        let t = self.p.forces.tension.law.tension(
             k,
             c,
             spec.rest_m,
@@ -791,7 +809,12 @@ impl OdeSystem for TetherOde<'_> {
         // acceleration in the sweep; a field that varies from node to node
         // (the orbital frame) is added in the node pass below.
         let uniform_field = forces.field.uniform();
-        let fast_beads = !mode.joined && uniform_field.is_some();
+        // Bending couples second neighbours: beads then wait for the node
+        // pass.
+        let fast_beads = !mode.joined
+            && uniform_field.is_some()
+            && forces.bending.is_none()
+            && forces.ground_contact.is_none();
         if !fast_beads && !mode.joined {
             dydt[6 * m..6 * n].fill(0.0);
         }
@@ -891,6 +914,7 @@ impl OdeSystem for TetherOde<'_> {
             inv_bead_mass: 1.0 / bead_mass,
             divide: uniform_field.is_none(),
             ed: forces.electrodynamic.as_ref(),
+            law: (!forces.tension.law.is_linear()).then_some(&forces.tension.law),
             contact_element: &contact_element,
         };
         let exit_spec = (k_exit, c_exit, exit.rest_m, exit.rest_rate_m_s);
@@ -921,6 +945,11 @@ impl OdeSystem for TetherOde<'_> {
                 fast_beads,
             ),
         };
+
+        // Bending (a fully deployed line: every node in the air).
+        if let Some(b) = &forces.bending {
+            b.add_forces(y, &p.chain.rest_length_m, &mut sc.force);
+        }
 
         // Free beads that had their acceleration in the sweep: node forces
         // as F/m.
@@ -969,6 +998,10 @@ impl OdeSystem for TetherOde<'_> {
             }
             if external {
                 f += Vector3::from(self.inputs.external_force_n[i]);
+            }
+            if let Some(g) = &forces.ground_contact {
+                let gc = g.on_node(mass, &[pi.x, pi.y, pi.z], &[vi.x, vi.y, vi.z]);
+                f += Vector3::from(gc);
             }
             if let (Some(body), true) = (&forces.body_drag, is_end) {
                 let air = p.env.air(&pi);
