@@ -125,6 +125,10 @@ pub enum EventName {
     /// at 5.754319 s)" (element 0 at the lead; definition in
     /// [`crate::summary`]).
     SnatchLoad,
+    /// The line became entangled with the structure (wrapped one edge past
+    /// the threshold, or touching two edges that share no corner): the
+    /// reason, the edges and the wrap.
+    Entangled,
 }
 
 impl EventName {
@@ -149,6 +153,7 @@ impl EventName {
             EventName::ContactTurnedCorner => "contact-turned-corner",
             EventName::LineThroughPanel => "line-through-panel",
             EventName::SnatchLoad => "snatch-load",
+            EventName::Entangled => "entangled",
         }
     }
 }

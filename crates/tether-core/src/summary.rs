@@ -136,6 +136,18 @@ pub struct Summary {
     /// The deepest such piece: how far inside the quad's edges it met the
     /// plane, m (`None` if none did).
     pub max_through_panel_depth_m: Option<f64>,
+    /// Largest wrap of the line around one structure edge, rad: the
+    /// absolute value of the signed wrap angle (the sum of the line's turns
+    /// at its contacts on that edge, `docs/space.md`, *Entanglement*), at
+    /// the points the run reached; `None` without contact.
+    #[serde(default)]
+    pub max_wrap_rad: Option<f64>,
+    /// When the line first became entangled with the structure, s: it wraps
+    /// one edge by `structure.entangled_wrap_turns` (default a quarter turn)
+    /// or touches two edges that share no corner at once; `None` if it
+    /// never did.
+    #[serde(default)]
+    pub entangled_time_s: Option<f64>,
     /// Time the tether was cut, s.
     pub severance_time_s: Option<f64>,
     /// Beads absorbed by the reel during retrieval.
@@ -281,6 +293,10 @@ pub(crate) struct Tracker {
     /// Largest tension so far before the line is fully out, N (becomes
     /// `deployment_max_tension_n` at the lock).
     pub deploy_max: f64,
+    /// Largest absolute wrap around one edge at the last point, rad (to
+    /// locate the entanglement time between points).
+    #[serde(default)]
+    pub wrap_last_rad: f64,
 }
 
 impl Tracker {
@@ -294,6 +310,7 @@ impl Tracker {
             last_rel_speed: 0.0,
             snatch: SnatchTracker::default(),
             deploy_max: 0.0,
+            wrap_last_rad: 0.0,
         }
     }
 

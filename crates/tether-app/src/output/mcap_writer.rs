@@ -73,7 +73,7 @@ pub fn topics(structure: bool) -> Vec<&'static str> {
 
 /// Every event kind, in declaration order (the `enum` of the
 /// `tether.Event` schema).
-pub const EVENT_KINDS: [EventName; 18] = [
+pub const EVENT_KINDS: [EventName; 19] = [
     EventName::Separation,
     EventName::BeadRelease,
     EventName::LineFullyOut,
@@ -92,6 +92,7 @@ pub const EVENT_KINDS: [EventName; 18] = [
     EventName::ContactTurnedCorner,
     EventName::LineThroughPanel,
     EventName::SnatchLoad,
+    EventName::Entangled,
 ];
 
 /// The position of `kind` in [`EVENT_KINDS`]. The match has no wildcard,
@@ -116,6 +117,7 @@ const fn event_kind_index(kind: EventName) -> usize {
         EventName::ContactTurnedCorner => 15,
         EventName::LineThroughPanel => 16,
         EventName::SnatchLoad => 17,
+        EventName::Entangled => 18,
     }
 }
 

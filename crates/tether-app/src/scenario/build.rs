@@ -688,6 +688,8 @@ fn read_space(
         });
     }
 
+    let entangled_wrap_turns = structure.number("entangled_wrap_turns")?;
+
     // [electrodynamic]
     let ed = table(root, "electrodynamic")?;
     let electrodynamic = match ed.table {
@@ -815,6 +817,7 @@ fn read_space(
         severance,
         retrieval,
         skip_rope,
+        entangled_wrap_turns,
         contact: Default::default(),
     })
 }

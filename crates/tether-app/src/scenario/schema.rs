@@ -210,7 +210,14 @@ const STEADY_STATE: &[KeySpec] = &[num("band", Q::Speed, None)];
 
 // The space-tether tables (`tether_core::config::SpaceConfig`).
 
-const STRUCTURE: &[KeySpec] = &[key("quad", Kind::TableArray("structure.quad"), None, None)];
+const STRUCTURE: &[KeySpec] = &[
+    key("quad", Kind::TableArray("structure.quad"), None, None),
+    num(
+        "entangled_wrap_turns",
+        Q::Dimensionless,
+        Some(tether_core::config::DEFAULT_ENTANGLED_WRAP_TURNS),
+    ),
+];
 
 /// One `[[structure.quad]]`.
 const QUAD: &[KeySpec] = &[

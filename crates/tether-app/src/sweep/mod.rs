@@ -82,6 +82,8 @@ pub const METRIC_COLUMNS: &[&str] = &[
     "time_through_panel_s",
     "first_through_panel_time_s",
     "max_through_panel_depth_m",
+    "max_wrap_rad",
+    "entangled_time_s",
     "severance_time_s",
     "beads_absorbed",
     "end_time_s",
@@ -92,7 +94,7 @@ pub const METRIC_COLUMNS: &[&str] = &[
 ];
 
 /// Where the space-tether metrics start in [`METRIC_COLUMNS`], and how many.
-const SPACE_METRICS_AT: (usize, usize) = (21, 10);
+const SPACE_METRICS_AT: (usize, usize) = (21, 12);
 
 /// The space-tether metrics of [`METRIC_COLUMNS`], from `contacts` to
 /// `beads_absorbed` (envelope files written before they existed lack only
@@ -190,6 +192,8 @@ pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
         time_through_panel_s: f("time_through_panel_s"),
         first_through_panel_time_s: g("first_through_panel_time_s"),
         max_through_panel_depth_m: g("max_through_panel_depth_m"),
+        max_wrap_rad: g("max_wrap_rad"),
+        entangled_time_s: g("entangled_time_s"),
         severance_time_s: g("severance_time_s"),
         beads_absorbed: u("beads_absorbed") as usize,
         end_time_s: f("end_time_s"),

@@ -321,6 +321,8 @@ pub fn summary_table(s: &Summary, us: bool, space: bool) -> QuantityTable {
                 s.max_through_panel_depth_m,
                 Dim::Length,
             )
+            .row("max wrap round an edge, rad", s.max_wrap_rad, Dim::None)
+            .row("entangled time", s.entangled_time_s, Dim::Time)
             .row("severance time", s.severance_time_s, Dim::Time)
             .row("beads absorbed", count(s.beads_absorbed as u64), Dim::Count);
     }

@@ -19,7 +19,7 @@ pub mod space;
 pub use space::{
     AppliedForceConfig, ContactParameters, ElectrodynamicConfig, ForceTarget, QuadConfig,
     RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SpaceConfig,
-    DEFAULT_QUAD_FRICTION, DEFAULT_QUAD_RESTITUTION,
+    DEFAULT_ENTANGLED_WRAP_TURNS, DEFAULT_QUAD_FRICTION, DEFAULT_QUAD_RESTITUTION,
 };
 
 /// A 3-vector in SI units (x forward, y to the side, z up).

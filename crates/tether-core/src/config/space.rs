@@ -90,6 +90,13 @@ pub struct SkipRopeConfig {
     pub direction: Vec3,
 }
 
+/// Default of [`SpaceConfig::entangled_wrap_turns`]: a quarter turn (π/2
+/// rad): a line turned through more than a right angle at an edge lies
+/// back across the panel beyond it (hooked over the edge); a thin plate's
+/// edge turns a single contact by at most a half turn, so half a turn
+/// would need two laps of one edge.
+pub const DEFAULT_ENTANGLED_WRAP_TURNS: f64 = 0.25;
+
 /// All space-tether features (default: none).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct SpaceConfig {
@@ -105,6 +112,14 @@ pub struct SpaceConfig {
     pub retrieval: Option<RetrievalConfig>,
     /// Initial skip-rope motion (default none).
     pub skip_rope: Option<SkipRopeConfig>,
+    /// The line counts as entangled once it wraps one edge by this many
+    /// turns (the signed wrap angle over 2π, in absolute value) or touches
+    /// two edges that share no corner at once; turns, > 0, default
+    /// [`DEFAULT_ENTANGLED_WRAP_TURNS`] (a quarter turn, π/2). Scenario files:
+    /// `[structure] entangled_wrap_turns`. Measures only: it changes no
+    /// motion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub entangled_wrap_turns: Option<f64>,
     /// Tolerances of the contact model (default: [`ContactParameters::DEFAULT`];
     /// they are not a feature: changing them alone turns nothing on).
     #[serde(default)]
@@ -270,10 +285,12 @@ impl Default for ContactParameters {
 }
 
 impl SpaceConfig {
-    /// Whether any feature is on (the contact tolerances are not one).
+    /// Whether any feature is on (the contact tolerances and the
+    /// entanglement threshold are not one).
     pub fn is_active(&self) -> bool {
         let features = SpaceConfig {
             contact: ContactParameters::DEFAULT,
+            entangled_wrap_turns: None,
             ..self.clone()
         };
         features != SpaceConfig::default()
@@ -334,6 +351,9 @@ impl SpaceConfig {
                 "s",
                 &format!("a finite time after start ({} s)", f.start_s),
             )?;
+        }
+        if let Some(w) = self.entangled_wrap_turns {
+            positive("structure.entangled_wrap_turns", w, "turns")?;
         }
         if let Some(s) = &self.severance {
             if let Some(e) = s.element {

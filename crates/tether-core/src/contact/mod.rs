@@ -8,6 +8,7 @@
 
 pub mod capstan;
 pub mod edge;
+pub mod entangle;
 pub mod impact;
 pub mod quad;
 pub mod slide;
@@ -16,6 +17,7 @@ pub mod wrap;
 
 pub use capstan::{capstan_split, piece_tension, wrap_tensions};
 pub use edge::{closest, side, within_bounds, Closest};
+pub use entangle::{edges_adjacent, turn_angle_rad};
 pub use impact::rebound_velocity;
 pub use quad::{Edge, Quad, QuadConfig, DEFAULT_QUAD_FRICTION, DEFAULT_QUAD_RESTITUTION};
 pub use slide::{edge_load, slides, EdgeLoad};

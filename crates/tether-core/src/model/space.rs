@@ -448,3 +448,97 @@ impl TetherOde<'_> {
         self.bead_mass(s)
     }
 }
+
+/// The wrap of the line around one structure edge at one instant (see
+/// [`crate::contact::entangle`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeWrap {
+    /// Quad index.
+    pub quad: usize,
+    /// Edge index in the quad.
+    pub edge: usize,
+    /// Signed wrap angle of the line around the edge (the sum of the line's
+    /// turns at its contacts on the edge, about the edge's unit vector), rad.
+    pub wrap_rad: f64,
+}
+
+/// Why the line counts as entangled (the threshold in `docs/space.md`,
+/// *Entanglement*).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Entanglement {
+    /// The line wraps one edge by at least the threshold.
+    Wrapped(EdgeWrap),
+    /// The line touches two edges that share no corner at once: (quad,
+    /// edge) of each, and the later time either contact was made, s.
+    TwoEdges((usize, usize), (usize, usize), f64),
+}
+
+impl TetherOde<'_> {
+    /// The wrap of the line around every edge it touches at state `y`
+    /// (committed contacts, superseded ones left out: the line's turn at a
+    /// contact handed past a bead is counted once), in order of first
+    /// contact in the list.
+    pub(crate) fn edge_wraps(&self, y: &[f64]) -> Vec<EdgeWrap> {
+        let mut out: Vec<EdgeWrap> = Vec::new();
+        for (i, c) in self.mode.space.contacts.iter().enumerate() {
+            if c.superseded {
+                continue;
+            }
+            let (a, b) = self.chord(y, i);
+            let edge = self.p.space.edge(c.quad, c.edge);
+            let th = crate::contact::turn_angle_rad(edge, &a, &edge.point(c.p_m), &b);
+            match out
+                .iter_mut()
+                .find(|w| w.quad == c.quad && w.edge == c.edge)
+            {
+                Some(w) => w.wrap_rad += th,
+                None => out.push(EdgeWrap {
+                    quad: c.quad,
+                    edge: c.edge,
+                    wrap_rad: th,
+                }),
+            }
+        }
+        out
+    }
+
+    /// Whether the line is entangled with the structure at state `y`, whose
+    /// edge wraps are `wraps` ([`TetherOde::edge_wraps`]), with the wrap
+    /// threshold `threshold_rad`.
+    pub(crate) fn entanglement(
+        &self,
+        wraps: &[EdgeWrap],
+        threshold_rad: f64,
+    ) -> Option<Entanglement> {
+        if let Some(w) = wraps
+            .iter()
+            .filter(|w| w.wrap_rad.abs() >= threshold_rad)
+            .max_by(|a, b| a.wrap_rad.abs().total_cmp(&b.wrap_rad.abs()))
+        {
+            return Some(Entanglement::Wrapped(*w));
+        }
+        let live: Vec<&ActiveContact> = self
+            .mode
+            .space
+            .contacts
+            .iter()
+            .filter(|c| !c.superseded)
+            .collect();
+        for (i, a) in live.iter().enumerate() {
+            for b in &live[i + 1..] {
+                let (ea, eb) = (
+                    self.p.space.edge(a.quad, a.edge),
+                    self.p.space.edge(b.quad, b.edge),
+                );
+                if !crate::contact::edges_adjacent(ea, eb) {
+                    return Some(Entanglement::TwoEdges(
+                        (a.quad, a.edge),
+                        (b.quad, b.edge),
+                        a.made_s.max(b.made_s),
+                    ));
+                }
+            }
+        }
+        None
+    }
+}

@@ -44,7 +44,9 @@ use super::RunState;
 use crate::contact::wrap::MAX_CONTACTS_PER_ELEMENT;
 use crate::contact::{closest, side, within_bounds, Closest};
 use crate::integrator::{Direction, StepOutcome};
-use crate::model::space::{element_run, unit, ActiveContact, ChordCrossing, Penetration};
+use crate::model::space::{
+    element_run, unit, ActiveContact, ChordCrossing, Entanglement, Penetration,
+};
 use crate::model::{node_name, pos, set_pos, set_vel, vel, EventKind, TetherOde};
 use crate::output::{Event, EventName, Observer};
 
@@ -158,6 +160,7 @@ impl Feature for EdgeContacts {
             run.tracker.s.time_in_contact_s += t - run.last_point_s;
         }
         run.check_through_panel(ode, t, obs);
+        run.track_entanglement(ode, t, obs);
     }
 
     /// Commits the contacts' solved state (those pulled off their edges are
@@ -687,6 +690,81 @@ impl TetherOde<'_> {
 }
 
 impl RunState {
+    /// Measures the wrap of the line around the edges at the state just
+    /// reached (`self.ybuf`, at `t`): the largest wrap (`max_wrap_rad`) and,
+    /// the first time the line is entangled, `entangled_time_s` and the
+    /// event `entangled`. A wrap past the threshold is located by linear
+    /// interpolation of the largest wrap between the last point and this
+    /// one; contacts on two edges that share no corner entangle the line
+    /// when the later of the two was made. Measures only: the steps are not
+    /// cut.
+    pub(crate) fn track_entanglement(
+        &mut self,
+        ode: &TetherOde<'_>,
+        t: f64,
+        obs: &mut dyn Observer,
+    ) {
+        let last = std::mem::replace(&mut self.tracker.wrap_last_rad, 0.0);
+        if ode.mode.space.contacts.is_empty() {
+            return;
+        }
+        let wraps = ode.edge_wraps(&self.ybuf);
+        let now = wraps.iter().map(|w| w.wrap_rad.abs()).fold(0.0, f64::max);
+        self.tracker.wrap_last_rad = now;
+        let s = &mut self.tracker.s;
+        s.max_wrap_rad = Some(s.max_wrap_rad.map_or(now, |m| m.max(now)));
+        if s.entangled_time_s.is_some() {
+            return;
+        }
+        let turns = ode
+            .p
+            .config
+            .space
+            .entangled_wrap_turns
+            .unwrap_or(crate::config::DEFAULT_ENTANGLED_WRAP_TURNS);
+        let threshold = turns * std::f64::consts::TAU;
+        let Some(why) = ode.entanglement(&wraps, threshold) else {
+            return;
+        };
+        let sp = &ode.p.space;
+        let (at, detail) = match why {
+            Entanglement::Wrapped(w) => {
+                let f = if now > last {
+                    ((threshold - last) / (now - last)).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                (
+                    self.last_point_s + f * (t - self.last_point_s),
+                    format!(
+                        "the line wraps {} edge {} by {:.4} rad ({:.3} turns; threshold {} turns)",
+                        sp.quad_name(w.quad),
+                        w.edge,
+                        w.wrap_rad,
+                        w.wrap_rad / std::f64::consts::TAU,
+                        turns
+                    ),
+                )
+            }
+            Entanglement::TwoEdges(a, b, made) => (
+                made.clamp(self.last_point_s, t),
+                format!(
+                    "the line touches {} edge {} and {} edge {}, which share no corner",
+                    sp.quad_name(a.0),
+                    a.1,
+                    sp.quad_name(b.0),
+                    b.1
+                ),
+            ),
+        };
+        s.entangled_time_s = Some(at);
+        obs.on_event(&Event {
+            time_s: at,
+            kind: EventName::Entangled,
+            detail,
+        });
+    }
+
     /// Checks the state just reached (`self.ybuf`, at `t`) for a piece of
     /// the line passing through a panel: adds the step to the time through
     /// one and reports when it starts.
