@@ -730,24 +730,36 @@ fn read_space(
                 .map(|e| usize::try_from(e).unwrap_or(usize::MAX));
             let time_s = r.qty(&sv, "time", Q::Time)?;
             let breaking_load_n = r.qty(&sv, "breaking_load", Q::Force)?;
-            if time_s.is_none() && breaking_load_n.is_none() {
+            let on_contact = sv.boolean("on_contact")?.unwrap_or(false);
+            let proximity_m = r.qty(&sv, "proximity", Q::Length)?;
+            let delay_s = r.qty(&sv, "delay", Q::Time)?.unwrap_or(0.0);
+            let triggered = on_contact || proximity_m.is_some();
+            if time_s.is_none() && breaking_load_n.is_none() && !triggered {
                 let mut p = sv.missing("time", "");
                 p.message = "missing: give `time` (when to cut), `breaking_load` (the tension \
-                             at which the line breaks) or both in [severance]"
+                             at which the line breaks), `on_contact = true` or `proximity` (a \
+                             distance from the structure) in [severance]"
                     .to_string();
                 return Err(p);
             }
-            if element.is_none() && breaking_load_n.is_none() {
+            if element.is_none() && (breaking_load_n.is_none() || triggered) {
                 return Err(sv.missing(
                     "element",
-                    " (the element to cut at `time`; without it give a `breaking_load`, \
-                     which lets whichever element first exceeds it break)",
+                    " (the element to cut at `time`, on contact or proximity; without it \
+                     give only a `breaking_load`, which lets whichever element first exceeds \
+                     it break)",
                 ));
+            }
+            if !triggered {
+                r.warn_unused(&sv, "delay", "only used with on_contact or proximity");
             }
             Some(SeveranceConfig {
                 element,
                 time_s,
                 breaking_load_n,
+                on_contact,
+                proximity_m,
+                delay_s,
             })
         }
     };

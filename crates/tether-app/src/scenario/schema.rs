@@ -249,6 +249,9 @@ const SEVERANCE: &[KeySpec] = &[
     key("element", Kind::Int, None, None),
     num("time", Q::Time, None),
     num("breaking_load", Q::Force, None),
+    key("on_contact", Kind::Bool, None, None),
+    num("proximity", Q::Length, None),
+    num("delay", Q::Time, Some(0.0)),
 ];
 
 const RETRIEVAL: &[KeySpec] = &[

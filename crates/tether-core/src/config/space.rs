@@ -60,6 +60,28 @@ pub struct SeveranceConfig {
     pub time_s: Option<f64>,
     /// Cut when the element's tension exceeds this, N (> 0).
     pub breaking_load_n: Option<f64>,
+    /// Cut on the line's first edge contact with the structure (after
+    /// [`SeveranceConfig::delay_s`]); default false.
+    #[serde(default)]
+    pub on_contact: bool,
+    /// Cut when a piece of the line in the air comes within this distance
+    /// of a quad (its outline less its thickness,
+    /// [`segment_quad_gap_m`](crate::contact::segment_quad_gap_m)), m
+    /// (> 0), after [`SeveranceConfig::delay_s`]; default none.
+    #[serde(default)]
+    pub proximity_m: Option<f64>,
+    /// The cutter's response time: a cut triggered by contact or proximity
+    /// happens this long after the trigger, s (>= 0; default 0). The set
+    /// time and the breaking load cut at once.
+    #[serde(default)]
+    pub delay_s: f64,
+}
+
+impl SeveranceConfig {
+    /// Whether a contact or proximity trigger is set.
+    pub fn triggered(&self) -> bool {
+        self.on_contact || self.proximity_m.is_some()
+    }
 }
 
 /// Retrieval: the reel hauls line in and absorbs beads as they arrive (the
@@ -371,18 +393,29 @@ impl SpaceConfig {
             if let Some(b) = s.breaking_load_n {
                 positive("severance.breaking_load", b, "N")?;
             }
-            if s.time_s.is_none() && s.breaking_load_n.is_none() {
+            if let Some(d) = s.proximity_m {
+                positive("severance.proximity", d, "m")?;
+            }
+            non_negative("severance.delay", s.delay_s, "s")?;
+            if s.time_s.is_none() && s.breaking_load_n.is_none() && !s.triggered() {
                 return Err(ConfigError::new(
                     "severance",
-                    "neither time nor breaking_load",
-                    "a cut time, a breaking load, or both",
+                    "neither time, breaking_load, on_contact nor proximity",
+                    "a cut time, a breaking load, on_contact = true or a proximity distance",
                 ));
             }
             if s.element.is_none() && s.breaking_load_n.is_none() {
                 return Err(ConfigError::new(
                     "severance.element",
                     "missing",
-                    "an element to cut at severance.time (or a breaking_load, which lets any element break)",
+                    "an element to cut at severance.time, on contact or proximity (or a breaking_load, which lets any element break)",
+                ));
+            }
+            if s.element.is_none() && s.triggered() {
+                return Err(ConfigError::new(
+                    "severance.element",
+                    "missing",
+                    "the element to cut on contact or proximity",
                 ));
             }
         }

@@ -180,6 +180,9 @@ pub enum EventKind {
         /// Quad index.
         quad: usize,
     },
+    /// A piece of the line in the air comes within `severance.proximity`
+    /// of a quad (the proximity-triggered severance).
+    SeverProximity,
 }
 
 /// Discrete state of a run: what changes only at events.

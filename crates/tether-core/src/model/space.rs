@@ -146,6 +146,11 @@ pub struct SpaceMode {
     /// contact of its neighbour on the same edge. When that contact is
     /// released the element takes it over.
     pub deferred: Vec<(usize, usize, usize)>,
+    /// A cut triggered by contact or proximity (`[severance]` `on_contact`,
+    /// `proximity`) and waiting for the cutter's delay: when it happens, s,
+    /// and what triggered it.
+    #[serde(default)]
+    pub sever_pending: Option<(f64, String)>,
 }
 
 impl SpaceMode {

@@ -957,7 +957,7 @@ impl RunState {
     /// Counts and reports a contact just made.
     fn report_contact_made(
         &mut self,
-        ode: &TetherOde<'_>,
+        ode: &mut TetherOde<'_>,
         c: &crate::model::space::ActiveContact,
         t: f64,
         obs: &mut dyn Observer,
@@ -978,6 +978,15 @@ impl RunState {
                 fmt_point(&x)
             ),
         });
+        if ode.p.space.severance.is_some_and(|s| s.on_contact) {
+            let why = format!(
+                "the first contact (contact {} on {} edge {}) at {t:.6} s",
+                c.id,
+                p.space.quad_name(c.quad),
+                c.edge
+            );
+            self.trigger_severance(ode, t, why, obs);
+        }
     }
 
     /// Makes the contacts of crossings put off whose element now passes

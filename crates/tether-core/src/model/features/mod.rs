@@ -35,7 +35,7 @@
 //! | snatch detection | [`snatch`] | `Snatch` |
 //! | ground impact | [`ground`] | `Ground` |
 //! | applied-force switching times | [`marks`] | `Mark` |
-//! | severance | [`severance`] | `SeverTime`, `SeverLoad` |
+//! | severance | [`severance`] | `SeverTime`, `SeverLoad`, `SeverProximity` |
 //! | retrieval and bead absorption | [`retrieval`] | `RetrievalStart`, `RetrievalStop`, `Absorb` |
 //! | edge contacts | [`edge_contacts`] | `EdgeCross`, `ContactRelease` |
 //! | faces and rims | [`faces`] | `FacePlane`, `FaceImpact`, `RimImpact` |

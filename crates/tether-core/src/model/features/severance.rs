@@ -9,6 +9,17 @@
 //!   g = max T − T_break rising. An element carrying contacts is solved
 //!   with its contacts (its largest piece tension).
 //!
+//! - `SeverProximity`: a piece of the line in the air comes within
+//!   `severance.proximity` of a quad, g = proximity − the smallest gap
+//!   ([`segment_quad_gap_m`](crate::contact::segment_quad_gap_m)) rising;
+//!   watched until a cut is triggered.
+//!
+//! The first edge contact (with `severance.on_contact`) or the proximity
+//! event triggers a cut of the set element after the cutter's delay
+//! (`severance.delay`): at once for no delay, else `SeverTime` fires at the
+//! trigger time plus the delay (`SpaceMode::sever_pending`) unless the set
+//! time comes first.
+//!
 //! The cut element (the set one, or the most loaded element in the air)
 //! carries no force from then on (`SpaceMode::cut`); its contacts are
 //! released. The time goes to the summary (`severance_time_s`).
@@ -33,25 +44,38 @@ impl Feature for Severance {
             return;
         }
         if let Some(sv) = &ode.p.space.severance {
-            if sv.time_s.is_some() {
+            if sv.time_s.is_some() || ode.mode.space.sever_pending.is_some() {
                 events.push(EventKind::SeverTime);
             }
             if sv.breaking_load_n.is_some() {
                 events.push(EventKind::SeverLoad);
             }
+            if sv.proximity_m.is_some()
+                && ode.mode.space.sever_pending.is_none()
+                && !ode.p.space.quads.is_empty()
+            {
+                events.push(EventKind::SeverProximity);
+            }
         }
     }
 
     fn owns(&self, kind: EventKind) -> bool {
-        matches!(kind, EventKind::SeverTime | EventKind::SeverLoad)
+        matches!(
+            kind,
+            EventKind::SeverTime | EventKind::SeverLoad | EventKind::SeverProximity
+        )
     }
 
     fn value(&self, ode: &TetherOde<'_>, kind: EventKind, t: f64, y: &[f64]) -> f64 {
         let sv = ode.p.space.severance;
         match kind {
-            EventKind::SeverTime => t - sv.and_then(|s| s.time_s).unwrap_or(f64::INFINITY),
+            EventKind::SeverTime => t - ode.cut_time_s(),
             EventKind::SeverLoad => {
                 ode.watched_tension(y) - sv.and_then(|s| s.breaking_load_n).unwrap_or(f64::INFINITY)
+            }
+            EventKind::SeverProximity => {
+                sv.and_then(|s| s.proximity_m).unwrap_or(f64::NEG_INFINITY)
+                    - ode.line_structure_gap(y).0
             }
             _ => unreachable!("not a severance event: {kind:?}"),
         }
@@ -70,6 +94,16 @@ impl Feature for Severance {
             .space
             .severance
             .expect("severance event without severance");
+        if kind == EventKind::SeverProximity {
+            let (_, q) = ode.line_structure_gap(&run.ybuf);
+            let why = format!(
+                "the line came within {} m of {} at {t:.6} s",
+                sv.proximity_m.unwrap_or(0.0),
+                ode.p.space.quad_name(q)
+            );
+            run.trigger_severance(ode, t, why, obs);
+            return;
+        }
         let e = match sv.element {
             Some(e) => e - 1,
             None => {
@@ -84,31 +118,15 @@ impl Feature for Severance {
                 at
             }
         };
-        ode.mode.space.cut[e] = true;
-        ode.mode.space.severed = true;
-        run.tracker.s.severance_time_s = Some(t);
-        let on: Vec<usize> = ode
-            .mode
-            .space
-            .contacts
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.element == e)
-            .map(|(i, _)| i)
-            .collect();
-        let why = if kind == EventKind::SeverTime {
-            format!("element {} cut at the set time", e + 1)
-        } else {
-            format!("element {} broke at the breaking load", e + 1)
+        let pending = ode.mode.space.sever_pending.take();
+        let why = match (kind, pending) {
+            (EventKind::SeverTime, Some((at, why))) if sv.time_s.is_none_or(|ts| at <= ts) => {
+                format!("element {} cut {} s after {why}", e + 1, sv.delay_s)
+            }
+            (EventKind::SeverTime, _) => format!("element {} cut at the set time", e + 1),
+            _ => format!("element {} broke at the breaking load", e + 1),
         };
-        obs.on_event(&Event {
-            time_s: t,
-            kind: EventName::Severance,
-            detail: why,
-        });
-        if !on.is_empty() {
-            run.release_contacts(ode, &on, t, "its element was cut", obs);
-        }
+        run.sever(ode, e, t, why, obs);
     }
 
     /// A cut at time 0 happens before the first step.
@@ -124,7 +142,113 @@ impl Feature for Severance {
     }
 }
 
+impl RunState {
+    /// Cuts element `e` (global index) at `t`: it carries no force from
+    /// then on and its contacts are released; reports `detail`.
+    pub(crate) fn sever(
+        &mut self,
+        ode: &mut TetherOde<'_>,
+        e: usize,
+        t: f64,
+        detail: String,
+        obs: &mut dyn Observer,
+    ) {
+        ode.mode.space.cut[e] = true;
+        ode.mode.space.severed = true;
+        ode.mode.space.sever_pending = None;
+        self.tracker.s.severance_time_s = Some(t);
+        let on: Vec<usize> = ode
+            .mode
+            .space
+            .contacts
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.element == e)
+            .map(|(i, _)| i)
+            .collect();
+        obs.on_event(&Event {
+            time_s: t,
+            kind: EventName::Severance,
+            detail,
+        });
+        if !on.is_empty() {
+            self.release_contacts(ode, &on, t, "its element was cut", obs);
+        }
+    }
+
+    /// A contact or proximity trigger at `t` (`why` says which): the set
+    /// element is cut now, or after the cutter's delay (`severance.delay`,
+    /// then the cut is the `SeverTime` event). Only the first trigger
+    /// counts.
+    pub(crate) fn trigger_severance(
+        &mut self,
+        ode: &mut TetherOde<'_>,
+        t: f64,
+        why: String,
+        obs: &mut dyn Observer,
+    ) {
+        let Some(sv) = ode.p.space.severance else {
+            return;
+        };
+        let Some(element) = sv.element else {
+            return;
+        };
+        if ode.mode.joined || ode.mode.space.severed || ode.mode.space.sever_pending.is_some() {
+            return;
+        }
+        if sv.delay_s > 0.0 {
+            ode.mode.space.sever_pending = Some((t + sv.delay_s, why));
+        } else {
+            self.sever(
+                ode,
+                element - 1,
+                t,
+                format!("element {element} cut at {why}"),
+                obs,
+            );
+        }
+    }
+}
+
 impl TetherOde<'_> {
+    /// When the set cut happens, s: the set time or a triggered cut's, the
+    /// earlier (infinite without either).
+    fn cut_time_s(&self) -> f64 {
+        let set = self
+            .p
+            .space
+            .severance
+            .and_then(|s| s.time_s)
+            .unwrap_or(f64::INFINITY);
+        self.mode
+            .space
+            .sever_pending
+            .as_ref()
+            .map_or(set, |(at, _)| set.min(*at))
+    }
+
+    /// The smallest gap between a piece of the line in the air (an uncut
+    /// element, node to node) and a quad, m
+    /// ([`segment_quad_gap_m`](crate::contact::segment_quad_gap_m)), and
+    /// that quad.
+    pub(crate) fn line_structure_gap(&self, y: &[f64]) -> (f64, usize) {
+        let mut best = (f64::INFINITY, 0);
+        for e in 0..self.p.chain.elements {
+            if !self.element_in_air(e) || self.mode.space.cut[e] {
+                continue;
+            }
+            let (a, b) = self.element_nodes(e);
+            let (a, b) = (crate::model::pos(y, a), crate::model::pos(y, b));
+            for (k, q) in self.p.space.quads.iter().enumerate() {
+                let g = crate::contact::segment_quad_gap_m(q, &a, &b);
+                if g < best.0 {
+                    best = (g, k);
+                }
+            }
+        }
+        best
+    }
+
     /// The largest tension among the elements the severance watches, N.
     fn watched_tension(&self, y: &[f64]) -> f64 {
         let Some(sv) = &self.p.space.severance else {
