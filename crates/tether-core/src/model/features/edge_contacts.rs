@@ -980,7 +980,7 @@ impl RunState {
         });
         if ode.p.space.severance.is_some_and(|s| s.on_contact) {
             let why = format!(
-                "the first contact (contact {} on {} edge {}) at {t:.6} s",
+                "first contact (contact {} on {} edge {} at {t:.6} s)",
                 c.id,
                 p.space.quad_name(c.quad),
                 c.edge

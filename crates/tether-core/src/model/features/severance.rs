@@ -97,7 +97,7 @@ impl Feature for Severance {
         if kind == EventKind::SeverProximity {
             let (_, q) = ode.line_structure_gap(&run.ybuf);
             let why = format!(
-                "the line came within {} m of {} at {t:.6} s",
+                "proximity (the line within {} m of {} at {t:.6} s)",
                 sv.proximity_m.unwrap_or(0.0),
                 ode.p.space.quad_name(q)
             );
