@@ -42,6 +42,8 @@ SPACE_METRICS = [
     "time_through_panel_s",
     "first_through_panel_time_s",
     "max_through_panel_depth_m",
+    "max_wrap_rad",
+    "entangled_time_s",
     "severance_time_s",
     "beads_absorbed",
 ]

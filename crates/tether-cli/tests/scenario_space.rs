@@ -224,6 +224,9 @@ fn every_space_table_parses_into_the_engine_config() {
             element: Some(5),
             time_s: Some(12.0),
             breaking_load_n: Some(200.0),
+            on_contact: false,
+            proximity_m: None,
+            delay_s: 0.0,
         }),
         retrieval: Some(RetrievalConfig {
             start_time_s: 1.0,
@@ -235,6 +238,7 @@ fn every_space_table_parses_into_the_engine_config() {
             // Normalised.
             direction: [0.0, 1.0, 0.0],
         }),
+        entangled_wrap_turns: None,
         contact: Default::default(),
     };
     assert_eq!(s.config().space, expected);
@@ -333,6 +337,9 @@ fn defaults_of_retrieval_and_severance_by_load() {
             element: None,
             time_s: None,
             breaking_load_n: Some(150.0),
+            on_contact: false,
+            proximity_m: None,
+            delay_s: 0.0,
         })
     );
     assert_eq!(

@@ -360,6 +360,9 @@ fn space_config() -> SystemConfig {
         element: Some(2),
         time_s: Some(1.5),
         breaking_load_n: None,
+        on_contact: false,
+        proximity_m: None,
+        delay_s: 0.0,
     });
     c
 }

@@ -190,6 +190,9 @@ fn val_severed_follower_flies_free() {
         element: Some(5),
         time_s: Some(0.6),
         breaking_load_n: None,
+        on_contact: false,
+        proximity_m: None,
+        delay_s: 0.0,
     });
     c.solver.end_time_s = 1.5;
     let sim = Simulation::new(&c).unwrap();

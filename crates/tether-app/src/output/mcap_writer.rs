@@ -690,8 +690,9 @@ mod tests {
     fn event_schema_lists_every_kind() {
         let schemas = topic_schemas();
         let kinds = &schemas[5].1["properties"]["kind"]["enum"];
-        assert_eq!(kinds.as_array().unwrap().len(), 18);
+        assert_eq!(kinds.as_array().unwrap().len(), 19);
         assert_eq!(kinds[17], "snatch-load");
+        assert_eq!(kinds[18], "entangled");
         assert_eq!(kinds[0], "separation");
         assert_eq!(kinds[14], "bead-absorbed");
         assert_eq!(kinds[15], "contact-turned-corner");
