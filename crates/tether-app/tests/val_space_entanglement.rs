@@ -74,10 +74,14 @@ fn adjacent(quads: &[QuadConfig], a: (usize, usize), b: (usize, usize)) -> bool 
         .any(|x| ends(b).iter().any(|y| (x - y).norm() < 1e-9))
 }
 
+/// The wrap of the line around each edge it touches at one sample:
+/// ((quad, edge), wrap in rad).
+type SampleWraps = Vec<((usize, usize), f64)>;
+
 /// Per sample: the wrap of the line around each edge it touches, rad
 /// ((quad, edge), wrap), or `None` where two contacts share a number (a
 /// contact handed past a bead and its predecessor, both on record).
-fn wraps(rec: &Recorder, quads: &[QuadConfig]) -> Vec<Option<Vec<((usize, usize), f64)>>> {
+fn wraps(rec: &Recorder, quads: &[QuadConfig]) -> Vec<Option<SampleWraps>> {
     let mut out = Vec::new();
     for k in 0..rec.time_s.len() {
         let cs: Vec<_> = rec
@@ -97,7 +101,7 @@ fn wraps(rec: &Recorder, quads: &[QuadConfig]) -> Vec<Option<Vec<((usize, usize)
         let first = (1..nd.len())
             .find(|&i| nd[i].iter().all(|x| x.is_finite()))
             .unwrap();
-        let mut w: Vec<((usize, usize), f64)> = Vec::new();
+        let mut w: SampleWraps = Vec::new();
         let mut elements: Vec<usize> = cs.iter().map(|c| c.element).collect();
         elements.dedup();
         for el in elements {
@@ -135,7 +139,7 @@ fn check_entanglement(name: &str, sets: &[&str]) -> (Summary, f64) {
     let quads = &c.space.quads;
     let (s, rec) = run(&c, 100.0);
     let w = wraps(&rec, quads);
-    let largest = |x: &Vec<((usize, usize), f64)>| x.iter().map(|e| e.1.abs()).fold(0.0, f64::max);
+    let largest = |x: &SampleWraps| x.iter().map(|e| e.1.abs()).fold(0.0, f64::max);
     let recorded = w.iter().flatten().map(largest).fold(0.0, f64::max);
     let run_max = s.max_wrap_rad.unwrap_or(0.0);
     println!(
@@ -156,7 +160,7 @@ fn check_entanglement(name: &str, sets: &[&str]) -> (Summary, f64) {
     // Where the record first shows entanglement (a quarter turn round one
     // edge, or two edges without a common corner touched at once).
     let threshold = 0.25 * TAU;
-    let entangled = |x: &Vec<((usize, usize), f64)>| {
+    let entangled = |x: &SampleWraps| {
         largest(x) >= threshold
             || x.iter()
                 .enumerate()
