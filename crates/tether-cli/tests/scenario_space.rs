@@ -690,7 +690,8 @@ fn severance_without_time_or_breaking_load() {
         "[severance]",
         "severance.time",
         ErrorKind::Missing,
-        "give `time` (when to cut), `breaking_load` (the tension at which the line breaks) or both",
+        "give `time` (when to cut), `breaking_load` (the tension at which the line breaks), \
+         `on_contact = true` or `proximity` (a distance from the structure) in [severance]",
     );
 }
 
