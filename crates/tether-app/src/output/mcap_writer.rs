@@ -80,7 +80,7 @@ pub fn topics(structure: bool) -> Vec<&'static str> {
 
 /// Every event kind, in declaration order (the `enum` of the
 /// `tether.Event` schema).
-pub const EVENT_KINDS: [EventName; 18] = [
+pub const EVENT_KINDS: [EventName; 19] = [
     EventName::Separation,
     EventName::BeadRelease,
     EventName::LineFullyOut,
@@ -99,6 +99,7 @@ pub const EVENT_KINDS: [EventName; 18] = [
     EventName::ContactTurnedCorner,
     EventName::LineThroughPanel,
     EventName::SnatchLoad,
+    EventName::Entangled,
 ];
 
 /// The position of `kind` in [`EVENT_KINDS`]. The match has no wildcard,
@@ -123,6 +124,7 @@ const fn event_kind_index(kind: EventName) -> usize {
         EventName::ContactTurnedCorner => 15,
         EventName::LineThroughPanel => 16,
         EventName::SnatchLoad => 17,
+        EventName::Entangled => 18,
     }
 }
 
@@ -785,8 +787,9 @@ mod tests {
     fn event_schema_lists_every_kind() {
         let schemas = topic_schemas();
         let kinds = &schemas[5].1["properties"]["kind"]["enum"];
-        assert_eq!(kinds.as_array().unwrap().len(), 18);
+        assert_eq!(kinds.as_array().unwrap().len(), 19);
         assert_eq!(kinds[17], "snatch-load");
+        assert_eq!(kinds[18], "entangled");
         assert_eq!(kinds[0], "separation");
         assert_eq!(kinds[14], "bead-absorbed");
         assert_eq!(kinds[15], "contact-turned-corner");

@@ -251,7 +251,14 @@ const STEADY_STATE: &[KeySpec] = &[num("band", Q::Speed, None)];
 
 // The space-tether tables (`tether_core::config::SpaceConfig`).
 
-const STRUCTURE: &[KeySpec] = &[key("quad", Kind::TableArray("structure.quad"), None, None)];
+const STRUCTURE: &[KeySpec] = &[
+    key("quad", Kind::TableArray("structure.quad"), None, None),
+    num(
+        "entangled_wrap_turns",
+        Q::Dimensionless,
+        Some(tether_core::config::DEFAULT_ENTANGLED_WRAP_TURNS),
+    ),
+];
 
 /// One `[[structure.quad]]`.
 const QUAD: &[KeySpec] = &[
@@ -283,6 +290,9 @@ const SEVERANCE: &[KeySpec] = &[
     key("element", Kind::Int, None, None),
     num("time", Q::Time, None),
     num("breaking_load", Q::Force, None),
+    key("on_contact", Kind::Bool, None, None),
+    num("proximity", Q::Length, None),
+    num("delay", Q::Time, Some(0.0)),
 ];
 
 const RETRIEVAL: &[KeySpec] = &[

@@ -60,6 +60,28 @@ pub struct SeveranceConfig {
     pub time_s: Option<f64>,
     /// Cut when the element's tension exceeds this, N (> 0).
     pub breaking_load_n: Option<f64>,
+    /// Cut on the line's first edge contact with the structure (after
+    /// [`SeveranceConfig::delay_s`]); default false.
+    #[serde(default)]
+    pub on_contact: bool,
+    /// Cut when a piece of the line in the air comes within this distance
+    /// of a quad (its outline less its thickness,
+    /// [`segment_quad_gap_m`](crate::contact::segment_quad_gap_m)), m
+    /// (> 0), after [`SeveranceConfig::delay_s`]; default none.
+    #[serde(default)]
+    pub proximity_m: Option<f64>,
+    /// The cutter's response time: a cut triggered by contact or proximity
+    /// happens this long after the trigger, s (>= 0; default 0). The set
+    /// time and the breaking load cut at once.
+    #[serde(default)]
+    pub delay_s: f64,
+}
+
+impl SeveranceConfig {
+    /// Whether a contact or proximity trigger is set.
+    pub fn triggered(&self) -> bool {
+        self.on_contact || self.proximity_m.is_some()
+    }
 }
 
 /// Retrieval: the reel hauls line in and absorbs beads as they arrive (the
@@ -90,6 +112,13 @@ pub struct SkipRopeConfig {
     pub direction: Vec3,
 }
 
+/// Default of [`SpaceConfig::entangled_wrap_turns`]: a quarter turn (π/2
+/// rad): a line turned through more than a right angle at an edge lies
+/// back across the panel beyond it (hooked over the edge); a thin plate's
+/// edge turns a single contact by at most a half turn, so half a turn
+/// would need two laps of one edge.
+pub const DEFAULT_ENTANGLED_WRAP_TURNS: f64 = 0.25;
+
 /// All space-tether features (default: none).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct SpaceConfig {
@@ -105,6 +134,14 @@ pub struct SpaceConfig {
     pub retrieval: Option<RetrievalConfig>,
     /// Initial skip-rope motion (default none).
     pub skip_rope: Option<SkipRopeConfig>,
+    /// The line counts as entangled once it wraps one edge by this many
+    /// turns (the signed wrap angle over 2π, in absolute value) or touches
+    /// two edges that share no corner at once; turns, > 0, default
+    /// [`DEFAULT_ENTANGLED_WRAP_TURNS`] (a quarter turn, π/2). Scenario files:
+    /// `[structure] entangled_wrap_turns`. Measures only: it changes no
+    /// motion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub entangled_wrap_turns: Option<f64>,
     /// Tolerances of the contact model (default: [`ContactParameters::DEFAULT`];
     /// they are not a feature: changing them alone turns nothing on).
     #[serde(default)]
@@ -270,10 +307,12 @@ impl Default for ContactParameters {
 }
 
 impl SpaceConfig {
-    /// Whether any feature is on (the contact tolerances are not one).
+    /// Whether any feature is on (the contact tolerances and the
+    /// entanglement threshold are not one).
     pub fn is_active(&self) -> bool {
         let features = SpaceConfig {
             contact: ContactParameters::DEFAULT,
+            entangled_wrap_turns: None,
             ..self.clone()
         };
         features != SpaceConfig::default()
@@ -335,6 +374,9 @@ impl SpaceConfig {
                 &format!("a finite time after start ({} s)", f.start_s),
             )?;
         }
+        if let Some(w) = self.entangled_wrap_turns {
+            positive("structure.entangled_wrap_turns", w, "turns")?;
+        }
         if let Some(s) = &self.severance {
             if let Some(e) = s.element {
                 if e < 1 || e > elements {
@@ -351,18 +393,29 @@ impl SpaceConfig {
             if let Some(b) = s.breaking_load_n {
                 positive("severance.breaking_load", b, "N")?;
             }
-            if s.time_s.is_none() && s.breaking_load_n.is_none() {
+            if let Some(d) = s.proximity_m {
+                positive("severance.proximity", d, "m")?;
+            }
+            non_negative("severance.delay", s.delay_s, "s")?;
+            if s.time_s.is_none() && s.breaking_load_n.is_none() && !s.triggered() {
                 return Err(ConfigError::new(
                     "severance",
-                    "neither time nor breaking_load",
-                    "a cut time, a breaking load, or both",
+                    "neither time, breaking_load, on_contact nor proximity",
+                    "a cut time, a breaking load, on_contact = true or a proximity distance",
                 ));
             }
             if s.element.is_none() && s.breaking_load_n.is_none() {
                 return Err(ConfigError::new(
                     "severance.element",
                     "missing",
-                    "an element to cut at severance.time (or a breaking_load, which lets any element break)",
+                    "an element to cut at severance.time, on contact or proximity (or a breaking_load, which lets any element break)",
+                ));
+            }
+            if s.element.is_none() && s.triggered() {
+                return Err(ConfigError::new(
+                    "severance.element",
+                    "missing",
+                    "the element to cut on contact or proximity",
                 ));
             }
         }

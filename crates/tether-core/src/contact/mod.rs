@@ -8,7 +8,9 @@
 
 pub mod capstan;
 pub mod edge;
+pub mod entangle;
 pub mod impact;
+pub mod proximity;
 pub mod quad;
 pub mod slide;
 pub mod state;
@@ -16,7 +18,9 @@ pub mod wrap;
 
 pub use capstan::{capstan_split, piece_tension, wrap_tensions};
 pub use edge::{closest, side, within_bounds, Closest};
+pub use entangle::{edges_adjacent, turn_angle_rad};
 pub use impact::rebound_velocity;
+pub use proximity::{segment_quad_gap_m, segment_segment_distance_m};
 pub use quad::{Edge, Quad, QuadConfig, DEFAULT_QUAD_FRICTION, DEFAULT_QUAD_RESTITUTION};
 pub use slide::{edge_load, slides, EdgeLoad};
 pub use wrap::{solve_wrap, WrapContact, WrapResult};
