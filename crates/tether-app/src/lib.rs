@@ -9,6 +9,7 @@
 //! | [`sweep`] | one-parameter sweeps run in parallel, their metrics and `envelope.csv` |
 //! | [`optimize`] | Nelder–Mead optimisation of the reel resistance law under limits |
 //! | [`converge`] | bead-count convergence studies |
+//! | [`dispersion`] | Monte Carlo dispersion and sensitivity studies: distributions, seeded sampling, run tables in CSV and Parquet, statistics, Sobol' indices |
 //! | [`control`] | progress callbacks and stop flags of the long computations above |
 //! | [`format`](mod@format) | units of table quantities (SI and US) and the number format of tables and labels |
 //! | [`input`] | reading input files with a size cap (64 MiB for text, 4 GiB for MCAP) and UTF-8 positions |
@@ -21,6 +22,7 @@
 
 pub mod control;
 pub mod converge;
+pub mod dispersion;
 pub mod error;
 pub mod format;
 pub mod input;

@@ -430,3 +430,21 @@ fn locate(origin: &str, source: &str, overrides: &[Override], p: Problem) -> Sce
         }
     }
 }
+
+/// An error of another TOML file of a study (a dispersion spec) at the
+/// byte range `span` of its `text`, shown as scenario errors are
+/// (`file:line:column: key: message` and the source line with a caret).
+pub(crate) fn error_in_text(
+    kind: ErrorKind,
+    file: &str,
+    key: Option<String>,
+    message: String,
+    text: &str,
+    span: Option<std::ops::Range<usize>>,
+) -> ScenarioError {
+    let e = ScenarioError::new(kind, file, key, message);
+    match span {
+        Some(s) => e.at(position(text, s)),
+        None => e,
+    }
+}

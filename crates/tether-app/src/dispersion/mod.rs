@@ -1,0 +1,398 @@
+//! Monte Carlo dispersion and sensitivity studies: a scenario run many
+//! times with its uncertain inputs drawn from distributions ([`spec`]),
+//! each run's inputs and summary streamed to `dispersion.csv` and
+//! `dispersion.parquet`, then the statistics of the chosen metrics
+//! ([`stats`]: mean, standard deviation, percentiles 1–99 with bootstrap
+//! intervals, P(snatch_load_n > strength) with its Wilson interval) and
+//! their sensitivity to the inputs (Spearman rank correlations; Sobol'
+//! first-order and total indices with `sampling = "saltelli"`).
+//!
+//! Runs are computed in chunks of [`CHUNK`] on a rayon pool and written in
+//! run order as each chunk finishes, so memory does not grow with the
+//! number of runs except for the columns the statistics need (8 bytes per
+//! run for each input and each chosen metric: 4 MB for 10⁵ runs of 5
+//! inputs and 5 metrics). Every sample point depends only on the seed and
+//! the run index ([`sample`]), and every run is deterministic, so the same
+//! seed gives the same files bit for bit whatever the number of threads or
+//! cluster workers (the tables leave out `wall_time_s` for that reason).
+//!
+//! ```no_run
+//! # use std::path::Path;
+//! use tether_app::control::Control;
+//! use tether_app::dispersion::{Spec, Study};
+//! use tether_app::scenario::Scenario;
+//! let base = Scenario::from_path(Path::new("scenarios/frost1999/nominal.toml"))?;
+//! let spec = Spec::from_path(Path::new("scenarios/frost1999/dispersion.toml"), &base)?;
+//! let study = Study::new(base, spec, 200)?;
+//! let mut acc = study.collector();
+//! study.run_range(0..study.runs(), Some(2), &Control::default(), &mut |row| {
+//!     acc.push(&row);
+//!     Ok(())
+//! })?;
+//! let report = study.report(&acc);
+//! println!("{:?}", report.exceedance);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod dist;
+pub mod sample;
+pub mod spec;
+pub mod stats;
+pub mod table;
+
+use std::ops::Range;
+
+use serde::Serialize;
+use tether_core::Summary;
+
+use crate::control::{Control, STOPPED};
+use crate::error::AppError;
+use crate::scenario::Scenario;
+use crate::sweep::{
+    apply_param, metric_values, run_config_controlled, run_indexed, METRIC_COLUMNS,
+};
+
+pub use sample::{Method, Sampler};
+pub use spec::{Input, Spec};
+pub use stats::{Estimate, Exceedance, MetricStats, SobolIndex};
+
+/// Runs computed (and written) together: results are held for at most
+/// this many runs.
+pub const CHUNK: usize = 1024;
+
+/// The most runs of one study.
+pub const MAX_RUNS: usize = 10_000_000;
+
+/// The metrics of a dispersion table: every [`METRIC_COLUMNS`] entry but
+/// `wall_time_s` (which differs from one computer to the next).
+pub fn table_metrics() -> Vec<&'static str> {
+    METRIC_COLUMNS
+        .iter()
+        .copied()
+        .filter(|c| *c != "wall_time_s")
+        .collect()
+}
+
+/// One run of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRow {
+    /// The run index (0-based).
+    pub index: usize,
+    /// The Saltelli block (0 = A, 1 = B, 2 + i = ABᵢ; 0 for other methods).
+    pub block: usize,
+    /// The input values, in spec order (scenario units).
+    pub inputs: Vec<f64>,
+    /// The run's summary, or why the inputs could not be applied or the
+    /// run failed.
+    pub result: Result<Summary, String>,
+}
+
+/// A dispersion study: a base scenario, its spec and the number of samples.
+#[derive(Debug, Clone)]
+pub struct Study {
+    base: Scenario,
+    spec: Spec,
+    sampler: Sampler,
+}
+
+impl Study {
+    /// A study of `samples` samples (base samples for Saltelli: the study
+    /// then has samples × (inputs + 2) runs).
+    pub fn new(base: Scenario, spec: Spec, samples: usize) -> Result<Study, AppError> {
+        if samples == 0 {
+            return Err(AppError::Settings(
+                "--runs 0: expected at least one run".into(),
+            ));
+        }
+        let runs = spec.method.runs(samples, spec.inputs.len());
+        if runs > MAX_RUNS {
+            return Err(AppError::Settings(format!(
+                "{runs} runs: at most {MAX_RUNS} per study"
+            )));
+        }
+        if spec.method == Method::Saltelli && samples < 2 {
+            return Err(AppError::Settings(
+                "saltelli sampling needs --runs ≥ 2 base samples".into(),
+            ));
+        }
+        let sampler = Sampler::new(spec.method, samples, spec.inputs.len(), spec.seed)
+            .map_err(AppError::Settings)?;
+        Ok(Study {
+            base,
+            spec,
+            sampler,
+        })
+    }
+
+    /// The spec.
+    pub fn spec(&self) -> &Spec {
+        &self.spec
+    }
+
+    /// The base scenario.
+    pub fn base(&self) -> &Scenario {
+        &self.base
+    }
+
+    /// The sampler.
+    pub fn sampler(&self) -> &Sampler {
+        &self.sampler
+    }
+
+    /// The number of runs.
+    pub fn runs(&self) -> usize {
+        self.sampler.runs()
+    }
+
+    /// The input names (as the parameters are named in the spec).
+    pub fn input_names(&self) -> Vec<String> {
+        self.spec
+            .inputs
+            .iter()
+            .map(|i| i.param.name().to_string())
+            .collect()
+    }
+
+    /// The input values of run `j` (scenario units).
+    pub fn inputs_of(&self, j: usize) -> Vec<f64> {
+        let mut u = self.sampler.point(j);
+        if let Some(c) = &self.spec.copula {
+            u = c.apply(&u);
+        }
+        self.spec
+            .inputs
+            .iter()
+            .zip(u)
+            .map(|(i, p)| i.dist.quantile(p))
+            .collect()
+    }
+
+    /// Runs run `j` (stopped by `ctl` as a sweep point is).
+    pub fn run_one(&self, j: usize, ctl: &Control) -> RunRow {
+        let inputs = self.inputs_of(j);
+        let result = (|| {
+            let mut s = self.base.clone();
+            for (inp, v) in self.spec.inputs.iter().zip(&inputs) {
+                apply_param(&mut s, &inp.param, *v)
+                    .map_err(|e| format!("{} = {v}: {e}", inp.param))?;
+            }
+            run_config_controlled(s.config(), ctl)
+        })();
+        RunRow {
+            index: j,
+            block: self.sampler.block(j),
+            inputs,
+            result,
+        }
+    }
+
+    /// Runs `range` in chunks of [`CHUNK`] on `jobs` threads (`None`:
+    /// every core) and calls `on_row` with every row in run order as its
+    /// chunk finishes; `ctl`'s progress gets (runs done, runs in `range`).
+    /// Stops at the first error of `on_row`, or with
+    /// [`AppError::Settings`]`("stopped")` once `ctl`'s stop flag is set.
+    pub fn run_range(
+        &self,
+        range: Range<usize>,
+        jobs: Option<usize>,
+        ctl: &Control,
+        on_row: &mut dyn FnMut(RunRow) -> Result<(), AppError>,
+    ) -> Result<(), AppError> {
+        let total = range.len();
+        let counter = ctl.counter(total);
+        let mut start = range.start;
+        while start < range.end {
+            let end = (start + CHUNK).min(range.end);
+            let rows = run_indexed(
+                end - start,
+                jobs,
+                |k| self.run_one(start + k, ctl),
+                |_, _| counter.add(1),
+            );
+            if ctl.stopped() {
+                return Err(AppError::Settings(STOPPED.to_string()));
+            }
+            for r in rows {
+                on_row(r)?;
+            }
+            start = end;
+        }
+        Ok(())
+    }
+
+    /// An empty [`Collector`] for this study.
+    pub fn collector(&self) -> Collector {
+        let metrics: Vec<String> = self.spec.metrics.clone();
+        let metric_at = metrics
+            .iter()
+            .map(|m| {
+                METRIC_COLUMNS
+                    .iter()
+                    .position(|c| c == m)
+                    .expect("the spec checked the metric")
+            })
+            .collect();
+        Collector {
+            inputs: vec![Vec::new(); self.spec.inputs.len()],
+            metrics,
+            metric_at,
+            values: vec![Vec::new(); self.spec.metrics.len()],
+            snatch: Vec::new(),
+            failed: 0,
+            first_error: None,
+        }
+    }
+
+    /// The statistics and sensitivities of the collected runs.
+    pub fn report(&self, acc: &Collector) -> Report {
+        let spec = &self.spec;
+        let seed = spec.seed;
+        let stats: Vec<MetricStats> = acc
+            .metrics
+            .iter()
+            .zip(&acc.values)
+            .enumerate()
+            .map(|(k, (m, v))| {
+                stats::metric_stats(
+                    m,
+                    v,
+                    spec.bootstrap,
+                    spec.confidence,
+                    seed,
+                    (1 << 32) + k as u64,
+                )
+            })
+            .collect();
+        let ok = acc.snatch.iter().filter(|x| !x.is_nan()).count();
+        let exceedance = spec.strength_n.map(|s| {
+            let k = acc.snatch.iter().filter(|x| **x > s).count();
+            stats::exceedance("snatch_load_n", s, k, ok, spec.confidence)
+        });
+        let names = self.input_names();
+        let mut sensitivity = Vec::new();
+        for (k, (m, y)) in acc.metrics.iter().zip(&acc.values).enumerate() {
+            let sobol = (spec.method == Method::Saltelli).then(|| {
+                stats::sobol_indices(
+                    y,
+                    spec.inputs.len(),
+                    spec.bootstrap,
+                    spec.confidence,
+                    seed,
+                    (2 << 32) + k as u64,
+                )
+            });
+            for (i, name) in names.iter().enumerate() {
+                sensitivity.push(Sensitivity {
+                    metric: m.clone(),
+                    input: name.clone(),
+                    spearman: stats::spearman(&acc.inputs[i], y),
+                    sobol: sobol.as_ref().map(|s| s[i].clone()),
+                });
+            }
+        }
+        Report {
+            runs: acc.snatch.len(),
+            failed: acc.failed,
+            first_error: acc.first_error.clone(),
+            sampling: spec.method.name().to_string(),
+            seed,
+            confidence: spec.confidence,
+            bootstrap: spec.bootstrap,
+            inputs: names,
+            statistics: stats,
+            exceedance,
+            sensitivity,
+        }
+    }
+}
+
+/// The columns of a study kept in memory for its statistics: each input
+/// and each chosen metric (NaN where a run failed or the metric did not
+/// occur), and the snatch load for the exceedance.
+#[derive(Debug, Clone, Default)]
+pub struct Collector {
+    /// Input values by input, then run.
+    pub inputs: Vec<Vec<f64>>,
+    /// The chosen metrics.
+    pub metrics: Vec<String>,
+    metric_at: Vec<usize>,
+    /// Metric values by metric, then run.
+    pub values: Vec<Vec<f64>>,
+    /// `snatch_load_n` of every run (N; 0 without a snatch, NaN for a
+    /// failed run).
+    pub snatch: Vec<f64>,
+    /// Failed runs.
+    pub failed: usize,
+    /// The first failed run's error (with its index).
+    pub first_error: Option<String>,
+}
+
+impl Collector {
+    /// Adds a run.
+    pub fn push(&mut self, row: &RunRow) {
+        for (col, v) in self.inputs.iter_mut().zip(&row.inputs) {
+            col.push(*v);
+        }
+        match &row.result {
+            Ok(s) => {
+                let m = metric_values(s);
+                for (col, at) in self.values.iter_mut().zip(&self.metric_at) {
+                    col.push(m[*at].unwrap_or(f64::NAN));
+                }
+                self.snatch.push(s.snatch_load_n.unwrap_or(0.0));
+            }
+            Err(e) => {
+                for col in self.values.iter_mut() {
+                    col.push(f64::NAN);
+                }
+                self.snatch.push(f64::NAN);
+                self.failed += 1;
+                if self.first_error.is_none() {
+                    self.first_error = Some(format!("run {}: {e}", row.index));
+                }
+            }
+        }
+    }
+}
+
+/// One metric's sensitivity to one input.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sensitivity {
+    /// The metric.
+    pub metric: String,
+    /// The input.
+    pub input: String,
+    /// Spearman's rank correlation of the metric with the input over the
+    /// runs where the metric occurred.
+    pub spearman: f64,
+    /// Sobol' indices (`sampling = "saltelli"` only).
+    pub sobol: Option<SobolIndex>,
+}
+
+/// The results of a study (written as `statistics.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// Runs.
+    pub runs: usize,
+    /// Failed runs (left out of every statistic).
+    pub failed: usize,
+    /// The first failure, if any.
+    pub first_error: Option<String>,
+    /// The sampling method.
+    pub sampling: String,
+    /// The seed.
+    pub seed: u64,
+    /// The confidence level of the intervals.
+    pub confidence: f64,
+    /// Bootstrap resamples.
+    pub bootstrap: usize,
+    /// The input names.
+    pub inputs: Vec<String>,
+    /// Per metric.
+    pub statistics: Vec<MetricStats>,
+    /// P(snatch_load_n > strength), when the spec gives a strength (a run
+    /// without a snatch does not exceed it).
+    pub exceedance: Option<Exceedance>,
+    /// Per metric and input.
+    pub sensitivity: Vec<Sensitivity>,
+}
