@@ -52,6 +52,9 @@ pub enum Command {
     Optimize(optimize::OptimizeArgs),
     /// Bead-count convergence study: converge.csv and figures.
     Converge(converge::ConvergeArgs),
+    /// Monte Carlo dispersion or Sobol' sensitivity study of uncertain
+    /// inputs: dispersion.csv/.parquet, statistics, sensitivity, figures.
+    Dispersion(crate::commands::dispersion::DispersionArgs),
     /// Draw the figures of a run from its run.mcap.
     Plot(plot::PlotArgs),
     /// Print the shell completion script (bash, zsh, fish, elvish,
@@ -108,6 +111,7 @@ pub fn dispatch(cli: &Cli) -> Result<(), CliError> {
         Command::Envelope(a) => envelope::envelope(a),
         Command::Optimize(a) => optimize::optimize(a),
         Command::Converge(a) => converge::converge(a),
+        Command::Dispersion(a) => crate::commands::dispersion::dispersion(a),
         Command::Plot(a) => plot::plot(a),
         Command::Completions(a) => shell::completions(a, Cli::command()),
         Command::Man(a) => shell::man(a, Cli::command()),

@@ -12,6 +12,7 @@
 
 mod atmosphere;
 mod convert;
+mod dispersion;
 mod errors;
 mod interrupt;
 mod optimize;
@@ -45,6 +46,9 @@ fn _tether(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep_point, m)?)?;
     m.add_function(wrap_pyfunction!(optimize::_optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(dispersion::_dispersion_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(dispersion::_dispersion, m)?)?;
+    m.add_function(wrap_pyfunction!(dispersion::_dispersion_batch, m)?)?;
     m.add("METRIC_COLUMNS", tether_app::sweep::METRIC_COLUMNS.to_vec())?;
     m.add(
         "TIMESERIES_COLUMNS",

@@ -298,6 +298,12 @@ fn pq_err(path: &Path) -> impl Fn(parquet::errors::ParquetError) -> AppError + '
     move |e| AppError::output(path, std::io::Error::other(e.to_string()))
 }
 
+/// Files a front end adds to a study's outputs before they are committed
+/// (the command line's figures): called with the staging outputs, the
+/// collected columns and the report.
+pub type Extra<'a> =
+    dyn FnMut(&mut AtomicOutputs, &Collector, &Report) -> Result<(), AppError> + 'a;
+
 /// Runs every run of `study` on `jobs` threads (stopped and reported by
 /// `ctl`), streams the run tables and writes the statistics into `dir`
 /// (all files committed together at the end; nothing is left on failure).
@@ -306,6 +312,18 @@ pub fn run_study(
     dir: &Path,
     jobs: Option<usize>,
     ctl: &Control,
+) -> Result<Written, AppError> {
+    run_study_with(study, dir, jobs, ctl, &mut |_, _, _| Ok(()))
+}
+
+/// As [`run_study`], with `extra` writing more files (figures) into the
+/// staging outputs before the commit.
+pub fn run_study_with(
+    study: &Study,
+    dir: &Path,
+    jobs: Option<usize>,
+    ctl: &Control,
+    extra: &mut Extra,
 ) -> Result<Written, AppError> {
     let mut out = AtomicOutputs::with_owned(
         dir,
@@ -342,6 +360,7 @@ pub fn run_study(
     pq.finish().map_err(pq_err(&pq_path))?;
     let report = study.report(&acc);
     write_statistics(&mut out, dir, &report)?;
+    extra(&mut out, &acc, &report)?;
     let files = out.commit()?;
     Ok(Written { report, files })
 }

@@ -6,6 +6,7 @@
 pub mod atmosphere;
 pub mod check;
 pub mod converge;
+pub mod dispersion;
 pub mod envelope;
 pub mod optimize;
 pub mod plot;

@@ -97,6 +97,7 @@ __all__ = [
     "TetherError",
     "__version__",
     "atmosphere",
+    "dispersion",
     "optimize",
     "restore",
     "run",
@@ -513,3 +514,123 @@ def optimize(
     history = pd.DataFrame.from_records(d.pop("history"), columns=HISTORY_COLUMNS)
     fields = {k: d[k] for k in OptimizeResult.__dataclass_fields__ if k != "history"}
     return OptimizeResult(history=history, **fields)
+
+
+SpecArg = Union[str, "os.PathLike[str]"]
+
+
+def _spec_text(spec: SpecArg) -> Tuple[str, str]:
+    """The text of a dispersion spec and its name in error messages: a
+    path to a TOML file, or the TOML text itself (a str with a newline or
+    an ``=``)."""
+    if isinstance(spec, str) and ("\n" in spec or "=" in spec):
+        return spec, "<spec>"
+    path = os.fspath(spec)
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read(), str(path)
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot read the dispersion spec: {e.strerror or e}") from None
+
+
+def dispersion(
+    scenario: Scenario,
+    spec: SpecArg,
+    runs: int,
+    client: Any = None,
+    jobs: Optional[int] = None,
+    batch: Optional[int] = None,
+    progress: ProgressArg = False,
+) -> _pd.DataFrame:
+    """Run a dispersion study as ``tether dispersion`` does; one row per run.
+
+    ``spec`` is a dispersion spec (a TOML file path, or its text; keys in
+    docs/dispersion.md): the uncertain inputs with their distributions, the
+    correlation, the sampling method and seed. ``runs`` is the number of
+    samples (with ``sampling = "saltelli"`` the base samples: the study then
+    has ``runs * (inputs + 2)`` rows). A bad spec raises
+    :class:`ScenarioError` with ``file``, ``line``, ``column`` and ``key``.
+
+    Without ``client`` the runs go in-process on ``jobs`` threads (None or
+    -1: every core) without the GIL; Ctrl-C stops them and raises
+    ``KeyboardInterrupt``. With a ``dask.distributed.Client`` the study is
+    cut into batches of ``batch`` consecutive runs (default: about four
+    batches per worker thread, at most 2000 runs each), each one task
+    (:func:`tether._dask.run_dispersion_batch`, one thread per task) whose
+    workers must have ``tether`` installed and see the scenario's
+    ``base_dir``. Every sample depends only on the seed and the run index,
+    so both give the same table, bit for bit.
+
+    Returns a DataFrame with the columns of ``dispersion.csv``: ``index``,
+    ``block`` (Saltelli only: ``A``, ``B``, ``AB1`` ...), each input (named
+    as in the spec, scenario units), ``units``, every metric of
+    :data:`METRIC_COLUMNS` except ``wall_time_s`` (SI; NaN when it did not
+    occur or the run failed) and ``error`` (None for a successful run).
+    ``progress`` is as for :func:`sweep` (runs, or batches with a client).
+    """
+    import pandas as pd
+
+    text, origin = _spec_text(spec)
+    n = _count("runs", runs)
+    columns, total = _tether._dispersion_plan(scenario, text, origin, n)
+    with _progress(progress, "dispersion", "runs" if client is None else "batches") as report:
+        if client is None:
+            cols = _tether._dispersion(scenario, text, origin, n, _jobs(jobs), report)
+        else:
+            cols = _dispersion_dask(client, scenario, text, origin, n, total, batch, report)
+    frame = pd.DataFrame(cols, columns=columns)
+    frame["error"] = frame["error"].astype(object).where(frame["error"].notna(), None)
+    return frame
+
+
+def _dispersion_dask(
+    client: Any,
+    scenario: Scenario,
+    text: str,
+    origin: str,
+    samples: int,
+    total: int,
+    batch: Optional[int],
+    report: Optional[Callable[[int, int], Any]],
+) -> Dict[str, List[Any]]:
+    """The columns of a dispersion run on a Dask cluster, one task per batch
+    of consecutive runs, concatenated in run order."""
+    from tether._dask import run_dispersion_batch
+
+    if batch is None:
+        try:
+            threads = sum(client.nthreads().values())
+        except Exception:
+            threads = 1
+        batch = max(1, min(2000, -(-total // (4 * max(1, threads)))))
+    size = _count("batch", batch)
+    starts = list(range(0, total, size))
+    counts = [min(size, total - s) for s in starts]
+    scen = scenario.to_toml()
+    base_dir = os.path.abspath(os.fspath(scenario.base_dir))
+    tag = uuid.uuid4().hex[:8]
+    k = len(starts)
+    futures = client.map(
+        run_dispersion_batch,
+        [scen] * k,
+        [base_dir] * k,
+        [scenario.origin] * k,
+        [text] * k,
+        [origin] * k,
+        [samples] * k,
+        starts,
+        counts,
+        key=[f"tether-dispersion-{tag}-{i}" for i in range(k)],
+        pure=False,
+    )
+    if report is not None:
+        from distributed import as_completed
+
+        for done, _ in enumerate(as_completed(futures), start=1):
+            report(done, k)
+    parts = client.gather(futures)
+    out: Dict[str, List[Any]] = {}
+    for part in parts:
+        for name, values in part.items():
+            out.setdefault(name, []).extend(values)
+    return out

@@ -42,3 +42,35 @@ def run_sweep_point(
         float(value),
         origin if origin is not None else "<scenario>",
     )
+
+
+def run_dispersion_batch(
+    scenario_toml_text: str,
+    base_dir: str,
+    origin: str,
+    spec_text: str,
+    spec_origin: str,
+    samples: int,
+    start: int,
+    count: int,
+) -> Dict[str, list]:
+    """Run runs ``start .. start + count`` of a dispersion study.
+
+    The study is the scenario text (tables read relative to ``base_dir``)
+    with the spec text ``spec_text`` and ``samples`` samples, as in
+    :func:`tether.dispersion`; the batch runs on one thread (a Dask worker
+    runs one task per thread). Returns the batch's columns (a dict of
+    lists, the columns of ``dispersion.csv``); a failed run is a row whose
+    ``error`` says why, a bad spec raises :class:`tether.ScenarioError`.
+    """
+    return _tether._dispersion_batch(
+        scenario_toml_text,
+        base_dir,
+        origin,
+        spec_text,
+        spec_origin,
+        int(samples),
+        int(start),
+        int(count),
+        1,
+    )

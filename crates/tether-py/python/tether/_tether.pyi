@@ -25,6 +25,9 @@ __all__ = [
     "_sweep",
     "_sweep_point",
     "_optimize",
+    "_dispersion_plan",
+    "_dispersion",
+    "_dispersion_batch",
     "MAX_NESTING",
     "METRIC_COLUMNS",
     "TIMESERIES_COLUMNS",
@@ -234,3 +237,25 @@ def _optimize(
     deviation_from: str = "no-resistance",
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Dict[str, Any]: ...
+def _dispersion_plan(
+    scenario: Scenario, spec_text: str, spec_origin: str, samples: int
+) -> Tuple[List[str], int]: ...
+def _dispersion(
+    scenario: Scenario,
+    spec_text: str,
+    spec_origin: str,
+    samples: int,
+    jobs: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> Dict[str, List[Any]]: ...
+def _dispersion_batch(
+    scenario_toml_text: str,
+    base_dir: _Path,
+    origin: str,
+    spec_text: str,
+    spec_origin: str,
+    samples: int,
+    start: int,
+    count: int,
+    jobs: Optional[int] = None,
+) -> Dict[str, List[Any]]: ...
