@@ -11,7 +11,7 @@ use std::sync::atomic::AtomicBool;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use tether_app::dispersion::table::{block_name, header};
+use tether_app::dispersion::table::{block_name, header, IMPACT_COLUMNS};
 use tether_app::dispersion::{table_metrics, Method, RunRow, Spec, Study};
 use tether_app::scenario::Scenario;
 use tether_app::sweep::{metric_values, METRIC_COLUMNS, UNITS_COLUMN};
@@ -61,6 +61,14 @@ fn columns<'py>(py: Python<'py>, study: &Study, rows: &[RunRow]) -> PyResult<Bou
             metrics
                 .iter()
                 .map(|v| v[at].unwrap_or(f64::NAN))
+                .collect::<Vec<f64>>(),
+        )?;
+    }
+    for (k, name) in IMPACT_COLUMNS.iter().enumerate() {
+        d.set_item(
+            *name,
+            rows.iter()
+                .map(|r| r.impacts[k / 2].map_or(f64::NAN, |p| p[k % 2]))
                 .collect::<Vec<f64>>(),
         )?;
     }

@@ -85,6 +85,94 @@ pub struct RunRow {
     /// The run's summary, or why the inputs could not be applied or the
     /// run failed.
     pub result: Result<Summary, String>,
+    /// Where the lead and the follower hit the ground, horizontal (x, y)
+    /// from the release point, m (`None` for a body still in the air at the
+    /// end, or a failed run).
+    pub impacts: [Option<[f64; 2]>; 2],
+}
+
+/// The sample rate of the impact observer, Hz: each body's impact point is
+/// its last sample's position carried to the impact time with the sample's
+/// velocity and acceleration (error of order jerk·Δt³/6 at Δt ≤ 0.05 s).
+pub const IMPACT_SAMPLE_HZ: f64 = 20.0;
+
+/// Records the lead's and follower's ground-impact points.
+#[derive(Debug, Default)]
+struct ImpactObserver {
+    origin: Option<[f64; 2]>,
+    last: Option<(f64, BodyState, BodyState)>,
+    impacts: [Option<[f64; 2]>; 2],
+}
+
+fn carried(b: &BodyState, dt: f64) -> [f64; 2] {
+    let p = |k: usize| {
+        b.position_m[k] + b.velocity_m_s[k] * dt + 0.5 * b.acceleration_m_s2[k] * dt * dt
+    };
+    [p(0), p(1)]
+}
+
+impl Observer for ImpactObserver {
+    fn on_start(&mut self, _info: &RunInfo) {}
+    fn on_sample(&mut self, s: &Sample) {
+        if self.origin.is_none() {
+            self.origin = Some([s.lead.position_m[0], s.lead.position_m[1]]);
+        }
+        self.last = Some((s.time_s, s.lead, s.follower));
+    }
+    fn on_event(&mut self, e: &Event) {
+        if e.kind != EventName::GroundImpact {
+            return;
+        }
+        let (Some((t, lead, follower)), Some(o)) = (&self.last, self.origin) else {
+            return;
+        };
+        let (k, b) = match e.detail.as_str() {
+            "lead" => (0, lead),
+            "follower" => (1, follower),
+            _ => return,
+        };
+        let p = carried(b, e.time_s - t);
+        self.impacts[k] = Some([p[0] - o[0], p[1] - o[1]]);
+    }
+}
+
+/// Runs one configuration to its summary and its impact points (every
+/// failure, even a panic, becomes a message, as for
+/// [`crate::sweep::run_config_controlled`]).
+fn run_with_impacts(
+    config: &SystemConfig,
+    ctl: &Control,
+) -> (Result<Summary, String>, [Option<[f64; 2]>; 2]) {
+    if ctl.stopped() {
+        return (Err(STOPPED.to_string()), [None, None]);
+    }
+    let run = || -> (Result<Summary, String>, [Option<[f64; 2]>; 2]) {
+        let sim = match Simulation::new(config) {
+            Ok(s) => s,
+            Err(e) => return (Err(format!("invalid scenario: {e}")), [None, None]),
+        };
+        let mut obs = ImpactObserver::default();
+        let opts = RunOptions {
+            output_rate_hz: Some(IMPACT_SAMPLE_HZ),
+            ..Default::default()
+        };
+        let r = sim.run(&opts, &mut ctl.observer(&mut obs));
+        match r {
+            Ok(s) => (Ok(s), obs.impacts),
+            Err(tether_core::SimError::Run(tether_core::sim::RunError::Stopped { .. })) => {
+                (Err(STOPPED.to_string()), [None, None])
+            }
+            Err(e) => (Err(format!("simulation failed: {e}")), [None, None]),
+        }
+    };
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)).unwrap_or_else(|p| {
+        let m = p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        (Err(format!("run panicked: {m}")), [None, None])
+    })
 }
 
 /// A dispersion study: a base scenario, its spec and the number of samples.
@@ -238,6 +326,7 @@ impl Study {
             metric_at,
             values: vec![Vec::new(); self.spec.metrics.len()],
             snatch: Vec::new(),
+            impacts: [Vec::new(), Vec::new()],
             failed: 0,
             first_error: None,
         }
@@ -321,6 +410,9 @@ pub struct Collector {
     /// `snatch_load_n` of every run (N; 0 without a snatch, NaN for a
     /// failed run).
     pub snatch: Vec<f64>,
+    /// The impact points of the lead (0) and the follower (1), horizontal
+    /// (x, y) from the release point, m, of the runs in which they landed.
+    pub impacts: [Vec<[f64; 2]>; 2],
     /// Failed runs.
     pub failed: usize,
     /// The first failed run's error (with its index).
@@ -330,6 +422,11 @@ pub struct Collector {
 impl Collector {
     /// Adds a run.
     pub fn push(&mut self, row: &RunRow) {
+        for (col, p) in self.impacts.iter_mut().zip(&row.impacts) {
+            if let Some(p) = p {
+                col.push(*p);
+            }
+        }
         for (col, v) in self.inputs.iter_mut().zip(&row.inputs) {
             col.push(*v);
         }
@@ -395,4 +492,48 @@ pub struct Report {
     pub exceedance: Option<Exceedance>,
     /// Per metric and input.
     pub sensitivity: Vec<Sensitivity>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::apply_sets;
+    use std::path::Path;
+
+    fn small() -> Scenario {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenarios/frost1999/reel-line-out-rate.toml");
+        let mut s = Scenario::from_path(&p).unwrap();
+        apply_sets(&mut s, &["tether.beads=4".into()]).unwrap();
+        s
+    }
+
+    #[test]
+    fn val_impact_points_match_the_summary_ranges() {
+        // The observer's impact points (last 20 Hz sample carried to the
+        // impact time) against the engine's own ranges, which it takes
+        // from the state located at the impact event; and sampling does not
+        // change the run (the same summary as without samples).
+        let s = small();
+        let (r, impacts) = run_with_impacts(s.config(), &Control::default());
+        let with = r.unwrap();
+        let without = crate::sweep::run_config(s.config()).unwrap();
+        let strip = |mut x: Summary| {
+            x.wall_time_s = 0.0;
+            x
+        };
+        assert_eq!(strip(with.clone()), strip(without));
+        let lead = impacts[0].expect("the lead lands");
+        let follower = impacts[1].expect("the follower lands");
+        assert!(
+            (lead[0].hypot(lead[1]) - with.lead_range_m).abs() < 0.05,
+            "{lead:?} vs {}",
+            with.lead_range_m
+        );
+        assert!(
+            (follower[0].hypot(follower[1]) - with.follower_range_m).abs() < 0.05,
+            "{follower:?} vs {}",
+            with.follower_range_m
+        );
+    }
 }

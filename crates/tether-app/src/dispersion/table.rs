@@ -3,7 +3,7 @@
 //!
 //! | file | content |
 //! | --- | --- |
-//! | `dispersion.csv` | one row per run: `index`, `block` (Saltelli only: A, B, AB1, …), each input (scenario units, named as in the spec), `units`, every metric of [`super::table_metrics`] (SI), `error` |
+//! | `dispersion.csv` | one row per run: `index`, `block` (Saltelli only: A, B, AB1, …), each input (scenario units, named as in the spec), `units`, every metric of [`super::table_metrics`] (SI), the impact points ([`IMPACT_COLUMNS`], m), `error` |
 //! | `dispersion.parquet` | the same columns (Parquet 2, uncompressed, one row group per [`ROW_GROUP`] runs: `index` INT64, inputs and metrics DOUBLE (optional), `block`, `units` and `error` UTF-8 strings) |
 //! | `statistics.csv` | `metric, statistic, value, ci_low, ci_high, n`: mean, std, p1 … p99, and `P(>strength)` |
 //! | `sensitivity.csv` | `metric, input, spearman, first_order, first_order_ci_low, first_order_ci_high, total, total_ci_low, total_ci_high` |
@@ -44,6 +44,27 @@ pub const REPORT_FILE: &str = "statistics.json";
 /// Runs per Parquet row group.
 pub const ROW_GROUP: usize = 8192;
 
+/// The impact-point columns (after the metrics): horizontal position of
+/// each body's ground impact from the release point, m (empty for a body
+/// still in the air at the end).
+pub const IMPACT_COLUMNS: [&str; 4] = [
+    "lead_impact_x_m",
+    "lead_impact_y_m",
+    "follower_impact_x_m",
+    "follower_impact_y_m",
+];
+
+/// The impact columns of a row.
+fn row_impacts(row: &RunRow) -> [Option<f64>; 4] {
+    let [l, f] = row.impacts;
+    [
+        l.map(|p| p[0]),
+        l.map(|p| p[1]),
+        f.map(|p| p[0]),
+        f.map(|p| p[1]),
+    ]
+}
+
 /// The name of Saltelli block `b` of `d` inputs: A, B, AB1 … ABd.
 pub fn block_name(b: usize) -> String {
     match b {
@@ -62,6 +83,7 @@ pub fn header(study: &Study) -> Vec<String> {
     h.extend(study.input_names());
     h.push(UNITS_COLUMN.into());
     h.extend(table_metrics().iter().map(|s| s.to_string()));
+    h.extend(IMPACT_COLUMNS.iter().map(|s| s.to_string()));
     h.push("error".into());
     h
 }
@@ -95,6 +117,7 @@ pub fn record(study: &Study, row: &RunRow) -> Vec<String> {
     r.extend(row.inputs.iter().map(|x| csv_number(Some(*x))));
     r.push(study.base().units().as_str().to_string());
     r.extend(row_metrics(row).into_iter().map(csv_number));
+    r.extend(row_impacts(row).into_iter().map(csv_number));
     r.push(match &row.result {
         Ok(_) => String::new(),
         Err(e) => e.clone(),
@@ -156,7 +179,7 @@ impl ParquetSink {
             Repetition::REQUIRED,
             true,
         ));
-        for m in table_metrics() {
+        for m in table_metrics().into_iter().chain(IMPACT_COLUMNS) {
             fields.push(column(m, PhysicalType::DOUBLE, Repetition::OPTIONAL, false));
         }
         fields.push(column(
@@ -184,7 +207,7 @@ impl ParquetSink {
             index: Vec::new(),
             block: Vec::new(),
             inputs: vec![Vec::new(); d],
-            metrics: vec![Vec::new(); table_metrics().len()],
+            metrics: vec![Vec::new(); table_metrics().len() + IMPACT_COLUMNS.len()],
             error: Vec::new(),
         })
     }
@@ -199,7 +222,8 @@ impl ParquetSink {
         for (c, v) in self.inputs.iter_mut().zip(&row.inputs) {
             c.push(*v);
         }
-        for (c, v) in self.metrics.iter_mut().zip(row_metrics(row)) {
+        let values = row_metrics(row).into_iter().chain(row_impacts(row));
+        for (c, v) in self.metrics.iter_mut().zip(values) {
             c.push(v);
         }
         self.error.push(row.result.as_ref().err().cloned());

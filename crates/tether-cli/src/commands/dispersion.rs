@@ -23,7 +23,9 @@ use super::progress::progress_bar;
 use super::run::default_out_dir;
 use super::{load_scenario, print_out, ScenarioArgs};
 use crate::exit::CliError;
-use crate::plot::figures::{write_panels, write_stacked, Chart, HLine, Series, SeriesKind};
+use crate::plot::figures::{
+    write_chart, write_panels, write_stacked, Chart, HLine, Series, SeriesKind,
+};
 use crate::plot::Display;
 use tether_app::control::Control;
 use tether_app::dispersion::stats::quantile_sorted;
@@ -318,6 +320,52 @@ fn draw_figures(
             )
         })?;
     }
+    // Impact footprint: both bodies with their 50/90/99 % ellipses.
+    if acc.impacts.iter().any(|v| v.len() >= 3) {
+        let d = Display(units);
+        let mut series = Vec::new();
+        for (k, (pts, body)) in acc.impacts.iter().zip(["lead", "follower"]).enumerate() {
+            if pts.is_empty() {
+                continue;
+            }
+            let shown: Vec<(f64, f64)> = pts
+                .iter()
+                .take(SCATTER_POINTS)
+                .map(|p| (d.length(p[0]), d.length(p[1])))
+                .collect();
+            let kind = if k == 0 {
+                SeriesKind::Square
+            } else {
+                SeriesKind::Markers
+            };
+            series.push(
+                Series::line(format!("{body} ({} impacts)", pts.len()), shown, k).with_kind(kind),
+            );
+            for (j, p) in [0.5, 0.9, 0.99].iter().enumerate() {
+                if let Some(e) = ellipse(pts, *p) {
+                    let e = e
+                        .into_iter()
+                        .map(|(x, y)| (d.length(x), d.length(y)))
+                        .collect();
+                    let label = format!("{body} {:.0} %", p * 100.0);
+                    series.push(Series::line(label, e, k).with_kind(if j == 1 {
+                        SeriesKind::Line
+                    } else {
+                        SeriesKind::Dashed
+                    }));
+                }
+            }
+        }
+        let chart = Chart {
+            title: "impact footprint (normal-fit ellipses of 50, 90 and 99 %)".into(),
+            x_label: format!("downrange x from the release point ({})", d.length_unit()),
+            y_label: format!("crossrange y ({})", d.length_unit()),
+            series,
+            legend: true,
+            ..Default::default()
+        };
+        draw(out, "footprint.png", &|p| write_chart(p, &chart))?;
+    }
     // Sensitivity: one panel per metric, x = input number.
     let panels: Vec<Chart> = acc
         .metrics
@@ -372,4 +420,68 @@ fn draw_figures(
         })?;
     }
     Ok(())
+}
+
+/// The ellipse holding probability `p` of the bivariate normal fitted to
+/// `pts` (mean and sample covariance): mean + √(−2 ln(1 − p)) · L ·
+/// (cos θ, sin θ), L the Cholesky factor of the covariance (a degenerate
+/// covariance, e.g. no crossrange spread, gives a line segment).
+fn ellipse(pts: &[[f64; 2]], p: f64) -> Option<Vec<(f64, f64)>> {
+    let n = pts.len() as f64;
+    if pts.len() < 3 {
+        return None;
+    }
+    let mx = pts.iter().map(|q| q[0]).sum::<f64>() / n;
+    let my = pts.iter().map(|q| q[1]).sum::<f64>() / n;
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for q in pts {
+        let (dx, dy) = (q[0] - mx, q[1] - my);
+        sxx += dx * dx;
+        sxy += dx * dy;
+        syy += dy * dy;
+    }
+    let (sxx, sxy, syy) = (sxx / (n - 1.0), sxy / (n - 1.0), syy / (n - 1.0));
+    let l11 = sxx.sqrt();
+    if l11 <= 0.0 || !l11.is_finite() {
+        return None;
+    }
+    let l21 = sxy / l11;
+    let l22 = (syy - l21 * l21).max(0.0).sqrt();
+    let r = (-2.0 * (1.0 - p).ln()).sqrt();
+    Some(
+        (0..=120)
+            .map(|i| {
+                let t = i as f64 / 120.0 * std::f64::consts::TAU;
+                let (c, s) = (r * t.cos(), r * t.sin());
+                (mx + l11 * c, my + l21 * c + l22 * s)
+            })
+            .collect(),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn val_ellipse_of_a_known_normal() {
+        // Points of a centred normal with σx = 2, σy = 1 placed on its 50 %
+        // contour: the fitted 50 % ellipse passes through (±2·r, 0) and
+        // (0, ±r) with r = √(2 ln 2).
+        let r = (2.0 * 2f64.ln()).sqrt();
+        let pts: Vec<[f64; 2]> = (0..400)
+            .map(|i| {
+                let t = i as f64 / 400.0 * std::f64::consts::TAU;
+                [2.0 * t.cos(), t.sin()]
+            })
+            .collect();
+        // The sample covariance of points on the unit-σ ellipse is
+        // diag(4, 1)/2 · n/(n-1): scale the expected radius by it.
+        let k = (0.5f64 * 400.0 / 399.0).sqrt();
+        let e = ellipse(&pts, 0.5).unwrap();
+        let max_x = e.iter().map(|p| p.0).fold(f64::MIN, f64::max);
+        let max_y = e.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        assert!((max_x - 2.0 * r * k).abs() < 1e-3, "{max_x}");
+        assert!((max_y - r * k).abs() < 1e-3, "{max_y}");
+    }
 }

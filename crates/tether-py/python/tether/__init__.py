@@ -565,7 +565,10 @@ def dispersion(
     ``block`` (Saltelli only: ``A``, ``B``, ``AB1`` ...), each input (named
     as in the spec, scenario units), ``units``, every metric of
     :data:`METRIC_COLUMNS` except ``wall_time_s`` (SI; NaN when it did not
-    occur or the run failed) and ``error`` (None for a successful run).
+    occur or the run failed), the ground-impact points ``lead_impact_x_m``,
+    ``lead_impact_y_m``, ``follower_impact_x_m``, ``follower_impact_y_m``
+    (horizontal, from the release point, m; NaN for a body still in the air)
+    and ``error`` (None for a successful run).
     ``progress`` is as for :func:`sweep` (runs, or batches with a client).
     """
     import pandas as pd
