@@ -1,7 +1,7 @@
 """tether.dispersion: in-process, against `tether dispersion`'s
 dispersion.csv, and on a Dask LocalCluster of two worker processes (the same
-table bit for bit), with the shipped frost1999 spec at 4 beads and 8 s (the
-snatch is at about 6 s)."""
+table bit for bit), with the shipped frost1999 spec at 4 beads (the snatch is
+at about 24 s, the lead lands at about 43 s)."""
 
 from __future__ import annotations
 
@@ -19,9 +19,9 @@ from tether._dask import run_dispersion_batch
 from _helpers import REPO, tether_bin
 
 REEL = REPO / "scenarios" / "frost1999" / "reel-line-out-rate.toml"
-SPEC = REPO / "scenarios" / "frost1999" / "dispersion.toml"
+SPEC = REPO / "scenarios" / "frost1999" / "studies" / "dispersion.toml"
 RUNS = 12
-SETS = {"tether.beads": 4, "simulation.end_time": 8}
+SETS = {"tether.beads": 4}
 
 
 def scenario() -> tether.Scenario:

@@ -1,5 +1,5 @@
-//! `tether dispersion` on small runs (4 beads, 8 s: the snatch is at about
-//! 6 s): the shipped spec, bit-for-bit reproducibility across thread
+//! `tether dispersion` on small runs (4 beads: the snatch is at about 24 s,
+//! the lead lands at about 43 s): the shipped spec, bit-for-bit reproducibility across thread
 //! counts, the Parquet table against the CSV one, and spec errors.
 
 use std::path::{Path, PathBuf};
@@ -32,8 +32,6 @@ fn study(out: &Path, jobs: &str, runs: &str, spec: &Path) -> std::process::Outpu
         jobs,
         "--set",
         "tether.beads=4",
-        "--set",
-        "simulation.end_time=8",
         "--out",
         out.to_str().unwrap(),
         "--no-figures",
@@ -43,7 +41,7 @@ fn study(out: &Path, jobs: &str, runs: &str, spec: &Path) -> std::process::Outpu
 #[test]
 fn same_files_whatever_the_thread_count() {
     let d = tempfile::tempdir().unwrap();
-    let spec = repo().join("scenarios/frost1999/dispersion.toml");
+    let spec = repo().join("scenarios/frost1999/studies/dispersion.toml");
     let (a, b) = (d.path().join("a"), d.path().join("b"));
     let ra = study(&a, "1", "12", &spec);
     assert!(
@@ -103,6 +101,14 @@ fn same_files_whatever_the_thread_count() {
         assert_eq!(&row[col("error")], "", "a run failed");
         assert_eq!(&row[col("units")], "us");
         assert!(row[col("snatch_load_n")].parse::<f64>().unwrap() > 0.0);
+        // The impact point lies at the summary's range from the release
+        // point (both bodies land in 45 s).
+        for body in ["lead", "follower"] {
+            let x: f64 = row[col(&format!("{body}_impact_x_m"))].parse().unwrap();
+            let y: f64 = row[col(&format!("{body}_impact_y_m"))].parse().unwrap();
+            let range: f64 = row[col(&format!("{body}_range_m"))].parse().unwrap();
+            assert!((x.hypot(y) - range).abs() < 0.05, "{body}: ({x}, {y}) vs {range}");
+        }
     }
 
     // The Parquet table holds the same numbers.

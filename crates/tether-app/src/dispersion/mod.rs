@@ -22,7 +22,7 @@
 //! use tether_app::dispersion::{Spec, Study};
 //! use tether_app::scenario::Scenario;
 //! let base = Scenario::from_path(Path::new("scenarios/frost1999/nominal.toml"))?;
-//! let spec = Spec::from_path(Path::new("scenarios/frost1999/dispersion.toml"), &base)?;
+//! let spec = Spec::from_path(Path::new("scenarios/frost1999/studies/dispersion.toml"), &base)?;
 //! let study = Study::new(base, spec, 200)?;
 //! let mut acc = study.collector();
 //! study.run_range(0..study.runs(), Some(2), &Control::default(), &mut |row| {

@@ -718,7 +718,7 @@ fn input_of(cx: &Ctx, t: &Table, i: usize, base: &Scenario) -> Result<Input, Sce
             _ => None,
         };
         if let Some((l, h)) = b {
-            if !(l < h) {
+            if l >= h {
                 return Err(cx.err(
                     ErrorKind::Invalid,
                     &at("high"),

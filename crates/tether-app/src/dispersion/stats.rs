@@ -254,10 +254,9 @@ pub fn sobol_indices(
         for g in sel {
             let g = groups[*g];
             let (fa, fb) = (g[0], g[1]);
-            for i in 0..d {
-                let fab = g[2 + i];
-                first[i] += fb * (fab - fa);
-                total[i] += (fa - fab) * (fa - fab);
+            for ((s1, st), fab) in first.iter_mut().zip(total.iter_mut()).zip(&g[2..]) {
+                *s1 += fb * (fab - fa);
+                *st += (fa - fab) * (fa - fab);
             }
         }
         (
@@ -277,9 +276,11 @@ pub fn sobol_indices(
                 *s = bounded(&mut r, groups.len() as u64) as usize;
             }
             let (a, b) = estimate(&sel);
-            for i in 0..d {
-                reps1[i].push(a[i]);
-                repst[i].push(b[i]);
+            for (r, x) in reps1.iter_mut().zip(a) {
+                r.push(x);
+            }
+            for (r, x) in repst.iter_mut().zip(b) {
+                r.push(x);
             }
         }
     }
