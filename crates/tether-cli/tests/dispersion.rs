@@ -107,7 +107,10 @@ fn same_files_whatever_the_thread_count() {
             let x: f64 = row[col(&format!("{body}_impact_x_m"))].parse().unwrap();
             let y: f64 = row[col(&format!("{body}_impact_y_m"))].parse().unwrap();
             let range: f64 = row[col(&format!("{body}_range_m"))].parse().unwrap();
-            assert!((x.hypot(y) - range).abs() < 0.05, "{body}: ({x}, {y}) vs {range}");
+            assert!(
+                (x.hypot(y) - range).abs() < 0.05,
+                "{body}: ({x}, {y}) vs {range}"
+            );
         }
     }
 

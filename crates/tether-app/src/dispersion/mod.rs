@@ -48,9 +48,9 @@ use tether_core::Summary;
 use crate::control::{Control, STOPPED};
 use crate::error::AppError;
 use crate::scenario::Scenario;
-use crate::sweep::{
-    apply_param, metric_values, run_config_controlled, run_indexed, METRIC_COLUMNS,
-};
+use crate::sweep::{apply_param, metric_values, run_indexed, METRIC_COLUMNS};
+use tether_core::output::{BodyState, Event, EventName, RunInfo, Sample};
+use tether_core::{Observer, RunOptions, Simulation, SystemConfig};
 
 pub use sample::{Method, Sampler};
 pub use spec::{Input, Spec};
@@ -258,19 +258,24 @@ impl Study {
     /// Runs run `j` (stopped by `ctl` as a sweep point is).
     pub fn run_one(&self, j: usize, ctl: &Control) -> RunRow {
         let inputs = self.inputs_of(j);
-        let result = (|| {
+        let config = (|| {
             let mut s = self.base.clone();
             for (inp, v) in self.spec.inputs.iter().zip(&inputs) {
                 apply_param(&mut s, &inp.param, *v)
                     .map_err(|e| format!("{} = {v}: {e}", inp.param))?;
             }
-            run_config_controlled(s.config(), ctl)
+            Ok::<_, String>(s.config().clone())
         })();
+        let (result, impacts) = match config {
+            Ok(c) => run_with_impacts(&c, ctl),
+            Err(e) => (Err(e), [None, None]),
+        };
         RunRow {
             index: j,
             block: self.sampler.block(j),
             inputs,
             result,
+            impacts,
         }
     }
 
