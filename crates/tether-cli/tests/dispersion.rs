@@ -102,8 +102,14 @@ fn same_files_whatever_the_thread_count() {
         assert_eq!(&row[col("units")], "us");
         assert!(row[col("snatch_load_n")].parse::<f64>().unwrap() > 0.0);
         // The impact point lies at the summary's range from the release
-        // point (both bodies land in 45 s).
+        // point (the lead lands at about 43 s; the follower may still be in
+        // the air at the end, 45 s: then its columns are empty).
+        assert!(!row[col("lead_impact_x_m")].is_empty());
         for body in ["lead", "follower"] {
+            if row[col(&format!("{body}_impact_x_m"))].is_empty() {
+                assert!(row[col("follower_impact_time_s")].is_empty());
+                continue;
+            }
             let x: f64 = row[col(&format!("{body}_impact_x_m"))].parse().unwrap();
             let y: f64 = row[col(&format!("{body}_impact_y_m"))].parse().unwrap();
             let range: f64 = row[col(&format!("{body}_range_m"))].parse().unwrap();
