@@ -64,7 +64,7 @@ def test_equals_cli_dispersion_csv(tmp_path: Path, in_process: pd.DataFrame) -> 
     for k, v in SETS.items():
         cmd += ["--set", f"{k}={v}"]
     subprocess.run(cmd, check=True)
-    cli = pd.read_csv(tmp_path / "dispersion.csv", float_precision="round_trip")
+    cli = pd.read_csv(tmp_path / "dispersion.csv", engine="python")  # exact float parsing
     cli["error"] = cli["error"].astype(object).where(cli["error"].notna(), None)
     for c in in_process.columns:
         if c in ("units", "error"):
