@@ -129,6 +129,11 @@ pub fn initial_state(p: &Params) -> Result<Vec<f64>, ConfigError> {
     let r = p.reel_index();
     y[r] = line_out;
     y[r + 1] = 0.0;
+    for (body, end) in [&p.config.lead, &p.config.follower].iter().zip(&p.rigid) {
+        if let (Some(c), Some(e)) = (&body.rigid, end) {
+            e.initial(c, &mut y);
+        }
+    }
     Ok(y)
 }
 

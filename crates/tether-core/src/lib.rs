@@ -41,6 +41,7 @@ pub mod model;
 pub mod output;
 pub mod reel;
 pub mod reference;
+pub mod rigid;
 pub mod sim;
 pub mod stability;
 pub mod summary;

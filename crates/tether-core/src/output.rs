@@ -56,6 +56,36 @@ pub struct Sample {
     pub contacts: Vec<ContactSample>,
     /// Sum of the magnitudes of the contact forces, N (0 without contact).
     pub contact_force_n: f64,
+    /// The lead's rotation, when it is a rigid body.
+    #[serde(default)]
+    pub lead_rotation: Option<RotationSample>,
+    /// The follower's rotation, when it is a rigid body.
+    #[serde(default)]
+    pub follower_rotation: Option<RotationSample>,
+}
+
+/// The rotational state of a rigid end body at one output time (see
+/// [`crate::rigid`] for the axes and the attitude convention).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct RotationSample {
+    /// Attitude, the unit quaternion `(w, x, y, z)` body → world.
+    pub attitude: [f64; 4],
+    /// Yaw ψ, pitch θ, roll φ, rad (`R = R_z(ψ) R_y(−θ) R_x(φ)`).
+    pub yaw_pitch_roll_rad: [f64; 3],
+    /// Angular velocity in body axes, rad/s.
+    pub angular_velocity_rad_s: [f64; 3],
+    /// Position of the centre of mass, m (the body's node is its
+    /// attachment point).
+    pub centre_of_mass_m: [f64; 3],
+    /// Angle of attack α = atan2(−w, u), rad (0 without air speed).
+    pub alpha_rad: f64,
+    /// Sideslip β = atan2(−v, √(u² + w²)), rad.
+    pub beta_rad: f64,
+    /// Total angle of attack, rad ∈ [0, π].
+    pub total_alpha_rad: f64,
+    /// Aerodynamic moment about the centre of mass, body axes, N·m (0
+    /// without aerodynamic tables).
+    pub aero_moment_n_m: [f64; 3],
 }
 
 /// One active edge contact in a [`Sample`].
@@ -258,6 +288,10 @@ pub struct Recorder {
     pub contact_force_n: Vec<f64>,
     /// Every active contact of every sample, with the sample's index.
     pub contacts: Vec<(usize, ContactSample)>,
+    /// The lead's rotation per output time (empty unless it is rigid).
+    pub lead_rotation: Vec<RotationSample>,
+    /// The follower's rotation per output time (empty unless it is rigid).
+    pub follower_rotation: Vec<RotationSample>,
     /// Events in time order.
     pub events: Vec<Event>,
     /// Accepted step end times, s.
@@ -291,6 +325,8 @@ impl Observer for Recorder {
         let index = self.contact_force_n.len();
         self.contact_force_n.push(s.contact_force_n);
         self.contacts.extend(s.contacts.iter().map(|c| (index, *c)));
+        self.lead_rotation.extend(s.lead_rotation);
+        self.follower_rotation.extend(s.follower_rotation);
     }
     fn on_event(&mut self, e: &Event) {
         self.events.push(e.clone());

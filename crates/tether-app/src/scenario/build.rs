@@ -216,6 +216,7 @@ impl Reader<'_> {
                 drag,
                 drag_ratio,
                 motion,
+                rigid,
             },
             velocity,
             tab_has_velocity: t.has("velocity"),

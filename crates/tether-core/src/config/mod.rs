@@ -15,7 +15,9 @@ use crate::integrator::{
 use crate::reel::ResistanceLaw;
 use crate::units::{mass_from_weight_lbf, FOOT_M, POUND_FORCE_N, STANDARD_GRAVITY_M_S2};
 
+pub mod rigid;
 pub mod space;
+pub use rigid::{BodyAeroConfig, RigidBodyConfig};
 pub use space::{
     AppliedForceConfig, ContactParameters, ElectrodynamicConfig, ForceTarget, QuadConfig,
     RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SpaceConfig,
@@ -56,6 +58,11 @@ pub struct BodyConfig {
     pub drag_ratio: f64,
     /// How the body moves (default free).
     pub motion: EndMotion,
+    /// Rigid-body properties (six degrees of freedom); `None` (default): a
+    /// point mass. A fixed or prescribed rigid end holds or moves its
+    /// attachment point and turns about it.
+    #[serde(default)]
+    pub rigid: Option<RigidBodyConfig>,
 }
 
 /// Damping of the Voigt tether elements.
@@ -442,6 +449,9 @@ impl BodyConfig {
         if let EndMotion::PrescribedVelocity { velocity_m_s } = &self.motion {
             finite_vec(&format!("{key}.velocity"), velocity_m_s, "m/s")?;
         }
+        if let Some(r) = &self.rigid {
+            r.validate(&format!("{key}.rigid"))?;
+        }
         Ok(())
     }
 }
@@ -584,6 +594,7 @@ impl SystemConfig {
                 drag: lead_table.clone(),
                 drag_ratio: 1.0,
                 motion: EndMotion::Free,
+                rigid: None,
             },
             follower: BodyConfig {
                 mass_kg: mass_from_weight_lbf(19.62),
@@ -591,6 +602,7 @@ impl SystemConfig {
                 drag: lead_table,
                 drag_ratio: 2.0,
                 motion: EndMotion::Free,
+                rigid: None,
             },
             tether: TetherConfig {
                 length_m: 1000.0 * FOOT_M,

@@ -6,6 +6,7 @@
 //! |---|---|---|
 //! | field (gravity; the Hill-frame terms) | [`field`] | every mass |
 //! | body drag | [`projectile_drag`] | the two end bodies |
+//! | body-axis aerodynamics of a rigid end | [`body_aero`] | a rigid end body |
 //! | line drag | [`line_drag`] | both nodes of every element |
 //! | tension (axial Voigt spring-damper) | [`tension`] | both nodes of every element |
 //! | applied forces | [`applied`] | the nodes named in the scenario |
@@ -24,6 +25,7 @@
 //! list costs nothing in the sweep.
 
 pub mod applied;
+pub mod body_aero;
 pub mod edge_contact;
 pub mod electrodynamic;
 pub mod external;

@@ -109,6 +109,9 @@ pub struct Params {
     pub(crate) features: crate::model::features::FeatureSet,
     /// The force models the configuration switches on.
     pub forces: ForceModels,
+    /// The rigid ends (lead, follower); `None`: a point mass. Their
+    /// rotational states follow the reel's (see [`crate::rigid`]).
+    pub rigid: [Option<crate::rigid::RigidEnd>; 2],
 }
 
 /// Kinds of event the model monitors.
@@ -416,7 +419,22 @@ impl Params {
             edge_contacts: structure.then_some(EdgeContacts),
             face_contacts: structure.then_some(FaceContacts),
         };
+        let rigid_base = 6 * chain.nodes() + 2;
+        let lead_rigid = config
+            .lead
+            .rigid
+            .as_ref()
+            .map(|r| crate::rigid::RigidEnd::new(r, rigid_base));
+        let follower_rigid = config.follower.rigid.as_ref().map(|r| {
+            let skip = if lead_rigid.is_some() {
+                crate::rigid::RIGID_STATES
+            } else {
+                0
+            };
+            crate::rigid::RigidEnd::new(r, rigid_base + skip)
+        });
         let mut params = Params {
+            rigid: [lead_rigid, follower_rigid],
             features: Default::default(),
             forces,
             element_k,
@@ -453,7 +471,19 @@ impl Params {
 
     /// Length of the state vector.
     pub fn dim(&self) -> usize {
-        6 * self.nodes() + 2
+        6 * self.nodes() + 2 + crate::rigid::RIGID_STATES * self.rigid.iter().flatten().count()
+    }
+
+    /// The rigid end at node `i` (0 or n), if that end is rigid.
+    #[inline]
+    pub fn rigid_end(&self, i: usize) -> Option<&crate::rigid::RigidEnd> {
+        if i == 0 {
+            self.rigid[0].as_ref()
+        } else if i == self.chain.elements {
+            self.rigid[1].as_ref()
+        } else {
+            None
+        }
     }
 
     /// Index of line out s in the state (s' follows it).
@@ -954,25 +984,82 @@ impl OdeSystem for TetherOde<'_> {
             } else {
                 bead_mass
             };
-            let mut f = sc.force[i] + forces.field.acceleration(&pi, &vi) * mass;
+            let field_force = forces.field.acceleration(&pi, &vi) * mass;
+            let mut f = sc.force[i] + field_force;
             if applied {
                 f += forces.applied.on_node(t, i);
             }
             if external {
                 f += Vector3::from(self.inputs.external_force_n[i]);
             }
+            // A rigid end: its attitude, and the forces at the attachment
+            // point (the node) apart from those through the centre of mass.
+            let rigid = if is_end { p.rigid_end(i) } else { None };
+            let attitude = rigid.map(|r| r.attitude(y));
+            let mut f_centre = field_force;
+            let mut aero_moment = Vector3::zeros();
             if let (Some(body), true) = (&forces.body_drag, is_end) {
-                let air = p.env.air(&pi);
-                f += body.on_end(
-                    i == n,
-                    air.density_kg_m3,
-                    air.speed_of_sound_m_s,
-                    &(vi - p.env.wind(&pi)),
-                );
+                if let (Some(rb), Some(a)) = (rigid, &attitude) {
+                    let pc = pi - rb.offset_world(a);
+                    let air = p.env.air(&pc);
+                    let v_air = rb.centre_velocity(a, &vi) - p.env.wind(&pc);
+                    let fa = match &rb.aero {
+                        Some(aero) => {
+                            let l = aero.loads(
+                                air.density_kg_m3,
+                                air.speed_of_sound_m_s,
+                                &(a.r.transpose() * v_air),
+                                &a.omega_b,
+                            );
+                            aero_moment = l.moment_n_m;
+                            a.r * l.force_n
+                        }
+                        None => {
+                            body.on_end(i == n, air.density_kg_m3, air.speed_of_sound_m_s, &v_air)
+                        }
+                    };
+                    f += fa;
+                    f_centre += fa;
+                } else {
+                    let air = p.env.air(&pi);
+                    f += body.on_end(
+                        i == n,
+                        air.density_kg_m3,
+                        air.speed_of_sound_m_s,
+                        &(vi - p.env.wind(&pi)),
+                    );
+                }
             }
             if mode.joined {
                 total_force += f;
                 total_mass += mass;
+                continue;
+            }
+            if let (Some(rb), Some(a)) = (rigid, &attitude) {
+                let (head, tail) = dydt.split_at_mut(rb.offset);
+                let dq = &mut tail[..crate::rigid::RIGID_STATES];
+                let out = &mut head[6 * i..6 * i + 6];
+                if mode.down[i] {
+                    out.fill(0.0);
+                    dq.fill(0.0);
+                    continue;
+                }
+                match p.motion(i) {
+                    EndMotion::Free => {
+                        let acc = rb.free(a, mass, &f, &(f - f_centre), &aero_moment, dq);
+                        out[..3].copy_from_slice(vi.as_slice());
+                        out[3..].copy_from_slice(acc.as_slice());
+                    }
+                    EndMotion::Fixed => {
+                        rb.pivoted(a, mass, &f_centre, &aero_moment, dq);
+                        out.fill(0.0);
+                    }
+                    EndMotion::PrescribedVelocity { .. } => {
+                        rb.pivoted(a, mass, &f_centre, &aero_moment, dq);
+                        out[..3].copy_from_slice(vi.as_slice());
+                        out[3..].fill(0.0);
+                    }
+                }
                 continue;
             }
             let out = &mut dydt[6 * i..6 * i + 6];
@@ -1085,6 +1172,15 @@ impl OdeSystem for TetherOde<'_> {
 
     fn component_name(&self, i: usize) -> String {
         let nodes = self.p.nodes();
+        for (end, r) in self.p.rigid.iter().enumerate() {
+            if let Some(r) = r {
+                if (r.offset..r.offset + crate::rigid::RIGID_STATES).contains(&i) {
+                    let what = ["q.w", "q.x", "q.y", "q.z", "omega x", "omega y", "omega z"];
+                    let body = if end == 0 { "lead" } else { "follower" };
+                    return format!("{body} attitude {}", what[i - r.offset]);
+                }
+            }
+        }
         if i >= 6 * nodes {
             return if i == 6 * nodes {
                 "reel line out".into()

@@ -21,6 +21,12 @@
 //!   `∂s''/∂(x, v)` analytic through the exit element's tension (`∂s''/∂T`
 //!   by a difference of the reel law alone).
 //!
+//! A rigid end (`crate::rigid`) enters through its effective inverse mass
+//! at the attachment point, `(1/m) E − [ρ]× I_w⁻¹ [ρ]×`, in place of
+//! `1/m`; its rotational states have identity rows (their right-hand side
+//! is treated explicitly, as are the attitude's and the angular velocity's
+//! effect on the attachment point's acceleration).
+//!
 //! Left out (a W-method keeps its order with any `W`): drag on the line and
 //! the bodies, the field (gravity is constant; the Hill-frame terms vary at
 //! the orbital rate), applied and external forces, elements over edge
@@ -211,8 +217,8 @@ impl TetherOde<'_> {
             let (kk, cc) = self.stiffness_and_damping(&spec, bead_mass);
             {
                 let r3 = 2.0 * 3f64.sqrt();
-                let inv_a = 1.0 / self.node_mass(spec.a, s);
-                let inv_b = 1.0 / self.node_mass(spec.b, s);
+                let inv_a = self.inverse_mass_bound(spec.a, s);
+                let inv_b = self.inverse_mass_bound(spec.b, s);
                 // Node a collects this element and the previous one.
                 let (pa_, qa_) = if last_b == spec.a {
                     (pot[0], pot[1])
@@ -253,6 +259,32 @@ impl TetherOde<'_> {
             }
             for (node, blk, sign_self) in [(spec.a, ia, 1.0), (spec.b, ib, -1.0)] {
                 if !accelerates(self, node) {
+                    continue;
+                }
+                if let Some(minv) = self.rigid_inverse_mass(node, s, y) {
+                    // A rigid end: its effective inverse mass at the
+                    // attachment point (`crate::rigid`) times the blocks.
+                    let other = if sign_self > 0.0 { ib } else { ia };
+                    let kb = minv * nalgebra::Matrix3::from_fn(|r, c| jac.stiffness_n_m[r][c]);
+                    let cb = minv * nalgebra::Matrix3::from_fn(|r, c| jac.damping_n_s_m[r][c]);
+                    let (kb, cb) = (
+                        std::array::from_fn(|r| std::array::from_fn(|c| kb[(r, c)])),
+                        std::array::from_fn(|r| std::array::from_fn(|c| cb[(r, c)])),
+                    );
+                    add_block(w.p.diag_mut(blk), &kb, -1.0);
+                    add_block(w.q.diag_mut(blk), &cb, -1.0);
+                    let pb = if other > blk {
+                        w.p.upper_mut(blk)
+                    } else {
+                        w.p.lower_mut(blk)
+                    };
+                    add_block(pb, &kb, 1.0);
+                    let qb = if other > blk {
+                        w.q.upper_mut(blk)
+                    } else {
+                        w.q.lower_mut(blk)
+                    };
+                    add_block(qb, &cb, 1.0);
                     continue;
                 }
                 let inv_m = 1.0 / self.node_mass(node, s);
@@ -537,6 +569,26 @@ impl TetherOde<'_> {
             x[r] = rs * inv_sigma;
             x[r + 1] = rsd * inv_sigma;
         }
+        // The rigid ends' rotational states: identity rows of W (explicit).
+        for v in &mut x[r + 2..] {
+            *v *= inv_sigma;
+        }
+    }
+
+    /// Bound of the inverse mass of node `i`, 1/kg, with line out `s` (m):
+    /// `1/m`, or a rigid end's bound at its attachment point.
+    fn inverse_mass_bound(&self, i: usize, s: f64) -> f64 {
+        match self.p.rigid_end(i) {
+            Some(r) => r.inverse_mass_bound(self.node_mass(i, s)),
+            None => 1.0 / self.node_mass(i, s),
+        }
+    }
+
+    /// A rigid end's effective inverse mass at its attachment point, 1/kg,
+    /// world axes (`None` for a point mass).
+    fn rigid_inverse_mass(&self, i: usize, s: f64, y: &[f64]) -> Option<nalgebra::Matrix3<f64>> {
+        let r = self.p.rigid_end(i)?;
+        Some(r.inverse_mass_at_attachment(&r.attitude(y), self.node_mass(i, s)))
     }
 }
 

@@ -266,6 +266,8 @@ impl RunState {
         s.time_s = t;
         s.lead = body(0, &self.dbuf);
         s.follower = body(n, &self.dbuf);
+        s.lead_rotation = crate::rigid::rotation_sample(p, 0, y);
+        s.follower_rotation = crate::rigid::rotation_sample(p, n, y);
         let r = p.reel_index();
         let (lo, rate) = match p.method {
             Method::FullyDeployed => (p.config.tether.length_m, 0.0),
