@@ -290,3 +290,48 @@ pub fn rotation_sample(
         aero_moment_n_m: [moment.x, moment.y, moment.z],
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::config::RigidBodyConfig;
+    use crate::integrator::OdeSystem;
+    use crate::model::{Params, TetherOde};
+    use crate::output::NoOutput;
+    use crate::{RunOptions, Simulation, SystemConfig};
+
+    /// Zero offset, no aerodynamic tables, a spherical inertia: at every
+    /// state of a point-mass run (with the attitude appended: identity, at
+    /// rest) the rigid system's right-hand side is the point-mass one bit
+    /// for bit, and its rotational part is zero.
+    #[test]
+    fn val_spherical_body_without_offset_has_the_point_mass_rhs_bit_for_bit() {
+        let mut c = SystemConfig::frost1999_nominal();
+        c.tether.beads = 10;
+        let sim = Simulation::new(&c).unwrap();
+        let mut rc = c.clone();
+        rc.follower.rigid = Some(RigidBodyConfig::principal([0.3; 3]));
+        let rp = Params::new(&rc).unwrap();
+        let opts = RunOptions::with_output_rate(10.0).unwrap();
+        let mut run = sim.start(&opts, NoOutput).unwrap();
+        let mut checked = 0;
+        for t_run in [0.5, 3.0, 6.0, 6.5, 7.0, 12.0] {
+            run.step_to(t_run).unwrap();
+            let (ode, t, y) = run.ode_and_state();
+            let mut f = vec![0.0; y.len()];
+            ode.rhs(t, &y, &mut f);
+            let mut rode = TetherOde::new(&rp);
+            rode.mode = ode.mode.clone();
+            rode.rebuild_events();
+            let mut ry = y.clone();
+            ry.extend_from_slice(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+            let mut rf = vec![1.0; ry.len()];
+            rode.rhs(t, &ry, &mut rf);
+            for k in 0..f.len() {
+                assert_eq!(f[k].to_bits(), rf[k].to_bits(), "t {t}: component {k}");
+            }
+            assert!(rf[f.len()..].iter().all(|v| *v == 0.0));
+            checked += 1;
+        }
+        assert_eq!(checked, 6);
+    }
+}

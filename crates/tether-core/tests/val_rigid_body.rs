@@ -264,20 +264,20 @@ fn val_spherical_rigid_body_without_offset_flies_as_point_mass() {
     let mut c = SystemConfig::frost1999_nominal();
     c.solver.end_time_s = 8.0;
     c.tether.beads = 20;
+    c.solver.rtol = 1e-10;
+    c.solver.atol = 1e-10;
     let point = Simulation::new(&c).unwrap().run_summary().unwrap();
     c.follower.rigid = Some(RigidBodyConfig::principal([0.2; 3]));
     let rigid = Simulation::new(&c).unwrap().run_summary().unwrap();
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-300);
-    eprintln!(
-        "{} {} {} {} {} {}",
-        rigid.max_tension_n,
-        point.max_tension_n,
-        rigid.lead_range_m,
-        point.lead_range_m,
-        rigid.follower_range_m,
-        point.follower_range_m
-    );
-    assert!(rel(rigid.max_tension_n, point.max_tension_n) < 1e-4);
-    assert!(rel(rigid.lead_range_m, point.lead_range_m) < 1e-8);
-    assert!(rel(rigid.follower_range_m, point.follower_range_m) < 1e-7);
+    // Ranges at 1e-7; the largest tension to 1e-5, as it is the largest
+    // over the accepted steps, which fall elsewhere in the two runs.
+    let pairs = [
+        (rigid.max_tension_n, point.max_tension_n, 1e-5),
+        (rigid.lead_range_m, point.lead_range_m, 1e-7),
+        (rigid.follower_range_m, point.follower_range_m, 1e-7),
+    ];
+    for (a, b, tol) in pairs {
+        assert!(rel(a, b) < tol, "{a} vs {b}");
+    }
 }

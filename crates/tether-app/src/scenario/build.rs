@@ -209,6 +209,7 @@ impl Reader<'_> {
             "fixed" => EndMotion::Fixed,
             _ => EndMotion::Free,
         };
+        let rigid = super::rigid::rigid(&t, self.units, self.base_dir, &mut self.info)?;
         Ok(Body {
             config: BodyConfig {
                 mass_kg,

@@ -31,6 +31,7 @@ mod engine_errors;
 mod errors;
 mod overrides;
 mod read;
+mod rigid;
 mod schema;
 mod spans;
 mod tables;

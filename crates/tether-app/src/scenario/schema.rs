@@ -42,6 +42,9 @@ pub(crate) enum Kind {
     TableArray(&'static str),
     /// An array of this many points `[x, y, z]` in the key's quantity.
     Points(usize),
+    /// An array of numbers of any length, or of rows of numbers (a table
+    /// over a grid).
+    Array,
 }
 
 /// One key of a table.
@@ -163,6 +166,49 @@ const BODY: &[KeySpec] = &[
     key("drag", Kind::DragTable, None, None),
     text("motion"),
     key("velocity", Kind::Vec(3), Some(Q::Speed), None),
+    table("rigid"),
+];
+
+/// `[lead.rigid]` / `[follower.rigid]`: a rigid end body.
+const RIGID: &[KeySpec] = &[
+    key("inertia", Kind::Vec(3), Some(Q::MomentOfInertia), None),
+    key(
+        "products",
+        Kind::Vec(3),
+        Some(Q::MomentOfInertia),
+        Some(0.0),
+    ),
+    key("attachment", Kind::Vec(3), Some(Q::Length), Some(0.0)),
+    KeySpec {
+        partner: Some("yaw_pitch_roll"),
+        ..key("attitude", Kind::Vec(4), Some(Q::Dimensionless), None)
+    },
+    KeySpec {
+        partner: Some("attitude"),
+        ..key("yaw_pitch_roll", Kind::Vec(3), Some(Q::AngleDeg), Some(0.0))
+    },
+    key(
+        "angular_velocity",
+        Kind::Vec(3),
+        Some(Q::AngularRate),
+        Some(0.0),
+    ),
+    table("aero"),
+];
+
+/// `[lead.rigid.aero]` / `[follower.rigid.aero]`: body-axis aerodynamics.
+const AERO: &[KeySpec] = &[
+    num("area", Q::Area, None),
+    num("length", Q::Length, None),
+    key("reference_point", Kind::Vec(3), Some(Q::Length), Some(0.0)),
+    text("table"),
+    key("mach", Kind::Array, Some(Q::Dimensionless), None),
+    key("alpha", Kind::Array, Some(Q::AngleDeg), None),
+    key("ca", Kind::Array, Some(Q::Dimensionless), None),
+    key("cn", Kind::Array, Some(Q::Dimensionless), None),
+    key("cm", Kind::Array, Some(Q::Dimensionless), None),
+    key("cmq", Kind::Array, Some(Q::Dimensionless), None),
+    key("clp", Kind::Array, Some(Q::Dimensionless), None),
 ];
 
 const TETHER: &[KeySpec] = &[
@@ -264,6 +310,10 @@ pub(crate) const TABLES: &[(&str, &[KeySpec])] = &[
     ("release", RELEASE),
     ("lead", BODY),
     ("follower", BODY),
+    ("lead.rigid", RIGID),
+    ("follower.rigid", RIGID),
+    ("lead.rigid.aero", AERO),
+    ("follower.rigid.aero", AERO),
     ("tether", TETHER),
     ("reel", REEL),
     ("deployment", DEPLOYMENT),
@@ -414,6 +464,10 @@ mod tests {
             }
             let title = match *table {
                 "lead" | "follower" => "[lead] and [follower]".to_string(),
+                "lead.rigid" | "follower.rigid" => "[lead.rigid] and [follower.rigid]".to_string(),
+                "lead.rigid.aero" | "follower.rigid.aero" => {
+                    "[lead.rigid.aero] and [follower.rigid.aero]".to_string()
+                }
                 "structure.quad" | "applied_force" => format!("[[{table}]]"),
                 t => format!("[{t}]"),
             };

@@ -74,6 +74,13 @@ pub(crate) enum Quantity {
     Current,
     /// T in both systems (the magnetic field).
     MagneticField,
+    /// kg·m² / slug·ft² (a rigid body's inertia).
+    MomentOfInertia,
+    /// rad/s in both systems (a rigid body's angular velocity).
+    AngularRate,
+    /// Degrees in both systems (attitude and angle-of-attack tables; the
+    /// engine takes radians: see the reader).
+    AngleDeg,
 }
 
 impl Quantity {
@@ -87,7 +94,10 @@ impl Quantity {
             | Quantity::Time
             | Quantity::Frequency
             | Quantity::Current
-            | Quantity::MagneticField => 1.0,
+            | Quantity::MagneticField
+            | Quantity::AngularRate
+            | Quantity::AngleDeg => 1.0,
+            Quantity::MomentOfInertia => SLUG_KG * FOOT_M * FOOT_M,
             Quantity::Length | Quantity::Speed | Quantity::Acceleration => FOOT_M,
             Quantity::Area => FOOT_M * FOOT_M,
             Quantity::Mass => SLUG_KG,
@@ -120,6 +130,9 @@ impl Quantity {
             Quantity::Torque => ("N m", "lbf ft"),
             Quantity::Current => ("A", "A"),
             Quantity::MagneticField => ("T", "T"),
+            Quantity::MomentOfInertia => ("kg m^2", "slug ft^2"),
+            Quantity::AngularRate => ("rad/s", "rad/s"),
+            Quantity::AngleDeg => ("deg", "deg"),
         };
         match units {
             Units::Si => si,
