@@ -642,8 +642,8 @@ pub struct FrameTransform {
     pub child_frame_id: String,
     /// The body's position in the parent frame, m.
     pub translation: Xyz,
-    /// Identity: the body frame keeps the world's axes (the bodies are
-    /// points).
+    /// Identity for a point-mass body (its frame keeps the world's axes);
+    /// a rigid body's attitude (body → world, [`FrameTransform::oriented`]).
     pub rotation: Quaternion,
 }
 
@@ -662,6 +662,17 @@ impl FrameTransform {
                 w: 1.0,
             },
         }
+    }
+
+    /// For a rigid body (`rotation` given): the frame at its centre of mass
+    /// with its attitude; unchanged for a point mass (`None`).
+    pub fn oriented(mut self, rotation: Option<&tether_core::output::RotationSample>) -> Self {
+        if let Some(r) = rotation {
+            let [w, x, y, z] = r.attitude;
+            self.translation = r.centre_of_mass_m.into();
+            self.rotation = Quaternion { x, y, z, w };
+        }
+        self
     }
 }
 

@@ -15,7 +15,7 @@
 //! | `/events` | `tether.Event` | `time_s`, `kind`, `detail` |
 //! | `/scene` | `foxglove.SceneUpdate` | entity `tether` in frame `world`: the line strip lead → released beads → follower, and the two bodies as spheres; with a structure also the entities `structure` (the quads, outlined and named) and `contacts` (contact points, force arrows, labels) — see [`foxglove`] |
 //! | `/log` | `foxglove.Log` | every event once more, for Foxglove's Log panel: `timestamp`, `level` (2 = info; 3 = warning for `line-through-panel`), `message` ("snatch-load (…) at 6.76 s"), `name` = `tether` |
-//! | `/tf` | `foxglove.FrameTransform` | two per sample: frames `lead` and `follower` in `world` (translation = the body's position, identity rotation), so the 3D panel's display frame can follow a body |
+//! | `/tf` | `foxglove.FrameTransform` | two per sample: frames `lead` and `follower` in `world` (translation = the body's position, identity rotation; a rigid body's centre of mass and attitude), so the 3D panel's display frame can follow a body |
 //! | `/contacts` (structure only) | `tether.Contacts` | `time_s`, `active`, `contact_force_n` (sum of magnitudes), `contacts`: one object per active contact with `id`, `quad`, `quad_name`, `edge`, `element`, `point`, `force` (`{x, y, z}`, of the tether on the structure), `force_n` (magnitude), `sliding` |
 //!
 //! The schemas of the `foxglove.*` topics are Foxglove's published files,
@@ -540,12 +540,14 @@ impl<W: Write + Seek> McapRun<W> {
         self.emit(
             Channel::Tf,
             t,
-            &foxglove::FrameTransform::at(t, foxglove::LEAD_FRAME_ID, s.lead.position_m),
+            &foxglove::FrameTransform::at(t, foxglove::LEAD_FRAME_ID, s.lead.position_m)
+                .oriented(s.lead_rotation.as_ref()),
         )?;
         self.emit(
             Channel::Tf,
             t,
-            &foxglove::FrameTransform::at(t, foxglove::FOLLOWER_FRAME_ID, s.follower.position_m),
+            &foxglove::FrameTransform::at(t, foxglove::FOLLOWER_FRAME_ID, s.follower.position_m)
+                .oriented(s.follower_rotation.as_ref()),
         )?;
         if self.structure.is_some() {
             let contacts = s

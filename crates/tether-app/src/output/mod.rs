@@ -6,6 +6,9 @@
 //!   ([`timeseries_csv`]);
 //! - [`MCAP_FILE`] (`run.mcap`): every sample and event on MCAP topics, with
 //!   a Foxglove 3D scene ([`mcap_writer`], [`foxglove`]);
+//! - [`BODIES_FILE`] (`bodies.csv`), only when an end body is rigid: its
+//!   attitude, rates, angles of attack and aerodynamic moment per sample
+//!   ([`bodies_csv`]);
 //! - [`CONTACTS_FILE`] (`contacts.csv`), only when the scenario has a
 //!   structure (quads): one row per active edge contact per sample
 //!   ([`timeseries_csv::ContactsCsv`]).
@@ -18,6 +21,7 @@
 //! no other run's.
 
 pub mod atomic;
+pub mod bodies_csv;
 pub mod foxglove;
 pub mod mcap_writer;
 pub mod summary_json;
@@ -32,6 +36,7 @@ use tether_core::output::RunInfo;
 use tether_core::{Event, Observer, Sample};
 
 use self::atomic::AtomicOutputs;
+use self::bodies_csv::BodiesCsv;
 use self::mcap_writer::{McapInfo, McapRun};
 use self::timeseries_csv::{ContactsCsv, TimeseriesCsv};
 use crate::error::AppError;
@@ -44,6 +49,8 @@ pub const TIMESERIES_FILE: &str = "timeseries.csv";
 pub const MCAP_FILE: &str = "run.mcap";
 /// File name of the contact table (scenarios with a structure only).
 pub const CONTACTS_FILE: &str = "contacts.csv";
+/// File name of the rigid bodies' table (scenarios with a rigid end only).
+pub const BODIES_FILE: &str = "bodies.csv";
 /// Every output file of a run without a structure.
 pub const OUTPUT_FILES: [&str; 3] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE];
 
@@ -51,7 +58,13 @@ pub const OUTPUT_FILES: [&str; 3] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE];
 /// replaces each of them, removing one that the new run does not write
 /// (e.g. `contacts.csv` of an earlier run with a structure), and never
 /// touches a file with another name ([`atomic`]).
-pub const RUN_OWNED_FILES: [&str; 4] = [SUMMARY_FILE, TIMESERIES_FILE, MCAP_FILE, CONTACTS_FILE];
+pub const RUN_OWNED_FILES: [&str; 5] = [
+    SUMMARY_FILE,
+    TIMESERIES_FILE,
+    MCAP_FILE,
+    CONTACTS_FILE,
+    BODIES_FILE,
+];
 
 /// The output files of a run: [`OUTPUT_FILES`], and [`CONTACTS_FILE`] when
 /// the scenario has a structure (quads).
@@ -72,11 +85,14 @@ pub struct RunOutput {
     // removes the temporaries of an unfinished run.
     csv: Option<TimeseriesCsv<BufWriter<File>>>,
     contacts: Option<ContactsCsv<BufWriter<File>>>,
+    /// Opened at the first sample with a rigid body.
+    bodies: Option<BodiesCsv<BufWriter<File>>>,
     mcap: Option<McapRun<BufWriter<File>>>,
     events: Vec<Event>,
     error: Option<AppError>,
     csv_path: PathBuf,
     contacts_path: PathBuf,
+    bodies_path: PathBuf,
     mcap_path: PathBuf,
     files: AtomicOutputs,
 }
@@ -108,6 +124,8 @@ impl RunOutput {
         Ok(RunOutput {
             csv: Some(csv),
             contacts,
+            bodies: None,
+            bodies_path: dir.join(BODIES_FILE),
             mcap: Some(mcap),
             events: Vec::new(),
             error: None,
@@ -147,10 +165,12 @@ impl RunOutput {
         let RunOutput {
             csv,
             contacts,
+            bodies,
             mcap,
             error,
             csv_path,
             contacts_path,
+            bodies_path,
             mcap_path,
             mut files,
             ..
@@ -159,6 +179,7 @@ impl RunOutput {
             // Close the files before `files` removes them.
             drop(csv);
             drop(contacts);
+            drop(bodies);
             drop(mcap);
             return Err(e);
         }
@@ -175,6 +196,11 @@ impl RunOutput {
             c.finish()
                 .and_then(sync)
                 .map_err(|e| AppError::output(&contacts_path, e))?;
+        }
+        if let Some(b) = bodies {
+            b.finish()
+                .and_then(sync)
+                .map_err(|e| AppError::output(&bodies_path, e))?;
         }
         if let Some(m) = mcap {
             m.finish()
@@ -207,6 +233,26 @@ impl Observer for RunOutput {
         if let Some(c) = self.contacts.as_mut() {
             if let Err(e) = c.write_sample(s) {
                 let p = self.contacts_path.clone();
+                self.fail(p, e);
+                return;
+            }
+        }
+        if self.bodies.is_none() && (s.lead_rotation.is_some() || s.follower_rotation.is_some()) {
+            let opened = self.files.create(BODIES_FILE).and_then(|f| {
+                BodiesCsv::new(BufWriter::new(f))
+                    .map_err(|e| AppError::output(&self.bodies_path, e))
+            });
+            match opened {
+                Ok(b) => self.bodies = Some(b),
+                Err(e) => {
+                    self.error.get_or_insert(e);
+                    return;
+                }
+            }
+        }
+        if let Some(b) = self.bodies.as_mut() {
+            if let Err(e) = b.write_sample(s) {
+                let p = self.bodies_path.clone();
                 self.fail(p, e);
                 return;
             }
