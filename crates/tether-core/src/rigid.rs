@@ -291,6 +291,28 @@ pub fn rotation_sample(
     })
 }
 
+/// Sets the impact attitudes of the rigid ends that `landed` (lead,
+/// follower) in `s` from the final state `y` (an end's attitude is frozen
+/// once it is down).
+pub(crate) fn impact_attitudes(
+    s: &mut crate::summary::Summary,
+    p: &crate::model::Params,
+    y: &[f64],
+    landed: [bool; 2],
+) {
+    let Some(rb) = s.rigid_bodies.as_mut() else {
+        return;
+    };
+    for (k, slot) in [&mut rb.lead, &mut rb.follower].into_iter().enumerate() {
+        let node = if k == 0 { 0 } else { p.chain.elements };
+        if let (true, Some(slot), Some(r)) = (landed[k], slot.as_mut(), rotation_sample(p, node, y))
+        {
+            slot.impact_attitude = Some(r.attitude);
+            slot.impact_yaw_pitch_roll_rad = Some(r.yaw_pitch_roll_rad);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use crate::config::RigidBodyConfig;

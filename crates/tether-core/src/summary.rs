@@ -154,6 +154,59 @@ pub struct Summary {
     /// Wall-clock time of the run, s (the only field that is not
     /// deterministic).
     pub wall_time_s: f64,
+    /// The rigid end bodies' extremes (`None` when both ends are point
+    /// masses; `summary.json` then leaves the key out).
+    #[serde(default)]
+    pub rigid_bodies: Option<RigidBodiesSummary>,
+}
+
+/// Extremes of the rigid end bodies (`rigid_bodies` in `summary.json`),
+/// over the accepted steps.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct RigidBodiesSummary {
+    /// The lead's, when it is rigid.
+    pub lead: Option<RigidBodySummary>,
+    /// The follower's, when it is rigid.
+    pub follower: Option<RigidBodySummary>,
+}
+
+/// Extremes of one rigid end body.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct RigidBodySummary {
+    /// Largest total angle of attack, rad.
+    pub max_total_alpha_rad: f64,
+    /// When, s.
+    pub max_total_alpha_time_s: f64,
+    /// Largest angular speed |ω|, rad/s.
+    pub max_angular_rate_rad_s: f64,
+    /// When, s.
+    pub max_angular_rate_time_s: f64,
+    /// Attitude quaternion `(w, x, y, z)` when the body reached the ground
+    /// (`None` if it did not).
+    pub impact_attitude: Option<[f64; 4]>,
+    /// Yaw, pitch and roll at impact, rad (`None` if it did not land).
+    pub impact_yaw_pitch_roll_rad: Option<[f64; 3]>,
+}
+
+impl RigidBodySummary {
+    /// Updates the extremes with the rotation `r` at time `t_s`, and the
+    /// impact attitude once the body is `down`.
+    pub fn observe(&mut self, t_s: f64, r: &crate::output::RotationSample, down: bool) {
+        if r.total_alpha_rad > self.max_total_alpha_rad {
+            self.max_total_alpha_rad = r.total_alpha_rad;
+            self.max_total_alpha_time_s = t_s;
+        }
+        let w = r.angular_velocity_rad_s;
+        let rate = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+        if rate > self.max_angular_rate_rad_s {
+            self.max_angular_rate_rad_s = rate;
+            self.max_angular_rate_time_s = t_s;
+        }
+        if down && self.impact_attitude.is_none() {
+            self.impact_attitude = Some(r.attitude);
+            self.impact_yaw_pitch_roll_rad = Some(r.yaw_pitch_roll_rad);
+        }
+    }
 }
 
 /// What the integrator did (`integrator` in `summary.json`): the method

@@ -50,7 +50,14 @@ pub fn summary_document(
     doc.insert("scenario_name".into(), scenario_name.into());
     doc.insert("scenario".into(), scenario);
     match serde_json::to_value(summary) {
-        Ok(Value::Object(metrics)) => doc.extend(metrics),
+        Ok(Value::Object(mut metrics)) => {
+            // Point-mass ends: no `rigid_bodies` key (the files stay as
+            // they were before rigid bodies existed).
+            if summary.rigid_bodies.is_none() {
+                metrics.remove("rigid_bodies");
+            }
+            doc.extend(metrics)
+        }
         // A derived Serialize of a struct is always an object.
         other => unreachable!("Summary serialises to an object, got {other:?}"),
     }

@@ -197,6 +197,7 @@ pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
         steps_rejected: u("steps_rejected"),
         rhs_evals: u("rhs_evals"),
         wall_time_s: f("wall_time_s"),
+        rigid_bodies: None,
         // Not a metric: the integrator's work is not part of a sweep row.
         integrator: Default::default(),
     }

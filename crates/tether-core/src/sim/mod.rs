@@ -212,6 +212,19 @@ impl RunState {
         };
         let rel = (vel(y, n).norm() - vel(y, 0).norm()).abs();
         self.tracker.observe(t, ode.tensions(), af, rate, rel);
+        if ode.p.rigid.iter().any(Option::is_some) {
+            let rb = self
+                .tracker
+                .s
+                .rigid_bodies
+                .get_or_insert_with(Default::default);
+            for (i, slot) in [(0, &mut rb.lead), (n, &mut rb.follower)] {
+                if let Some(r) = crate::rigid::rotation_sample(ode.p, i, y) {
+                    slot.get_or_insert_with(Default::default)
+                        .observe(t, &r, ode.mode.down[i]);
+                }
+            }
+        }
         for (_, tr) in ode.contact_trials() {
             let f = tr.load_n.norm();
             let m = &mut self.tracker.s.max_contact_force_n;
