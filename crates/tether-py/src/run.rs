@@ -121,10 +121,69 @@ pub struct PyRunResult {
     /// The `contacts.csv` columns, in order.
     contact_columns: Vec<(&'static str, Py<PyAny>)>,
     name: String,
+    /// The rigid ends' rotation per sample (lead, follower; empty for a
+    /// point mass).
+    rotation: [Vec<tether_core::output::RotationSample>; 2],
 }
 
 #[pymethods]
 impl PyRunResult {
+    /// The rotation of a rigid end body, `body` = "lead" or "follower": a
+    /// dict of arrays over the samples — `attitude` (T, 4) quaternion
+    /// (w, x, y, z) body → world, `yaw_pitch_roll` (T, 3) rad,
+    /// `angular_velocity` (T, 3) rad/s body axes, `centre_of_mass` (T, 3) m,
+    /// `alpha`, `beta`, `total_alpha` (T,) rad, `aero_moment` (T, 3) N·m
+    /// body axes; None for a point-mass body. ValueError for another name.
+    fn rotation<'py>(&self, py: Python<'py>, body: &str) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let rows = match body {
+            "lead" => &self.rotation[0],
+            "follower" => &self.rotation[1],
+            other => {
+                return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                    "body: expected \"lead\" or \"follower\", got {other:?}"
+                )))
+            }
+        };
+        if rows.is_empty() {
+            return Ok(None);
+        }
+        let d = PyDict::new(py);
+        let t = rows.len();
+        let mat = |k: usize, f: &dyn Fn(&tether_core::output::RotationSample) -> Vec<f64>| {
+            let flat: Vec<f64> = rows.iter().flat_map(f).collect();
+            Array2::from_shape_vec((t, k), flat).map(|a| a.into_pyarray(py).frozen().into_any())
+        };
+        let err = |e: numpy::ndarray::ShapeError| {
+            pyo3::exceptions::PyRuntimeError::new_err(e.to_string())
+        };
+        d.set_item("attitude", mat(4, &|r| r.attitude.to_vec()).map_err(err)?)?;
+        d.set_item(
+            "yaw_pitch_roll",
+            mat(3, &|r| r.yaw_pitch_roll_rad.to_vec()).map_err(err)?,
+        )?;
+        d.set_item(
+            "angular_velocity",
+            mat(3, &|r| r.angular_velocity_rad_s.to_vec()).map_err(err)?,
+        )?;
+        d.set_item(
+            "centre_of_mass",
+            mat(3, &|r| r.centre_of_mass_m.to_vec()).map_err(err)?,
+        )?;
+        d.set_item(
+            "aero_moment",
+            mat(3, &|r| r.aero_moment_n_m.to_vec()).map_err(err)?,
+        )?;
+        let col = |f: &dyn Fn(&tether_core::output::RotationSample) -> f64| {
+            Array1::from(rows.iter().map(f).collect::<Vec<_>>())
+                .into_pyarray(py)
+                .frozen()
+        };
+        d.set_item("alpha", col(&|r| r.alpha_rad))?;
+        d.set_item("beta", col(&|r| r.beta_rad))?;
+        d.set_item("total_alpha", col(&|r| r.total_alpha_rad))?;
+        Ok(Some(d))
+    }
+
     /// The summary metrics: the same dict as `summary.json` (a fresh copy).
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -389,6 +448,7 @@ pub(crate) fn build(
         columns,
         contact_columns,
         name,
+        rotation: [rec.lead_rotation, rec.follower_rotation],
     })
 }
 
