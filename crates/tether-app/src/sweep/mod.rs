@@ -676,12 +676,13 @@ mod tests {
     #[test]
     fn metric_columns_are_the_summary_fields() {
         let v = serde_json::to_value(Summary::default()).unwrap();
-        // Every field but the integrator's work report (not a metric).
+        // Every field but the integrator's work report and the rigid
+        // bodies' extremes (not scalar metrics).
         let keys: Vec<&String> = v
             .as_object()
             .unwrap()
             .keys()
-            .filter(|k| *k != "integrator")
+            .filter(|k| *k != "integrator" && *k != "rigid_bodies")
             .collect();
         assert_eq!(keys.len(), METRIC_COLUMNS.len());
         for c in METRIC_COLUMNS {
