@@ -210,6 +210,7 @@ impl Reader<'_> {
             "fixed" => EndMotion::Fixed,
             _ => EndMotion::Free,
         };
+        let rigid = super::rigid::rigid(&t, self.units, self.base_dir, &mut self.info)?;
         Ok(Body {
             config: BodyConfig {
                 mass_kg,
@@ -217,6 +218,7 @@ impl Reader<'_> {
                 drag,
                 drag_ratio,
                 motion,
+                rigid,
             },
             velocity,
             tab_has_velocity: t.has("velocity"),

@@ -6,6 +6,7 @@
 //! |---|---|---|
 //! | field (gravity; the Hill-frame terms) | [`field`] | every mass |
 //! | body drag | [`projectile_drag`] | the two end bodies |
+//! | body-axis aerodynamics of a rigid end | [`body_aero`] | a rigid end body |
 //! | line drag | [`line_drag`] | both nodes of every element |
 //! | tension (axial Voigt spring-damper, or a non-linear axial law) | [`tension`] | both nodes of every element |
 //! | bending stiffness EI (optional) | [`bending`] | each node and its two neighbours |
@@ -27,6 +28,7 @@
 
 pub mod applied;
 pub mod bending;
+pub mod body_aero;
 pub mod edge_contact;
 pub mod electrodynamic;
 pub mod external;

@@ -63,8 +63,10 @@ struct Stored {
 const MAGIC: &[u8; 8] = b"TETHERCK";
 
 impl Checkpoint {
-    /// The format version written and read by this build.
-    pub const FORMAT_VERSION: u32 = 2;
+    /// The format version written and read by this build (3: the rigid
+    /// bodies' states and samples, the node states, the dense-output
+    /// maxima's and the entanglement's bookkeeping).
+    pub const FORMAT_VERSION: u32 = 3;
 
     pub(crate) fn new(config: SystemConfig, snapshot: RunSnapshot) -> Self {
         Checkpoint { config, snapshot }

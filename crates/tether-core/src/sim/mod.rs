@@ -217,6 +217,19 @@ impl RunState {
         };
         let rel = (vel(y, n).norm() - vel(y, 0).norm()).abs();
         self.tracker.observe(t, ode.tensions(), af, rate, rel);
+        if ode.p.rigid.iter().any(Option::is_some) {
+            let rb = self
+                .tracker
+                .s
+                .rigid_bodies
+                .get_or_insert_with(Default::default);
+            for (i, slot) in [(0, &mut rb.lead), (n, &mut rb.follower)] {
+                if let Some(r) = crate::rigid::rotation_sample(ode.p, i, y, t) {
+                    slot.get_or_insert_with(Default::default)
+                        .observe(t, &r, ode.mode.down[i]);
+                }
+            }
+        }
         for (_, tr) in ode.contact_trials() {
             let f = tr.load_n.norm();
             let m = &mut self.tracker.s.max_contact_force_n;
@@ -372,6 +385,8 @@ impl RunState {
         s.time_s = t;
         s.lead = body(0, &self.dbuf);
         s.follower = body(n, &self.dbuf);
+        s.lead_rotation = crate::rigid::rotation_sample(p, 0, y, t);
+        s.follower_rotation = crate::rigid::rotation_sample(p, n, y, t);
         let r = p.reel_index();
         let (lo, rate) = match p.method {
             Method::FullyDeployed => (p.config.tether.length_m, 0.0),

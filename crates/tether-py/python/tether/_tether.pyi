@@ -199,6 +199,14 @@ class Result:
     def contacts_to_pandas(self) -> pandas.DataFrame: ...
     def to_xarray(self) -> Any:
         """An ``xarray.Dataset`` (dims time × node / element × component); needs xarray."""
+    def rotation(self, body: str) -> Optional[Dict[str, npt.NDArray[_F64]]]:
+        """A rigid end body's rotation over the samples (None for a point
+        mass): attitude (T, 4) quaternion (w, x, y, z) body to world,
+        yaw_pitch_roll (T, 3) rad, angular_velocity (T, 3) rad/s in body
+        axes, centre_of_mass (T, 3) m, alpha, beta, total_alpha (T,) rad,
+        aero_moment (T, 3) N m in body axes. ValueError unless body is
+        "lead" or "follower"."""
+        ...
     def __len__(self) -> int: ...
 
 def run(scenario: Scenario, output_rate: Optional[float] = None, nodes: bool = False) -> Result: ...
