@@ -308,7 +308,8 @@ pub(crate) fn impact_attitudes(
     };
     for (k, slot) in [&mut rb.lead, &mut rb.follower].into_iter().enumerate() {
         let node = if k == 0 { 0 } else { p.chain.elements };
-        if let (true, Some(slot), Some(r)) = (landed[k], slot.as_mut(), rotation_sample(p, node, y, t_s))
+        if let (true, Some(slot), Some(r)) =
+            (landed[k], slot.as_mut(), rotation_sample(p, node, y, t_s))
         {
             slot.impact_attitude = Some(r.attitude);
             slot.impact_yaw_pitch_roll_rad = Some(r.yaw_pitch_roll_rad);

@@ -627,7 +627,13 @@ impl<'s, O: Observer> Run<'s, O> {
         let follower_end = run.impacts[1].map(|(_, p)| p).unwrap_or_else(|| pos(y, n));
         s.lead_impact_time_s = run.impacts[0].map(|(t, _)| t);
         s.follower_impact_time_s = run.impacts[1].map(|(t, _)| t);
-        crate::rigid::impact_attitudes(&mut s, p, y, self.stepper.t(), [0, 1].map(|k| run.impacts[k].is_some()));
+        crate::rigid::impact_attitudes(
+            &mut s,
+            p,
+            y,
+            self.stepper.t(),
+            [0, 1].map(|k| run.impacts[k].is_some()),
+        );
         s.lead_range_m = horizontal(lead_end);
         s.follower_range_m = horizontal(follower_end);
         s.beads_released = self.ode.mode.released;
