@@ -524,6 +524,9 @@ mod tests {
                     "[lead.rigid.aero] and [follower.rigid.aero]".to_string()
                 }
                 "structure.quad" | "applied_force" => format!("[[{table}]]"),
+                "environment.wind_table" | "environment.gust" => {
+                    "[[environment.wind_table]] and [[environment.gust]]".to_string()
+                }
                 t => format!("[{t}]"),
             };
             let text = section(&title);
