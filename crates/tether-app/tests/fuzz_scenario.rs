@@ -300,7 +300,11 @@ fn fuzz_set_assignments() {
     let base = repo().join("scenarios");
     let scenarios: Vec<Scenario> = files
         .iter()
-        .map(|(name, text)| Scenario::from_str(text, name, &base).unwrap())
+        .map(|(name, text)| {
+            // Relative table files are read from the scenario's own folder.
+            let dir = std::path::Path::new(name).parent().unwrap_or(&base);
+            Scenario::from_str(text, name, dir).unwrap()
+        })
         .collect();
     let strategy = (
         0..scenarios.len(),
