@@ -34,6 +34,7 @@
 use nalgebra::Vector3;
 
 mod diagnostics;
+pub mod rigid_samples;
 pub(crate) use diagnostics::NodeStates;
 pub(crate) mod features;
 pub mod space;

@@ -224,7 +224,7 @@ impl RunState {
                 .rigid_bodies
                 .get_or_insert_with(Default::default);
             for (i, slot) in [(0, &mut rb.lead), (n, &mut rb.follower)] {
-                if let Some(r) = crate::rigid::rotation_sample(ode.p, i, y, t) {
+                if let Some(r) = crate::model::rigid_samples::rotation_sample(ode.p, i, y, t) {
                     slot.get_or_insert_with(Default::default)
                         .observe(t, &r, ode.mode.down[i]);
                 }
@@ -385,8 +385,8 @@ impl RunState {
         s.time_s = t;
         s.lead = body(0, &self.dbuf);
         s.follower = body(n, &self.dbuf);
-        s.lead_rotation = crate::rigid::rotation_sample(p, 0, y, t);
-        s.follower_rotation = crate::rigid::rotation_sample(p, n, y, t);
+        s.lead_rotation = crate::model::rigid_samples::rotation_sample(p, 0, y, t);
+        s.follower_rotation = crate::model::rigid_samples::rotation_sample(p, n, y, t);
         let r = p.reel_index();
         let (lo, rate) = match p.method {
             Method::FullyDeployed => (p.config.tether.length_m, 0.0),

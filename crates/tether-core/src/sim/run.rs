@@ -627,7 +627,7 @@ impl<'s, O: Observer> Run<'s, O> {
         let follower_end = run.impacts[1].map(|(_, p)| p).unwrap_or_else(|| pos(y, n));
         s.lead_impact_time_s = run.impacts[0].map(|(t, _)| t);
         s.follower_impact_time_s = run.impacts[1].map(|(t, _)| t);
-        crate::rigid::impact_attitudes(
+        crate::model::rigid_samples::impact_attitudes(
             &mut s,
             p,
             y,
