@@ -27,7 +27,8 @@ fn scenario_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let p = entry.unwrap().path();
         if p.is_dir() {
-            if p.file_name().is_some_and(|n| n == "out") {
+            // `studies/` holds study specs (dispersion), not scenarios.
+            if p.file_name().is_some_and(|n| n == "out" || n == "studies") {
                 continue;
             }
             scenario_files(&p, out);

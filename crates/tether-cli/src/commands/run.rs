@@ -532,7 +532,7 @@ mod tests {
         assert!(w.contains("deepest 0.0233 m"), "{w}");
     }
 
-    const SPACE_LABELS: [&str; 10] = [
+    const SPACE_LABELS: [&str; 12] = [
         "contacts",
         "first contact time",
         "max contact force",
@@ -543,6 +543,8 @@ mod tests {
         "deepest through a panel",
         "severance time",
         "beads absorbed",
+        "max wrap round an edge, rad",
+        "entangled time",
     ];
 
     #[test]
