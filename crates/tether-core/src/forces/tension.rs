@@ -332,6 +332,46 @@ impl ElementForce {
     }
 }
 
+/// The unit vector `u` from node a to node b, their distance `d` (m) and
+/// its rate `u·(v_b − v_a)` (m/s); `u = 0`, rate 0 for coincident nodes.
+/// `DIVIDE` as in [`element`].
+#[inline(always)]
+fn axis<const DIVIDE: bool>(
+    pa: &[f64; 3],
+    va: &[f64; 3],
+    pb: &[f64; 3],
+    vb: &[f64; 3],
+) -> ([f64; 3], f64, f64) {
+    let dp = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
+    let d = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
+    if d > 0.0 {
+        let u = if DIVIDE {
+            [dp[0] / d, dp[1] / d, dp[2] / d]
+        } else {
+            let inv = 1.0 / d;
+            [dp[0] * inv, dp[1] * inv, dp[2] * inv]
+        };
+        let dv = [vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]];
+        (u, d, u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2])
+    } else {
+        ([0.0; 3], d, 0.0)
+    }
+}
+
+/// The force of a straight element with tension `t` (N) along `u`.
+#[inline(always)]
+fn straight(u: [f64; 3], t: f64, rest_m: f64) -> ElementForce {
+    ElementForce {
+        ua: u,
+        ta: t,
+        ub: [-u[0], -u[1], -u[2]],
+        tb: t,
+        rest_m,
+        extra_a: [0.0; 3],
+        extra_b: [0.0; 3],
+    }
+}
+
 /// One straight element from node a (position `pa`, m, velocity `va`, m/s)
 /// to node b: its geometry (as
 /// [`ElementGeometry::between`](crate::geometry::ElementGeometry::between))
@@ -353,30 +393,9 @@ pub fn element<const DIVIDE: bool>(
     rest_m: f64,
     rest_rate_m_s: f64,
 ) -> ElementForce {
-    let dp = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
-    let d = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
-    let (u, length_rate) = if d > 0.0 {
-        let u = if DIVIDE {
-            [dp[0] / d, dp[1] / d, dp[2] / d]
-        } else {
-            let inv = 1.0 / d;
-            [dp[0] * inv, dp[1] * inv, dp[2] * inv]
-        };
-        let dv = [vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]];
-        (u, u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2])
-    } else {
-        ([0.0; 3], 0.0)
-    };
+    let (u, d, length_rate) = axis::<DIVIDE>(pa, va, pb, vb);
     let t = voigt_tension(k, c, rest_m, rest_rate_m_s, d, length_rate);
-    ElementForce {
-        ua: u,
-        ta: t,
-        ub: [-u[0], -u[1], -u[2]],
-        tb: t,
-        rest_m,
-        extra_a: [0.0; 3],
-        extra_b: [0.0; 3],
-    }
+    straight(u, t, rest_m)
 }
 
 /// One straight element as [`element`] under a non-linear `law` (the
@@ -394,32 +413,11 @@ pub fn element_law<const DIVIDE: bool>(
     rest_m: f64,
     rest_rate_m_s: f64,
 ) -> ElementForce {
-    let dp = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
-    let d = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
-    let (u, length_rate) = if d > 0.0 {
-        let u = if DIVIDE {
-            [dp[0] / d, dp[1] / d, dp[2] / d]
-        } else {
-            let inv = 1.0 / d;
-            [dp[0] * inv, dp[1] * inv, dp[2] * inv]
-        };
-        let dv = [vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]];
-        (u, u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2])
-    } else {
-        ([0.0; 3], 0.0)
-    };
+    let (u, d, length_rate) = axis::<DIVIDE>(pa, va, pb, vb);
     let t = law
         .evaluate(k, c, d - rest_m, length_rate - rest_rate_m_s)
         .0;
-    ElementForce {
-        ua: u,
-        ta: t,
-        ub: [-u[0], -u[1], -u[2]],
-        tb: t,
-        rest_m,
-        extra_a: [0.0; 3],
-        extra_b: [0.0; 3],
-    }
+    straight(u, t, rest_m)
 }
 
 /// The Jacobian blocks of a straight element under `law` (arguments as
@@ -453,6 +451,22 @@ pub fn element_jacobian_law(
     if t <= 0.0 {
         return ElementJacobian::default();
     }
+    blocks(&u, &dv, rate, d, t, kt, ct)
+}
+
+/// The blocks `∂F_a/∂x_b = u (k_t u + c_t P Δv / d)ᵀ + T P / d`,
+/// `∂F_a/∂v_b = c_t u uᵀ` of a taut element (`P = I − u uᵀ`) with tension
+/// `t` (N) and slopes `kt = ∂T/∂d` (N/m), `ct = ∂T/∂ḋ` (N·s/m).
+fn blocks(
+    u: &[f64; 3],
+    dv: &[f64; 3],
+    rate: f64,
+    d: f64,
+    t: f64,
+    kt: f64,
+    ct: f64,
+) -> ElementJacobian {
+    // ∂T/∂x_b = k_t u + c_t (Δv − (u·Δv) u) / d
     let dt_dx: [f64; 3] = std::array::from_fn(|j| kt * u[j] + ct * (dv[j] - rate * u[j]) / d);
     let mut jac = ElementJacobian::default();
     for i in 0..3 {
@@ -493,17 +507,7 @@ pub fn element_jacobian(
     let u = e.ua;
     let dv: [f64; 3] = std::array::from_fn(|i| vb[i] - va[i]);
     let rate = u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2];
-    // ∂T/∂x_b = k u + c (Δv − (u·Δv) u) / d
-    let dt_dx: [f64; 3] = std::array::from_fn(|j| k * u[j] + c * (dv[j] - rate * u[j]) / d);
-    let mut jac = ElementJacobian::default();
-    for i in 0..3 {
-        for j in 0..3 {
-            let p = if i == j { 1.0 } else { 0.0 } - u[i] * u[j];
-            jac.stiffness_n_m[i][j] = u[i] * dt_dx[j] + e.ta * p / d;
-            jac.damping_n_s_m[i][j] = c * u[i] * u[j];
-        }
-    }
-    jac
+    blocks(&u, &dv, rate, d, e.ta, k, c)
 }
 
 #[cfg(test)]
