@@ -205,6 +205,7 @@ fn every_space_table_parses_into_the_engine_config() {
         electrodynamic: Some(ElectrodynamicConfig {
             current_a: 2.0,
             magnetic_field_t: [0.0, 3e-5, 0.0],
+            ..Default::default()
         }),
         applied_forces: vec![
             AppliedForceConfig {

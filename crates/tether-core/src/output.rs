@@ -84,6 +84,25 @@ pub struct Sample {
     /// The follower's rotation, when it is a rigid body.
     #[serde(default)]
     pub follower_rotation: Option<RotationSample>,
+    /// The electrodynamic tether's circuit, when `[electrodynamic]` is on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub electrodynamic: Option<CircuitSample>,
+}
+
+/// The electrodynamic tether's circuit at one output time
+/// ([`crate::forces::electrodynamic`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CircuitSample {
+    /// The motional EMF Σ (v_rel × B)·ℓ along the line, V.
+    pub emf_v: f64,
+    /// The current, A (lead → follower).
+    pub current_a: f64,
+    /// Ohmic power I² R in the circuit, W (0 with a given current).
+    pub ohmic_power_w: f64,
+    /// Power into the plasma contacts, W (0 with a given current).
+    pub contact_power_w: f64,
+    /// The drag power I · EMF = −Σ F·v_rel, W.
+    pub drag_power_w: f64,
 }
 
 /// The rotational state of a rigid end body at one output time (see
@@ -350,6 +369,10 @@ pub struct Recorder {
     pub lead_rotation: Vec<RotationSample>,
     /// The follower's rotation per output time (empty unless it is rigid).
     pub follower_rotation: Vec<RotationSample>,
+    /// The electrodynamic circuit per output time (empty without
+    /// `[electrodynamic]`).
+    #[serde(default)]
+    pub circuit: Vec<CircuitSample>,
     /// Events in time order.
     pub events: Vec<Event>,
     /// Accepted step end times, s.
@@ -392,6 +415,7 @@ impl Observer for Recorder {
         self.contacts.extend(s.contacts.iter().map(|c| (index, *c)));
         self.lead_rotation.extend(s.lead_rotation);
         self.follower_rotation.extend(s.follower_rotation);
+        self.circuit.extend(s.electrodynamic);
     }
     fn on_event(&mut self, e: &Event) {
         self.events.push(e.clone());

@@ -183,6 +183,61 @@ pub struct Summary {
     /// masses; `summary.json` then leaves the key out).
     #[serde(default)]
     pub rigid_bodies: Option<RigidBodiesSummary>,
+    /// The electrodynamic tether's circuit over the run (`None` without
+    /// `[electrodynamic]`; `summary.json` then leaves the key out).
+    #[serde(default)]
+    pub electrodynamic: Option<ElectrodynamicSummary>,
+}
+
+/// The electrodynamic tether's circuit over a run (`electrodynamic` in
+/// `summary.json`): extremes and energies at the accepted steps and event
+/// points, the energies by the trapezoidal rule between them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct ElectrodynamicSummary {
+    /// Largest |current|, A.
+    pub max_current_a: f64,
+    /// Largest |EMF|, V.
+    pub max_emf_v: f64,
+    /// Largest drag power I · EMF, W.
+    pub max_drag_power_w: f64,
+    /// The current at the end, A.
+    pub final_current_a: f64,
+    /// The EMF at the end, V.
+    pub final_emf_v: f64,
+    /// Energy dissipated in the circuit resistance, ∫ I² R dt, J.
+    pub ohmic_energy_j: f64,
+    /// Energy into the plasma contacts, ∫ (I² R_c + |I| V_c) dt, J.
+    pub contact_energy_j: f64,
+    /// Work of the drag, ∫ I · EMF dt = −∫ Σ F·v_rel dt, J.
+    pub drag_energy_j: f64,
+}
+
+impl ElectrodynamicSummary {
+    /// Adds the point at `t_s` with EMF `emf_v`, current `current_a` and
+    /// drag, ohmic and contact powers (W); `last` holds the time and powers
+    /// of the previous point (for the trapezoidal rule).
+    pub fn observe(
+        &mut self,
+        last: &mut Option<[f64; 4]>,
+        t_s: f64,
+        emf_v: f64,
+        current_a: f64,
+        powers_w: [f64; 3],
+    ) {
+        let [drag, ohmic, contact] = powers_w;
+        self.max_current_a = self.max_current_a.max(current_a.abs());
+        self.max_emf_v = self.max_emf_v.max(emf_v.abs());
+        self.max_drag_power_w = self.max_drag_power_w.max(drag);
+        self.final_current_a = current_a;
+        self.final_emf_v = emf_v;
+        if let Some([t0, d0, o0, c0]) = *last {
+            let h = 0.5 * (t_s - t0);
+            self.drag_energy_j += h * (d0 + drag);
+            self.ohmic_energy_j += h * (o0 + ohmic);
+            self.contact_energy_j += h * (c0 + contact);
+        }
+        *last = Some([t_s, drag, ohmic, contact]);
+    }
 }
 
 /// Extremes of the rigid end bodies (`rigid_bodies` in `summary.json`),
@@ -395,6 +450,10 @@ pub(crate) struct Tracker {
     /// locate the entanglement time between points).
     #[serde(default)]
     pub wrap_last_rad: f64,
+    /// Time and drag, ohmic and contact powers of the electrodynamic
+    /// circuit at the last point observed (s, W, W, W).
+    #[serde(default)]
+    pub circuit_last: Option<[f64; 4]>,
 }
 
 impl Tracker {
@@ -409,6 +468,7 @@ impl Tracker {
             snatch: SnatchTracker::default(),
             deploy_max: 0.0,
             wrap_last_rad: 0.0,
+            circuit_last: None,
             last_extremes: (0.0, 0.0),
             last_slopes: (0.0, 0.0),
             last_point_time: 0.0,

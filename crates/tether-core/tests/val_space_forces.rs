@@ -64,6 +64,7 @@ fn val_electrodynamic_force_sums_to_current_times_length_cross_field() {
     c.space.electrodynamic = Some(ElectrodynamicConfig {
         current_a: i_a,
         magnetic_field_t: b_t,
+        ..Default::default()
     });
     let f = total_force(&c);
     let l = [10.0, 0.0, 0.0];

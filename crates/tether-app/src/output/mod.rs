@@ -131,7 +131,12 @@ impl RunOutput {
         let contacts_path = dir.join(CONTACTS_FILE);
         let mcap_path = dir.join(MCAP_FILE);
         let csv_file = files.create(TIMESERIES_FILE)?;
-        let csv = TimeseriesCsv::new(BufWriter::new(csv_file), structure)
+        // The circuit's columns when the scenario has `[electrodynamic]`.
+        let circuit = info
+            .scenario
+            .get("electrodynamic")
+            .is_some_and(|v| !v.is_null());
+        let csv = TimeseriesCsv::new_with(BufWriter::new(csv_file), structure, circuit)
             .map_err(|e| AppError::output(&csv_path, e))?;
         let contacts = if structure {
             let f = files.create(CONTACTS_FILE)?;

@@ -56,6 +56,10 @@ pub fn summary_document(
             if summary.rigid_bodies.is_none() {
                 metrics.remove("rigid_bodies");
             }
+            // No `[electrodynamic]`: no `electrodynamic` key either.
+            if summary.electrodynamic.is_none() {
+                metrics.remove("electrodynamic");
+            }
             doc.extend(metrics)
         }
         // A derived Serialize of a struct is always an object.

@@ -2,7 +2,8 @@
 //! column header, numbers in shortest round-trip form (full f64 precision).
 //!
 //! Columns, in order: see [`COLUMNS`], followed by [`CONTACT_COLUMNS`] when
-//! the scenario has a structure (quads). Positions are in the world frame
+//! the scenario has a structure (quads), then [`CIRCUIT_COLUMNS`] when it
+//! has an `[electrodynamic]` table. Positions are in the world frame
 //! (x forward, y to the side, z up, ground at z = 0; the station frame in
 //! orbit); tensions are of the element attached to the lead (element 0, the
 //! line leaving the reel) and of the element attached to the follower (the
@@ -43,12 +44,34 @@ pub const COLUMNS: [&str; 16] = [
 /// edge contacts.
 pub const CONTACT_COLUMNS: [&str; 2] = ["contact_force_n", "active_contacts"];
 
+/// The columns added last when the scenario has an `[electrodynamic]`
+/// table: the tether's circuit (`tether_core::output::CircuitSample`): the
+/// motional EMF (V), the current (A, lead → follower), the ohmic power
+/// I² R (W), the power into the plasma contacts (W) and the drag power
+/// I · EMF (W).
+pub const CIRCUIT_COLUMNS: [&str; 5] = [
+    "edt_emf_v",
+    "edt_current_a",
+    "edt_ohmic_power_w",
+    "edt_contact_power_w",
+    "edt_drag_power_w",
+];
+
 /// The columns of `timeseries.csv`: [`COLUMNS`], and [`CONTACT_COLUMNS`]
 /// when `structure` (the scenario has quads).
 pub fn columns(structure: bool) -> Vec<&'static str> {
+    columns_with(structure, false)
+}
+
+/// [`columns`], then [`CIRCUIT_COLUMNS`] when `circuit` (the scenario has
+/// an `[electrodynamic]` table).
+pub fn columns_with(structure: bool, circuit: bool) -> Vec<&'static str> {
     let mut c = COLUMNS.to_vec();
     if structure {
         c.extend(CONTACT_COLUMNS);
+    }
+    if circuit {
+        c.extend(CIRCUIT_COLUMNS);
     }
     c
 }
@@ -77,6 +100,16 @@ struct Row {
     contact_force_n: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     active_contacts: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    edt_emf_v: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    edt_current_a: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    edt_ohmic_power_w: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    edt_contact_power_w: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    edt_drag_power_w: Option<f64>,
 }
 
 /// Euclidean norm of a 3-vector.
@@ -85,8 +118,13 @@ pub(crate) fn norm3(v: &[f64; 3]) -> f64 {
 }
 
 impl Row {
-    fn of(s: &Sample, structure: bool) -> Row {
+    fn of(s: &Sample, structure: bool, circuit: bool) -> Row {
         let (l, f) = (&s.lead, &s.follower);
+        let c = if circuit {
+            Some(s.electrodynamic.unwrap_or_default())
+        } else {
+            None
+        };
         Row {
             time_s: s.time_s,
             lead_x_m: l.position_m[0],
@@ -106,6 +144,11 @@ impl Row {
             max_tension_element: s.max_tension_element,
             contact_force_n: structure.then_some(s.contact_force_n),
             active_contacts: structure.then_some(s.contacts.len()),
+            edt_emf_v: c.map(|c| c.emf_v),
+            edt_current_a: c.map(|c| c.current_a),
+            edt_ohmic_power_w: c.map(|c| c.ohmic_power_w),
+            edt_contact_power_w: c.map(|c| c.contact_power_w),
+            edt_drag_power_w: c.map(|c| c.drag_power_w),
         }
     }
 }
@@ -115,6 +158,7 @@ pub struct TimeseriesCsv<W: Write> {
     w: csv::Writer<W>,
     rows: u64,
     structure: bool,
+    circuit: bool,
 }
 
 fn to_io(e: csv::Error) -> io::Error {
@@ -133,19 +177,27 @@ fn writer<W: Write>(inner: W) -> csv::Writer<W> {
 impl<W: Write> TimeseriesCsv<W> {
     /// Starts the file: writes the header row ([`columns`]`(structure)`).
     pub fn new(inner: W, structure: bool) -> io::Result<Self> {
+        Self::new_with(inner, structure, false)
+    }
+
+    /// Starts the file with the circuit's columns too when `circuit`
+    /// ([`columns_with`]).
+    pub fn new_with(inner: W, structure: bool, circuit: bool) -> io::Result<Self> {
         let mut w = writer(inner);
-        w.write_record(columns(structure)).map_err(to_io)?;
+        w.write_record(columns_with(structure, circuit))
+            .map_err(to_io)?;
         Ok(TimeseriesCsv {
             w,
             rows: 0,
             structure,
+            circuit,
         })
     }
 
     /// Appends the row of one sample.
     pub fn write_sample(&mut self, s: &Sample) -> io::Result<()> {
         self.w
-            .serialize(Row::of(s, self.structure))
+            .serialize(Row::of(s, self.structure, self.circuit))
             .map_err(to_io)?;
         self.rows += 1;
         Ok(())

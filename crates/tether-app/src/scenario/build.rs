@@ -8,8 +8,8 @@ use toml_edit::{Item, Table};
 
 use tether_core::atmosphere::Atmosphere;
 use tether_core::config::{
-    unit_vector, AppliedForceConfig, AxialLaw, BodyConfig, Damping, Deployment,
-    ElectrodynamicConfig, EndMotion, Environment, ForceTarget, GroundContactConfig,
+    unit_vector, AppliedForceConfig, AxialLaw, BodyConfig, CircuitConfig, Damping, Deployment,
+    DipoleConfig, ElectrodynamicConfig, EndMotion, Environment, ForceTarget, GroundContactConfig,
     InitialConditions, QuadConfig, ReelConfig, RetrievalConfig, RetrievalLaw, SeveranceConfig,
     SkipRopeConfig, SolverConfig, SpaceConfig, SteadyStateConfig, TetherConfig, Vec3,
 };
@@ -884,6 +884,110 @@ fn read_reel(r: &mut Reader, root: &Tab, fully_deployed: bool) -> Result<ReelCon
     })
 }
 
+/// Reads `[electrodynamic]`: a given `current` or a circuit `resistance`
+/// (the motional EMF), and the field: `field = "uniform"` (with
+/// `magnetic_field`, `plasma_velocity`) or `"dipole"` (the tilted dipole
+/// along the orbit). Keys of the other mode are ignored with a warning;
+/// ranges are left to `ElectrodynamicConfig::validate`.
+fn read_electrodynamic(r: &mut Reader, ed: &Tab) -> Result<ElectrodynamicConfig, Problem> {
+    let (current_a, circuit) =
+        match r.either(ed, ("current", Q::Current), ("resistance", Q::Resistance))? {
+            None => return Err(Reader::neither(ed, "current", "resistance")),
+            Some((true, i)) => {
+                let why = "only used with a circuit `resistance` (the motional EMF)";
+                r.warn_unused(ed, "contactor_voltage", why);
+                r.warn_unused(ed, "contactor_resistance", why);
+                (i, None)
+            }
+            Some((false, resistance_ohm)) => (
+                0.0,
+                Some(CircuitConfig {
+                    resistance_ohm,
+                    contactor_voltage_v: r.qty(ed, "contactor_voltage", Q::Voltage)?.unwrap_or(0.0),
+                    contactor_resistance_ohm: r
+                        .qty(ed, "contactor_resistance", Q::Resistance)?
+                        .unwrap_or(0.0),
+                }),
+            ),
+        };
+    let dipole_keys = [
+        "dipole_moment",
+        "dipole_tilt",
+        "dipole_longitude",
+        "inclination",
+        "ascending_node",
+        "argument_of_latitude",
+        "orbit_radius",
+        "earth_rotation_rate",
+        "plasma",
+    ];
+    let (magnetic_field_t, plasma_velocity_m_s, dipole) =
+        match ed.choice("field", &["uniform", "dipole"], "uniform")? {
+            "dipole" => {
+                let why = "only used with field = \"uniform\"";
+                r.warn_unused(ed, "magnetic_field", why);
+                r.warn_unused(ed, "plasma_velocity", why);
+                let d = DipoleConfig::default();
+                let deg = |r: &mut Reader, key: &str, default_rad: f64| -> Result<f64, Problem> {
+                    Ok(r.qty(ed, key, Q::AngleDeg)?
+                        .map_or(default_rad, f64::to_radians))
+                };
+                let dipole = DipoleConfig {
+                    moment_a_m2: r
+                        .qty(ed, "dipole_moment", Q::MagneticMoment)?
+                        .unwrap_or(d.moment_a_m2),
+                    tilt_rad: deg(r, "dipole_tilt", d.tilt_rad)?,
+                    pole_longitude_rad: deg(r, "dipole_longitude", d.pole_longitude_rad)?,
+                    inclination_rad: r
+                        .qty(ed, "inclination", Q::AngleDeg)?
+                        .ok_or_else(|| {
+                            ed.missing(
+                                "inclination",
+                                " (degrees; required with field = \"dipole\")",
+                            )
+                        })?
+                        .to_radians(),
+                    ascending_node_rad: deg(r, "ascending_node", d.ascending_node_rad)?,
+                    argument_of_latitude_rad: deg(
+                        r,
+                        "argument_of_latitude",
+                        d.argument_of_latitude_rad,
+                    )?,
+                    orbit_radius_m: r.qty(ed, "orbit_radius", Q::Length)?,
+                    earth_rotation_rad_s: r
+                        .qty(ed, "earth_rotation_rate", Q::AngularRate)?
+                        .unwrap_or(d.earth_rotation_rad_s),
+                    corotating_plasma: ed.choice(
+                        "plasma",
+                        &["corotating", "inertial"],
+                        "corotating",
+                    )? == "corotating",
+                };
+                ([0.0; 3], [0.0; 3], Some(dipole))
+            }
+            _ => {
+                for k in dipole_keys {
+                    r.warn_unused(ed, k, "only used with field = \"dipole\"");
+                }
+                let b = r
+                    .vector(ed, "magnetic_field", 3, Q::MagneticField)?
+                    .map(vec3)
+                    .ok_or_else(|| ed.missing("magnetic_field", " ([Bx, By, Bz], T)"))?;
+                let v = r
+                    .vector(ed, "plasma_velocity", 3, Q::Speed)?
+                    .map_or([0.0; 3], vec3);
+                (b, v, None)
+            }
+        };
+    Ok(ElectrodynamicConfig {
+        current_a,
+        magnetic_field_t,
+        plasma_velocity_m_s,
+        circuit,
+        dipole,
+    })
+}
+
 /// Reads the space-tether tables (`[[structure.quad]]`, `[electrodynamic]`,
 /// `[[applied_force]]`, `[severance]`, `[retrieval]`) and the skip rope of
 /// `[deployment]`. Ranges are left to `SpaceConfig::validate`, whose keys
@@ -927,13 +1031,7 @@ fn read_space(
     let ed = table(root, "electrodynamic")?;
     let electrodynamic = match ed.table {
         None => None,
-        Some(_) => Some(ElectrodynamicConfig {
-            current_a: r.required(&ed, "current", Q::Current)?,
-            magnetic_field_t: r
-                .vector(&ed, "magnetic_field", 3, Q::MagneticField)?
-                .map(vec3)
-                .ok_or_else(|| ed.missing("magnetic_field", " ([Bx, By, Bz], T)"))?,
-        }),
+        Some(_) => Some(read_electrodynamic(r, &ed)?),
     };
 
     // [[applied_force]]

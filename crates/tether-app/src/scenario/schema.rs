@@ -321,7 +321,37 @@ const QUAD: &[KeySpec] = &[
 
 const ELECTRODYNAMIC: &[KeySpec] = &[
     num("current", Q::Current, None),
+    num("resistance", Q::Resistance, None),
+    num("contactor_voltage", Q::Voltage, Some(0.0)),
+    num("contactor_resistance", Q::Resistance, Some(0.0)),
+    text("field"),
     key("magnetic_field", Kind::Vec(3), Some(Q::MagneticField), None),
+    key("plasma_velocity", Kind::Vec(3), Some(Q::Speed), Some(0.0)),
+    num(
+        "dipole_moment",
+        Q::MagneticMoment,
+        Some(tether_core::config::space::DEFAULT_DIPOLE_MOMENT_A_M2),
+    ),
+    num(
+        "dipole_tilt",
+        Q::AngleDeg,
+        Some(tether_core::config::space::DEFAULT_DIPOLE_TILT_DEG),
+    ),
+    num(
+        "dipole_longitude",
+        Q::AngleDeg,
+        Some(tether_core::config::space::DEFAULT_DIPOLE_LONGITUDE_DEG),
+    ),
+    num("inclination", Q::AngleDeg, None),
+    num("ascending_node", Q::AngleDeg, Some(0.0)),
+    num("argument_of_latitude", Q::AngleDeg, Some(0.0)),
+    num("orbit_radius", Q::Length, None),
+    num(
+        "earth_rotation_rate",
+        Q::AngularRate,
+        Some(tether_core::config::space::EARTH_ROTATION_RAD_S),
+    ),
+    text("plasma"),
 ];
 
 /// One `[[applied_force]]`.

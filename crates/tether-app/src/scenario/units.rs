@@ -83,6 +83,12 @@ pub(crate) enum Quantity {
     /// Degrees in both systems (attitude and angle-of-attack tables; the
     /// engine takes radians: see the reader).
     AngleDeg,
+    /// Ω in both systems (the electrodynamic tether's circuit).
+    Resistance,
+    /// V in both systems (the plasma contactors' voltage drop).
+    Voltage,
+    /// A·m² in both systems (a magnetic dipole moment).
+    MagneticMoment,
 }
 
 impl Quantity {
@@ -98,7 +104,10 @@ impl Quantity {
             | Quantity::Current
             | Quantity::MagneticField
             | Quantity::AngularRate
-            | Quantity::AngleDeg => 1.0,
+            | Quantity::AngleDeg
+            | Quantity::Resistance
+            | Quantity::Voltage
+            | Quantity::MagneticMoment => 1.0,
             Quantity::MomentOfInertia => SLUG_KG * FOOT_M * FOOT_M,
             Quantity::Length | Quantity::Speed | Quantity::Acceleration => FOOT_M,
             Quantity::Area => FOOT_M * FOOT_M,
@@ -137,6 +146,9 @@ impl Quantity {
             Quantity::MomentOfInertia => ("kg m^2", "slug ft^2"),
             Quantity::AngularRate => ("rad/s", "rad/s"),
             Quantity::AngleDeg => ("deg", "deg"),
+            Quantity::Resistance => ("ohm", "ohm"),
+            Quantity::Voltage => ("V", "V"),
+            Quantity::MagneticMoment => ("A m^2", "A m^2"),
         };
         match units {
             Units::Si => si,

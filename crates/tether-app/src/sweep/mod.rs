@@ -202,6 +202,7 @@ pub fn summary_from_metrics(v: &[Option<f64>]) -> Summary {
         rhs_evals: u("rhs_evals"),
         wall_time_s: f("wall_time_s"),
         rigid_bodies: None,
+        electrodynamic: None,
         // Not a metric: the integrator's work is not part of a sweep row.
         integrator: Default::default(),
     }
@@ -797,13 +798,13 @@ mod tests {
     #[test]
     fn metric_columns_are_the_summary_fields() {
         let v = serde_json::to_value(Summary::default()).unwrap();
-        // Every field but the integrator's work report and the rigid
-        // bodies' extremes (not scalar metrics).
+        // Every field but the integrator's work report, the rigid bodies'
+        // extremes and the electrodynamic circuit's (not scalar metrics).
         let keys: Vec<&String> = v
             .as_object()
             .unwrap()
             .keys()
-            .filter(|k| *k != "integrator" && *k != "rigid_bodies")
+            .filter(|k| *k != "integrator" && *k != "rigid_bodies" && *k != "electrodynamic")
             .collect();
         assert_eq!(keys.len(), METRIC_COLUMNS.len());
         for c in METRIC_COLUMNS {

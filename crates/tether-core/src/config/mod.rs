@@ -19,9 +19,9 @@ pub mod rigid;
 pub mod space;
 pub use rigid::{BodyAeroConfig, RigidBodyConfig};
 pub use space::{
-    AppliedForceConfig, ContactParameters, ElectrodynamicConfig, ForceTarget, QuadConfig,
-    RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig, SpaceConfig,
-    DEFAULT_ENTANGLED_WRAP_TURNS, DEFAULT_QUAD_FRICTION, DEFAULT_QUAD_RESTITUTION,
+    AppliedForceConfig, CircuitConfig, ContactParameters, DipoleConfig, ElectrodynamicConfig,
+    ForceTarget, QuadConfig, RetrievalConfig, RetrievalLaw, SeveranceConfig, SkipRopeConfig,
+    SpaceConfig, DEFAULT_ENTANGLED_WRAP_TURNS, DEFAULT_QUAD_FRICTION, DEFAULT_QUAD_RESTITUTION,
 };
 
 /// A 3-vector in SI units (x forward, y to the side, z up).
@@ -862,6 +862,9 @@ impl SystemConfig {
             "m/s",
         )?;
         self.space.validate(t.beads + 1, t.length_m)?;
+        if let Some(ed) = &self.space.electrodynamic {
+            ed.validate(matches!(e.frame, Frame::Orbital { .. }))?;
+        }
         if self.space.retrieval.is_some() && matches!(self.deployment, Deployment::AllOut { .. }) {
             return Err(ConfigError::new(
                 "retrieval",

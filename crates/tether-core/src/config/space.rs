@@ -10,16 +10,178 @@ pub use crate::contact::{QuadConfig, DEFAULT_QUAD_FRICTION, DEFAULT_QUAD_RESTITU
 use crate::error::ConfigError;
 pub use crate::reel::RetrievalLaw;
 
-/// Current along the tether in a constant magnetic field: each element
-/// carries the Lorentz force `I ℓ × B`, half on each end node, with ℓ the
-/// element's vector from the lead-side node to the follower-side node.
-/// Scenario files: `[electrodynamic]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// Current along the tether in a magnetic field: each element carries the
+/// Lorentz force `I ℓ × B`, half on each end node, with ℓ the element's
+/// vector from the lead-side node to the follower-side node. The current
+/// is given ([`ElectrodynamicConfig::current_a`]) or the line's own, the
+/// motional EMF's through a circuit ([`ElectrodynamicConfig::circuit`]);
+/// the field is uniform or a tilted dipole along the orbit
+/// ([`ElectrodynamicConfig::dipole`]). Scenario files: `[electrodynamic]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct ElectrodynamicConfig {
-    /// Current I, A, flowing from the lead towards the follower (any sign).
+    /// Current I, A, flowing from the lead towards the follower (any sign);
+    /// not used when [`ElectrodynamicConfig::circuit`] is set.
     pub current_a: f64,
-    /// Magnetic field B in the simulation frame, T.
+    /// Magnetic field B in the simulation frame, T (the uniform field; not
+    /// used with [`ElectrodynamicConfig::dipole`]).
     pub magnetic_field_t: Vec3,
+    /// The uniform field's plasma velocity in the simulation frame, m/s
+    /// (default at rest): the EMF uses the line's velocity relative to it.
+    #[serde(default)]
+    pub plasma_velocity_m_s: Vec3,
+    /// The motional-EMF circuit (default none: the given current).
+    #[serde(default)]
+    pub circuit: Option<CircuitConfig>,
+    /// A tilted dipole field along the station's orbit instead of the
+    /// uniform field (default none); needs the orbital frame.
+    #[serde(default)]
+    pub dipole: Option<DipoleConfig>,
+}
+
+/// The circuit of a tether carrying its own current: the motional EMF
+/// drives `I = sign(EMF) max(|EMF| − V_c, 0) / (R + R_c)`
+/// ([`crate::forces::electrodynamic::Circuit`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CircuitConfig {
+    /// Circuit resistance R (tether and load), Ω (> 0).
+    pub resistance_ohm: f64,
+    /// The plasma contactors' voltage drop V_c, V (>= 0; default 0).
+    #[serde(default)]
+    pub contactor_voltage_v: f64,
+    /// The plasma contactors' effective resistance R_c, Ω (>= 0; default 0).
+    #[serde(default)]
+    pub contactor_resistance_ohm: f64,
+}
+
+/// A tilted dipole field along the station's circular orbit
+/// ([`crate::forces::geomagnetic`]; the defaults are IGRF-13's, epoch
+/// 2020.0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DipoleConfig {
+    /// Dipole moment |m|, A·m² (> 0).
+    pub moment_a_m2: f64,
+    /// Tilt of the dipole axis from the Earth's rotation axis, rad (0 … π).
+    pub tilt_rad: f64,
+    /// Longitude of the boreal geomagnetic pole, rad east of Greenwich.
+    pub pole_longitude_rad: f64,
+    /// Orbit inclination, rad (0 … π).
+    pub inclination_rad: f64,
+    /// Longitude of the ascending node at t = 0 (east of Greenwich, which
+    /// is the inertial x axis at t = 0), rad.
+    pub ascending_node_rad: f64,
+    /// Argument of latitude of the station at t = 0, rad.
+    pub argument_of_latitude_rad: f64,
+    /// Orbit radius, m (> 0); `None`: from the mean motion,
+    /// `(GM / n²)^(1/3)`.
+    pub orbit_radius_m: Option<f64>,
+    /// The Earth's rotation rate, rad/s (>= 0).
+    pub earth_rotation_rad_s: f64,
+    /// The plasma co-rotates with the Earth (else it is at rest in the
+    /// inertial frame).
+    pub corotating_plasma: bool,
+}
+
+/// The Earth's rotation rate relative to the stars, rad/s (WGS 84).
+pub const EARTH_ROTATION_RAD_S: f64 = 7.292115e-5;
+/// Default dipole moment |m|, A·m²: 4π a³ B₀ / μ₀ from IGRF-13 2020.0
+/// (`forces::geomagnetic`).
+pub const DEFAULT_DIPOLE_MOMENT_A_M2: f64 = 7.708e22;
+/// Default tilt of the dipole axis from the rotation axis, degrees
+/// (IGRF-13 2020.0).
+pub const DEFAULT_DIPOLE_TILT_DEG: f64 = 9.41;
+/// Default longitude of the boreal geomagnetic pole, degrees east
+/// (IGRF-13 2020.0).
+pub const DEFAULT_DIPOLE_LONGITUDE_DEG: f64 = -72.68;
+
+impl Default for DipoleConfig {
+    fn default() -> Self {
+        DipoleConfig {
+            moment_a_m2: DEFAULT_DIPOLE_MOMENT_A_M2,
+            tilt_rad: DEFAULT_DIPOLE_TILT_DEG.to_radians(),
+            pole_longitude_rad: DEFAULT_DIPOLE_LONGITUDE_DEG.to_radians(),
+            inclination_rad: 0.0,
+            ascending_node_rad: 0.0,
+            argument_of_latitude_rad: 0.0,
+            orbit_radius_m: None,
+            earth_rotation_rad_s: EARTH_ROTATION_RAD_S,
+            corotating_plasma: true,
+        }
+    }
+}
+
+impl ElectrodynamicConfig {
+    /// Checks every field; keys are `electrodynamic.<key>`. `orbital`:
+    /// the frame is the orbital one (the dipole needs it).
+    pub fn validate(&self, orbital: bool) -> Result<(), ConfigError> {
+        check(
+            self.current_a.is_finite(),
+            "electrodynamic.current",
+            self.current_a,
+            "A",
+            "a finite current",
+        )?;
+        finite_vec("electrodynamic.magnetic_field", &self.magnetic_field_t, "T")?;
+        finite_vec(
+            "electrodynamic.plasma_velocity",
+            &self.plasma_velocity_m_s,
+            "m/s",
+        )?;
+        if let Some(c) = &self.circuit {
+            positive("electrodynamic.resistance", c.resistance_ohm, "ohm")?;
+            non_negative(
+                "electrodynamic.contactor_voltage",
+                c.contactor_voltage_v,
+                "V",
+            )?;
+            non_negative(
+                "electrodynamic.contactor_resistance",
+                c.contactor_resistance_ohm,
+                "ohm",
+            )?;
+        }
+        if let Some(d) = &self.dipole {
+            if !orbital {
+                return Err(ConfigError::new(
+                    "electrodynamic.field",
+                    "dipole",
+                    "environment.frame = \"orbital\" (the dipole is evaluated along the station's orbit), or field = \"uniform\"",
+                ));
+            }
+            positive("electrodynamic.dipole_moment", d.moment_a_m2, "A m^2")?;
+            let pi = std::f64::consts::PI;
+            for (key, v) in [
+                ("electrodynamic.dipole_tilt", d.tilt_rad),
+                ("electrodynamic.inclination", d.inclination_rad),
+            ] {
+                check(
+                    v.is_finite() && (0.0..=pi).contains(&v),
+                    key,
+                    v.to_degrees(),
+                    "deg",
+                    "an angle from 0 to 180 degrees",
+                )?;
+            }
+            for (key, v) in [
+                ("electrodynamic.dipole_longitude", d.pole_longitude_rad),
+                ("electrodynamic.ascending_node", d.ascending_node_rad),
+                (
+                    "electrodynamic.argument_of_latitude",
+                    d.argument_of_latitude_rad,
+                ),
+            ] {
+                check(v.is_finite(), key, v.to_degrees(), "deg", "a finite angle")?;
+            }
+            if let Some(r) = d.orbit_radius_m {
+                positive("electrodynamic.orbit_radius", r, "m")?;
+            }
+            non_negative(
+                "electrodynamic.earth_rotation_rate",
+                d.earth_rotation_rad_s,
+                "rad/s",
+            )?;
+        }
+        Ok(())
+    }
 }
 
 /// Which node an applied force acts on (scenario files: `target = "lead"`,
@@ -342,16 +504,6 @@ impl SpaceConfig {
             crate::contact::Quad::new(q).map_err(|why| {
                 ConfigError::new(format!("{key}.corners"), format!("{:?}", q.corners_m), why)
             })?;
-        }
-        if let Some(e) = &self.electrodynamic {
-            check(
-                e.current_a.is_finite(),
-                "electrodynamic.current",
-                e.current_a,
-                "A",
-                "a finite current",
-            )?;
-            finite_vec("electrodynamic.magnetic_field", &e.magnetic_field_t, "T")?;
         }
         for (i, f) in self.applied_forces.iter().enumerate() {
             let key = format!("applied_force[{i}]");

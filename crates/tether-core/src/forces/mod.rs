@@ -13,7 +13,8 @@
 //! | ground contact (optional; default: the stop-on-impact event) | [`ground_contact`] | a node below z = 0 |
 //! | applied forces | [`applied`] | the nodes named in the scenario |
 //! | external force (a host simulator's input) | [`external`] | any node |
-//! | electrodynamic force I ℓ × B | [`electrodynamic`] | both nodes of every element |
+//! | electrodynamic force I ℓ × B (given current, or the motional EMF's) | [`electrodynamic`] | both nodes of every element |
+//! | the magnetic field and the plasma's motion (uniform, tilted dipole) | [`geomagnetic`] | (the electrodynamic force's field) |
 //! | edge contacts | [`edge_contact`] | the element carrying them |
 //! | face / rim contacts | [`face_contact`] | a node resting on a face |
 //!
@@ -34,6 +35,7 @@ pub mod electrodynamic;
 pub mod external;
 pub mod face_contact;
 pub mod field;
+pub mod geomagnetic;
 pub mod ground_contact;
 pub mod line_drag;
 pub mod projectile_drag;
@@ -105,8 +107,8 @@ pub struct ForceModels {
     pub ground_contact: Option<ground_contact::GroundContact>,
     /// Applied forces of the scenario.
     pub applied: applied::AppliedForces,
-    /// The electrodynamic force.
-    pub electrodynamic: Option<electrodynamic::Electrodynamic>,
+    /// The electrodynamic force (current law and magnetic field).
+    pub electrodynamic: Option<electrodynamic::ElectrodynamicModel>,
     /// Edge contacts with the structure's quads (off without quads).
     pub edge_contacts: Option<edge_contact::EdgeContacts>,
     /// Face and rim contacts with the structure's quads (off without quads).

@@ -34,6 +34,7 @@
 use nalgebra::Vector3;
 
 mod diagnostics;
+mod edt;
 pub mod rigid_samples;
 pub(crate) use diagnostics::NodeStates;
 pub(crate) mod features;
@@ -47,7 +48,7 @@ use crate::drag_table::DragTable;
 use crate::environment::EnvironmentModel;
 use crate::forces::applied::AppliedForces;
 use crate::forces::edge_contact::{ContactElement, EdgeContacts};
-use crate::forces::electrodynamic::Electrodynamic;
+use crate::forces::electrodynamic::{CircuitState, Electrodynamic};
 use crate::forces::external::RunInputs;
 use crate::forces::face_contact::FaceContacts;
 use crate::forces::line_drag::{LineDrag, LineDragCoefficients};
@@ -234,6 +235,10 @@ struct Scratch {
     /// Per node: a resting node was pushed into its face (last evaluation).
     pushing: Vec<bool>,
     last_t: f64,
+    /// The electrodynamic tether's circuit at the last evaluation
+    /// (`model::edt`).
+    #[serde(default)]
+    ed_state: CircuitState,
 }
 
 /// The per-run ODE system: parameters (shared), discrete state and scratch.
@@ -252,6 +257,9 @@ pub struct TetherOde<'a> {
     scratch: Scratch,
     /// The stiff methods' `W` (scratch; see `stiff.rs`).
     w: stiff::ChainW,
+    /// Each element's electrodynamic kernel (current and field) of the
+    /// current evaluation (`model::edt`; rebuilt by every evaluation).
+    ed_now: Vec<Electrodynamic>,
 }
 
 #[inline]
@@ -436,10 +444,10 @@ impl Params {
                     slip_speed_m_s: g.slip_speed_m_s,
                 }),
             applied: AppliedForces::new(&config.space.applied_forces, chain.elements),
-            electrodynamic: config.space.electrodynamic.map(|e| Electrodynamic {
-                current_a: e.current_a,
-                field_t: nalgebra::Vector3::from(e.magnetic_field_t),
-            }),
+            electrodynamic: config
+                .space
+                .electrodynamic
+                .map(|e| edt::model_of(&e, &config.environment.frame)),
             edge_contacts: structure.then_some(EdgeContacts),
             face_contacts: structure.then_some(FaceContacts),
         };
@@ -569,8 +577,10 @@ impl<'a> TetherOde<'a> {
                 contacts: Vec::new(),
                 pushing: vec![false; nodes],
                 last_t: f64::NAN,
+                ed_state: CircuitState::default(),
             },
             w: Default::default(),
+            ed_now: Vec::new(),
         };
         ode.rebuild_events();
         ode
@@ -740,7 +750,18 @@ impl<'a> TetherOde<'a> {
             owners,
             scratch: s.scratch,
             w: Default::default(),
+            ed_now: Vec::new(),
         }
+    }
+
+    /// The electrodynamic tether's circuit (EMF, current, powers) as of the
+    /// last right-hand-side evaluation; `None` without `[electrodynamic]`.
+    pub fn circuit_state(&self) -> Option<CircuitState> {
+        self.p
+            .forces
+            .electrodynamic
+            .is_some()
+            .then_some(self.scratch.ed_state)
     }
 
     /// Tensions of the elements, N, indexed as the full chain (elements not in
@@ -804,6 +825,20 @@ impl OdeSystem for TetherOde<'_> {
             .expect("there is always an exit element");
         let (k_exit, c_exit) = self.stiffness_and_damping(&exit, bead_mass);
         let end_mass = [self.node_mass(0, s), self.node_mass(n, s)];
+        // The electrodynamic circuit: EMF, current and each element's
+        // Lorentz kernel, before the sweep (`model::edt`).
+        let ed = match &p.forces.electrodynamic {
+            None => None,
+            Some(model) => {
+                let first = if p.method == Method::PopOut { m } else { 1 };
+                self.scratch.ed_state =
+                    edt::circuit_pass(model, p, &self.mode, first, t, y, &mut self.ed_now);
+                Some(match model.constant() {
+                    Some(k) => edt::EdSource::Constant(k),
+                    None => edt::EdSource::PerElement(&self.ed_now),
+                })
+            }
+        };
         let mode = &self.mode;
         let sc = &mut self.scratch;
         let forces = &p.forces;
@@ -947,7 +982,7 @@ impl OdeSystem for TetherOde<'_> {
             rate_scale,
             inv_bead_mass: 1.0 / bead_mass,
             divide: uniform_field.is_none(),
-            ed: forces.electrodynamic.as_ref(),
+            ed,
             law: (!forces.tension.law.is_linear()).then_some(&forces.tension.law),
             contact_element: &contact_element,
         };
@@ -1701,6 +1736,7 @@ mod tests {
         c.space.electrodynamic = Some(ElectrodynamicConfig {
             current_a: 3.5,
             magnetic_field_t: [2e-5, -1e-5, 4e-5],
+            ..Default::default()
         });
         check(&c, |_, _| {}, "electrodynamic, air");
         let mut v = c.clone();
@@ -1728,6 +1764,7 @@ mod tests {
         c.space.electrodynamic = Some(ElectrodynamicConfig {
             current_a: -2.0,
             magnetic_field_t: [1e-5, 3e-5, -2e-5],
+            ..Default::default()
         });
         check(&c, with_external, "Hill, applied, electrodynamic, external");
         check(
@@ -1761,6 +1798,7 @@ mod tests {
             c.space.electrodynamic = Some(ElectrodynamicConfig {
                 current_a: 1.5,
                 magnetic_field_t: [0.0, 2e-5, 1e-5],
+                ..Default::default()
             });
             let width = |q: &QuadConfig| {
                 (Vector3::from(q.corners_m[1]) - Vector3::from(q.corners_m[0])).norm()
@@ -1933,6 +1971,7 @@ mod tests {
         v.space.electrodynamic = Some(ElectrodynamicConfig {
             current_a: 1.0,
             magnetic_field_t: [0.0, 0.0, 1e-5],
+            ..Default::default()
         });
         let y0 = initial_state(&Params::new(&v).unwrap()).unwrap();
         v.space.quads = vec![edge_quad(&y0, 3, 0.5, 0.0)];

@@ -25,10 +25,10 @@
 
 use nalgebra::Vector3;
 
+use super::edt::EdSource;
 use super::{Mode, Params, Scratch};
 use crate::atmosphere::{Atmosphere, Us1976Table};
 use crate::forces::edge_contact::{self, ContactElement};
-use crate::forces::electrodynamic::Electrodynamic;
 use crate::forces::line_drag::LineDragCoefficients;
 use crate::forces::tension::{self, ElementForce, Law};
 
@@ -126,8 +126,8 @@ pub(super) struct Sweep<'a> {
     pub inv_bead_mass: f64,
     /// Unit vectors by division (see [`tension::element`]).
     pub divide: bool,
-    /// The electrodynamic model, when on.
-    pub ed: Option<&'a Electrodynamic>,
+    /// The electrodynamic kernels (current and field), when on.
+    pub ed: Option<EdSource<'a>>,
     /// The elements' axial law when it is not the linear one.
     pub law: Option<&'a Law>,
     /// The contact solver's view of a special element `(global index,
@@ -192,6 +192,7 @@ impl Sweep<'_> {
         sc_contacts: &mut [crate::model::space::ContactTrial],
         y: &[f64],
         sp: Option<&Special>,
+        e: usize,
         ends: (&[f64; 3], &[f64; 3], &[f64; 3], &[f64; 3]),
         k: f64,
         c: f64,
@@ -213,7 +214,7 @@ impl Sweep<'_> {
                     &p.space.quads,
                     &mode.space.contacts[start..end],
                     &el,
-                    self.ed,
+                    self.ed.as_ref().map(|ed| ed.at(sp.element)),
                     &mut sc_contacts[start..end],
                 );
             }
@@ -228,8 +229,10 @@ impl Sweep<'_> {
                 tension::element_law::<false>(law, pa, va, pb, vb, k, c, rest, rest_rate)
             }
         };
-        if let Some(ed) = self.ed {
-            let half = ed.half_on_piece(&Vector3::from(*pa), &Vector3::from(*pb));
+        if let Some(ed) = &self.ed {
+            let half = ed
+                .at(e)
+                .half_on_piece(&Vector3::from(*pa), &Vector3::from(*pb));
             f.extra_a = [half.x, half.y, half.z];
             f.extra_b = f.extra_a;
         }
@@ -304,6 +307,7 @@ impl Sweep<'_> {
             &mut sc.contacts,
             y,
             special_at(0),
+            0,
             (&p_lead, &v_lead, &pa, &va),
             k,
             c,
@@ -338,6 +342,7 @@ impl Sweep<'_> {
                 &mut sc.contacts,
                 y,
                 special_at(e),
+                e,
                 (&pa, &va, &pb, &vb),
                 k * self.k_scale,
                 c * self.c_scale,

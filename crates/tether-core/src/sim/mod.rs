@@ -230,6 +230,18 @@ impl RunState {
                 }
             }
         }
+        if let Some(c) = ode.circuit_state() {
+            let tr = &mut self.tracker;
+            tr.s.electrodynamic
+                .get_or_insert_with(Default::default)
+                .observe(
+                    &mut tr.circuit_last,
+                    t,
+                    c.emf_v,
+                    c.current_a,
+                    [c.drag_power_w, c.ohmic_power_w, c.contact_power_w],
+                );
+        }
         for (_, tr) in ode.contact_trials() {
             let f = tr.load_n.norm();
             let m = &mut self.tracker.s.max_contact_force_n;
@@ -385,6 +397,13 @@ impl RunState {
         s.time_s = t;
         s.lead = body(0, &self.dbuf);
         s.follower = body(n, &self.dbuf);
+        s.electrodynamic = ode.circuit_state().map(|c| crate::output::CircuitSample {
+            emf_v: c.emf_v,
+            current_a: c.current_a,
+            ohmic_power_w: c.ohmic_power_w,
+            contact_power_w: c.contact_power_w,
+            drag_power_w: c.drag_power_w,
+        });
         s.lead_rotation = crate::model::rigid_samples::rotation_sample(p, 0, y, t);
         s.follower_rotation = crate::model::rigid_samples::rotation_sample(p, n, y, t);
         let r = p.reel_index();
