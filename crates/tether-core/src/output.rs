@@ -85,7 +85,7 @@ pub struct Sample {
     #[serde(default)]
     pub follower_rotation: Option<RotationSample>,
     /// The electrodynamic tether's circuit, when `[electrodynamic]` is on.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub electrodynamic: Option<CircuitSample>,
 }
 

@@ -481,3 +481,43 @@ fn val_edt_dipole_emf_uses_the_velocity_relative_to_the_corotating_plasma() {
     assert!((st.current_a - i).abs() <= 1e-7 * i.abs());
     assert!((drag - st.ohmic_power_w).abs() <= 1e-6 * st.ohmic_power_w);
 }
+
+#[test]
+fn val_edt_run_checkpointed_midway_resumes_bit_identical() {
+    use tether_core::output::Recorder;
+    use tether_core::sim::{Checkpoint, Run};
+    use tether_core::RunOptions;
+    let motional = ElectrodynamicConfig {
+        circuit: Some(CircuitConfig {
+            resistance_ohm: 300.0,
+            contactor_voltage_v: 15.0,
+            contactor_resistance_ohm: 40.0,
+        }),
+        ..Default::default()
+    };
+    let (mut c, _) = orbital_line(motional);
+    c.follower.mass_kg = 50.0;
+    c.solver.end_time_s = 60.0;
+    c.solver.rtol = 1e-8;
+    c.solver.atol = 1e-10;
+    let sim = Simulation::new(&c).unwrap();
+    let opts = RunOptions::with_output_rate(5.0).unwrap();
+    let mut rec_ref = Recorder::default();
+    let s_ref = sim.run(&opts, &mut rec_ref).unwrap();
+    let mut run = sim.start(&opts, Recorder::default()).unwrap();
+    run.step_to(23.4).unwrap();
+    let bytes = run.checkpoint().to_bytes();
+    let rec = run.into_observer();
+    let ck = Checkpoint::from_bytes(&bytes).unwrap();
+    let sim2 = Simulation::new(ck.config()).unwrap();
+    let (s, r) = Run::resume(&sim2, &ck, rec).unwrap().finish().unwrap();
+    let strip = |s: &tether_core::Summary| tether_core::Summary {
+        wall_time_s: 0.0,
+        ..s.clone()
+    };
+    assert_eq!(strip(&s), strip(&s_ref));
+    assert!(s.electrodynamic.unwrap().drag_energy_j > 0.0);
+    assert_eq!(r.time_s, rec_ref.time_s);
+    assert_eq!(r.circuit, rec_ref.circuit);
+    assert_eq!(r.follower, rec_ref.follower);
+}

@@ -343,6 +343,22 @@ pub fn summary_table(s: &Summary, us: bool, space: bool) -> QuantityTable {
             .row("severance time", s.severance_time_s, Dim::Time)
             .row("beads absorbed", count(s.beads_absorbed as u64), Dim::Count);
     }
+    if let Some(ed) = &s.electrodynamic {
+        // The electrodynamic tether's circuit (SI whatever the units).
+        t.row("EDT max current, A", Some(ed.max_current_a), Dim::None)
+            .row("EDT max EMF, V", Some(ed.max_emf_v), Dim::None)
+            .row(
+                "EDT max drag power, W",
+                Some(ed.max_drag_power_w),
+                Dim::None,
+            )
+            .row("EDT ohmic energy, J", Some(ed.ohmic_energy_j), Dim::None)
+            .row(
+                "EDT contact energy, J",
+                Some(ed.contact_energy_j),
+                Dim::None,
+            );
+    }
     t.row("end time", Some(s.end_time_s), Dim::Time)
         .row("steps accepted", count(s.steps_accepted), Dim::Count)
         .row("steps rejected", count(s.steps_rejected), Dim::Count)
