@@ -39,6 +39,12 @@
 //! element, rather than with a velocity jump at the follower; with the
 //! default follower velocity (the release velocity) every node moves with the
 //! lead. A skip rope adds `speed · sin(π a_i / L) · direction`.
+//!
+//! A fully deployed line reaches `deployment.span` from the lead (default
+//! its length L: node i at `a_i span / L`). With `deployment.initial_shape
+//! = "equilibrium"` this straight shape is the first guess of
+//! [`crate::equilibrium::solve`], whose equilibrium shape (every node moving
+//! with the held end) is the initial state instead.
 
 use nalgebra::Vector3;
 
@@ -66,8 +72,33 @@ pub fn initial_direction(p: &Params) -> Vector3<f64> {
     }
 }
 
-/// The initial state vector of a run (see [`crate::model`] for the layout).
+/// The initial state vector of a run (see [`crate::model`] for the layout):
+/// the straight start ([`straight_state`]) or, with
+/// `deployment.initial_shape = "equilibrium"`, the equilibrium found from
+/// it ([`equilibrium_start`]).
 pub fn initial_state(p: &Params) -> Result<Vec<f64>, ConfigError> {
+    match equilibrium_start(p)? {
+        Some(e) => Ok(e.state),
+        None => straight_state(p),
+    }
+}
+
+/// The equilibrium start of `p` and its solve's report
+/// ([`crate::equilibrium::solve`] from the straight start); `None` when the
+/// scenario starts straight.
+pub fn equilibrium_start(
+    p: &Params,
+) -> Result<Option<crate::equilibrium::Equilibrium>, ConfigError> {
+    if p.config.initial.shape.is_straight() {
+        return Ok(None);
+    }
+    crate::equilibrium::solve(p, &straight_state(p)?)
+}
+
+/// The straight initial state (every deployment method's geometry and
+/// velocities as the module docs describe, whatever
+/// `deployment.initial_shape`).
+pub fn straight_state(p: &Params) -> Result<Vec<f64>, ConfigError> {
     let n = p.chain.elements;
     let l = p.config.tether.length_m;
     let mut y = vec![0.0; p.dim()];
@@ -86,6 +117,12 @@ pub fn initial_state(p: &Params) -> Result<Vec<f64>, ConfigError> {
         } => *initial_line_out_m,
         Deployment::FullyDeployed { .. } => l,
     };
+    // How far the straight line reaches from the lead (fully deployed: the
+    // span, by default the length).
+    let extent = match &p.config.deployment {
+        Deployment::FullyDeployed { .. } => p.config.initial.span_m.unwrap_or(l),
+        _ => line_out,
+    };
     let dir = initial_direction(p);
     for i in 0..=n {
         let frac = if matches!(p.config.deployment, Deployment::PopOut) {
@@ -97,7 +134,7 @@ pub fn initial_state(p: &Params) -> Result<Vec<f64>, ConfigError> {
         } else {
             p.chain.arc_length_to_node_m(i) / l
         };
-        let pi = p0 + dir * (frac * line_out);
+        let pi = p0 + dir * (frac * extent);
         let vi = if matches!(p.config.deployment, Deployment::PopOut) {
             if i == n {
                 vf

@@ -33,6 +33,7 @@ pub mod contact;
 pub mod deployment;
 pub mod drag_table;
 pub mod environment;
+pub mod equilibrium;
 pub mod error;
 pub mod forces;
 pub mod geometry;

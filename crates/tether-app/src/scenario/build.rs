@@ -10,7 +10,7 @@ use tether_core::atmosphere::Atmosphere;
 use tether_core::config::{
     unit_vector, AppliedForceConfig, AxialLaw, BodyConfig, Damping, Deployment,
     ElectrodynamicConfig, EndMotion, Environment, ForceTarget, GroundContactConfig,
-    InitialConditions, QuadConfig, ReelConfig, RetrievalConfig, RetrievalLaw, SeveranceConfig,
+    InitialConditions, InitialShape, QuadConfig, ReelConfig, RetrievalConfig, RetrievalLaw, SeveranceConfig,
     SkipRopeConfig, SolverConfig, SpaceConfig, SteadyStateConfig, TetherConfig, Vec3,
 };
 use tether_core::drag_table::DragTable;
@@ -623,6 +623,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
     )?;
     let initial_line_out = r.qty(&d, "initial_line_out", Q::Length)?;
     let direction = r.vector(&d, "direction", 3, Q::Dimensionless)?.map(vec3);
+    let (shape, span_m) = read_initial_shape(&mut r, &d, method == "fully-deployed")?;
     let deployment = match method {
         "all-out" => Deployment::AllOut {
             initial_line_out_m: initial_line_out.unwrap_or(0.0),
@@ -669,6 +670,8 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
             lead_velocity_m_s: lead_velocity,
             follower_velocity_m_s: follower_velocity,
             separation_time_s,
+            shape,
+            span_m,
         },
         environment,
         solver,
@@ -692,6 +695,47 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         output_rate_hz,
         info: r.info,
     })
+}
+
+/// `deployment.initial_shape`, its solver settings and `deployment.span`
+/// (fully deployed only; with another method they are warned about as
+/// unused). Ranges are left to `SystemConfig::validate`.
+fn read_initial_shape(
+    r: &mut Reader,
+    d: &Tab,
+    fully: bool,
+) -> Result<(InitialShape, Option<f64>), Problem> {
+    let shape = d.choice("initial_shape", &["straight", "equilibrium"], "straight")?;
+    let tolerance = d.number("equilibrium_tolerance")?;
+    let iterations = d.whole("equilibrium_max_iterations")?;
+    let span = r.qty(d, "span", Q::Length)?;
+    if !fully {
+        let why = "only used with method = \"fully-deployed\"";
+        for key in [
+            "initial_shape",
+            "span",
+            "equilibrium_tolerance",
+            "equilibrium_max_iterations",
+        ] {
+            r.warn_unused(d, key, why);
+        }
+        return Ok((InitialShape::Straight, None));
+    }
+    if shape != "equilibrium" {
+        let why = "only used with initial_shape = \"equilibrium\"";
+        r.warn_unused(d, "equilibrium_tolerance", why);
+        r.warn_unused(d, "equilibrium_max_iterations", why);
+        return Ok((InitialShape::Straight, span));
+    }
+    Ok((
+        InitialShape::Equilibrium {
+            tolerance: tolerance.unwrap_or(InitialShape::DEFAULT_TOLERANCE),
+            max_iterations: iterations
+                .map(|i| u32::try_from(i).unwrap_or(u32::MAX))
+                .unwrap_or(InitialShape::DEFAULT_MAX_ITERATIONS),
+        },
+        span,
+    ))
 }
 
 /// The warning of tolerances too loose to resolve the line: the error

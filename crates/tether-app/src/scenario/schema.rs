@@ -291,6 +291,10 @@ const DEPLOYMENT: &[KeySpec] = &[
         Some(Q::Dimensionless),
         None,
     ),
+    text("initial_shape"),
+    num("span", Q::Length, None),
+    num("equilibrium_tolerance", Q::Dimensionless, Some(1e-9)),
+    key("equilibrium_max_iterations", Kind::Int, None, Some(500.0)),
 ];
 
 const STEADY_STATE: &[KeySpec] = &[num("band", Q::Speed, None)];

@@ -333,6 +333,7 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let scenario = load_scenario(&args.scenario)?;
     simulation_of(&scenario)?;
     let d = derive(scenario.config())?;
+    let equilibrium = equilibrium_report(&scenario);
     let warning = max_steps_warning(&d);
     if let Some(w) = &warning {
         super::print_err(&format!("warning: {w}"));
@@ -346,6 +347,9 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
         v["scenario_name"] = scenario.name().into();
         v["valid"] = true.into();
         v["warnings"] = warning.iter().cloned().collect::<Vec<_>>().into();
+        if let Some(r) = &equilibrium {
+            v["equilibrium"] = serde_json::to_value(r).unwrap_or_default();
+        }
         super::print_out(format!(
             "{}\n",
             serde_json::to_string_pretty(&v).unwrap_or_default()
@@ -365,9 +369,37 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
              (3.31 on the negative real axis, about 1.0 on the imaginary axis).\n",
         );
         text.push_str(&output_size_line(&scenario));
+        if let Some(r) = &equilibrium {
+            text.push_str(&format!(
+                "initial shape: the static equilibrium (deployment.initial_shape), found in {} \
+                 Newton iterations ({} evaluations): last correction {:.3e} m, largest \
+                 residual force {:.3e} N ({:.2e} of the forces on its node), largest tension \
+                 {:.6} N, every node at {:?} m/s\n",
+                r.iterations,
+                r.rhs_evaluations,
+                r.correction_m,
+                r.residual_n,
+                r.relative_residual,
+                r.max_tension_n,
+                r.velocity_m_s
+            ));
+        }
         super::print_out(text)?;
     }
     Ok(())
+}
+
+/// The report of the equilibrium solve of a scenario that starts from its
+/// static equilibrium (`None` for a straight start; the solve already
+/// succeeded in [`simulation_of`]).
+fn equilibrium_report(
+    s: &tether_app::scenario::Scenario,
+) -> Option<tether_core::equilibrium::EquilibriumReport> {
+    let p = tether_core::model::Params::new(s.config()).ok()?;
+    tether_core::deployment::equilibrium_start(&p)
+        .ok()
+        .flatten()
+        .map(|e| e.report)
 }
 
 /// Outputs larger than this get a warning from `tether check`: 1 GiB.

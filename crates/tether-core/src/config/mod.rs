@@ -338,6 +338,61 @@ pub struct InitialConditions {
     /// Separation time, s (>= 0): before it the whole system moves as one
     /// rigid body and the reel is locked.
     pub separation_time_s: f64,
+    /// The shape a fully deployed line starts in (`deployment.initial_shape`;
+    /// default straight and unstretched; see [`InitialShape`]).
+    #[serde(default, skip_serializing_if = "InitialShape::is_straight")]
+    pub shape: InitialShape,
+    /// Fully deployed: the distance from the lead to the follower at the
+    /// start along the line's direction, m (`deployment.span`; `None`: the
+    /// tether length). A straight line shorter than its span starts
+    /// stretched, a longer one slack (the nodes evenly spread on the
+    /// chord); with a fixed follower it is where the follower is held.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_m: Option<f64>,
+}
+
+/// The initial shape of a fully deployed line
+/// (`deployment.initial_shape`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum InitialShape {
+    /// Straight along the deployment direction, every node moving with the
+    /// velocity interpolated between the ends' (default).
+    #[default]
+    Straight,
+    /// The static equilibrium under the initial conditions (hanging, or
+    /// towed at the held end's constant velocity), found by Newton's method
+    /// ([`crate::equilibrium`]); every node starts with the held end's
+    /// velocity.
+    Equilibrium {
+        /// Convergence tolerance, dimensionless (`deployment.equilibrium_tolerance`,
+        /// default 1e-9, in (0, 0.01]): the full Newton correction is below
+        /// this × the tether length at every node.
+        tolerance: f64,
+        /// Most Newton iterations (`deployment.equilibrium_max_iterations`,
+        /// default 500, >= 1).
+        max_iterations: u32,
+    },
+}
+
+impl InitialShape {
+    /// The default tolerance of the equilibrium solve, dimensionless.
+    pub const DEFAULT_TOLERANCE: f64 = 1e-9;
+    /// The default iteration budget of the equilibrium solve.
+    pub const DEFAULT_MAX_ITERATIONS: u32 = 500;
+
+    /// The equilibrium start with the default solver settings.
+    pub fn equilibrium() -> Self {
+        InitialShape::Equilibrium {
+            tolerance: Self::DEFAULT_TOLERANCE,
+            max_iterations: Self::DEFAULT_MAX_ITERATIONS,
+        }
+    }
+
+    /// Whether this is the default straight start.
+    pub fn is_straight(&self) -> bool {
+        matches!(self, InitialShape::Straight)
+    }
 }
 
 /// The reference frame the system moves in.
@@ -787,6 +842,7 @@ impl SystemConfig {
             finite_vec("follower.initial_velocity", v, "m/s")?;
         }
         non_negative("release.separation_time", i.separation_time_s, "s")?;
+        self.validate_initial_shape()?;
         if let Some(g) = &self.environment.ground_contact {
             check(
                 self.environment.ground,
@@ -930,6 +986,8 @@ impl SystemConfig {
                 lead_velocity_m_s: [500.0 * FOOT_M, 0.0, 0.0],
                 follower_velocity_m_s: None,
                 separation_time_s: 0.0,
+                shape: InitialShape::Straight,
+                span_m: None,
             },
             environment: Environment {
                 frame: Frame::FlatEarth,
@@ -945,6 +1003,61 @@ impl SystemConfig {
             steady_state: SteadyStateConfig::default(),
             space: SpaceConfig::default(),
         }
+    }
+}
+
+impl SystemConfig {
+    /// Checks `deployment.span`, `deployment.initial_shape` and its solver
+    /// settings (the physical preconditions of an equilibrium are checked
+    /// by [`crate::equilibrium`]).
+    fn validate_initial_shape(&self) -> Result<(), ConfigError> {
+        let fully = matches!(self.deployment, Deployment::FullyDeployed { .. });
+        let l = self.tether.length_m;
+        if let Some(span) = self.initial.span_m {
+            check(
+                fully,
+                "deployment.span",
+                span,
+                "m",
+                "no span unless deployment.method = \"fully-deployed\"",
+            )?;
+            check(
+                span.is_finite() && span > 0.0 && span < 2.0 * l,
+                "deployment.span",
+                span,
+                "m",
+                &format!("0 < span < twice tether.length ({} m)", 2.0 * l),
+            )?;
+        }
+        if let InitialShape::Equilibrium {
+            tolerance,
+            max_iterations,
+        } = self.initial.shape
+        {
+            if !fully {
+                return Err(ConfigError::new(
+                    "deployment.initial_shape",
+                    "\"equilibrium\"",
+                    "\"straight\" unless deployment.method = \"fully-deployed\" (the equilibrium \
+                     start is for a line that is all out)",
+                ));
+            }
+            check(
+                tolerance.is_finite() && tolerance > 0.0 && tolerance <= 0.01,
+                "deployment.equilibrium_tolerance",
+                tolerance,
+                "",
+                "a tolerance in (0, 0.01] (a fraction of tether.length)",
+            )?;
+            check(
+                max_iterations >= 1,
+                "deployment.equilibrium_max_iterations",
+                max_iterations as f64,
+                "",
+                "at least 1",
+            )?;
+        }
+        Ok(())
     }
 }
 
