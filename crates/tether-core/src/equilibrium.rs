@@ -155,14 +155,12 @@ fn steady_velocity(p: &Params) -> Result<Vector3<f64>, ConfigError> {
         EndMotion::PrescribedVelocity { velocity_m_s } => Some(Vector3::from(*velocity_m_s)),
     };
     let v = match (held(&c.lead.motion), held(&c.follower.motion)) {
-        (None, None) => {
-            return Err(ConfigError::new(
-                KEY,
-                "\"equilibrium\" with both ends free",
-                "a held end (lead.motion or follower.motion = \"fixed\" or \"prescribed\"): a free \
+        (None, None) => return Err(ConfigError::new(
+            KEY,
+            "\"equilibrium\" with both ends free",
+            "a held end (lead.motion or follower.motion = \"fixed\" or \"prescribed\"): a free \
                  system has no static equilibrium, it falls",
-            ))
-        }
+        )),
         (Some(a), Some(b)) if a != b => {
             return Err(ConfigError::new(
                 KEY,
@@ -177,8 +175,7 @@ fn steady_velocity(p: &Params) -> Result<Vector3<f64>, ConfigError> {
         }
         (Some(a), _) | (None, Some(a)) => a,
     };
-    if matches!(c.lead.motion, EndMotion::Free) && Vector3::from(c.initial.lead_velocity_m_s) != v
-    {
+    if matches!(c.lead.motion, EndMotion::Free) && Vector3::from(c.initial.lead_velocity_m_s) != v {
         return err(
             "release.velocity",
             &format!("{:?} m/s", c.initial.lead_velocity_m_s),
@@ -454,7 +451,11 @@ pub fn solve(p: &Params, straight: &[f64]) -> Result<Option<Equilibrium>, Config
     let colours = 2 * bw + 1;
     let kd = 3 * bw + 2;
     let mut a = Banded::new(3 * nodes, kd, kd);
-    let l_min = p.chain.rest_length_m.iter().fold(f64::INFINITY, |m, &v| m.min(v));
+    let l_min = p
+        .chain
+        .rest_length_m
+        .iter()
+        .fold(f64::INFINITY, |m, &v| m.min(v));
     let h = 1e-5 * l_min;
 
     let mut f = s.forces(&x);
@@ -764,7 +765,9 @@ mod tests {
         let mut dense = vec![vec![0.0; n]; n];
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         for (i, row) in dense.iter_mut().enumerate() {

@@ -95,7 +95,10 @@ impl Catenary {
                 t *= 0.5;
             }
         }
-        assert!(norm(f(hv)) < 1e-10 * l0, "the closed form's H, V did not converge");
+        assert!(
+            norm(f(hv)) < 1e-10 * l0,
+            "the closed form's H, V did not converge"
+        );
         Catenary {
             w,
             ea,
@@ -147,7 +150,9 @@ fn hanging(beads: usize) -> SystemConfig {
 fn catenary_errors(beads: usize, exact: &Catenary) -> (f64, f64, f64, u32) {
     let c = hanging(beads);
     let p = Params::new(&c).unwrap();
-    let e = equilibrium_start(&p).unwrap().expect("an equilibrium start");
+    let e = equilibrium_start(&p)
+        .unwrap()
+        .expect("an equilibrium start");
     let y = &e.state;
     let origin = node(y, 0);
     // H: every element's horizontal tension component (all equal at
@@ -281,7 +286,10 @@ fn val_equilibrium_towed_line_matches_the_settled_dynamic_run() {
     );
     // The towed shape is far from straight: the drogue hangs below.
     assert!(follower.z < -5.0, "{follower:?}");
-    assert!(diff < 1e-3, "equilibrium and settled run differ by {diff} m");
+    assert!(
+        diff < 1e-3,
+        "equilibrium and settled run differ by {diff} m"
+    );
 }
 
 /// A run started from the towed equilibrium stays there: nodes move with
@@ -355,5 +363,8 @@ fn equilibrium_start_errors_name_the_key() {
     let y = Simulation::new(&c).unwrap().initial_state();
     let a = ANGLE.to_radians();
     let f = node(&y, 11);
-    assert!((f - Vector3::new(0.0, 0.0, 100.0) - Vector3::new(a.cos(), 0.0, a.sin()) * CHORD).norm() < 1e-12);
+    assert!(
+        (f - Vector3::new(0.0, 0.0, 100.0) - Vector3::new(a.cos(), 0.0, a.sin()) * CHORD).norm()
+            < 1e-12
+    );
 }

@@ -10,8 +10,9 @@ use tether_core::atmosphere::Atmosphere;
 use tether_core::config::{
     unit_vector, AppliedForceConfig, AxialLaw, BodyConfig, Damping, Deployment,
     ElectrodynamicConfig, EndMotion, Environment, ForceTarget, GroundContactConfig,
-    InitialConditions, InitialShape, QuadConfig, ReelConfig, RetrievalConfig, RetrievalLaw, SeveranceConfig,
-    SkipRopeConfig, SolverConfig, SpaceConfig, SteadyStateConfig, TetherConfig, Vec3,
+    InitialConditions, InitialShape, QuadConfig, ReelConfig, RetrievalConfig, RetrievalLaw,
+    SeveranceConfig, SkipRopeConfig, SolverConfig, SpaceConfig, SteadyStateConfig, TetherConfig,
+    Vec3,
 };
 use tether_core::drag_table::DragTable;
 use tether_core::integrator::MethodKind;
