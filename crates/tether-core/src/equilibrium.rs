@@ -299,6 +299,7 @@ impl Banded {
     }
 
     /// Solves `A x = b` in place after [`Banded::factor`].
+    #[allow(clippy::needless_range_loop)]
     fn solve(&self, b: &mut [f64]) {
         let n = self.n;
         for k in 0..n {
@@ -412,6 +413,7 @@ impl<'a> Solver<'a> {
 /// state of [`crate::deployment::initial_state`]'s straight shape):
 /// see the module docs. `Ok(None)` when the scenario asks for the straight
 /// start.
+#[allow(clippy::needless_range_loop)]
 pub fn solve(p: &Params, straight: &[f64]) -> Result<Option<Equilibrium>, ConfigError> {
     let InitialShape::Equilibrium {
         tolerance,
@@ -600,7 +602,7 @@ pub fn solve(p: &Params, straight: &[f64]) -> Result<Option<Equilibrium>, Config
                 break;
             }
             let s0: f64 = f.total.iter().zip(&dx).map(|(r, d)| r.dot(d)).sum();
-            if !(s0 > 0.0) {
+            if s0.is_nan() || s0 <= 0.0 {
                 mu = (mu * 10.0).max(1e-3 * mu0);
                 continue;
             }

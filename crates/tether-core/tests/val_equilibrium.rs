@@ -309,8 +309,11 @@ fn val_equilibrium_towed_start_stays_steady() {
         for (a, b) in now.iter().zip(&start) {
             moved = moved.max((a - b).norm());
         }
-        for e in 0..elements {
-            dt = dt.max((rec.tension_n[k * elements + e] - t0[e]).abs());
+        for (t, t_start) in rec.tension_n[k * elements..(k + 1) * elements]
+            .iter()
+            .zip(&t0)
+        {
+            dt = dt.max((t - t_start).abs());
         }
     }
     println!(
