@@ -338,8 +338,6 @@ struct Solver<'a> {
     dy: Vec<f64>,
     free: Vec<bool>,
     mass: Vec<f64>,
-    /// Load factor on everything but tension (1 = the real problem).
-    load: f64,
     evals: u64,
 }
 
@@ -382,13 +380,7 @@ impl<'a> Solver<'a> {
         for i in 0..nodes {
             if self.free[i] {
                 let a = Vector3::new(self.dy[6 * i + 3], self.dy[6 * i + 4], self.dy[6 * i + 5]);
-                let full = a * self.mass[i];
-                // Load factor: tension plus `load` times the rest.
-                total[i] = if self.load == 1.0 {
-                    full
-                } else {
-                    tension[i] + (full - tension[i]) * self.load
-                };
+                total[i] = a * self.mass[i];
             } else {
                 tension[i] = Vector3::zeros();
             }
@@ -443,7 +435,6 @@ pub fn solve(p: &Params, straight: &[f64]) -> Result<Option<Equilibrium>, Config
         dy: vec![0.0; dim],
         free,
         mass,
-        load: 1.0,
         evals: 0,
     };
     let mut x: Vec<Vector3<f64>> = (0..nodes).map(|i| crate::model::pos(&y, i)).collect();

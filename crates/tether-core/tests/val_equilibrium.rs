@@ -371,3 +371,48 @@ fn equilibrium_start_errors_name_the_key() {
             < 1e-12
     );
 }
+
+/// Bending in the statics (the banded Jacobian of block bandwidth 2): a
+/// horizontal cantilever clamped at a fixed lead under its own weight and
+/// a tip mass, whose static tip deflection is
+/// `w L⁴/(8 EI) + P L³/(3 EI)` (Euler–Bernoulli, small deflection),
+/// converging with the bead count as the dynamic mean of
+/// `tests/val_bending.rs` does (docs/model.md, *Bending*).
+#[test]
+fn val_equilibrium_cantilever_under_its_own_weight() {
+    let (l, rho, ei, tip) = (1.0, 0.1, 100.0, 0.005);
+    let mut last = f64::INFINITY;
+    for beads in [5, 10, 20] {
+        let mut c = SystemConfig::frost1999_nominal();
+        c.environment.atmosphere = tether_core::atmosphere::Atmosphere::Vacuum;
+        c.environment.ground = false;
+        c.deployment = Deployment::FullyDeployed {
+            direction: Some([1.0, 0.0, 0.0]),
+        };
+        c.lead.motion = EndMotion::Fixed;
+        c.initial.lead_position_m = [0.0; 3];
+        c.initial.lead_velocity_m_s = [0.0; 3];
+        c.follower.mass_kg = tip;
+        c.tether.length_m = l;
+        c.tether.linear_density_kg_m = rho;
+        c.tether.axial_stiffness_n = 1.0e5;
+        c.tether.beads = beads;
+        c.tether.bending_stiffness_n_m2 = ei;
+        c.tether.lead_tangent = Some([1.0, 0.0, 0.0]);
+        c.initial.shape = InitialShape::equilibrium();
+        let g = c.environment.gravity_m_s2;
+        let exact = rho * g * l.powi(4) / (8.0 * ei) + tip * g * l.powi(3) / (3.0 * ei);
+        let p = Params::new(&c).unwrap();
+        let e = equilibrium_start(&p).unwrap().unwrap();
+        let depth = -node(&e.state, beads + 1).z;
+        let err = (depth - exact).abs() / exact;
+        println!(
+            "cantilever, {beads} beads: tip deflection {depth:.6e} m against {exact:.6e} m, \
+             error {err:.3e}; {} iterations, relative residual {:.1e}",
+            e.report.iterations, e.report.relative_residual
+        );
+        assert!(err < last / 3.0, "second order with bead count");
+        last = err;
+    }
+    assert!(last < 3e-3, "{last}");
+}
