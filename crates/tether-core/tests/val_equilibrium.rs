@@ -416,3 +416,54 @@ fn val_equilibrium_cantilever_under_its_own_weight() {
     }
     assert!(last < 3e-3, "{last}");
 }
+
+/// An axial law in the statics: a line hanging from a fixed lead with a
+/// 2 kg weight, under a tabulated strain–tension curve; each element's
+/// static strain is the table's inverse at the weight it carries (the
+/// follower and the beads below it).
+#[test]
+fn val_equilibrium_hanging_weight_follows_the_tension_table() {
+    let strain = vec![0.0, 0.002, 0.01, 0.05];
+    let tension = vec![0.0, 10.0, 30.0, 80.0];
+    let mut c = SystemConfig::frost1999_nominal();
+    c.environment.atmosphere = tether_core::atmosphere::Atmosphere::Vacuum;
+    c.environment.ground = false;
+    c.deployment = Deployment::FullyDeployed {
+        direction: Some([0.3, 0.0, -1.0]),
+    };
+    c.lead.motion = EndMotion::Fixed;
+    c.initial.lead_position_m = [0.0, 0.0, 100.0];
+    c.initial.lead_velocity_m_s = [0.0; 3];
+    c.follower.mass_kg = 2.0;
+    c.tether.length_m = 10.0;
+    c.tether.linear_density_kg_m = 0.05;
+    c.tether.beads = 9;
+    c.tether.axial_law = tether_core::config::AxialLaw::Table {
+        strain: strain.clone(),
+        tension_n: tension.clone(),
+    };
+    c.tether.axial_stiffness_n =
+        tether_core::config::AxialLaw::table_max_slope_n(&strain, &tension);
+    c.initial.shape = InitialShape::equilibrium();
+    let g = c.environment.gravity_m_s2;
+    let p = Params::new(&c).unwrap();
+    let e = equilibrium_start(&p).unwrap().unwrap();
+    let inverse = |t: f64| {
+        let i = (1..tension.len()).find(|&i| t <= tension[i]).unwrap();
+        strain[i - 1]
+            + (t - tension[i - 1]) * (strain[i] - strain[i - 1]) / (tension[i] - tension[i - 1])
+    };
+    let n = p.chain.elements;
+    let mut worst = 0.0f64;
+    for k in 0..n {
+        let carried = g * (c.follower.mass_kg + p.chain.bead_mass_kg * (n - 1 - k) as f64);
+        let d = (node(&e.state, k + 1) - node(&e.state, k)).norm();
+        let eps = d / p.chain.rest_length_m[k] - 1.0;
+        worst = worst.max((eps - inverse(carried)).abs() / inverse(carried));
+        // The line hangs straight down.
+        let u = (node(&e.state, k + 1) - node(&e.state, k)) / d;
+        assert!((u.z + 1.0).abs() < 1e-9, "element {k} direction {u:?}");
+    }
+    println!("table law: largest relative strain error {worst:.2e}");
+    assert!(worst < 1e-8, "{worst}");
+}
