@@ -52,7 +52,7 @@ initial_shape = "equilibrium"
 
 
 def test_a_run_from_the_towed_equilibrium_stays_there() -> None:
-    r = tether.run(tether.Scenario.from_toml(TOWED))
+    r = tether.run(tether.Scenario.from_str(TOWED))
     lead = np.asarray(r.lead.position)
     beads = np.asarray(r.beads) - lead[:, None, :]
     # The drogue hangs below the lead, and nothing moves relative to it.
@@ -63,7 +63,7 @@ def test_a_run_from_the_towed_equilibrium_stays_there() -> None:
 
 
 def test_no_equilibrium_names_the_key() -> None:
-    s = tether.Scenario.from_toml(TOWED)
+    s = tether.Scenario.from_str(TOWED)
     with pytest.raises(tether.ScenarioError, match="deployment.initial_shape"):
         s.set("lead.motion", "free")
         tether.run(s)
