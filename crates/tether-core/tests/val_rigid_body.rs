@@ -255,29 +255,47 @@ fn val_weathercock_frequency_and_damping() {
 }
 
 /// Zero offset, no aerodynamic tables and a spherical inertia: the rigid
-/// follower moves as the point mass does. The right-hand side's
-/// translational part is the same bit for bit (a unit test in `rigid.rs`);
-/// a whole run differs only through the step-size control (its error norm
-/// counts the 7 rotational states too), so to the integrator's tolerance.
+/// follower is the point mass, bit for bit, over a whole run, with each
+/// integrator. Its rotational states never change (no moment, `ω = 0`), so
+/// their error is exactly 0, and the error norm (the larger of the RMS
+/// over the translational state and over the rotational one, see
+/// docs/model.md) and the initial step are those of the point-mass run:
+/// the same steps, Jacobian updates, switches and samples. The reference
+/// is the point-mass run itself (an independent code path: no rigid end).
 #[test]
-fn val_spherical_rigid_body_without_offset_flies_as_point_mass() {
-    let mut c = SystemConfig::frost1999_nominal();
-    c.solver.end_time_s = 8.0;
-    c.tether.beads = 20;
-    c.solver.rtol = 1e-10;
-    c.solver.atol = 1e-10;
-    let point = Simulation::new(&c).unwrap().run_summary().unwrap();
-    c.follower.rigid = Some(RigidBodyConfig::principal([0.2; 3]));
-    let rigid = Simulation::new(&c).unwrap().run_summary().unwrap();
-    let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-300);
-    // Ranges at 1e-7; the largest tension to 1e-5, as it is the largest
-    // over the accepted steps, which fall elsewhere in the two runs.
-    let pairs = [
-        (rigid.max_tension_n, point.max_tension_n, 1e-5),
-        (rigid.lead_range_m, point.lead_range_m, 1e-7),
-        (rigid.follower_range_m, point.follower_range_m, 1e-7),
-    ];
-    for (a, b, tol) in pairs {
-        assert!(rel(a, b) < tol, "{a} vs {b}");
+fn val_rigid_zero_offset_is_point_mass_bit_for_bit() {
+    for method in [
+        MethodKind::Dopri5,
+        MethodKind::Rosenbrock,
+        MethodKind::Rodas4p,
+        MethodKind::Auto,
+    ] {
+        // The shipped nominal scenario (scenarios/frost1999/nominal.toml),
+        // shortened to just past the snatch.
+        let mut c = SystemConfig::frost1999_nominal();
+        c.solver.end_time_s = 8.0;
+        c.tether.beads = 20;
+        c.solver.method = method;
+        let (mut point, point_rec) = Simulation::new(&c).unwrap().run_recorded(20.0).unwrap();
+        c.follower.rigid = Some(RigidBodyConfig::principal([0.2; 3]));
+        let (mut rigid, mut rigid_rec) = Simulation::new(&c).unwrap().run_recorded(20.0).unwrap();
+        assert!(point.steps_accepted > 50, "{method:?}: a real run");
+        assert_eq!(point.steps_accepted, rigid.steps_accepted, "{method:?}");
+        assert_eq!(point.steps_rejected, rigid.steps_rejected, "{method:?}");
+        assert_eq!(point.rhs_evals, rigid.rhs_evals, "{method:?}");
+        assert_eq!(point.integrator, rigid.integrator, "{method:?}");
+        // The attitude stays the identity and the body at rest.
+        let rot = std::mem::take(&mut rigid_rec.follower_rotation);
+        assert_eq!(rot.len(), point_rec.time_s.len());
+        for r in &rot {
+            assert_eq!(r.attitude, [1.0, 0.0, 0.0, 0.0], "{method:?}");
+            assert_eq!(r.angular_velocity_rad_s, [0.0; 3], "{method:?}");
+        }
+        // Every sample and step time, bit for bit (`{:?}` of an f64 is its
+        // shortest round-trip form: equal strings are equal bits).
+        assert_eq!(format!("{point_rec:?}"), format!("{rigid_rec:?}"), "{method:?}");
+        assert!(rigid.rigid_bodies.take().is_some());
+        (point.wall_time_s, rigid.wall_time_s) = (0.0, 0.0);
+        assert_eq!(format!("{point:?}"), format!("{rigid:?}"), "{method:?}");
     }
 }

@@ -17,7 +17,10 @@
 //! side, z up; the station frame in orbit):
 //!
 //! - `"tether"` ([`scene_update`]): a `LINE_STRIP` through the lead, every
-//!   released bead and the follower, and a sphere at each body;
+//!   released bead and the follower, and a sphere at each point-mass body;
+//!   a rigid body ([`scene_update_with_bodies`]) is a box long along its
+//!   body x axis with an arrow out of its nose, at its centre of mass with
+//!   its attitude as `pose.orientation`;
 //! - `"structure"` ([`structure_entity`], scenarios with quads only): each
 //!   quad as two triangles (both windings, so that it shows from either
 //!   side), its outline as a `LINE_LOOP` and its name as a text at its
@@ -32,7 +35,7 @@
 use serde::Serialize;
 use serde_json::Value;
 use tether_core::config::QuadConfig;
-use tether_core::output::ContactSample;
+use tether_core::output::{ContactSample, RotationSample};
 
 /// Schema name of the scene topic.
 pub const SCENE_UPDATE_SCHEMA_NAME: &str = "foxglove.SceneUpdate";
@@ -219,6 +222,17 @@ pub struct ArrowPrimitive {
     pub color: Color,
 }
 
+/// `foxglove.CubePrimitive`: a box centred on its pose.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CubePrimitive {
+    /// Centre and orientation.
+    pub pose: Pose,
+    /// Edge lengths along the pose's x, y and z axes, m.
+    pub size: Xyz,
+    /// Colour.
+    pub color: Color,
+}
+
 /// `foxglove.TriangleListPrimitive`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TriangleListPrimitive {
@@ -260,7 +274,7 @@ pub struct KeyValuePair {
     pub value: String,
 }
 
-/// `foxglove.SceneEntity` (cubes, cylinders and models are not used).
+/// `foxglove.SceneEntity` (cylinders and models are not used).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SceneEntity {
     /// Timestamp.
@@ -277,8 +291,8 @@ pub struct SceneEntity {
     pub metadata: Vec<KeyValuePair>,
     /// Arrows.
     pub arrows: Vec<ArrowPrimitive>,
-    /// Cubes (unused).
-    pub cubes: Vec<Value>,
+    /// Cubes (the rigid end bodies).
+    pub cubes: Vec<CubePrimitive>,
     /// Spheres.
     pub spheres: Vec<SpherePrimitive>,
     /// Cylinders (unused).
@@ -368,6 +382,12 @@ const FOLLOWER_COLOR: Color = Color {
     b: 0.95,
     a: 1.0,
 };
+const NOSE_COLOR: Color = Color {
+    r: 1.0,
+    g: 1.0,
+    b: 1.0,
+    a: 1.0,
+};
 const LINE_COLOR: Color = Color {
     r: 0.95,
     g: 0.85,
@@ -414,32 +434,76 @@ const FORCE_COLOR: Color = Color {
 /// The scene at `time_ns`: the line strip through `line_points` (lead first,
 /// follower last) and the two body spheres.
 pub fn scene_update(time_ns: u64, line_points: &[[f64; 3]], style: &SceneStyle) -> SceneUpdate {
-    let sphere = |p: [f64; 3], d: f64, color: Color| SpherePrimitive {
-        pose: Pose::at(p),
-        size: Xyz { x: d, y: d, z: d },
-        color,
-    };
-    let mut spheres = Vec::with_capacity(2);
+    scene_update_with_bodies(time_ns, line_points, [None, None], style)
+}
+
+/// [`scene_update`] with the rigid end bodies oriented: `rotations` holds the
+/// lead's and the follower's [`RotationSample`] when that end is rigid. A
+/// rigid body is drawn at its centre of mass as a box of 3 × 1 × 1 body
+/// diameters, long along its body x axis, and an arrow from its centre
+/// along body +x (the nose) that sticks out one diameter beyond the box,
+/// both with `pose.orientation` = its attitude quaternion (body → world, as
+/// in `bodies.csv`); a point-mass end is the sphere of [`scene_update`],
+/// unchanged.
+pub fn scene_update_with_bodies(
+    time_ns: u64,
+    line_points: &[[f64; 3]],
+    rotations: [Option<&RotationSample>; 2],
+    style: &SceneStyle,
+) -> SceneUpdate {
+    let mut entity = SceneEntity::empty(time_ns, ENTITY_ID);
     if let (Some(&lead), Some(&follower)) = (line_points.first(), line_points.last()) {
-        spheres.push(sphere(lead, style.lead_diameter_m, LEAD_COLOR));
-        spheres.push(sphere(follower, style.follower_diameter_m, FOLLOWER_COLOR));
+        let ends = [
+            (lead, style.lead_diameter_m, LEAD_COLOR),
+            (follower, style.follower_diameter_m, FOLLOWER_COLOR),
+        ];
+        for ((p, d, color), rotation) in ends.into_iter().zip(rotations) {
+            match rotation {
+                None => entity.spheres.push(SpherePrimitive {
+                    pose: Pose::at(p),
+                    size: Xyz { x: d, y: d, z: d },
+                    color,
+                }),
+                Some(r) => {
+                    let [w, x, y, z] = r.attitude;
+                    let pose = Pose {
+                        position: r.centre_of_mass_m.into(),
+                        orientation: Quaternion { x, y, z, w },
+                    };
+                    entity.cubes.push(CubePrimitive {
+                        pose,
+                        size: Xyz {
+                            x: 3.0 * d,
+                            y: d,
+                            z: d,
+                        },
+                        color,
+                    });
+                    entity.arrows.push(ArrowPrimitive {
+                        pose,
+                        shaft_length: 1.75 * d,
+                        shaft_diameter: 0.25 * d,
+                        head_length: 0.75 * d,
+                        head_diameter: 0.6 * d,
+                        color: NOSE_COLOR,
+                    });
+                }
+            }
+        }
     }
+    entity.lines.push(LinePrimitive {
+        kind: LINE_STRIP,
+        pose: Pose::at([0.0; 3]),
+        thickness: style.line_thickness_px,
+        scale_invariant: true,
+        points: line_points.iter().map(|&p| p.into()).collect(),
+        color: LINE_COLOR,
+        colors: Vec::new(),
+        indices: Vec::new(),
+    });
     SceneUpdate {
         deletions: Vec::new(),
-        entities: vec![SceneEntity {
-            spheres,
-            lines: vec![LinePrimitive {
-                kind: LINE_STRIP,
-                pose: Pose::at([0.0; 3]),
-                thickness: style.line_thickness_px,
-                scale_invariant: true,
-                points: line_points.iter().map(|&p| p.into()).collect(),
-                color: LINE_COLOR,
-                colors: Vec::new(),
-                indices: Vec::new(),
-            }],
-            ..SceneEntity::empty(time_ns, ENTITY_ID)
-        }],
+        entities: vec![entity],
     }
 }
 
@@ -928,5 +992,37 @@ mod tests {
                 assert!((r[k] - d[k]).abs() < 1e-12, "{d:?} -> {r:?}");
             }
         }
+    }
+
+    /// A rigid end is drawn as a box and a nose arrow at its centre of mass
+    /// with its attitude; the point-mass end keeps its sphere, and a scene
+    /// without rigid ends is the one of `scene_update`, field for field.
+    #[test]
+    fn rigid_bodies_are_oriented_boxes() {
+        let style = SceneStyle::for_bodies(0.16, 0.16, 300.0);
+        let points = [[1.0, 2.0, 3.0], [0.5, 0.0, 0.0], [0.0, 0.0, 0.0]];
+        let plain = serde_json::to_value(scene_update(7, &points, &style)).unwrap();
+        let same = scene_update_with_bodies(7, &points, [None, None], &style);
+        assert_eq!(serde_json::to_value(same).unwrap(), plain);
+        let r = RotationSample {
+            attitude: [0.5f64.sqrt(), 0.0, -(0.5f64.sqrt()), 0.0],
+            centre_of_mass_m: [-0.9, 0.0, 0.1],
+            ..RotationSample::default()
+        };
+        let msg =
+            serde_json::to_value(scene_update_with_bodies(7, &points, [None, Some(&r)], &style))
+                .unwrap();
+        check(&msg, &scene_update_schema(), "");
+        let e = &msg["entities"][0];
+        assert_eq!(e["spheres"].as_array().unwrap().len(), 1);
+        assert_eq!(e["spheres"][0], plain["entities"][0]["spheres"][0]);
+        assert_eq!(e["lines"], plain["entities"][0]["lines"]);
+        let q = json!({"x": 0.0, "y": -(0.5f64.sqrt()), "z": 0.0, "w": 0.5f64.sqrt()});
+        for shape in [&e["cubes"][0], &e["arrows"][0]] {
+            assert_eq!(shape["pose"]["orientation"], q);
+            assert_eq!(shape["pose"]["position"], json!({"x": -0.9, "y": 0.0, "z": 0.1}));
+        }
+        let d = style.follower_diameter_m;
+        assert_eq!(e["cubes"][0]["size"], json!({"x": 3.0 * d, "y": d, "z": d}));
     }
 }

@@ -13,7 +13,7 @@
 //! | `/tension` | `tether.Tension` | `time_s`, `tension_n` (one per element, from the lead), `max_tension_n`, `max_tension_element`, `tension_lead_end_n`, `tension_follower_end_n` |
 //! | `/beads` | `tether.Beads` | `time_s`, `released`, `positions` (bead 1..n−1, `{x, y, z}` or `null` while on the reel) |
 //! | `/events` | `tether.Event` | `time_s`, `kind`, `detail` |
-//! | `/scene` | `foxglove.SceneUpdate` | entity `tether` in frame `world`: the line strip lead → released beads → follower, and the two bodies as spheres; with a structure also the entities `structure` (the quads, outlined and named) and `contacts` (contact points, force arrows, labels) — see [`foxglove`] |
+//! | `/scene` | `foxglove.SceneUpdate` | entity `tether` in frame `world`: the line strip lead → released beads → follower, and the two bodies as spheres (a rigid body: a box along its body x axis and a nose arrow, `pose.orientation` = its attitude quaternion); with a structure also the entities `structure` (the quads, outlined and named) and `contacts` (contact points, force arrows, labels) — see [`foxglove`] |
 //! | `/log` | `foxglove.Log` | every event once more, for Foxglove's Log panel: `timestamp`, `level` (2 = info; 3 = warning for `line-through-panel`), `message` ("snatch-load (…) at 6.76 s"), `name` = `tether` |
 //! | `/tf` | `foxglove.FrameTransform` | two per sample: frames `lead` and `follower` in `world` (translation = the body's position, identity rotation; a rigid body's centre of mass and attitude), so the 3D panel's display frame can follow a body |
 //! | `/nodes` (`tether run --nodes` only) | `tether.Nodes` | `time_s`; `position`, `velocity`, `acceleration`, `drag` of node 0 (the lead), the beads 1..n−1 and node n (the follower), `{x, y, z}` or `null` while a bead is on the reel; `strain`, `strain_rate_1_s` of elements 0..n−1 (number, or `null` for one not in the air) — see [`nodes_schema`] |
@@ -601,7 +601,12 @@ impl<W: Write + Seek> McapRun<W> {
         points.push(s.lead.position_m);
         points.extend(s.bead_position_m.iter().filter(|p| released(p)).copied());
         points.push(s.follower.position_m);
-        let mut scene = foxglove::scene_update(t, &points, &self.style);
+        let mut scene = foxglove::scene_update_with_bodies(
+            t,
+            &points,
+            [s.lead_rotation.as_ref(), s.follower_rotation.as_ref()],
+            &self.style,
+        );
         self.points = points;
         if let Some(structure) = &self.structure {
             let mut e = structure.clone();

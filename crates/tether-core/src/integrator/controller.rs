@@ -102,11 +102,39 @@ impl PiController {
     }
 }
 
+/// The scaled error norm of a step from the sums of squared scaled errors
+/// of the two groups of [`OdeSystem::error_norm_split`]: `sum_a` over `n_a`
+/// components and `sum_b` over `n_b`. The larger of the two RMS values
+/// (NaN if either is NaN); with `n_b = 0` exactly Hairer's single RMS
+/// `√(sum_a / n_a)`, so a system with one group gets the same bits as
+/// before the split. 0 for an empty state.
+#[inline]
+pub(crate) fn grouped_rms(sum_a: f64, n_a: usize, sum_b: f64, n_b: usize) -> f64 {
+    let rms = |sum: f64, n: usize| if n == 0 { 0.0 } else { (sum / n as f64).sqrt() };
+    let a = rms(sum_a, n_a);
+    if n_b == 0 {
+        return a;
+    }
+    let b = rms(sum_b, n_b);
+    if b > a || b.is_nan() {
+        b
+    } else {
+        a
+    }
+}
+
 /// Hairer's `HINIT` starting step for a method of order 5: from the sizes of
 /// `y0`, `f0` and a second-derivative estimate from one explicit Euler step
 /// (one RHS evaluation, counted in `stats`), chooses `h` such that
 /// `h^5 max(|f0|, |y''|) = 0.01` (norms weighted by `atol + rtol |y0|`), but
 /// at most `100 h_euler` and `h_max`.
+///
+/// With two error-norm groups ([`OdeSystem::error_norm_split`]) each group
+/// is sized on its own (weighted 2-norms over its components): the Euler
+/// trial step is the smallest `0.01 |y0|_g / |f0|_g` of the groups whose
+/// `f0` is not zero, and `max(|f0|, |y''|)` the largest over the groups. A
+/// group that does not move (`f0 = 0` and `y'' = 0`) asks for nothing, so
+/// the step is the one of the other group alone, bit for bit.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn initial_step<S: OdeSystem + ?Sized>(
     sys: &mut S,
@@ -120,30 +148,54 @@ pub(crate) fn initial_step<S: OdeSystem + ?Sized>(
     f1: &mut [f64],
     stats: &mut Stats,
 ) -> f64 {
+    let n = y0.len();
+    let split = sys.error_norm_split().min(n);
+    let groups = [0..split, split..n];
     let sk = |y: f64| atol + rtol * y.abs();
-    let (mut dnf, mut dny) = (0.0, 0.0);
-    for (&y, &f) in y0.iter().zip(f0) {
-        dnf += (f / sk(y)).powi(2);
-        dny += (y / sk(y)).powi(2);
+    let mut dnf = [0.0; 2];
+    let mut ask: Option<f64> = None;
+    for (g, range) in groups.iter().enumerate() {
+        if range.is_empty() {
+            continue;
+        }
+        let mut dny = 0.0;
+        for (&y, &f) in y0[range.clone()].iter().zip(&f0[range.clone()]) {
+            dnf[g] += (f / sk(y)).powi(2);
+            dny += (y / sk(y)).powi(2);
+        }
+        let h_g = if dnf[g] <= 1e-10 {
+            continue;
+        } else if dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf[g]).sqrt() * 0.01
+        };
+        ask = Some(ask.map_or(h_g, |h: f64| h.min(h_g)));
     }
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
-    };
+    let mut h = ask.unwrap_or(1e-6);
     h = h.min(h_max);
     for ((y1, &y), &f) in y1.iter_mut().zip(y0).zip(f0) {
         *y1 = y + h * f;
     }
     sys.rhs(t0 + h, y1, f1);
     stats.rhs_evals += 1;
-    let mut der2 = 0.0;
-    for ((&a, &b), &y) in f1.iter().zip(f0).zip(y0) {
-        der2 += ((a - b) / sk(y)).powi(2);
+    let mut der12: f64 = 0.0;
+    for (g, range) in groups.iter().enumerate() {
+        if range.is_empty() {
+            continue;
+        }
+        let mut der2 = 0.0;
+        for ((&a, &b), &y) in f1[range.clone()]
+            .iter()
+            .zip(&f0[range.clone()])
+            .zip(&y0[range.clone()])
+        {
+            der2 += ((a - b) / sk(y)).powi(2);
+        }
+        let der2: f64 = der2.sqrt() / h;
+        // f64::max ignores a NaN der2 (non-finite trial).
+        der12 = der12.max(der2.abs().max(dnf[g].sqrt()));
     }
-    let der2 = der2.sqrt() / h;
-    // f64::max ignores a NaN der2 (non-finite trial).
-    let der12 = der2.abs().max(dnf.sqrt());
     let h1 = if der12 <= 1e-15 {
         (h * 1e-3).max(1e-6)
     } else {

@@ -13,7 +13,7 @@
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use super::controller::{initial_step, ERR_OLD_INIT};
+use super::controller::{grouped_rms, initial_step, ERR_OLD_INIT};
 use super::dense::DenseOutput;
 use super::events::EventState;
 use super::method::{Method, MethodStepper, StepOutcome};
@@ -517,14 +517,15 @@ impl Dopri5Stepper {
         if n == 0 {
             return 0.0;
         }
-        let mut sum = 0.0;
+        let split = sys.error_norm_split().min(n);
+        let mut sums = [0.0; 2];
         for i in 0..n {
             let e =
                 h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             let sk = self.atol + self.rtol * y[i].abs().max(yn[i].abs());
-            sum += (e / sk).powi(2);
+            sums[usize::from(i >= split)] += (e / sk).powi(2);
         }
-        (sum / n as f64).sqrt()
+        grouped_rms(sums[0], split, sums[1], n - split)
     }
 
     /// Hairer's stiffness estimate of the last trial, `h ρ = h ‖k₇ − k₆‖ /

@@ -107,6 +107,20 @@ pub trait OdeSystem {
         Direction::Either
     }
 
+    /// Where the state's second error-norm group begins (`<= dim()`).
+    ///
+    /// The integrators' scaled error norm is the larger of the RMS over
+    /// components `[0, split)` and the RMS over `[split, dim())` (Hairer's
+    /// single RMS when `split == dim()`, the default), and the initial step
+    /// (`HINIT`) takes the smaller of the steps the two groups ask for (see
+    /// `controller.rs`). The tether model puts its rigid ends' rotational
+    /// states (`crate::rigid`) in the second group, so that a body that
+    /// never turns leaves the step sizes of the translational state exactly
+    /// as without it.
+    fn error_norm_split(&self) -> usize {
+        self.dim()
+    }
+
     /// Human-readable name of state component `i` (e.g. "bead 17 velocity
     /// z"), used in error messages. Default: "component i".
     fn component_name(&self, i: usize) -> String {

@@ -38,7 +38,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::controller::{initial_step, ERR_OLD_INIT};
+use super::controller::{grouped_rms, initial_step, ERR_OLD_INIT};
 use super::dopri5::first_non_finite;
 use super::events::EventState;
 use super::hermite::Hermite;
@@ -659,7 +659,8 @@ impl RosenbrockStepper {
             self.stats.linear_solves += 1;
         }
         sc.y_new.copy_from_slice(&self.y);
-        let mut sum = 0.0;
+        let split = sys.error_norm_split().min(n);
+        let mut sums = [0.0; 2];
         for k in 0..n {
             let mut yn = self.y[k];
             let mut e = 0.0;
@@ -669,12 +670,9 @@ impl RosenbrockStepper {
             }
             sc.y_new[k] = yn;
             let sk = self.atol + self.rtol * self.y[k].abs().max(yn.abs());
-            sum += (e / sk).powi(2);
+            sums[usize::from(k >= split)] += (e / sk).powi(2);
         }
-        if n == 0 {
-            return 0.0;
-        }
-        (sum / n as f64).sqrt()
+        grouped_rms(sums[0], split, sums[1], n - split)
     }
 }
 

@@ -793,6 +793,13 @@ impl OdeSystem for TetherOde<'_> {
         self.p.dim()
     }
 
+    /// The rigid ends' rotational states (the tail of the state, see
+    /// [`crate::rigid`]) form the second error-norm group; without rigid
+    /// ends there is one group.
+    fn error_norm_split(&self) -> usize {
+        6 * self.p.nodes() + 2
+    }
+
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let p = self.p;
         let n = p.chain.elements;
