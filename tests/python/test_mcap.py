@@ -59,6 +59,16 @@ radius = 0.05
 mass = 1
 """
 
+#: The small scenario with a rigid follower tied at its nose, spinning, so
+#: that its attitude changes in every axis.
+RIGID_SCENARIO = SCENARIO + """
+[follower.rigid]
+inertia = [0.02, 0.2, 0.2]
+attachment = [0.3, 0, 0]
+yaw_pitch_roll = [10, -5, 20]
+angular_velocity = [3, 1, -2]
+"""
+
 SAMPLE_TOPICS = {"/lead", "/follower", "/reel", "/tension", "/beads", "/scene"}
 TOPICS = SAMPLE_TOPICS | {"/events", "/log", "/tf"}
 SCHEMAS = {
@@ -116,6 +126,19 @@ def space_run(tmp_path_factory):
     out = tmp / "out"
     run_cli(scenario, out)
     return read_run(out)
+
+
+@pytest.fixture(scope="module")
+def rigid_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("mcap-rigid")
+    scenario = tmp / "rigid.toml"
+    scenario.write_text(RIGID_SCENARIO)
+    out = tmp / "out"
+    run_cli(scenario, out)
+    r = read_run(out)
+    with open(out / "bodies.csv", newline="") as f:
+        r["bodies"] = list(csv.DictReader(f))
+    return r
 
 
 def by_topic(run):
@@ -353,7 +376,7 @@ def test_space_scene_draws_structure_and_contacts(space_run):
 VENDORED = REPO / "crates" / "tether-app" / "src" / "output" / "foxglove_schemas"
 
 
-@pytest.mark.parametrize("which", ["run", "space_run"])
+@pytest.mark.parametrize("which", ["run", "space_run", "rigid_run"])
 def test_every_message_validates_against_its_schema(which, request):
     """Every message of every topic is valid under the schema written in the
     file (jsonschema, the schema's own draft); the foxglove.* schemas are
@@ -393,3 +416,38 @@ def test_log_and_frames(run):
     assert last["x"] == pytest.approx(float(row["lead_x_m"]))
     assert last["z"] == pytest.approx(float(row["lead_z_m"]))
     assert lead[-1]["rotation"] == {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
+
+
+def test_scene_draws_the_rigid_body_with_its_attitude(rigid_run):
+    """The rigid follower is a box and a nose arrow at its centre of mass,
+    oriented by the attitude of bodies.csv at the same time (read back from
+    the file, bit for bit); the point-mass lead keeps its sphere; /tf
+    carries the same attitude."""
+    topics = by_topic(rigid_run)
+    rows = {ns(float(r["time_s"])): r for r in rigid_run["bodies"] if r["body"] == "follower"}
+    lead = {m.log_time: d for _, _, m, d in topics["/lead"]}
+    tf = {
+        m.log_time: d
+        for _, _, m, d in topics["/tf"]
+        if d["child_frame_id"] == "follower"
+    }
+    assert len(topics["/scene"]) == len(rows) > 10
+    turned = 0
+    for _, _, message, scene in topics["/scene"]:
+        (entity,) = scene["entities"]
+        row = rows[message.log_time]
+        q = {k: float(row["q" + k]) for k in "xyzw"}
+        centre = {k: float(row[f"cm_{k}_m"]) for k in "xyz"}
+        (cube,) = entity["cubes"]
+        (arrow,) = entity["arrows"]
+        for shape in (cube, arrow):
+            assert shape["pose"]["orientation"] == q
+            assert shape["pose"]["position"] == centre
+        # Long along the body x axis.
+        assert cube["size"]["x"] == 3 * cube["size"]["y"] == 3 * cube["size"]["z"]
+        (sphere,) = entity["spheres"]
+        assert sphere["pose"]["position"] == lead[message.log_time]["position"]
+        assert tf[message.log_time]["rotation"] == q
+        turned += q["w"] < 0.95
+    # It does turn (the attitude is not a constant).
+    assert turned > 0

@@ -257,8 +257,8 @@ fn val_weathercock_frequency_and_damping() {
 /// Zero offset, no aerodynamic tables and a spherical inertia: the rigid
 /// follower is the point mass, bit for bit, over a whole run, with each
 /// integrator. Its rotational states never change (no moment, `ω = 0`), so
-/// their error is exactly 0, and the error norm (the larger of the RMS
-/// over the translational state and over the rotational one, see
+/// their error is exactly 0, and the error norm (the squared errors of
+/// every component over the number of translational ones, see
 /// docs/model.md) and the initial step are those of the point-mass run:
 /// the same steps, Jacobian updates, switches and samples. The reference
 /// is the point-mass run itself (an independent code path: no rigid end).
@@ -293,7 +293,11 @@ fn val_rigid_zero_offset_is_point_mass_bit_for_bit() {
         }
         // Every sample and step time, bit for bit (`{:?}` of an f64 is its
         // shortest round-trip form: equal strings are equal bits).
-        assert_eq!(format!("{point_rec:?}"), format!("{rigid_rec:?}"), "{method:?}");
+        assert_eq!(
+            format!("{point_rec:?}"),
+            format!("{rigid_rec:?}"),
+            "{method:?}"
+        );
         assert!(rigid.rigid_bodies.take().is_some());
         (point.wall_time_s, rigid.wall_time_s) = (0.0, 0.0);
         assert_eq!(format!("{point:?}"), format!("{rigid:?}"), "{method:?}");

@@ -1009,9 +1009,13 @@ mod tests {
             centre_of_mass_m: [-0.9, 0.0, 0.1],
             ..RotationSample::default()
         };
-        let msg =
-            serde_json::to_value(scene_update_with_bodies(7, &points, [None, Some(&r)], &style))
-                .unwrap();
+        let msg = serde_json::to_value(scene_update_with_bodies(
+            7,
+            &points,
+            [None, Some(&r)],
+            &style,
+        ))
+        .unwrap();
         check(&msg, &scene_update_schema(), "");
         let e = &msg["entities"][0];
         assert_eq!(e["spheres"].as_array().unwrap().len(), 1);
@@ -1020,7 +1024,10 @@ mod tests {
         let q = json!({"x": 0.0, "y": -(0.5f64.sqrt()), "z": 0.0, "w": 0.5f64.sqrt()});
         for shape in [&e["cubes"][0], &e["arrows"][0]] {
             assert_eq!(shape["pose"]["orientation"], q);
-            assert_eq!(shape["pose"]["position"], json!({"x": -0.9, "y": 0.0, "z": 0.1}));
+            assert_eq!(
+                shape["pose"]["position"],
+                json!({"x": -0.9, "y": 0.0, "z": 0.1})
+            );
         }
         let d = style.follower_diameter_m;
         assert_eq!(e["cubes"][0]["size"], json!({"x": 3.0 * d, "y": d, "z": d}));

@@ -103,23 +103,24 @@ impl PiController {
 }
 
 /// The scaled error norm of a step from the sums of squared scaled errors
-/// of the two groups of [`OdeSystem::error_norm_split`]: `sum_a` over `n_a`
-/// components and `sum_b` over `n_b`. The larger of the two RMS values
-/// (NaN if either is NaN); with `n_b = 0` exactly Hairer's single RMS
-/// `√(sum_a / n_a)`, so a system with one group gets the same bits as
-/// before the split. 0 for an empty state.
+/// of the two groups of [`OdeSystem::error_norm_split`]: `sum_a` over the
+/// `n_a` components of the first (translational) group and `sum_b` over
+/// the `n_b` of the second (rotational). Every component's squared error
+/// counts as in Hairer's RMS, but the mean is over the first group's
+/// components only, `√((sum_a + sum_b) / n_a)`: components whose error is
+/// zero leave the norm exactly as without them, and adding them does not
+/// loosen the control of the others (as counting them in the mean would).
+/// With `n_b = 0` this is Hairer's RMS `√(sum_a / n_a)`, bit for bit. The
+/// RMS of the second group alone if the first is empty; 0 for an empty
+/// state.
 #[inline]
-pub(crate) fn grouped_rms(sum_a: f64, n_a: usize, sum_b: f64, n_b: usize) -> f64 {
-    let rms = |sum: f64, n: usize| if n == 0 { 0.0 } else { (sum / n as f64).sqrt() };
-    let a = rms(sum_a, n_a);
-    if n_b == 0 {
-        return a;
-    }
-    let b = rms(sum_b, n_b);
-    if b > a || b.is_nan() {
-        b
+pub(crate) fn error_norm(sum_a: f64, n_a: usize, sum_b: f64, n_b: usize) -> f64 {
+    if n_a > 0 {
+        ((sum_a + sum_b) / n_a as f64).sqrt()
+    } else if n_b > 0 {
+        (sum_b / n_b as f64).sqrt()
     } else {
-        a
+        0.0
     }
 }
 

@@ -13,7 +13,7 @@
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use super::controller::{grouped_rms, initial_step, ERR_OLD_INIT};
+use super::controller::{error_norm, initial_step, ERR_OLD_INIT};
 use super::dense::DenseOutput;
 use super::events::EventState;
 use super::method::{Method, MethodStepper, StepOutcome};
@@ -525,7 +525,7 @@ impl Dopri5Stepper {
             let sk = self.atol + self.rtol * y[i].abs().max(yn[i].abs());
             sums[usize::from(i >= split)] += (e / sk).powi(2);
         }
-        grouped_rms(sums[0], split, sums[1], n - split)
+        error_norm(sums[0], split, sums[1], n - split)
     }
 
     /// Hairer's stiffness estimate of the last trial, `h ρ = h ‖k₇ − k₆‖ /

@@ -109,11 +109,11 @@ pub trait OdeSystem {
 
     /// Where the state's second error-norm group begins (`<= dim()`).
     ///
-    /// The integrators' scaled error norm is the larger of the RMS over
-    /// components `[0, split)` and the RMS over `[split, dim())` (Hairer's
-    /// single RMS when `split == dim()`, the default), and the initial step
-    /// (`HINIT`) takes the smaller of the steps the two groups ask for (see
-    /// `controller.rs`). The tether model puts its rigid ends' rotational
+    /// The integrators' scaled error norm sums the squared scaled errors of
+    /// every component but takes the mean over `[0, split)` only,
+    /// `√(Σ_all e_i² / split)` (Hairer's RMS when `split == dim()`, the
+    /// default), and the initial step (`HINIT`) takes the smaller of the
+    /// steps the two groups ask for (see `controller.rs`). The tether model puts its rigid ends' rotational
     /// states (`crate::rigid`) in the second group, so that a body that
     /// never turns leaves the step sizes of the translational state exactly
     /// as without it.

@@ -38,7 +38,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::controller::{grouped_rms, initial_step, ERR_OLD_INIT};
+use super::controller::{error_norm, initial_step, ERR_OLD_INIT};
 use super::dopri5::first_non_finite;
 use super::events::EventState;
 use super::hermite::Hermite;
@@ -672,7 +672,7 @@ impl RosenbrockStepper {
             let sk = self.atol + self.rtol * self.y[k].abs().max(yn.abs());
             sums[usize::from(k >= split)] += (e / sk).powi(2);
         }
-        grouped_rms(sums[0], split, sums[1], n - split)
+        error_norm(sums[0], split, sums[1], n - split)
     }
 }
 
