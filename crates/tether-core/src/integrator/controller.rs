@@ -216,6 +216,74 @@ mod tests {
 
     const H: f64 = 0.1;
 
+    /// `y' = -1000 y` for the first `moving` components (fast, so that
+    /// `HINIT`'s first trial `0.01 |y0| / |f0|` sets the step), `y' = 0` for
+    /// the rest
+    /// (a second error-norm group from `split`).
+    struct Groups {
+        moving: usize,
+        n: usize,
+        split: usize,
+    }
+
+    impl OdeSystem for Groups {
+        fn dim(&self) -> usize {
+            self.n
+        }
+        fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) {
+            for (k, (d, y)) in dydt.iter_mut().zip(y).enumerate() {
+                *d = if k < self.moving { -1000.0 * y } else { 0.0 };
+            }
+        }
+        fn error_norm_split(&self) -> usize {
+            self.split
+        }
+    }
+
+    /// Components that do not move, in a second group, leave the error
+    /// norm and the initial step exactly as without them; in the first
+    /// group (Hairer's single RMS) they would not.
+    #[test]
+    fn a_resting_second_group_changes_nothing() {
+        let (sum, n) = (0.37, 5);
+        let rms = (sum / n as f64).sqrt();
+        assert_eq!(error_norm(sum, n, 0.0, 0).to_bits(), rms.to_bits());
+        assert_eq!(error_norm(sum, n, 0.0, 7).to_bits(), rms.to_bits());
+        assert!(error_norm(sum, n, 0.1, 7) > rms);
+        assert!((error_norm(0.0, 0, 0.28, 7) - 0.2).abs() < 1e-15);
+        assert_eq!(error_norm(0.0, 0, 0.0, 0), 0.0);
+        assert!(error_norm(f64::NAN, n, 0.0, 7).is_nan());
+        assert!(error_norm(sum, n, f64::NAN, 7).is_nan());
+
+        let hinit = |mut sys: Groups| {
+            let y0: Vec<f64> = (0..sys.n).map(|k| 1.0 + k as f64).collect();
+            let mut f0 = vec![0.0; sys.n];
+            sys.rhs(0.0, &y0, &mut f0);
+            let (mut y1, mut f1) = (vec![0.0; sys.n], vec![0.0; sys.n]);
+            let mut stats = Stats::default();
+            initial_step(
+                &mut sys, 0.0, &y0, &f0, 1e-6, 1e-6, 1.0, &mut y1, &mut f1, &mut stats,
+            )
+        };
+        let alone = hinit(Groups {
+            moving: 3,
+            n: 3,
+            split: 3,
+        });
+        let grouped = hinit(Groups {
+            moving: 3,
+            n: 10,
+            split: 3,
+        });
+        let mixed = hinit(Groups {
+            moving: 3,
+            n: 10,
+            split: 10,
+        });
+        assert_eq!(alone.to_bits(), grouped.to_bits());
+        assert_ne!(alone.to_bits(), mixed.to_bits());
+    }
+
     #[test]
     fn defaults_are_hairers() {
         let c = PiController::default();

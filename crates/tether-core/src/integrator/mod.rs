@@ -113,10 +113,10 @@ pub trait OdeSystem {
     /// every component but takes the mean over `[0, split)` only,
     /// `√(Σ_all e_i² / split)` (Hairer's RMS when `split == dim()`, the
     /// default), and the initial step (`HINIT`) takes the smaller of the
-    /// steps the two groups ask for (see `controller.rs`). The tether model puts its rigid ends' rotational
-    /// states (`crate::rigid`) in the second group, so that a body that
-    /// never turns leaves the step sizes of the translational state exactly
-    /// as without it.
+    /// steps the two groups ask for (see `controller.rs`). The tether model
+    /// puts its rigid ends' rotational states (`crate::rigid`) in the
+    /// second group, so that a body that never turns leaves the step sizes
+    /// of the translational state exactly as without it.
     fn error_norm_split(&self) -> usize {
         self.dim()
     }
