@@ -102,11 +102,40 @@ impl PiController {
     }
 }
 
+/// The scaled error norm of a step from the sums of squared scaled errors
+/// of the two groups of [`OdeSystem::error_norm_split`]: `sum_a` over the
+/// `n_a` components of the first (translational) group and `sum_b` over
+/// the `n_b` of the second (rotational). Every component's squared error
+/// counts as in Hairer's RMS, but the mean is over the first group's
+/// components only, `√((sum_a + sum_b) / n_a)`: components whose error is
+/// zero leave the norm exactly as without them, and adding them does not
+/// loosen the control of the others (as counting them in the mean would).
+/// With `n_b = 0` this is Hairer's RMS `√(sum_a / n_a)`, bit for bit. The
+/// RMS of the second group alone if the first is empty; 0 for an empty
+/// state.
+#[inline]
+pub(crate) fn error_norm(sum_a: f64, n_a: usize, sum_b: f64, n_b: usize) -> f64 {
+    if n_a > 0 {
+        ((sum_a + sum_b) / n_a as f64).sqrt()
+    } else if n_b > 0 {
+        (sum_b / n_b as f64).sqrt()
+    } else {
+        0.0
+    }
+}
+
 /// Hairer's `HINIT` starting step for a method of order 5: from the sizes of
 /// `y0`, `f0` and a second-derivative estimate from one explicit Euler step
 /// (one RHS evaluation, counted in `stats`), chooses `h` such that
 /// `h^5 max(|f0|, |y''|) = 0.01` (norms weighted by `atol + rtol |y0|`), but
 /// at most `100 h_euler` and `h_max`.
+///
+/// With two error-norm groups ([`OdeSystem::error_norm_split`]) each group
+/// is sized on its own (weighted 2-norms over its components): the Euler
+/// trial step is the smallest `0.01 |y0|_g / |f0|_g` of the groups whose
+/// `f0` is not zero, and `max(|f0|, |y''|)` the largest over the groups. A
+/// group that does not move (`f0 = 0` and `y'' = 0`) asks for nothing, so
+/// the step is the one of the other group alone, bit for bit.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn initial_step<S: OdeSystem + ?Sized>(
     sys: &mut S,
@@ -120,30 +149,54 @@ pub(crate) fn initial_step<S: OdeSystem + ?Sized>(
     f1: &mut [f64],
     stats: &mut Stats,
 ) -> f64 {
+    let n = y0.len();
+    let split = sys.error_norm_split().min(n);
+    let groups = [0..split, split..n];
     let sk = |y: f64| atol + rtol * y.abs();
-    let (mut dnf, mut dny) = (0.0, 0.0);
-    for (&y, &f) in y0.iter().zip(f0) {
-        dnf += (f / sk(y)).powi(2);
-        dny += (y / sk(y)).powi(2);
+    let mut dnf = [0.0; 2];
+    let mut ask: Option<f64> = None;
+    for (g, range) in groups.iter().enumerate() {
+        if range.is_empty() {
+            continue;
+        }
+        let mut dny = 0.0;
+        for (&y, &f) in y0[range.clone()].iter().zip(&f0[range.clone()]) {
+            dnf[g] += (f / sk(y)).powi(2);
+            dny += (y / sk(y)).powi(2);
+        }
+        let h_g = if dnf[g] <= 1e-10 {
+            continue;
+        } else if dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf[g]).sqrt() * 0.01
+        };
+        ask = Some(ask.map_or(h_g, |h: f64| h.min(h_g)));
     }
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
-    };
+    let mut h = ask.unwrap_or(1e-6);
     h = h.min(h_max);
     for ((y1, &y), &f) in y1.iter_mut().zip(y0).zip(f0) {
         *y1 = y + h * f;
     }
     sys.rhs(t0 + h, y1, f1);
     stats.rhs_evals += 1;
-    let mut der2 = 0.0;
-    for ((&a, &b), &y) in f1.iter().zip(f0).zip(y0) {
-        der2 += ((a - b) / sk(y)).powi(2);
+    let mut der12: f64 = 0.0;
+    for (g, range) in groups.iter().enumerate() {
+        if range.is_empty() {
+            continue;
+        }
+        let mut der2 = 0.0;
+        for ((&a, &b), &y) in f1[range.clone()]
+            .iter()
+            .zip(&f0[range.clone()])
+            .zip(&y0[range.clone()])
+        {
+            der2 += ((a - b) / sk(y)).powi(2);
+        }
+        let der2: f64 = der2.sqrt() / h;
+        // f64::max ignores a NaN der2 (non-finite trial).
+        der12 = der12.max(der2.abs().max(dnf[g].sqrt()));
     }
-    let der2 = der2.sqrt() / h;
-    // f64::max ignores a NaN der2 (non-finite trial).
-    let der12 = der2.abs().max(dnf.sqrt());
     let h1 = if der12 <= 1e-15 {
         (h * 1e-3).max(1e-6)
     } else {
@@ -162,6 +215,74 @@ mod tests {
     use super::*;
 
     const H: f64 = 0.1;
+
+    /// `y' = -1000 y` for the first `moving` components (fast, so that
+    /// `HINIT`'s first trial `0.01 |y0| / |f0|` sets the step), `y' = 0` for
+    /// the rest
+    /// (a second error-norm group from `split`).
+    struct Groups {
+        moving: usize,
+        n: usize,
+        split: usize,
+    }
+
+    impl OdeSystem for Groups {
+        fn dim(&self) -> usize {
+            self.n
+        }
+        fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) {
+            for (k, (d, y)) in dydt.iter_mut().zip(y).enumerate() {
+                *d = if k < self.moving { -1000.0 * y } else { 0.0 };
+            }
+        }
+        fn error_norm_split(&self) -> usize {
+            self.split
+        }
+    }
+
+    /// Components that do not move, in a second group, leave the error
+    /// norm and the initial step exactly as without them; in the first
+    /// group (Hairer's single RMS) they would not.
+    #[test]
+    fn a_resting_second_group_changes_nothing() {
+        let (sum, n) = (0.37, 5);
+        let rms = (sum / n as f64).sqrt();
+        assert_eq!(error_norm(sum, n, 0.0, 0).to_bits(), rms.to_bits());
+        assert_eq!(error_norm(sum, n, 0.0, 7).to_bits(), rms.to_bits());
+        assert!(error_norm(sum, n, 0.1, 7) > rms);
+        assert!((error_norm(0.0, 0, 0.28, 7) - 0.2).abs() < 1e-15);
+        assert_eq!(error_norm(0.0, 0, 0.0, 0), 0.0);
+        assert!(error_norm(f64::NAN, n, 0.0, 7).is_nan());
+        assert!(error_norm(sum, n, f64::NAN, 7).is_nan());
+
+        let hinit = |mut sys: Groups| {
+            let y0: Vec<f64> = (0..sys.n).map(|k| 1.0 + k as f64).collect();
+            let mut f0 = vec![0.0; sys.n];
+            sys.rhs(0.0, &y0, &mut f0);
+            let (mut y1, mut f1) = (vec![0.0; sys.n], vec![0.0; sys.n]);
+            let mut stats = Stats::default();
+            initial_step(
+                &mut sys, 0.0, &y0, &f0, 1e-6, 1e-6, 1.0, &mut y1, &mut f1, &mut stats,
+            )
+        };
+        let alone = hinit(Groups {
+            moving: 3,
+            n: 3,
+            split: 3,
+        });
+        let grouped = hinit(Groups {
+            moving: 3,
+            n: 10,
+            split: 3,
+        });
+        let mixed = hinit(Groups {
+            moving: 3,
+            n: 10,
+            split: 10,
+        });
+        assert_eq!(alone.to_bits(), grouped.to_bits());
+        assert_ne!(alone.to_bits(), mixed.to_bits());
+    }
 
     #[test]
     fn defaults_are_hairers() {
