@@ -55,7 +55,7 @@ struct Reader<'b> {
 }
 
 /// The keys of the schema table `name`.
-fn keys_of(name: &str) -> Vec<&'static str> {
+pub(super) fn keys_of(name: &str) -> Vec<&'static str> {
     schema::table_keys(name)
         .unwrap_or_default()
         .iter()
@@ -920,6 +920,18 @@ fn read_space(
                 .unwrap_or(schema::DEFAULT_QUAD_RESTITUTION),
         });
     }
+
+    // [structure] mesh: panels from a mesh file, after the typed quads
+    // (whose indices, `structure.quad[i]`, stay those of the file).
+    quads.extend(super::mesh::structure_mesh(
+        super::mesh::MeshContext {
+            units: r.units,
+            base_dir: r.base_dir,
+            labels: &mut r.info.labels,
+            warnings: &mut r.info.warnings,
+        },
+        &structure,
+    )?);
 
     let entangled_wrap_turns = structure.number("entangled_wrap_turns")?;
 

@@ -29,6 +29,7 @@
 mod build;
 mod engine_errors;
 mod errors;
+mod mesh;
 mod overrides;
 mod read;
 mod rigid;

@@ -304,6 +304,29 @@ const STRUCTURE: &[KeySpec] = &[
         Q::Dimensionless,
         Some(tether_core::config::DEFAULT_ENTANGLED_WRAP_TURNS),
     ),
+    // A structure from a mesh file (`scenario/mesh.rs`).
+    text("mesh"),
+    num("thickness", Q::Length, None),
+    num("friction", Q::Dimensionless, Some(DEFAULT_QUAD_FRICTION)),
+    num(
+        "restitution",
+        Q::Dimensionless,
+        Some(DEFAULT_QUAD_RESTITUTION),
+    ),
+    key("merge_coplanar", Kind::Bool, None, None),
+    key("object", Kind::TableArray("structure.object"), None, None),
+];
+
+/// One `[[structure.object]]`: the properties of one object of the mesh.
+const MESH_OBJECT: &[KeySpec] = &[
+    text("name"),
+    num("thickness", Q::Length, None),
+    num("friction", Q::Dimensionless, Some(DEFAULT_QUAD_FRICTION)),
+    num(
+        "restitution",
+        Q::Dimensionless,
+        Some(DEFAULT_QUAD_RESTITUTION),
+    ),
 ];
 
 /// One `[[structure.quad]]`.
@@ -375,6 +398,7 @@ pub(crate) const TABLES: &[(&str, &[KeySpec])] = &[
     ("steady_state", STEADY_STATE),
     ("structure", STRUCTURE),
     ("structure.quad", QUAD),
+    ("structure.object", MESH_OBJECT),
     ("electrodynamic", ELECTRODYNAMIC),
     ("applied_force", APPLIED_FORCE),
     ("severance", SEVERANCE),
@@ -523,7 +547,9 @@ mod tests {
                 "lead.rigid.aero" | "follower.rigid.aero" => {
                     "[lead.rigid.aero] and [follower.rigid.aero]".to_string()
                 }
-                "structure.quad" | "applied_force" => format!("[[{table}]]"),
+                "structure.quad" | "structure.object" | "applied_force" => {
+                    format!("[[{table}]]")
+                }
                 "environment.wind_table" | "environment.gust" => {
                     "[[environment.wind_table]] and [[environment.gust]]".to_string()
                 }
