@@ -29,6 +29,9 @@ NAMES = [
     "too-fast-retrieval",
     "skip-rope-retrieval",
     "severance-recoil",
+    # The severance recoil against the example station, read from a mesh
+    # (station.obj beside the scenario file; docs/space.md).
+    "station-severance-recoil",
 ]
 
 
@@ -88,3 +91,19 @@ def test_solar_panel_swing_stages_from_python() -> None:
     # The follower never speeds up (the beads start at rest, vacuum).
     speed = np.linalg.norm(result.follower.velocity, axis=1)
     assert speed.max() <= speed[0] * (1 + 2e-3)
+
+
+def test_station_mesh_is_read_relative_to_the_scenario_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A scenario naming a mesh finds it beside the scenario file, whatever
+    the working directory; from text, beside ``base_dir``."""
+    monkeypatch.chdir(tmp_path)
+    path = SCENARIOS / "station-severance-recoil.toml"
+    from_file = tether.Scenario.from_toml(path)
+    assert from_file.get("structure.mesh") == "station.obj"
+    text = path.read_text()
+    from_text = tether.Scenario.from_str(text, base_dir=SCENARIOS)
+    assert from_text.to_toml() == from_file.to_toml()
+    with pytest.raises(tether.ScenarioError, match="station.obj"):
+        tether.Scenario.from_str(text, base_dir=tmp_path)

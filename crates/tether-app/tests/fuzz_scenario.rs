@@ -375,3 +375,100 @@ fn fuzz_csv_tables() {
         Ok(())
     });
 }
+
+/// The example station's mesh (`scenarios/space/station.obj`) and a binary
+/// STL of its first module's triangles, mutated and read through a
+/// scenario (`[structure] mesh`): a scenario or an error with a message.
+#[test]
+fn fuzz_mesh_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = dir.path();
+    let obj = std::fs::read(repo().join("scenarios/space/station.obj")).unwrap();
+    let station =
+        std::fs::read_to_string(repo().join("scenarios/space/station-severance-recoil.toml"))
+            .unwrap();
+    let obj_text = station.replace("station.obj", "m.obj");
+    let stl_text = station.replace("station.obj", "m.stl");
+    // A binary STL: the core module's six faces as 12 triangles.
+    let mut stl = vec![b' '; 80];
+    let v = |x: f32, y: f32, z: f32| [x, y, z];
+    let quads = [
+        [
+            v(-14., -2., -2.),
+            v(-14., 2., -2.),
+            v(-2., 2., -2.),
+            v(-2., -2., -2.),
+        ],
+        [
+            v(-14., -2., 2.),
+            v(-2., -2., 2.),
+            v(-2., 2., 2.),
+            v(-14., 2., 2.),
+        ],
+        [
+            v(-14., -2., -2.),
+            v(-2., -2., -2.),
+            v(-2., -2., 2.),
+            v(-14., -2., 2.),
+        ],
+        [
+            v(-2., 2., -2.),
+            v(-14., 2., -2.),
+            v(-14., 2., 2.),
+            v(-2., 2., 2.),
+        ],
+        [
+            v(-2., -2., -2.),
+            v(-2., 2., -2.),
+            v(-2., 2., 2.),
+            v(-2., -2., 2.),
+        ],
+        [
+            v(-14., -2., -2.),
+            v(-14., -2., 2.),
+            v(-14., 2., 2.),
+            v(-14., 2., -2.),
+        ],
+    ];
+    stl.extend(12u32.to_le_bytes());
+    for q in &quads {
+        for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+            stl.extend([0u8; 12]);
+            for p in t {
+                for x in p {
+                    stl.extend(x.to_le_bytes());
+                }
+            }
+            stl.extend([0u8; 2]);
+        }
+    }
+    // The unmutated files are read (the STL's one object takes the
+    // defaults; the wings' tables then name no object of it).
+    std::fs::write(base.join("m.obj"), &obj).unwrap();
+    Scenario::from_str(&obj_text, "s.toml", base).unwrap();
+    let stl_text = stl_text[..stl_text.find("[[structure.object]]").unwrap()].to_string();
+    std::fs::write(base.join("m.stl"), &stl).unwrap();
+    assert_eq!(
+        Scenario::from_str(&stl_text, "s.toml", base)
+            .unwrap()
+            .config()
+            .space
+            .quads
+            .len(),
+        6
+    );
+    let strategy = (any::<bool>(), prop::collection::vec(edit(), 1..6));
+    campaign("mesh files", runner(2000), strategy, |(is_obj, edits)| {
+        let (file, bytes, text) = if is_obj {
+            ("m.obj", &obj, &obj_text)
+        } else {
+            ("m.stl", &stl, &stl_text)
+        };
+        std::fs::write(base.join(file), mutate(bytes, &edits)).unwrap();
+        match Scenario::from_str(text, "s.toml", base) {
+            Ok(_) => {}
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
+        }
+        Ok(())
+    });
+}

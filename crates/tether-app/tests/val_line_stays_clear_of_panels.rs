@@ -177,3 +177,26 @@ fn val_line_hauled_over_an_edge_stays_clear_of_the_wing() {
         &["structure.quad[0].corners=[[8,-6,20],[30,-6,20],[30,6,20],[8,6,20]]"],
     );
 }
+
+/// The four shipped cases against the example station read from a mesh
+/// (`scenarios/space/station-*.toml`, 26 panels from `station.obj`): the
+/// severance recoil always (a few seconds); all four with
+/// `TETHER_STATION_CASES=all` (about a minute: 26 panels make every step
+/// dearer, see docs/space.md).
+#[test]
+fn val_station_mesh_cases_keep_the_line_clear_of_the_panels() {
+    let all = std::env::var("TETHER_STATION_CASES").is_ok_and(|v| v == "all");
+    let names: &[&str] = if all {
+        &[
+            "station-solar-panel-swing",
+            "station-too-fast-retrieval",
+            "station-skip-rope-retrieval",
+            "station-severance-recoil",
+        ]
+    } else {
+        &["station-severance-recoil"]
+    };
+    for name in names {
+        check(name, &[]);
+    }
+}
