@@ -31,7 +31,9 @@ fn scenario_path(name: &str) -> PathBuf {
 /// (`None` unless its ends are on opposite sides of the plane).
 fn depth_inside(q: &QuadConfig, a: &V3, b: &V3) -> Option<f64> {
     let c: Vec<V3> = q.corners_m.iter().map(|&p| V3::from(p)).collect();
-    let n = (c[2] - c[0]).cross(&(c[3] - c[1])).normalize();
+    let k = c.len();
+    // The diagonals of a quadrilateral, two edges of a triangle.
+    let n = (c[2] - c[0]).cross(&(c[k - 1] - c[1])).normalize();
     let (da, db) = (n.dot(&(a - c[0])), n.dot(&(b - c[0])));
     if da * db >= 0.0 {
         return None;
@@ -39,9 +41,9 @@ fn depth_inside(q: &QuadConfig, a: &V3, b: &V3) -> Option<f64> {
     let x = a + (b - a) * (da / (da - db));
     // Corners run counter-clockwise about n: the inside of edge i is to the
     // left of its direction, along n × (c[i+1] − c[i]).
-    (0..4)
+    (0..k)
         .map(|i| {
-            let e = (c[(i + 1) % 4] - c[i]).normalize();
+            let e = (c[(i + 1) % k] - c[i]).normalize();
             n.cross(&e).dot(&(x - c[i]))
         })
         .reduce(f64::min)

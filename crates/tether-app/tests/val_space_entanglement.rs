@@ -57,7 +57,7 @@ fn nodes(rec: &Recorder, k: usize) -> Vec<V3> {
 /// Edge `i` of a quad: start and unit vector.
 fn edge(q: &QuadConfig, i: usize) -> (V3, V3) {
     let a = V3::from(q.corners_m[i]);
-    let b = V3::from(q.corners_m[(i + 1) % 4]);
+    let b = V3::from(q.corners_m[(i + 1) % q.corners_m.len()]);
     (a, (b - a).normalize())
 }
 
@@ -66,7 +66,7 @@ fn adjacent(quads: &[QuadConfig], a: (usize, usize), b: (usize, usize)) -> bool 
     let ends = |(q, i): (usize, usize)| {
         [
             V3::from(quads[q].corners_m[i]),
-            V3::from(quads[q].corners_m[(i + 1) % 4]),
+            V3::from(quads[q].corners_m[(i + 1) % quads[q].corners_m.len()]),
         ]
     };
     ends(a)
@@ -257,20 +257,22 @@ fn val_cut_on_first_contact_after_the_delay_prevents_entanglement() {
 /// thickness, m, by sampling the segment (fine enough for a few mm).
 fn sampled_gap(q: &QuadConfig, a: &V3, b: &V3) -> f64 {
     let c: Vec<V3> = q.corners_m.iter().map(|&p| V3::from(p)).collect();
-    let n = (c[2] - c[0]).cross(&(c[3] - c[1])).normalize();
+    let k = c.len();
+    // The diagonals of a quadrilateral, two edges of a triangle.
+    let n = (c[2] - c[0]).cross(&(c[k - 1] - c[1])).normalize();
     let point_gap = |x: V3| {
         let h = n.dot(&(x - c[0]));
         let foot = x - n * h;
-        let inside = (0..4).all(|i| {
-            let e = (c[(i + 1) % 4] - c[i]).normalize();
+        let inside = (0..k).all(|i| {
+            let e = (c[(i + 1) % k] - c[i]).normalize();
             n.cross(&e).dot(&(foot - c[i])) >= 0.0
         });
         if inside {
             h.abs()
         } else {
-            (0..4)
+            (0..k)
                 .map(|i| {
-                    let (s, u) = (c[i], c[(i + 1) % 4] - c[i]);
+                    let (s, u) = (c[i], c[(i + 1) % k] - c[i]);
                     let t = (u.dot(&(x - s)) / u.norm_squared()).clamp(0.0, 1.0);
                     (x - (s + u * t)).norm()
                 })

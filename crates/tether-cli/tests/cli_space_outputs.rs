@@ -136,7 +136,7 @@ fn space_config() -> SystemConfig {
     c.solver.atol = 1e-9;
     c.space.quads.push(QuadConfig {
         name: QUAD_NAME.into(),
-        corners_m: CORNERS,
+        corners_m: CORNERS.to_vec(),
         thickness_m: 0.01,
         friction: FRICTION,
         restitution: 0.5,

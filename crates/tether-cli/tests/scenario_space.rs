@@ -178,7 +178,7 @@ fn every_space_table_parses_into_the_engine_config() {
         quads: vec![
             QuadConfig {
                 name: "solar panel".to_string(),
-                corners_m: [
+                corners_m: vec![
                     [-5.0, 5.0, -40.0],
                     [5.0, 5.0, -40.0],
                     [5.0, 15.0, -40.0],
@@ -191,7 +191,7 @@ fn every_space_table_parses_into_the_engine_config() {
             QuadConfig {
                 // Defaults: the name from the index, μ 0.3, RC 0.5.
                 name: "quad 1".to_string(),
-                corners_m: [
+                corners_m: vec![
                     [-5.0, -5.0, -60.0],
                     [5.0, -5.0, -60.0],
                     [5.0, -5.0, -50.0],
@@ -469,17 +469,65 @@ fn unknown_keys_elsewhere() {
 }
 
 #[test]
-fn three_corners() {
+fn two_corners() {
+    let text = bad(
+        "corners = [[-5, 5, -40], [5, 5, -40], [5, 15, -40], [-5, 15, -40]]",
+        "corners = [[-5, 5, -40], [5, 5, -40]]",
+    );
+    assert_error(
+        &text,
+        "[[-5, 5, -40], [5, 5, -40]]",
+        "structure.quad[0].corners",
+        ErrorKind::Invalid,
+        "expected an array of 3 or 4 points [x, y, z], found 2 elements",
+    );
+}
+
+#[test]
+fn five_corners() {
+    let text = bad(
+        "corners = [[-5, 5, -40], [5, 5, -40], [5, 15, -40], [-5, 15, -40]]",
+        "corners = [[-5, 5, -40], [5, 5, -40], [5, 15, -40], [0, 20, -40], [-5, 15, -40]]",
+    );
+    assert_error(
+        &text,
+        "[[-5, 5, -40], [5, 5, -40], [5, 15, -40], [0, 20, -40], [-5, 15, -40]]",
+        "structure.quad[0].corners",
+        ErrorKind::Invalid,
+        "expected an array of 3 or 4 points [x, y, z], found 5 elements",
+    );
+}
+
+#[test]
+fn a_triangle_is_a_panel() {
     let text = bad(
         "corners = [[-5, 5, -40], [5, 5, -40], [5, 15, -40], [-5, 15, -40]]",
         "corners = [[-5, 5, -40], [5, 5, -40], [5, 15, -40]]",
     );
+    let s = load(&text);
+    let q = &s.config().space.quads[0];
+    assert_eq!(q.corners_m.len(), 3);
+    assert_eq!(q.corners_m[2], [5.0, 15.0, -40.0]);
+    let p = tether_core::contact::Quad::new(q).unwrap();
+    assert_eq!(p.edges.len(), 3);
+    // Corners counter-clockwise seen from +z.
+    assert_eq!(p.normal.z, 1.0);
+    // Any order of three corners runs around the triangle: the reversed
+    // order gives the other normal.
+    let mut r = q.clone();
+    r.corners_m.reverse();
+    assert_eq!(tether_core::contact::Quad::new(&r).unwrap().normal.z, -1.0);
+    // Three points on a line span no area.
+    let text = bad(
+        "corners = [[-5, 5, -40], [5, 5, -40], [5, 15, -40], [-5, 15, -40]]",
+        "corners = [[-5, 5, -40], [0, 5, -40], [5, 5, -40]]",
+    );
     assert_error(
         &text,
-        "[[-5, 5, -40], [5, 5, -40], [5, 15, -40]]",
+        "[[-5, 5, -40]",
         "structure.quad[0].corners",
         ErrorKind::Invalid,
-        "expected an array of 4 points [x, y, z], found 3 elements",
+        "expected corners spanning a non-zero area",
     );
 }
 
@@ -506,7 +554,7 @@ fn non_coplanar_corners() {
         "[[-5, 5, -40]",
         "structure.quad[0].corners",
         ErrorKind::Invalid,
-        "expected four coplanar corners",
+        "expected 4 coplanar corners",
     );
 }
 
@@ -940,7 +988,7 @@ fn set_reaches_into_arrays_of_tables() {
     let e = s.set("structure.quad.friction=1").unwrap_err();
     assert!(e.message.contains("give an index"), "{e}");
     let e = s.set("structure.quad[0].corners[4]=1").unwrap_err();
-    assert!(e.message.contains("has 4 points"), "{e}");
+    assert!(e.message.contains("has at most 4 points"), "{e}");
     let e = s
         .set("applied_force=[{ target = \"bead 0\", force = [0, 0, 1], start = 0, end = 1 }]")
         .unwrap_err();

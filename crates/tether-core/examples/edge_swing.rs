@@ -35,7 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     c.solver.atol = 1e-9;
     c.space.quads.push(QuadConfig {
         name: "panel".into(),
-        corners_m: [
+        corners_m: vec![
             [0.8, -1.0, -0.6],
             [2.0, -1.0, -0.6],
             [2.0, 1.0, -0.6],

@@ -340,7 +340,7 @@ fn space_config() -> SystemConfig {
     c.solver.end_time_s = 2.0;
     c.space.quads.push(QuadConfig {
         name: "panel".into(),
-        corners_m: [
+        corners_m: vec![
             [0.8, -1.0, -0.6],
             [2.0, -1.0, -0.6],
             [2.0, 1.0, -0.6],

@@ -83,7 +83,7 @@ fn space_line(
 fn quad(name: &str, corners_m: [Vec3; 4], thickness_m: f64, friction: f64, rc: f64) -> QuadConfig {
     QuadConfig {
         name: name.into(),
-        corners_m,
+        corners_m: corners_m.to_vec(),
         thickness_m,
         friction,
         restitution: rc,
@@ -110,7 +110,7 @@ fn vertical_plate(x_m: f64, mu: f64) -> QuadConfig {
 /// Edge `i` of a quad as (start corner, unit direction, length).
 fn edge_of(q: &QuadConfig, i: usize) -> (V3, V3, f64) {
     let a = V3::from(q.corners_m[i]);
-    let b = V3::from(q.corners_m[(i + 1) % 4]);
+    let b = V3::from(q.corners_m[(i + 1) % q.corners_m.len()]);
     let d = b - a;
     (a, d / d.norm(), d.norm())
 }
@@ -1546,7 +1546,7 @@ fn contact_slips_off_a_corner_and_the_line_never_passes_through_the_panel() {
     let v0 = [4.0, 0.8, 0.0];
     let mut c = frictionless_pendulum(v0, false);
     let yc = 0.07;
-    c.space.quads[0].corners_m = [
+    c.space.quads[0].corners_m = vec![
         [0.3, -2.0, -0.4],
         [2.5, -2.0, -0.4],
         [2.5, yc, -0.4],

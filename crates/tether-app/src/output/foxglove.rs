@@ -443,17 +443,25 @@ pub fn scene_update(time_ns: u64, line_points: &[[f64; 3]], style: &SceneStyle) 
     }
 }
 
-/// The structure at `time_ns`: each quad as two triangles of each winding,
+/// The structure at `time_ns`: each panel as a fan of triangles of each winding,
 /// its outline as a line loop and its name at its centre; the metadata
 /// lists `quad <index>` = name. Entity [`STRUCTURE_ENTITY_ID`].
 pub fn structure_entity(time_ns: u64, quads: &[QuadConfig], style: &SceneStyle) -> SceneEntity {
     let mut e = SceneEntity::empty(time_ns, STRUCTURE_ENTITY_ID);
     for (i, q) in quads.iter().enumerate() {
-        let c = q.corners_m;
-        let p = |k: usize| Xyz::from(c[k]);
+        let c = &q.corners_m;
+        let p = |k: &usize| Xyz::from(c[*k]);
+        // A fan from corner 0, its triangles in one winding, then in the
+        // other.
+        let tris = 1..c.len().saturating_sub(1);
+        let fan: Vec<usize> = tris
+            .clone()
+            .flat_map(|k| [0, k, k + 1])
+            .chain(tris.flat_map(|k| [0, k + 1, k]))
+            .collect();
         e.triangles.push(TriangleListPrimitive {
             pose: Pose::at([0.0; 3]),
-            points: [0, 1, 2, 0, 2, 3, 0, 2, 1, 0, 3, 2].map(p).to_vec(),
+            points: fan.iter().map(p).collect(),
             color: PANEL_COLOR,
             colors: Vec::new(),
             indices: Vec::new(),
@@ -463,13 +471,13 @@ pub fn structure_entity(time_ns: u64, quads: &[QuadConfig], style: &SceneStyle) 
             pose: Pose::at([0.0; 3]),
             thickness: style.line_thickness_px,
             scale_invariant: true,
-            points: (0..4).map(p).collect(),
+            points: (0..c.len()).map(|k| p(&k)).collect(),
             color: PANEL_EDGE_COLOR,
             colors: Vec::new(),
             indices: Vec::new(),
         });
         let centre: [f64; 3] =
-            std::array::from_fn(|k| c.iter().map(|corner| corner[k]).sum::<f64>() / 4.0);
+            std::array::from_fn(|k| c.iter().map(|corner| corner[k]).sum::<f64>() / c.len() as f64);
         e.texts.push(TextPrimitive {
             pose: Pose::at(centre),
             billboard: true,
@@ -794,7 +802,7 @@ mod tests {
     fn quad(name: &str) -> QuadConfig {
         QuadConfig {
             name: name.into(),
-            corners_m: [
+            corners_m: vec![
                 [-5.0, -2.0, 97.0],
                 [3.0, -2.0, 97.0],
                 [3.0, 2.0, 97.0],

@@ -804,7 +804,7 @@ mod tests {
     fn structure_adds_the_contacts_topic_and_scene_entities() {
         let quad = QuadConfig {
             name: "panel".into(),
-            corners_m: [
+            corners_m: vec![
                 [0.0, 0.0, 0.0],
                 [1.0, 0.0, 0.0],
                 [1.0, 1.0, 0.0],

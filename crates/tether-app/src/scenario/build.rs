@@ -108,7 +108,7 @@ impl Reader<'_> {
         &mut self,
         tab: &Tab,
         key: &str,
-        n: usize,
+        n: (usize, usize),
         q: Q,
     ) -> Result<Option<Vec<Vec3>>, Problem> {
         let v = tab.points(key, n)?;
@@ -902,15 +902,15 @@ fn read_space(
         let name = q
             .string("name")?
             .map_or_else(|| format!("quad {i}"), str::to_string);
-        let corners = r.points(&q, "corners", 4, Q::Length)?.ok_or_else(|| {
+        let corners = r.points(&q, "corners", (3, 4), Q::Length)?.ok_or_else(|| {
             q.missing(
                 "corners",
-                " (four points [x, y, z] in order around the quad)",
+                " (3 or 4 points [x, y, z] in order around the panel)",
             )
         })?;
         quads.push(QuadConfig {
             name,
-            corners_m: [corners[0], corners[1], corners[2], corners[3]],
+            corners_m: corners,
             thickness_m: r.required(&q, "thickness", Q::Length)?,
             friction: q
                 .number("friction")?

@@ -248,10 +248,10 @@ fn check_path(path: &[(Seg, Range<usize>)], o: &Override) -> Result<(), Scenario
                     }
                 }
             }
-            Kind::Points(n) => {
+            Kind::Points(_, n) => {
                 for (depth, (seg, r)) in rest.iter().enumerate() {
                     let (len, what) = if depth == 0 {
-                        (n, format!("`{here}` has {n} points"))
+                        (n, format!("`{here}` has at most {n} points"))
                     } else {
                         (3, "a point has 3 coordinates".to_string())
                     };

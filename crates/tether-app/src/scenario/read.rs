@@ -272,16 +272,24 @@ impl<'a> Tab<'a> {
 
     /// An array of `n` points `[x, y, z]` of finite numbers at `key`, if
     /// present.
-    pub(crate) fn points(&self, key: &str, n: usize) -> Result<Option<Vec<[f64; 3]>>, Problem> {
+    pub(crate) fn points(
+        &self,
+        key: &str,
+        (min, max): (usize, usize),
+    ) -> Result<Option<Vec<[f64; 3]>>, Problem> {
         let Some(item) = self.get(key) else {
             return Ok(None);
         };
         let full = self.key(key);
-        let what = format!("an array of {n} points [x, y, z]");
+        let what = match max - min {
+            0 => format!("an array of {min} points [x, y, z]"),
+            1 => format!("an array of {min} or {max} points [x, y, z]"),
+            _ => format!("an array of {min} to {max} points [x, y, z]"),
+        };
         let Some(array) = item.as_array() else {
             return Err(type_error(&full, &what, item));
         };
-        if array.len() != n {
+        if !(min..=max).contains(&array.len()) {
             return Err(Problem::value(
                 ErrorKind::Invalid,
                 &full,

@@ -42,8 +42,9 @@ pub(crate) enum Kind {
     /// inline tables), each with the keys of the schema table of this name
     /// in [`TABLES`].
     TableArray(&'static str),
-    /// An array of this many points `[x, y, z]` in the key's quantity.
-    Points(usize),
+    /// An array of from `.0` to `.1` points `[x, y, z]` in the key's
+    /// quantity.
+    Points(usize, usize),
     /// An array of numbers of any length, or of rows of numbers (a table
     /// over a grid).
     Array,
@@ -309,7 +310,7 @@ const STRUCTURE: &[KeySpec] = &[
 /// One `[[structure.quad]]`.
 const QUAD: &[KeySpec] = &[
     text("name"),
-    key("corners", Kind::Points(4), Some(Q::Length), None),
+    key("corners", Kind::Points(3, 4), Some(Q::Length), None),
     num("thickness", Q::Length, None),
     num("friction", Q::Dimensionless, Some(DEFAULT_QUAD_FRICTION)),
     num(

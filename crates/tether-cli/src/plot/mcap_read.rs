@@ -182,7 +182,7 @@ impl RunRecord {
     }
 
     /// The structure's quads from the scenario: name and corners, m.
-    pub fn quads(&self) -> Vec<(String, [[f64; 3]; 4])> {
+    pub fn quads(&self) -> Vec<(String, Vec<[f64; 3]>)> {
         let us = self.units() == "us";
         let k = if us { tether_core::units::FOOT_M } else { 1.0 };
         let Some(list) = self
@@ -201,7 +201,7 @@ impl RunRecord {
                     .unwrap_or("")
                     .to_string();
                 let c = q.get("corners")?.as_array()?;
-                let mut corners = [[0.0; 3]; 4];
+                let mut corners = vec![[0.0; 3]; c.len().min(4)];
                 for (i, p) in c.iter().take(4).enumerate() {
                     let p = p.as_array()?;
                     for (j, c) in corners[i].iter_mut().enumerate() {

@@ -687,7 +687,9 @@ pub fn space_figures(rec: &RunRecord, units: Units) -> Vec<(String, Figure)> {
             let Some((_, corners)) = quads.get(q) else {
                 continue;
             };
-            let a = corners[e % 4];
+            let Some(a) = corners.get(e) else {
+                continue;
+            };
             let s = ((p[0] - a[0]).powi(2) + (p[1] - a[1]).powi(2) + (p[2] - a[2]).powi(2)).sqrt();
             match by_edge.iter_mut().find(|(k, _)| *k == (q, e)) {
                 Some((_, v)) => v.push((c.time_s, d.length(s))),

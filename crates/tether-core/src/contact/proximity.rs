@@ -78,7 +78,7 @@ fn point_polygon_distance_m(q: &Quad, x: &Vector3<f64>) -> f64 {
 /// use nalgebra::Vector3;
 /// let q = Quad::new(&QuadConfig {
 ///     name: "panel".into(),
-///     corners_m: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+///     corners_m: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
 ///     thickness_m: 0.01,
 ///     friction: 0.3,
 ///     restitution: 0.5,

@@ -1,5 +1,6 @@
-//! A flat quad of the structure: its corners, edges, normal and the tests
-//! the contact model asks of it (Note, Fig. 1 and eqs. 20–21).
+//! A flat panel of the structure (a quad or a triangle): its corners,
+//! edges, normal and the tests the contact model asks of it (Note, Fig. 1
+//! and eqs. 20–21).
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -12,16 +13,18 @@ pub const DEFAULT_QUAD_FRICTION: f64 = 0.3;
 /// (`structure.quad[i].restitution`).
 pub const DEFAULT_QUAD_RESTITUTION: f64 = 0.5;
 
-/// One flat quad of the structure (a solar panel, a truss face), fixed in
-/// the frame of the simulation (the station frame in orbit). Scenario
-/// files: one `[[structure.quad]]` each.
+/// One flat panel of the structure (a solar panel, a truss face): a convex
+/// planar polygon of 3 or 4 corners, fixed in the frame of the simulation
+/// (the station frame in orbit). Scenario files: one `[[structure.quad]]`
+/// each.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct QuadConfig {
     /// Name used in events and outputs (default `quad <index>`).
     pub name: String,
-    /// The four corners in order around the quad, m. They must be coplanar
-    /// (within 1e-6 of the largest edge) and form a convex quadrilateral.
-    pub corners_m: [[f64; 3]; 4],
+    /// The 3 or 4 corners in order around the panel, m. They must be
+    /// coplanar (within 1e-6 of the largest edge) and form a convex polygon
+    /// (a triangle or a convex quadrilateral).
+    pub corners_m: Vec<[f64; 3]>,
     /// Thickness, m (> 0): a node closer to the quad's plane than this, over
     /// the quad, has hit its face (Note eq. 21).
     pub thickness_m: f64,
@@ -59,13 +62,21 @@ impl Edge {
     }
 }
 
-/// A validated quad: four coplanar corners of a convex quadrilateral.
+/// The fewest corners of a panel (a triangle).
+pub const MIN_CORNERS: usize = 3;
+
+/// The most corners of a panel (a quadrilateral).
+pub const MAX_CORNERS: usize = 4;
+
+/// A validated panel: 3 or 4 coplanar corners of a convex polygon (the
+/// name `Quad` is kept for the common case).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quad {
-    /// Corners, m, in order around the quad.
-    pub corners_m: [Vector3<f64>; 4],
-    /// The four edges, edge i from corner i to corner i + 1 (mod 4).
-    pub edges: [Edge; 4],
+    /// Corners, m, in order around the panel (3 or 4).
+    pub corners_m: Vec<Vector3<f64>>,
+    /// The edges, as many as corners, edge i from corner i to corner i + 1
+    /// (mod the corner count).
+    pub edges: Vec<Edge>,
     /// Unit normal M̂, with the corners counter-clockwise about it.
     pub normal: Vector3<f64>,
     /// Plane offset d with `M̂ · Q = d` for every point Q of the quad, m.
@@ -79,41 +90,64 @@ pub struct Quad {
 }
 
 impl Quad {
-    /// Builds and checks a quad; the error says what is wrong with the
-    /// corners (degenerate, not coplanar, not convex).
+    /// Builds and checks a panel; the error says what is wrong with the
+    /// corners (too few or many, degenerate, not coplanar, not convex).
     ///
     /// ```
     /// use tether_core::config::QuadConfig;
     /// use tether_core::contact::Quad;
     /// let q = Quad::new(&QuadConfig {
     ///     name: "panel".into(),
-    ///     corners_m: [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ///     corners_m: vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
     ///     thickness_m: 0.05, friction: 0.3, restitution: 0.5,
     /// }).unwrap();
     /// assert_eq!(q.normal.z, 1.0);
     /// assert!(q.contains_projection(&nalgebra::Vector3::new(1.0, 0.5, 3.0)));
+    /// // A triangle.
+    /// let t = Quad::new(&QuadConfig {
+    ///     name: "gusset".into(),
+    ///     corners_m: vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+    ///     thickness_m: 0.05, friction: 0.3, restitution: 0.5,
+    /// }).unwrap();
+    /// assert_eq!((t.edges.len(), t.normal.z), (3, 1.0));
+    /// assert!(t.contains_projection(&nalgebra::Vector3::new(0.5, 0.4, 3.0)));
+    /// assert!(!t.contains_projection(&nalgebra::Vector3::new(1.5, 0.5, 3.0)));
     /// ```
     pub fn new(c: &QuadConfig) -> Result<Quad, String> {
-        let corners_m = c.corners_m.map(Vector3::from);
-        let edges: [Edge; 4] = std::array::from_fn(|i| {
-            let a = corners_m[i];
-            let b = corners_m[(i + 1) % 4];
-            let d = b - a;
-            let l = d.norm();
-            Edge {
-                start_m: a,
-                unit: if l > 0.0 { d / l } else { Vector3::zeros() },
-                length_m: l,
-            }
-        });
+        let k = c.corners_m.len();
+        if !(MIN_CORNERS..=MAX_CORNERS).contains(&k) {
+            return Err(format!(
+                "{MIN_CORNERS} or {MAX_CORNERS} corners (a triangle or a quadrilateral; found {k})"
+            ));
+        }
+        let corners_m: Vec<Vector3<f64>> = c.corners_m.iter().map(|&p| Vector3::from(p)).collect();
+        let edges: Vec<Edge> = (0..k)
+            .map(|i| {
+                let a = corners_m[i];
+                let b = corners_m[(i + 1) % k];
+                let d = b - a;
+                let l = d.norm();
+                Edge {
+                    start_m: a,
+                    unit: if l > 0.0 { d / l } else { Vector3::zeros() },
+                    length_m: l,
+                }
+            })
+            .collect();
         let longest = edges.iter().map(|e| e.length_m).fold(0.0, f64::max);
         if edges
             .iter()
             .any(|e| e.length_m.is_nan() || e.length_m <= 1e-9 * longest.max(1e-300))
         {
-            return Err("four distinct corners (two corners coincide)".into());
+            return Err(format!("{k} distinct corners (two corners coincide)"));
         }
-        let n = (corners_m[2] - corners_m[0]).cross(&(corners_m[3] - corners_m[1]));
+        // Twice the area times the normal: the cross product of the
+        // diagonals for a quadrilateral, of two edges for a triangle.
+        let n = if k == 4 {
+            (corners_m[2] - corners_m[0]).cross(&(corners_m[3] - corners_m[1]))
+        } else {
+            (corners_m[1] - corners_m[0]).cross(&(corners_m[2] - corners_m[0]))
+        };
         let area = n.norm();
         if area.is_nan() || area <= 1e-12 * longest * longest {
             return Err("corners spanning a non-zero area".into());
@@ -123,16 +157,17 @@ impl Quad {
             let off = normal.dot(&(c - corners_m[0]));
             if off.abs() > 1e-6 * longest {
                 return Err(format!(
-                    "four coplanar corners (corner {i} is {off:e} m off the plane of the others)"
+                    "{k} coplanar corners (corner {i} is {off:e} m off the plane of the others)"
                 ));
             }
         }
-        for i in 0..4 {
-            let turn = edges[i].unit.cross(&edges[(i + 1) % 4].unit).dot(&normal);
+        for i in 0..k {
+            let turn = edges[i].unit.cross(&edges[(i + 1) % k].unit).dot(&normal);
             if turn <= 0.0 {
                 return Err(format!(
-                    "a convex quadrilateral with its corners in order around it (the turn at corner {} goes the wrong way)",
-                    (i + 1) % 4
+                    "a convex {} with its corners in order around it (the turn at corner {} goes the wrong way)",
+                    if k == 4 { "quadrilateral" } else { "triangle" },
+                    (i + 1) % k
                 ));
             }
         }
@@ -164,7 +199,7 @@ impl Quad {
     /// use nalgebra::Vector3;
     /// let q = Quad::new(&QuadConfig {
     ///     name: "panel".into(),
-    ///     corners_m: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ///     corners_m: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
     ///     thickness_m: 0.01,
     ///     friction: 0.3,
     ///     restitution: 0.5,
@@ -190,7 +225,7 @@ impl Quad {
     /// use nalgebra::Vector3;
     /// let q = Quad::new(&QuadConfig {
     ///     name: "panel".into(),
-    ///     corners_m: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ///     corners_m: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
     ///     thickness_m: 0.01,
     ///     friction: 0.3,
     ///     restitution: 0.5,
@@ -230,7 +265,7 @@ impl Quad {
             let e = &self.edges[i];
             e.unit.cross(&(x - e.start_m)).dot(&self.normal)
         };
-        (1..4).fold(0, |best, i| if d(i) < d(best) { i } else { best })
+        (1..self.edges.len()).fold(0, |best, i| if d(i) < d(best) { i } else { best })
     }
 
     /// How far inside the quad's slab the point is, m: the smaller of its
@@ -262,7 +297,7 @@ impl Quad {
     /// use nalgebra::Vector3;
     /// let q = Quad::new(&QuadConfig {
     ///     name: "panel".into(),
-    ///     corners_m: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ///     corners_m: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
     ///     thickness_m: 0.01,
     ///     friction: 0.3,
     ///     restitution: 0.5,
@@ -311,7 +346,7 @@ mod tests {
         let c = [p(0.0, 0.0), p(3.0, 0.2), p(2.6, 2.1), p(0.3, 1.7)];
         Quad::new(&QuadConfig {
             name: "tilted".into(),
-            corners_m: c.map(|x| [x.x, x.y, x.z]),
+            corners_m: c.iter().map(|x| [x.x, x.y, x.z]).collect(),
             thickness_m: 0.05,
             friction: 0.3,
             restitution: 0.5,
@@ -360,6 +395,65 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_triangle_has_three_edges_and_the_same_tests() {
+        // The triangle of corners 0, 1, 2 of the tilted quad: the same
+        // plane and normal, its third edge the quad's diagonal 2 → 0.
+        let q = tilted();
+        let c: Vec<[f64; 3]> = q.corners_m[..3].iter().map(|x| [x.x, x.y, x.z]).collect();
+        let t = Quad::new(&QuadConfig {
+            name: "triangle".into(),
+            corners_m: c,
+            thickness_m: 0.05,
+            friction: 0.3,
+            restitution: 0.5,
+        })
+        .unwrap();
+        assert_eq!(t.edges.len(), 3);
+        assert!((t.normal - q.normal).norm() < 1e-12);
+        assert!((t.offset_m - q.offset_m).abs() < 1e-12);
+        assert!((t.edges[2].end_m() - q.corners_m[0]).norm() < 1e-12);
+        // The inset is the distance inside the nearest of the quad's edges
+        // 0 and 1 and of the diagonal 0 → 2 (positive on corner 1's side);
+        // on the triangle exactly when on the quad and on that side.
+        let mut st = 11u64;
+        let centre = q.corners_m.iter().sum::<Vector3<f64>>() / 4.0;
+        let diag = q.corners_m[2] - q.corners_m[0];
+        let inside = |i: usize, x: &Vector3<f64>| {
+            let e = &q.edges[i];
+            e.unit.cross(&(x - e.start_m)).dot(&q.normal)
+        };
+        for _ in 0..2000 {
+            let x = centre + Vector3::new(lcg(&mut st), lcg(&mut st), lcg(&mut st)) * 3.0;
+            let left = -diag.cross(&(x - q.corners_m[0])).dot(&q.normal) / diag.norm();
+            let want = inside(0, &x).min(inside(1, &x)).min(left);
+            assert!(
+                (t.inset_m(&x) - want).abs() < 1e-12,
+                "{} vs {want}",
+                t.inset_m(&x)
+            );
+            assert_eq!(
+                t.contains_projection(&x),
+                q.contains_projection(&x) && left >= 0.0
+            );
+        }
+        // Too few or too many corners, and three on a line.
+        let bad = |c: Vec<[f64; 3]>| {
+            Quad::new(&QuadConfig {
+                name: String::new(),
+                corners_m: c,
+                thickness_m: 0.05,
+                friction: 0.3,
+                restitution: 0.5,
+            })
+            .unwrap_err()
+        };
+        assert!(bad(vec![[0.0; 3], [1.0, 0.0, 0.0]]).contains("3 or 4 corners"));
+        assert!(bad(vec![[0.0; 3]; 5]).contains("found 5"));
+        let e = bad(vec![[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]);
+        assert!(e.contains("non-zero area"), "{e}");
     }
 
     #[test]

@@ -1832,7 +1832,10 @@ mod tests {
         let across = d.cross(&side);
         let x0 = a + d * (at * l) + side * (0.15 * l);
         let (c0, c1) = (x0 - across * (0.5 * l), x0 + across * (0.5 * l));
-        let corners = [c0, c1, c1 + side * l, c0 + side * l].map(|c| [c.x, c.y, c.z]);
+        let corners = [c0, c1, c1 + side * l, c0 + side * l]
+            .iter()
+            .map(|c| [c.x, c.y, c.z])
+            .collect();
         QuadConfig {
             name: String::new(),
             corners_m: corners,
