@@ -295,23 +295,32 @@ fn val_mesh_obj_and_stl_of_the_same_geometry_give_the_same_panels() {
         7,
         "6 cube faces and the skewed quad, merged"
     );
-    assert_eq!(from_obj[6].corners_m, [a, b, c, d]);
+    assert_eq!(from_obj[6].corners_m, vec![a, b, c, d]);
     for file in ["m.stl", "b/m.stl", "m.OBJ"] {
         assert_eq!(read_in(file), from_obj, "{file} against m.obj");
     }
-    // Unmerged: one panel per triangle... which needs triangle panels; with
-    // merge_coplanar = false every triangle stays a triangle.
-    let e = Scenario::from_str(
-        &ORBITAL.replace("UNITS", "si").replace(
-            "STRUCTURE",
-            &format!("{}merge_coplanar = false\n", structure("m.obj")),
-        ),
-        "s.toml",
-        dir.path(),
-    );
-    if let Err(e) = e {
-        assert!(e.to_string().contains("triangle"), "{e}");
+    // Unmerged: one triangle panel per triangle, the same from each file.
+    let unmerged = |file: &str| {
+        Scenario::from_str(
+            &ORBITAL.replace("UNITS", "si").replace(
+                "STRUCTURE",
+                &format!("{}merge_coplanar = false\n", structure(file)),
+            ),
+            "s.toml",
+            dir.path(),
+        )
+        .unwrap_or_else(|e| panic!("{e}"))
+        .config()
+        .space
+        .quads
+        .clone()
+    };
+    let triangles = unmerged("m.obj");
+    assert_eq!(triangles.len(), tris.len());
+    for (q, t) in triangles.iter().zip(&tris) {
+        assert_eq!(q.corners_m, t.to_vec());
     }
+    assert_eq!(unmerged("b/m.stl"), triangles);
 }
 
 #[test]
@@ -388,7 +397,7 @@ fn val_mesh_objects_take_their_own_properties_and_units() {
     );
     assert_eq!(
         q[1].corners_m,
-        [
+        vec![
             [0.0, 0.0, 5.0],
             [2.0, 0.0, 5.0],
             [2.0, 2.0, 5.0],
@@ -478,7 +487,7 @@ fn val_mesh_errors_name_the_file_line_key_and_what_was_expected() {
         "m.obj",
         Some(7),
         "structure.mesh",
-        &["face 2", "coincide"],
+        &["face 2", "coincide", "degenerate"],
     );
     let obj = format!("{quad}v 2 0 0\nf 1 2 3 4\n\nf 1 2 5\n");
     let e = error(MESH, &[("m.obj", obj.as_bytes())]);
@@ -487,7 +496,7 @@ fn val_mesh_errors_name_the_file_line_key_and_what_was_expected() {
         "m.obj",
         Some(9),
         "structure.mesh",
-        &["in a line", "zero-area"],
+        &["non-zero area", "zero-area face"],
     );
     // NaN.
     let obj = quad.replace("v 1 1 0", "v 1 nan 0") + "f 1 2 3 4\n";

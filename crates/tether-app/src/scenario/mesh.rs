@@ -571,32 +571,6 @@ fn read_stl(file: &str, bytes: Vec<u8>, stem: &str, key: &str) -> Result<MeshFil
     })
 }
 
-/// What is wrong with a triangle's corners, if anything (the checks
-/// `Quad::new` makes of a quad: distinct corners, a non-zero area).
-fn triangle_problem(c: &[[f64; 3]]) -> Option<String> {
-    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    let (a, b, d) = (c[0], c[1], c[2]);
-    let (u, v) = (sub(b, a), sub(d, a));
-    let lengths = [norm(u), norm(sub(d, b)), norm(v)];
-    let longest = lengths.iter().copied().fold(0.0, f64::max);
-    if lengths.iter().any(|&l| l <= 1e-9 * longest.max(1e-300)) {
-        return Some("three distinct corners (two corners coincide: a degenerate face)".into());
-    }
-    let cross = [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
-    ];
-    if norm(cross) <= 1e-12 * longest * longest {
-        return Some(
-            "corners spanning a non-zero area (the three corners are in a line: a zero-area face)"
-                .into(),
-        );
-    }
-    None
-}
-
 /// A panel: its corners (3 or 4, in order round it), the object and the
 /// face it came from.
 #[derive(Debug, Clone, PartialEq)]
@@ -614,7 +588,7 @@ fn point_key(p: &[f64; 3]) -> [u64; 3] {
 fn quad_config(name: String, corners: &[[f64; 3]], props: &Props) -> QuadConfig {
     QuadConfig {
         name,
-        corners_m: [corners[0], corners[1], corners[2], corners[3]],
+        corners_m: corners.to_vec(),
         thickness_m: props.thickness_m,
         friction: props.friction,
         restitution: props.restitution,
@@ -922,14 +896,13 @@ pub(crate) fn structure_mesh(cx: MeshContext, structure: &Tab) -> Result<Vec<Qua
                 ));
             }
             let corners: Vec<[f64; 3]> = f.corners.iter().map(|c| c.map(|x| x * length)).collect();
-            let why = if n == 3 {
-                triangle_problem(&corners)
-            } else {
-                Quad::new(&quad_config(String::new(), &corners, &all[oi])).err()
-            };
-            if let Some(why) = why {
+            if let Err(why) = Quad::new(&quad_config(String::new(), &corners, &all[oi])) {
                 let hint = if why.contains("coplanar") {
                     " (a non-planar quad: split it into two triangles in the modeller)"
+                } else if why.contains("coincide") {
+                    " (a degenerate face)"
+                } else if why.contains("non-zero area") {
+                    " (a zero-area face: its corners are in a line)"
                 } else {
                     ""
                 };
@@ -966,17 +939,6 @@ pub(crate) fn structure_mesh(cx: MeshContext, structure: &Tab) -> Result<Vec<Qua
     for p in &panels {
         counts[p.object] += 1;
         let name = format!("{} {}", mesh.objects[p.object].name, counts[p.object]);
-        if p.corners.len() == 3 {
-            return Err(mesh.at_face(
-                &key,
-                &p.face,
-                format!(
-                    "a triangle that merges with no coplanar neighbour into a convex quad: \
-                     expected quads (triangle panels are not supported yet) in object \"{}\"",
-                    mesh.objects[p.object].name
-                ),
-            ));
-        }
         out.push(quad_config(name, &p.corners, &all[p.object]));
     }
     Ok(out)
