@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes scenarios/space/station.obj, the example station of docs/space.md
 (*Structures from a mesh*): three box modules, two solar-array wings and the
-yoke box under them that bridges the wings' gap, in
+yoke plate under them that bridges the wings' gap, in
 the Hill frame of the shipped space scenarios (x along-track, y cross-track,
 z radial up, metres), with the tether's deployer at the origin, clear of
 every panel.
@@ -14,7 +14,7 @@ every panel.
 | core            | box module 12 x 4 x 4 m     | -14 ... -2  | -2 ... 2      | -2 ... 2 |
 | node            | box module 4 x 4 x 4 m      | -19 ... -15 | -2 ... 2      | -2 ... 2 |
 | lab             | box module 6 x 4 x 4 m      | -11 ... -5  | 3 ... 7       | -2 ... 2 |
-| yoke            | box 2 x 6 x 1.5 m under the wings | 7 ... 9 | -3 ... 3   | 7 ... 8.5|
+| yoke            | flat plate 2 x 6 m          | 7 ... 9     | -3 ... 3      | 8.5      |
 | wing-port       | flat wing 30 x 12 m         | -5 ... 25   | -12.8 ... -0.8| 9        |
 | wing-starboard  | flat wing 30 x 12 m         | -5 ... 25   | 0.8 ... 12.8  | 9        |
 
@@ -35,12 +35,13 @@ BOXES = [
     ("core", (-14, -2), (-2, 2), (-2, 2)),
     ("node", (-19, -15), (-2, 2), (-2, 2)),
     ("lab", (-11, -5), (3, 7), (-2, 2)),
-    ("yoke", (7, 9), (-3, 3), (7, 8.5)),
 ]
 WINGS = [
     ("wing-port", (-5, 25), (-12.8, -0.8), 9),
     ("wing-starboard", (-5, 25), (0.8, 12.8), 9),
 ]
+# The yoke: a flat plate 0.5 m under the wings, bridging their gap.
+PLATES = [("yoke", (7, 9), (-3, 3), 8.5)]
 
 
 def fmt(x):
@@ -84,6 +85,11 @@ def main():
         # One rectangle as two triangles (merged back into one panel).
         lines.append(f"f {n + 1} {n + 2} {n + 3}")
         lines.append(f"f {n + 1} {n + 3} {n + 4}")
+        n += 4
+    for name, (x0, x1), (y0, y1), z in PLATES:
+        lines.append(f"o {name}")
+        vertices([(x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z)])
+        lines.append(f"f {n + 1} {n + 2} {n + 3} {n + 4}")
         n += 4
     text = "\n".join(lines) + "\n"
     if "--check" in sys.argv:

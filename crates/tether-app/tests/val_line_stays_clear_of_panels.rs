@@ -181,9 +181,9 @@ fn val_line_hauled_over_an_edge_stays_clear_of_the_wing() {
 }
 
 /// The four shipped cases against the example station read from a mesh
-/// (`scenarios/space/station-*.toml`, 26 panels from `station.obj`): the
+/// (`scenarios/space/station-*.toml`, 21 panels from `station.obj`): the
 /// severance recoil always (a few seconds); all four with
-/// `TETHER_STATION_CASES=all` (about a minute: 26 panels make every step
+/// `TETHER_STATION_CASES=all` (about a minute: 21 panels make every step
 /// dearer, see docs/space.md).
 #[test]
 fn val_station_mesh_cases_keep_the_line_clear_of_the_panels() {

@@ -92,10 +92,13 @@ fn error(structure: &str, files: &[(&str, &[u8])]) -> ScenarioError {
     }
 }
 
+/// A cube's face: its corners (indices) and its outward normal.
+type CubeFace = ([usize; 4], [f64; 3]);
+
 /// The unit cube [0, 1]³ shifted to `o`: its 8 corners and its 6 faces as
 /// quads of corner indices (0-based), counter-clockwise seen from outside,
 /// with their outward normals.
-fn cube(o: [f64; 3]) -> (Vec<[f64; 3]>, Vec<([usize; 4], [f64; 3])>) {
+fn cube(o: [f64; 3]) -> (Vec<[f64; 3]>, Vec<CubeFace>) {
     let v = (0..8)
         .map(|i| {
             [

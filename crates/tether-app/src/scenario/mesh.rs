@@ -317,7 +317,6 @@ fn read_obj(file: &str, bytes: Vec<u8>, key: &str) -> Result<MeshFile, Problem> 
         single_index: false,
         ignore_points: false,
         ignore_lines: false,
-        ..Default::default()
     };
     let loaded = tobj::load_obj_buf(&mut std::io::Cursor::new(text.as_bytes()), &options, |_| {
         Ok(Default::default())
