@@ -55,7 +55,7 @@ struct Reader<'b> {
 }
 
 /// The keys of the schema table `name`.
-pub(super) fn keys_of(name: &str) -> Vec<&'static str> {
+fn keys_of(name: &str) -> Vec<&'static str> {
     schema::table_keys(name)
         .unwrap_or_default()
         .iter()

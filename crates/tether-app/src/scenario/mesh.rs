@@ -741,7 +741,12 @@ pub(crate) fn structure_mesh(cx: MeshContext, structure: &Tab) -> Result<Vec<Qua
     let unit = Q::Length.unit(cx.units);
     let objects_tabs = structure.tables("object")?;
     for t in &objects_tabs {
-        t.check_keys(&super::build::keys_of("structure.object"))?;
+        let keys: Vec<&str> = schema::table_keys("structure.object")
+            .unwrap_or_default()
+            .iter()
+            .map(|k| k.name)
+            .collect();
+        t.check_keys(&keys)?;
     }
     let Some(name) = structure.string("mesh")? else {
         for k in ["thickness", "friction", "restitution", "merge_coplanar"] {
