@@ -31,7 +31,9 @@ fn scenario_path(name: &str) -> PathBuf {
 /// (`None` unless its ends are on opposite sides of the plane).
 fn depth_inside(q: &QuadConfig, a: &V3, b: &V3) -> Option<f64> {
     let c: Vec<V3> = q.corners_m.iter().map(|&p| V3::from(p)).collect();
-    let n = (c[2] - c[0]).cross(&(c[3] - c[1])).normalize();
+    let k = c.len();
+    // The diagonals of a quadrilateral, two edges of a triangle.
+    let n = (c[2] - c[0]).cross(&(c[k - 1] - c[1])).normalize();
     let (da, db) = (n.dot(&(a - c[0])), n.dot(&(b - c[0])));
     if da * db >= 0.0 {
         return None;
@@ -39,9 +41,9 @@ fn depth_inside(q: &QuadConfig, a: &V3, b: &V3) -> Option<f64> {
     let x = a + (b - a) * (da / (da - db));
     // Corners run counter-clockwise about n: the inside of edge i is to the
     // left of its direction, along n × (c[i+1] − c[i]).
-    (0..4)
+    (0..k)
         .map(|i| {
-            let e = (c[(i + 1) % 4] - c[i]).normalize();
+            let e = (c[(i + 1) % k] - c[i]).normalize();
             n.cross(&e).dot(&(x - c[i]))
         })
         .reduce(f64::min)
@@ -176,4 +178,27 @@ fn val_line_hauled_over_an_edge_stays_clear_of_the_wing() {
         "too-fast-retrieval",
         &["structure.quad[0].corners=[[8,-6,20],[30,-6,20],[30,6,20],[8,6,20]]"],
     );
+}
+
+/// The four shipped cases against the example station read from a mesh
+/// (`scenarios/space/station-*.toml`, 21 panels from `station.obj`): the
+/// severance recoil always (a few seconds); all four with
+/// `TETHER_STATION_CASES=all` (about a minute: 21 panels make every step
+/// dearer, see docs/space.md).
+#[test]
+fn val_station_mesh_cases_keep_the_line_clear_of_the_panels() {
+    let all = std::env::var("TETHER_STATION_CASES").is_ok_and(|v| v == "all");
+    let names: &[&str] = if all {
+        &[
+            "station-solar-panel-swing",
+            "station-too-fast-retrieval",
+            "station-skip-rope-retrieval",
+            "station-severance-recoil",
+        ]
+    } else {
+        &["station-severance-recoil"]
+    };
+    for name in names {
+        check(name, &[]);
+    }
 }

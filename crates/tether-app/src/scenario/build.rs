@@ -109,7 +109,7 @@ impl Reader<'_> {
         &mut self,
         tab: &Tab,
         key: &str,
-        n: usize,
+        n: (usize, usize),
         q: Q,
     ) -> Result<Option<Vec<Vec3>>, Problem> {
         let v = tab.points(key, n)?;
@@ -1051,15 +1051,15 @@ fn read_space(
         let name = q
             .string("name")?
             .map_or_else(|| format!("quad {i}"), str::to_string);
-        let corners = r.points(&q, "corners", 4, Q::Length)?.ok_or_else(|| {
+        let corners = r.points(&q, "corners", (3, 4), Q::Length)?.ok_or_else(|| {
             q.missing(
                 "corners",
-                " (four points [x, y, z] in order around the quad)",
+                " (3 or 4 points [x, y, z] in order around the panel)",
             )
         })?;
         quads.push(QuadConfig {
             name,
-            corners_m: [corners[0], corners[1], corners[2], corners[3]],
+            corners_m: corners,
             thickness_m: r.required(&q, "thickness", Q::Length)?,
             friction: q
                 .number("friction")?
@@ -1069,6 +1069,18 @@ fn read_space(
                 .unwrap_or(schema::DEFAULT_QUAD_RESTITUTION),
         });
     }
+
+    // [structure] mesh: panels from a mesh file, after the typed quads
+    // (whose indices, `structure.quad[i]`, stay those of the file).
+    quads.extend(super::mesh::structure_mesh(
+        super::mesh::MeshContext {
+            units: r.units,
+            base_dir: r.base_dir,
+            labels: &mut r.info.labels,
+            warnings: &mut r.info.warnings,
+        },
+        &structure,
+    )?);
 
     let entangled_wrap_turns = structure.number("entangled_wrap_turns")?;
 

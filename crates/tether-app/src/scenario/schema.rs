@@ -42,8 +42,9 @@ pub(crate) enum Kind {
     /// inline tables), each with the keys of the schema table of this name
     /// in [`TABLES`].
     TableArray(&'static str),
-    /// An array of this many points `[x, y, z]` in the key's quantity.
-    Points(usize),
+    /// An array of from `.0` to `.1` points `[x, y, z]` in the key's
+    /// quantity.
+    Points(usize, usize),
     /// An array of numbers of any length, or of rows of numbers (a table
     /// over a grid).
     Array,
@@ -308,12 +309,35 @@ const STRUCTURE: &[KeySpec] = &[
         Q::Dimensionless,
         Some(tether_core::config::DEFAULT_ENTANGLED_WRAP_TURNS),
     ),
+    // A structure from a mesh file (`scenario/mesh.rs`).
+    text("mesh"),
+    num("thickness", Q::Length, None),
+    num("friction", Q::Dimensionless, Some(DEFAULT_QUAD_FRICTION)),
+    num(
+        "restitution",
+        Q::Dimensionless,
+        Some(DEFAULT_QUAD_RESTITUTION),
+    ),
+    key("merge_coplanar", Kind::Bool, None, None),
+    key("object", Kind::TableArray("structure.object"), None, None),
+];
+
+/// One `[[structure.object]]`: the properties of one object of the mesh.
+const MESH_OBJECT: &[KeySpec] = &[
+    text("name"),
+    num("thickness", Q::Length, None),
+    num("friction", Q::Dimensionless, Some(DEFAULT_QUAD_FRICTION)),
+    num(
+        "restitution",
+        Q::Dimensionless,
+        Some(DEFAULT_QUAD_RESTITUTION),
+    ),
 ];
 
 /// One `[[structure.quad]]`.
 const QUAD: &[KeySpec] = &[
     text("name"),
-    key("corners", Kind::Points(4), Some(Q::Length), None),
+    key("corners", Kind::Points(3, 4), Some(Q::Length), None),
     num("thickness", Q::Length, None),
     num("friction", Q::Dimensionless, Some(DEFAULT_QUAD_FRICTION)),
     num(
@@ -409,6 +433,7 @@ pub(crate) const TABLES: &[(&str, &[KeySpec])] = &[
     ("steady_state", STEADY_STATE),
     ("structure", STRUCTURE),
     ("structure.quad", QUAD),
+    ("structure.object", MESH_OBJECT),
     ("electrodynamic", ELECTRODYNAMIC),
     ("applied_force", APPLIED_FORCE),
     ("severance", SEVERANCE),
@@ -557,7 +582,9 @@ mod tests {
                 "lead.rigid.aero" | "follower.rigid.aero" => {
                     "[lead.rigid.aero] and [follower.rigid.aero]".to_string()
                 }
-                "structure.quad" | "applied_force" => format!("[[{table}]]"),
+                "structure.quad" | "structure.object" | "applied_force" => {
+                    format!("[[{table}]]")
+                }
                 "environment.wind_table" | "environment.gust" => {
                     "[[environment.wind_table]] and [[environment.gust]]".to_string()
                 }
