@@ -12,6 +12,7 @@ use nalgebra::Vector3;
 use crate::atmosphere::{us1976_table, Atmosphere, Us1976Table};
 use crate::config::{Environment, Frame};
 use crate::forces::field::Field;
+use crate::turbulence::Turbulence;
 use crate::wind::{GustTable, WindProfile};
 
 /// Air at a point: density, speed of sound and wind.
@@ -39,6 +40,8 @@ pub enum EnvironmentModel {
         wind_profile: WindProfile,
         /// Gust added to the wind, against time.
         gust: Option<GustTable>,
+        /// Turbulence added to the wind ([`crate::turbulence`]), shared.
+        turbulence: Option<std::sync::Arc<Turbulence>>,
         /// The shared US 1976 table when the atmosphere is US 1976 (looked up
         /// once here rather than at every evaluation).
         us1976: Option<&'static Us1976Table>,
@@ -60,7 +63,24 @@ pub enum EnvironmentModel {
 }
 
 impl EnvironmentModel {
-    /// The model for a configuration's environment section.
+    /// The model for a configuration's environment section, with the
+    /// turbulence's path direction (when it has none of its own) the
+    /// horizontal part of `lead_velocity_m_s` relative to the wind W₀.
+    pub fn from_config_with_lead(e: &Environment, lead_velocity_m_s: [f64; 3]) -> Self {
+        let mut m = Self::from_config(e);
+        if let (EnvironmentModel::FlatEarth { turbulence, .. }, Some(t)) = (&mut m, &e.turbulence) {
+            let w = e.wind_m_s;
+            let dir = t
+                .direction
+                .unwrap_or(std::array::from_fn(|i| lead_velocity_m_s[i] - w[i]));
+            *turbulence = Some(std::sync::Arc::new(Turbulence::new(t, dir, w)));
+        }
+        m
+    }
+
+    /// The model for a configuration's environment section (turbulence,
+    /// if any, along its own direction or x: see
+    /// [`EnvironmentModel::from_config_with_lead`]).
     pub fn from_config(e: &Environment) -> Self {
         if let Frame::Orbital { mean_motion_rad_s } = e.frame {
             return EnvironmentModel::Hill {
@@ -76,6 +96,13 @@ impl EnvironmentModel {
             wind_m_s: Vector3::from(e.wind_m_s),
             wind_profile: e.wind_profile.clone(),
             gust: e.gust.clone(),
+            turbulence: e.turbulence.as_ref().map(|t| {
+                std::sync::Arc::new(Turbulence::new(
+                    t,
+                    t.direction.unwrap_or([1.0, 0.0, 0.0]),
+                    e.wind_m_s,
+                ))
+            }),
             us1976: matches!(e.atmosphere, Atmosphere::Us1976).then(us1976_table),
         }
     }
@@ -130,7 +157,8 @@ impl EnvironmentModel {
 
     /// Wind velocity at position `p_m` and time `t_s`, m/s: the profile's
     /// wind at the altitude `p_m[2]` plus the gust at `t_s`
-    /// ([`crate::wind`]); exactly W₀ with the uniform profile and no gust.
+    /// ([`crate::wind`]) plus the turbulence ([`crate::turbulence`]);
+    /// exactly W₀ with the uniform profile, no gust and no turbulence.
     #[inline]
     pub fn wind_at(&self, p_m: &Vector3<f64>, t_s: f64) -> Vector3<f64> {
         let (w, profile, gust) = self.wind_parts();
@@ -142,7 +170,19 @@ impl EnvironmentModel {
         if let Some(g) = gust {
             w += Vector3::from(g.at(t_s));
         }
+        if let Some(tb) = self.turbulence() {
+            w += Vector3::from(tb.at(&[p_m.x, p_m.y, p_m.z], t_s));
+        }
         w
+    }
+
+    /// The turbulence field, if any ([`crate::turbulence`]).
+    #[inline]
+    pub fn turbulence(&self) -> Option<&Turbulence> {
+        match self {
+            EnvironmentModel::FlatEarth { turbulence, .. } => turbulence.as_deref(),
+            EnvironmentModel::Hill { .. } => None,
+        }
     }
 
     /// W₀, m/s, the profile and the gust.

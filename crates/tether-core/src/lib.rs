@@ -36,6 +36,7 @@ pub mod environment;
 pub mod error;
 pub mod forces;
 pub mod geometry;
+pub mod history;
 pub mod integrator;
 pub mod model;
 pub mod output;
@@ -47,6 +48,7 @@ pub mod stability;
 pub mod summary;
 pub mod table;
 pub mod tension;
+pub mod turbulence;
 pub mod units;
 pub mod wind;
 

@@ -69,6 +69,12 @@ pub enum ResistanceLaw {
         /// The table F_r(s').
         table: Table1D,
     },
+    /// Tabulated against time: x in s, resistance in N (linear
+    /// interpolation, constant beyond the ends; a brake schedule).
+    TableTime {
+        /// The table F_r(t).
+        table: Table1D,
+    },
 }
 
 impl ResistanceLaw {
@@ -101,7 +107,9 @@ impl ResistanceLaw {
                 nonneg("reel.r1", *gain_n_s2_per_m2, "N s^2/m^2")?;
                 nonneg("reel.r2", *threshold_m_s, "m/s")
             }
-            ResistanceLaw::TableLineOut { table } | ResistanceLaw::TableRate { table } => {
+            ResistanceLaw::TableLineOut { table }
+            | ResistanceLaw::TableRate { table }
+            | ResistanceLaw::TableTime { table } => {
                 for (i, f) in table.y().iter().enumerate() {
                     if !(f.is_finite() && *f >= 0.0) {
                         return Err(ConfigError::new(
@@ -117,7 +125,8 @@ impl ResistanceLaw {
     }
 
     /// The law's force F_r, N, at line out `s_m` and rate `rate_m_s`
-    /// (without the constant friction term).
+    /// (without the constant friction term); a table against time is taken
+    /// at t = 0 (see [`ResistanceLaw::force_at_n`]).
     ///
     /// ```
     /// use tether_core::reel::ResistanceLaw;
@@ -127,6 +136,13 @@ impl ResistanceLaw {
     /// ```
     #[inline]
     pub fn force_n(&self, s_m: f64, rate_m_s: f64) -> f64 {
+        self.force_at_n(0.0, s_m, rate_m_s)
+    }
+
+    /// The law's force F_r, N, at time `t_s`, line out `s_m` and rate
+    /// `rate_m_s` (without the constant friction term).
+    #[inline]
+    pub fn force_at_n(&self, t_s: f64, s_m: f64, rate_m_s: f64) -> f64 {
         match self {
             ResistanceLaw::None => 0.0,
             ResistanceLaw::LineOut {
@@ -152,6 +168,7 @@ impl ResistanceLaw {
             }
             ResistanceLaw::TableLineOut { table } => table.eval(s_m),
             ResistanceLaw::TableRate { table } => table.eval(rate_m_s),
+            ResistanceLaw::TableTime { table } => table.eval(t_s),
         }
     }
 }
@@ -191,10 +208,10 @@ pub enum ReelMode {
 }
 
 impl Reel {
-    /// Total resistance F_r + friction, N, while turning.
+    /// Total resistance F_r + friction, N, while turning, at time `t_s`.
     #[inline]
-    pub fn resistance_n(&self, s_m: f64, rate_m_s: f64) -> f64 {
-        self.law.force_n(s_m, rate_m_s) + self.friction_n
+    pub fn resistance_n(&self, t_s: f64, s_m: f64, rate_m_s: f64) -> f64 {
+        self.law.force_at_n(t_s, s_m, rate_m_s) + self.friction_n
     }
 
     /// Effective translational mass of the spool, `I_r / r²`, kg, with line
@@ -204,7 +221,8 @@ impl Reel {
         0.5 * (self.spool_mass_kg + self.line_density_kg_m * (self.length_m - s_m).max(0.0))
     }
 
-    /// Line-out acceleration s'', m/s², given the exit tension `tension_n`.
+    /// Line-out acceleration s'', m/s², at time `t_s` given the exit
+    /// tension `tension_n`.
     /// Zero when locked or stalled, and when at rest with the tension not
     /// above the resistance (the brake holds). If the effective mass is zero (massless
     /// spool with all line out) the reel is treated as quasi-static with a
@@ -213,11 +231,12 @@ impl Reel {
     pub fn acceleration_m_s2(
         &self,
         mode: ReelMode,
+        t_s: f64,
         s_m: f64,
         rate_m_s: f64,
         tension_n: f64,
     ) -> f64 {
-        self.acceleration_against_m_s2(mode, s_m, rate_m_s, tension_n, None)
+        self.acceleration_against_m_s2(mode, t_s, s_m, rate_m_s, tension_n, None)
     }
 
     /// As [`Reel::acceleration_m_s2`], with the resistance while paying out
@@ -227,6 +246,7 @@ impl Reel {
     pub fn acceleration_against_m_s2(
         &self,
         mode: ReelMode,
+        t_s: f64,
         s_m: f64,
         rate_m_s: f64,
         tension_n: f64,
@@ -245,7 +265,7 @@ impl Reel {
             },
             ReelMode::Running => {
                 let resistance =
-                    resistance_override_n.unwrap_or_else(|| self.resistance_n(s_m, rate_m_s));
+                    resistance_override_n.unwrap_or_else(|| self.resistance_n(t_s, s_m, rate_m_s));
                 if rate_m_s <= 0.0 && tension_n <= resistance {
                     // At rest, a brake holds; it never winds line back in.
                     return 0.0;

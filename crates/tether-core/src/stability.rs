@@ -444,6 +444,13 @@ fn free_separation(p: &Params, s0: f64, k: usize) -> Vec<f64> {
                 }
                 return;
             }
+            EndMotion::Path { path } => {
+                let (v, _) = path.velocity_acceleration(t + 0.5 * dt);
+                for i in 0..3 {
+                    y[i] += dt * v[i];
+                }
+                return;
+            }
             EndMotion::Free => {}
         }
         let mut k1 = [0.0; 6];

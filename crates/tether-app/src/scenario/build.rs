@@ -48,14 +48,14 @@ pub(crate) struct Built {
     pub info: Info,
 }
 
-struct Reader<'b> {
-    units: Units,
-    base_dir: &'b Path,
-    info: Info,
+pub(super) struct Reader<'b> {
+    pub(super) units: Units,
+    pub(super) base_dir: &'b Path,
+    pub(super) info: Info,
 }
 
 /// The keys of the schema table `name`.
-fn keys_of(name: &str) -> Vec<&'static str> {
+pub(super) fn keys_of(name: &str) -> Vec<&'static str> {
     schema::table_keys(name)
         .unwrap_or_default()
         .iter()
@@ -75,7 +75,7 @@ fn vec3(v: Vec<f64>) -> Vec3 {
 
 impl Reader<'_> {
     /// A number in quantity `q` at `key`, converted to SI.
-    fn qty(&mut self, tab: &Tab, key: &str, q: Q) -> Result<Option<f64>, Problem> {
+    pub(super) fn qty(&mut self, tab: &Tab, key: &str, q: Q) -> Result<Option<f64>, Problem> {
         let v = tab.number(key)?;
         if v.is_some() {
             self.info.labels.push((tab.key(key), q.unit(self.units)));
@@ -88,7 +88,7 @@ impl Reader<'_> {
     }
 
     /// An array of `n` numbers in quantity `q`, converted to SI.
-    fn vector(
+    pub(super) fn vector(
         &mut self,
         tab: &Tab,
         key: &str,
@@ -159,7 +159,7 @@ impl Reader<'_> {
         self.info.aliases.push((engine.to_string(), scenario));
     }
 
-    fn warn_unused(&mut self, tab: &Tab, key: &str, why: &str) {
+    pub(super) fn warn_unused(&mut self, tab: &Tab, key: &str, why: &str) {
         if tab.has(key) {
             self.info
                 .warnings
@@ -199,7 +199,7 @@ impl Reader<'_> {
             (None, Some(d)) => d.clone(),
             (None, None) => DragTable::generic_low_drag_bomb(),
         };
-        let motion_name = t.choice("motion", &["free", "fixed", "prescribed"], "free")?;
+        let motion_name = t.choice("motion", &["free", "fixed", "prescribed", "path"], "free")?;
         let velocity = self.vector(&t, "velocity", 3, Q::Speed)?.map(vec3);
         let motion = match motion_name {
             "prescribed" => EndMotion::PrescribedVelocity {
@@ -208,8 +208,14 @@ impl Reader<'_> {
                 })?,
             },
             "fixed" => EndMotion::Fixed,
+            "path" => EndMotion::Path {
+                path: self.path(&t)?,
+            },
             _ => EndMotion::Free,
         };
+        if motion_name != "path" && t.has("path") {
+            self.warn_unused(&t, "path", "only used with motion = \"path\"");
+        }
         let rigid = super::rigid::rigid(&t, self.units, self.base_dir, &mut self.info)?;
         Ok(Body {
             config: BodyConfig {
@@ -464,7 +470,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
             None
         }
     };
-    let environment = Environment {
+    let mut environment = Environment {
         frame,
         gravity_m_s2,
         atmosphere,
@@ -474,6 +480,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         // The orbital frame has no ground plane.
         ground: env.boolean("ground")?.unwrap_or(flat),
         ground_contact,
+        turbulence: None,
     };
 
     // [release]
@@ -505,6 +512,33 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
             }
             v
         }
+        "path" => {
+            let EndMotion::Path { path } = &lead.config.motion else {
+                unreachable!("a path lead has a path")
+            };
+            let (v, _) = path.velocity_acceleration(0.0);
+            match release_velocity {
+                Some(rv) if rv != v => {
+                    return Err(Problem::value(
+                        ErrorKind::Conflict,
+                        "release.velocity",
+                        format!(
+                            "differs from the lead path's velocity at t = 0, {v:?} m/s: a lead \
+                             on a path starts with it (leave release.velocity out)"
+                        ),
+                    ))
+                }
+                _ => {}
+            }
+            if lead.tab_has_velocity {
+                r.warn_unused(
+                    &root.child("lead")?,
+                    "velocity",
+                    "not used with motion = \"path\"",
+                );
+            }
+            v
+        }
         motion => {
             if lead.tab_has_velocity {
                 r.info.warnings.push(format!(
@@ -531,6 +565,22 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
                 );
             }
             Some([0.0; 3])
+        }
+        "path" => {
+            let EndMotion::Path { path } = &follower.config.motion else {
+                unreachable!("a path follower has a path")
+            };
+            let (v, _) = path.velocity_acceleration(0.0);
+            if follower.velocity.is_some_and(|fv| fv != v) {
+                return Err(Problem::value(
+                    ErrorKind::Conflict,
+                    "follower.velocity",
+                    format!(
+                        "differs from the follower path's velocity at t = 0, {v:?} m/s (leave it out)"
+                    ),
+                ));
+            }
+            Some(v)
         }
         _ => follower.velocity,
     };
@@ -657,6 +707,9 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
 
     // The space-tether tables, and the skip rope of [deployment].
     let space = read_space(&mut r, &root, &d, tether.beads)?;
+    // Inputs that vary (`inputs.rs`).
+    environment.turbulence = r.turbulence(&env, altitude)?;
+    let force_histories = r.force_histories(&root, tether.beads)?;
 
     let config = SystemConfig {
         lead: lead.config,
@@ -674,6 +727,7 @@ pub(crate) fn build(doc: &Table, default_name: &str, base_dir: &Path) -> Result<
         solver,
         steady_state,
         space,
+        force_histories,
     };
     config
         .validate()
@@ -1069,7 +1123,7 @@ fn read_space(
 
 /// The `target` of an applied force: `"lead"`, `"follower"` or `"bead N"`
 /// (the range of N is checked by the engine's validation).
-fn force_target(f: &Tab, beads: usize) -> Result<ForceTarget, Problem> {
+pub(super) fn force_target(f: &Tab, beads: usize) -> Result<ForceTarget, Problem> {
     let key = f.key("target");
     let Some(item) = f.get("target") else {
         return Err(f.missing(

@@ -29,6 +29,7 @@
 mod build;
 mod engine_errors;
 mod errors;
+mod inputs;
 mod overrides;
 mod read;
 mod rigid;

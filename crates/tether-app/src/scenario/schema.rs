@@ -124,6 +124,12 @@ pub(crate) const ROOT: &[KeySpec] = &[
     table("electrodynamic"),
     table("severance"),
     table("retrieval"),
+    key(
+        "force_history",
+        Kind::TableArray("force_history"),
+        None,
+        None,
+    ),
 ];
 
 // The solver and steady-state defaults are the engine's
@@ -167,6 +173,49 @@ const ENVIRONMENT: &[KeySpec] = &[
     num("ground_damping_ratio", Q::Dimensionless, Some(1.0)),
     num("ground_friction", Q::Dimensionless, Some(0.5)),
     num("ground_slip_speed", Q::Speed, Some(0.01)),
+    table("turbulence"),
+];
+
+/// `[environment.turbulence]` (`tether_core::turbulence`).
+const TURBULENCE: &[KeySpec] = &[
+    text("model"),
+    key(
+        "seed",
+        Kind::Int,
+        None,
+        Some(super::inputs::DEFAULT_SEED as f64),
+    ),
+    text("scales"),
+    key("sigma", Kind::Vec(3), Some(Q::Speed), None),
+    key("length_scale", Kind::Vec(3), Some(Q::Length), None),
+    num("wind_20ft", Q::Speed, None),
+    num("altitude", Q::Length, None),
+    key("direction", Kind::Vec(3), Some(Q::Dimensionless), None),
+    key(
+        "modes",
+        Kind::Int,
+        None,
+        Some(super::inputs::DEFAULT_MODES as f64),
+    ),
+    num("min_wavelength", Q::Length, None),
+];
+
+/// `[lead.path]` / `[follower.path]`: a prescribed path (`motion = "path"`).
+const PATH: &[KeySpec] = &[
+    text("kind"),
+    key("time", Kind::Array, Some(Q::Time), None),
+    key("position", Kind::Array, Some(Q::Length), None),
+    key("velocity", Kind::Array, Some(Q::Speed), None),
+    text("file"),
+];
+
+/// One `[[force_history]]`.
+const FORCE_HISTORY: &[KeySpec] = &[
+    text("target"),
+    text("axes"),
+    key("time", Kind::Array, Some(Q::Time), None),
+    key("force", Kind::Array, Some(Q::Force), None),
+    text("file"),
 ];
 
 /// One point of `environment.wind_table`.
@@ -197,6 +246,7 @@ const BODY: &[KeySpec] = &[
     text("motion"),
     key("velocity", Kind::Vec(3), Some(Q::Speed), None),
     table("rigid"),
+    table("path"),
 ];
 
 /// `[lead.rigid]` / `[follower.rigid]`: a rigid end body.
@@ -362,6 +412,10 @@ pub(crate) const TABLES: &[(&str, &[KeySpec])] = &[
     ("environment", ENVIRONMENT),
     ("environment.wind_table", WIND_TABLE),
     ("environment.gust", GUST),
+    ("environment.turbulence", TURBULENCE),
+    ("lead.path", PATH),
+    ("follower.path", PATH),
+    ("force_history", FORCE_HISTORY),
     ("release", RELEASE),
     ("lead", BODY),
     ("follower", BODY),
@@ -523,7 +577,8 @@ mod tests {
                 "lead.rigid.aero" | "follower.rigid.aero" => {
                     "[lead.rigid.aero] and [follower.rigid.aero]".to_string()
                 }
-                "structure.quad" | "applied_force" => format!("[[{table}]]"),
+                "structure.quad" | "applied_force" | "force_history" => format!("[[{table}]]"),
+                "lead.path" | "follower.path" => "[lead.path] and [follower.path]".to_string(),
                 "environment.wind_table" | "environment.gust" => {
                     "[[environment.wind_table]] and [[environment.gust]]".to_string()
                 }

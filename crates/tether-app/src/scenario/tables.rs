@@ -25,18 +25,19 @@ pub(crate) struct CsvTable {
     pub file: String,
     /// Its text.
     pub text: String,
-    /// Column names in table order (`mach`, `cd` or `x`, `resistance`).
-    pub columns: [&'static str; 2],
-    /// For each data row and each of the two columns: the field's byte
-    /// range in `text` and its text.
-    pub rows: Vec<[(std::ops::Range<usize>, String); 2]>,
+    /// Column names in table order (`mach`, `cd` or `x`, `resistance`;
+    /// `time`, `x`, `y`, `z` for a time history).
+    pub columns: Vec<&'static str>,
+    /// For each data row and each column: the field's byte range in `text`
+    /// and its text.
+    pub rows: Vec<Vec<(std::ops::Range<usize>, String)>>,
 }
 
 impl CsvTable {
     /// The position of row `row`, column `col` (`None`: the header).
     pub(crate) fn position(&self, row: Option<usize>, col: usize) -> Position {
         match row.and_then(|r| self.rows.get(r)) {
-            Some(fields) => position(&self.text, fields[col.min(1)].0.clone()),
+            Some(fields) => position(&self.text, fields[col.min(fields.len() - 1)].0.clone()),
             None => position(&self.text, header_span(&self.text)),
         }
     }
@@ -89,12 +90,12 @@ fn field_spans(text: &str, start: usize) -> Vec<std::ops::Range<usize>> {
 
 /// Reads a two-column CSV file with the given header names. Returns the
 /// table record and the two columns as numbers (unconverted).
-fn read_csv(
+pub(crate) fn read_csv<const N: usize>(
     path: &Path,
     key: &str,
     what: &str,
-    columns: [&'static str; 2],
-) -> Result<(CsvTable, [Vec<f64>; 2]), Problem> {
+    columns: [&'static str; N],
+) -> Result<(CsvTable, [Vec<f64>; N]), Problem> {
     let file = path.display().to_string();
     let bytes = crate::input::read_capped(path, crate::input::TEXT_LIMIT_BYTES).map_err(|e| {
         Problem::value(
@@ -123,7 +124,7 @@ fn read_csv(
         key: key.to_string(),
         file: file.clone(),
         text,
-        columns,
+        columns: columns.to_vec(),
         rows: Vec::new(),
     };
     let at_header = |t: &CsvTable, message: String| {
@@ -151,7 +152,7 @@ fn read_csv(
         .iter()
         .map(|c| header.iter().position(|h| h == c))
         .collect();
-    let (Some(i0), Some(i1)) = (index[0], index[1]) else {
+    let Some(index) = index.into_iter().collect::<Option<Vec<usize>>>() else {
         return Err(at_header(
             &table,
             format!(
@@ -160,7 +161,7 @@ fn read_csv(
             ),
         ));
     };
-    if header.len() != 2 {
+    if header.len() != N {
         return Err(at_header(
             &table,
             format!(
@@ -169,7 +170,7 @@ fn read_csv(
             ),
         ));
     }
-    let mut values = [Vec::new(), Vec::new()];
+    let mut values: [Vec<f64>; N] = std::array::from_fn(|_| Vec::new());
     for (row, record) in reader.records().enumerate() {
         let record = match record {
             Ok(r) => r,
@@ -189,12 +190,12 @@ fn read_csv(
         let start = record.position().map_or(0, |p| p.byte() as usize);
         let spans = field_spans(&table.text, start);
         let span = |i: usize| spans.get(i).cloned().unwrap_or(start..start);
-        if record.len() != 2 {
+        if record.len() != N {
             return Err(Problem::named(
                 ErrorKind::Invalid,
                 key,
                 format!(
-                    "data row {row}: expected 2 fields ({expected}), found {}",
+                    "data row {row}: expected {N} fields ({expected}), found {}",
                     record.len()
                 ),
                 At::File {
@@ -203,10 +204,10 @@ fn read_csv(
                 },
             ));
         }
-        let fields = [
-            (span(i0), record[i0].to_string()),
-            (span(i1), record[i1].to_string()),
-        ];
+        let fields: Vec<_> = index
+            .iter()
+            .map(|&i| (span(i), record[i].to_string()))
+            .collect();
         for (c, (range, text)) in fields.iter().enumerate() {
             let x = text.parse::<f64>().ok().filter(|x| x.is_finite());
             let Some(x) = x else {
@@ -379,7 +380,7 @@ pub(crate) fn reel_table(
     csv: &mut Vec<CsvTable>,
     labels: &mut Vec<(String, &'static str)>,
 ) -> Result<Option<ResistanceLaw>, Problem> {
-    const AGAINST: [&str; 2] = ["line-out", "rate"];
+    const AGAINST: [&str; 3] = ["line-out", "rate", "time"];
     let path = "reel.table";
     let src = source(
         reel,
@@ -401,7 +402,7 @@ pub(crate) fn reel_table(
             }
             let against = match tab.get("against") {
                 Some(item) => read::choice(item, "reel.table.against", &AGAINST)?,
-                None => return Err(tab.missing("against", " (\"line-out\" or \"rate\")")),
+                None => return Err(tab.missing("against", " (\"line-out\", \"rate\" or \"time\")")),
             };
             let x = required(&tab, "x", None)?;
             let y = required(&tab, "resistance", None)?;
@@ -413,7 +414,7 @@ pub(crate) fn reel_table(
                 None => {
                     return Err(reel.missing(
                         "table_against",
-                        " (\"line-out\" or \"rate\": what the file's x column is)",
+                        " (\"line-out\", \"rate\" or \"time\": what the file's x column is)",
                     ))
                 }
             };
@@ -426,10 +427,10 @@ pub(crate) fn reel_table(
             (against, x, y, Err(table))
         }
     };
-    let xq = if against == "line-out" {
-        Quantity::Length
-    } else {
-        Quantity::Speed
+    let xq = match against {
+        "line-out" => Quantity::Length,
+        "time" => Quantity::Time,
+        _ => Quantity::Speed,
     };
     let column_units = [
         ("x", xq.unit(units)),
@@ -451,10 +452,10 @@ pub(crate) fn reel_table(
             r?
         }
     };
-    Ok(Some(if against == "line-out" {
-        ResistanceLaw::TableLineOut { table }
-    } else {
-        ResistanceLaw::TableRate { table }
+    Ok(Some(match against {
+        "line-out" => ResistanceLaw::TableLineOut { table },
+        "time" => ResistanceLaw::TableTime { table },
+        _ => ResistanceLaw::TableRate { table },
     }))
 }
 

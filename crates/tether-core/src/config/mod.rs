@@ -41,6 +41,12 @@ pub enum EndMotion {
         /// Velocity, m/s.
         velocity_m_s: Vec3,
     },
+    /// Follows a time history of positions or velocities whatever the
+    /// forces (a manoeuvring tow aircraft; [`crate::history`]).
+    Path {
+        /// The table.
+        path: crate::history::MotionPath,
+    },
 }
 
 /// One end body: the lead (node 0) or the follower (node n).
@@ -382,6 +388,10 @@ pub struct Environment {
     /// A gust added to the wind, against time (default none).
     #[serde(default)]
     pub gust: Option<crate::wind::GustTable>,
+    /// Seeded turbulence added to the wind (default none;
+    /// [`crate::turbulence`]). Flat Earth only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turbulence: Option<crate::turbulence::TurbulenceConfig>,
     /// Whether the ground plane z = 0 stops bodies and beads (default true).
     pub ground: bool,
     /// How the ground acts (`environment.ground_contact`): `None` (default)
@@ -598,6 +608,9 @@ pub struct SystemConfig {
     /// severance, retrieval (default none; see [`space`]).
     #[serde(default)]
     pub space: SpaceConfig,
+    /// Forces against time on nodes (default none; [`crate::history`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub force_histories: Vec<crate::history::ForceHistoryConfig>,
 }
 
 pub(crate) fn check(
@@ -687,6 +700,68 @@ impl BodyConfig {
 }
 
 impl SystemConfig {
+    /// Checks the time-history inputs: the end bodies' paths (their
+    /// initial velocity must be the path's at t = 0) and the force
+    /// histories.
+    fn validate_histories(&self) -> Result<(), ConfigError> {
+        let n = self.tether.beads + 1;
+        for (key, body) in [("lead", &self.lead), ("follower", &self.follower)] {
+            let EndMotion::Path { path } = &body.motion else {
+                continue;
+            };
+            let (v, _) = path.velocity_acceleration(0.0);
+            let start = if key == "lead" {
+                self.initial.lead_velocity_m_s
+            } else {
+                self.initial
+                    .follower_velocity_m_s
+                    .unwrap_or(self.initial.lead_velocity_m_s)
+            };
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
+            if !(0..3).all(|i| close(v[i], start[i])) {
+                return Err(ConfigError::new(
+                    if key == "lead" {
+                        "release.velocity"
+                    } else {
+                        "follower.initial_velocity"
+                    },
+                    format!("{start:?} m/s"),
+                    format!("the {key} path's velocity at t = 0, {v:?} m/s"),
+                ));
+            }
+        }
+        for (i, f) in self.force_histories.iter().enumerate() {
+            let key = format!("force_history[{i}]");
+            let node = match f.target {
+                crate::config::ForceTarget::Lead => 0,
+                crate::config::ForceTarget::Follower => n,
+                crate::config::ForceTarget::Bead(b) => {
+                    if b < 1 || b >= n {
+                        return Err(ConfigError::new(
+                            format!("{key}.target"),
+                            format!("bead {b}"),
+                            format!("a bead from 1 to {}", n - 1),
+                        ));
+                    }
+                    b
+                }
+            };
+            f.force.validate(&key, "force")?;
+            if f.axes == crate::history::ForceAxes::Body {
+                let rigid = (node == 0 && self.lead.rigid.is_some())
+                    || (node == n && self.follower.rigid.is_some());
+                if !rigid {
+                    return Err(ConfigError::new(
+                        format!("{key}.axes"),
+                        "\"body\"",
+                        "\"world\" (body axes need a rigid end body as target)",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Checks every parameter; the error names the first invalid one by its
     /// scenario key path, its value and what is allowed.
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -855,6 +930,17 @@ impl SystemConfig {
         if let Some(g) = &e.gust {
             g.validate()?;
         }
+        if let Some(tb) = &e.turbulence {
+            tb.validate()?;
+            if e.frame != Frame::FlatEarth {
+                return Err(ConfigError::new(
+                    "environment.turbulence",
+                    "turbulence in the orbital frame",
+                    "no turbulence in the orbital frame (its spectra are those of the atmosphere over a flat Earth)",
+                ));
+            }
+        }
+        self.validate_histories()?;
         self.solver.validate()?;
         positive(
             "steady_state.band",
@@ -938,12 +1024,14 @@ impl SystemConfig {
                 wind_m_s: [0.0; 3],
                 wind_profile: crate::wind::WindProfile::Uniform,
                 gust: None,
+                turbulence: None,
                 ground: true,
                 ground_contact: None,
             },
             solver: SolverConfig::default(),
             steady_state: SteadyStateConfig::default(),
             space: SpaceConfig::default(),
+            force_histories: Vec::new(),
         }
     }
 }

@@ -374,8 +374,23 @@ impl Params {
         let retrieve_from_full = matches!(config.deployment, Deployment::FullyDeployed { .. })
             && config.space.retrieval.is_some();
         let exit_min_length_m = config.solver.exit_min_length_fraction * chain.interior_length_m;
-        let space = space::SpaceModel::new(&config.space, chain.elements, exit_min_length_m);
-        let env = EnvironmentModel::from_config(&config.environment);
+        let mut space = space::SpaceModel::new(&config.space, chain.elements, exit_min_length_m);
+        // A prescribed path's acceleration jumps (velocity tables) stop the
+        // integrator as the applied forces' switching times do.
+        for body in [&config.lead, &config.follower] {
+            if let EndMotion::Path { path } = &body.motion {
+                let jumps = path.acceleration_jumps();
+                if !jumps.is_empty() {
+                    space.marks.extend(jumps);
+                    space.marks.sort_by(f64::total_cmp);
+                    space.marks.dedup();
+                }
+            }
+        }
+        let env = EnvironmentModel::from_config_with_lead(
+            &config.environment,
+            config.initial.lead_velocity_m_s,
+        );
         let has_air = env.has_air();
         let element_k: Vec<f64> = chain
             .rest_length_m
@@ -435,7 +450,8 @@ impl Params {
                     friction: g.friction,
                     slip_speed_m_s: g.slip_speed_m_s,
                 }),
-            applied: AppliedForces::new(&config.space.applied_forces, chain.elements),
+            applied: AppliedForces::new(&config.space.applied_forces, chain.elements)
+                .with_histories(&config.force_histories, chain.elements),
             electrodynamic: config.space.electrodynamic.map(|e| Electrodynamic {
                 current_a: e.current_a,
                 field_t: nalgebra::Vector3::from(e.magnetic_field_t),
@@ -709,12 +725,13 @@ impl<'a> TetherOde<'a> {
         }
     }
 
-    /// The reel's resistance at line out `s` (m) and rate `rate` (m/s), N:
+    /// The reel's resistance at time `t` (s), line out `s` (m) and rate
+    /// `rate` (m/s), N:
     /// the host's override if one is set, else the configured law.
-    pub fn reel_resistance_n(&self, s: f64, rate: f64) -> f64 {
+    pub fn reel_resistance_n(&self, t: f64, s: f64, rate: f64) -> f64 {
         match self.inputs.reel_resistance_override_n {
             Some(f) => f,
-            None => self.p.reel.resistance_n(s, rate),
+            None => self.p.reel.resistance_n(t, s, rate),
         }
     }
 
@@ -866,11 +883,14 @@ impl OdeSystem for TetherOde<'_> {
             None => [wind_m_s.x, wind_m_s.y, wind_m_s.z],
             Some(g) => [wind_m_s.x + g[0], wind_m_s.y + g[1], wind_m_s.z + g[2]],
         };
-        let profile = (!wind_profile.is_uniform()).then(|| sweep::WindAtAltitude {
-            profile: wind_profile,
-            base_m_s: [wind_m_s.x, wind_m_s.y, wind_m_s.z],
-            gust_m_s: gust_now.unwrap_or([0.0; 3]),
-        });
+        let turbulence = p.env.turbulence();
+        let profile =
+            (!wind_profile.is_uniform() || turbulence.is_some()).then(|| sweep::WindAtAltitude {
+                profile: wind_profile,
+                base_m_s: [wind_m_s.x, wind_m_s.y, wind_m_s.z],
+                gust_m_s: gust_now.unwrap_or([0.0; 3]),
+                turbulence: turbulence.map(|tb| (tb, t)),
+            });
 
         // Node forces of this evaluation: applied forces in their windows
         // and a host's external forces (nothing to do while all are off).
@@ -999,6 +1019,9 @@ impl OdeSystem for TetherOde<'_> {
             for a in forces.applied.forces.iter().filter(|a| a.acts_at(t)) {
                 add(a.node, &a.force_n.into());
             }
+            for h in forces.applied.histories.iter().filter(|h| !h.body_axes) {
+                add(h.node, &h.force.at(t));
+            }
             if external {
                 for (i, f) in self.inputs.external_force_n.iter().enumerate() {
                     add(i, f);
@@ -1042,6 +1065,11 @@ impl OdeSystem for TetherOde<'_> {
             // point (the node) apart from those through the centre of mass.
             let rigid = if is_end { p.rigid_end(i) } else { None };
             let attitude = rigid.map(|r| r.attitude(y));
+            if let (true, Some(a)) = (applied, &attitude) {
+                if let Some(fb) = forces.applied.body_axes_on_node(t, i) {
+                    f += a.r * fb;
+                }
+            }
             let mut f_centre = field_force;
             let mut aero_moment = Vector3::zeros();
             if let (Some(body), true) = (&forces.body_drag, is_end) {
@@ -1105,6 +1133,15 @@ impl OdeSystem for TetherOde<'_> {
                         out[..3].copy_from_slice(vi.as_slice());
                         out[3..].fill(0.0);
                     }
+                    EndMotion::Path { path } => {
+                        // The pivot accelerates: −m A through the centre of
+                        // mass (d'Alembert) in the pivot's frame.
+                        let (v, acc) = path.velocity_acceleration(t);
+                        let inertial = Vector3::from(acc) * mass;
+                        rb.pivoted(a, mass, &(f_centre - inertial), &aero_moment, dq);
+                        out[..3].copy_from_slice(&v);
+                        out[3..].copy_from_slice(&acc);
+                    }
                 }
                 continue;
             }
@@ -1127,6 +1164,11 @@ impl OdeSystem for TetherOde<'_> {
                 EndMotion::PrescribedVelocity { .. } => {
                     out[..3].copy_from_slice(vi.as_slice());
                     out[3..].fill(0.0);
+                }
+                EndMotion::Path { path } => {
+                    let (v, acc) = path.velocity_acceleration(t);
+                    out[..3].copy_from_slice(&v);
+                    out[3..].copy_from_slice(&acc);
                 }
             }
         }
@@ -1163,6 +1205,7 @@ impl OdeSystem for TetherOde<'_> {
             dydt[r] = if running { rate } else { 0.0 };
             dydt[r + 1] = p.reel.acceleration_against_m_s2(
                 mode.reel,
+                t,
                 s,
                 rate,
                 exit_tension,
@@ -1501,6 +1544,11 @@ mod tests {
                 }
                 EndMotion::Fixed => {}
                 EndMotion::PrescribedVelocity { .. } => set_pos(&mut dydt, i, &vel(y, i)),
+                EndMotion::Path { path } => {
+                    let (v, a) = path.velocity_acceleration(t);
+                    set_pos(&mut dydt, i, &Vector3::from(v));
+                    set_vel(&mut dydt, i, &Vector3::from(a));
+                }
             }
         }
         if ode.mode.joined {
@@ -1517,7 +1565,7 @@ mod tests {
             dydt[r] = if running { rate } else { 0.0 };
             dydt[r + 1] = p
                 .reel
-                .acceleration_m_s2(ode.mode.reel, s, rate, exit_tension);
+                .acceleration_m_s2(ode.mode.reel, t, s, rate, exit_tension);
         }
         (dydt, tension)
     }

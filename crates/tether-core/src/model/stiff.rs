@@ -368,6 +368,7 @@ impl TetherOde<'_> {
                 let reel_acc = |tn: f64| {
                     p.reel.acceleration_against_m_s2(
                         self.mode.reel,
+                        t,
                         s,
                         rate,
                         tn,

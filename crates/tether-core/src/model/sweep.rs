@@ -100,6 +100,9 @@ pub(super) struct WindAtAltitude<'a> {
     pub base_m_s: [f64; 3],
     /// The gust at this evaluation's time, m/s.
     pub gust_m_s: [f64; 3],
+    /// The turbulence field and this evaluation's time, s, when there is
+    /// one ([`crate::turbulence`]).
+    pub turbulence: Option<(&'a crate::turbulence::Turbulence, f64)>,
 }
 
 /// The constants of one element sweep (one right-hand-side evaluation).
@@ -160,7 +163,14 @@ impl Sweep<'_> {
                 None => self.wind,
                 Some(wp) => {
                     let w = wp.profile.at(&wp.base_m_s, p[2]);
-                    std::array::from_fn(|j| w[j] + wp.gust_m_s[j])
+                    let w: [f64; 3] = std::array::from_fn(|j| w[j] + wp.gust_m_s[j]);
+                    match wp.turbulence {
+                        None => w,
+                        Some((tb, t)) => {
+                            let g = tb.at(p, t);
+                            std::array::from_fn(|j| w[j] + g[j])
+                        }
+                    }
                 }
             };
             let w = [v[0] - wind[0], v[1] - wind[1], v[2] - wind[2]];

@@ -395,7 +395,7 @@ impl RunState {
         s.line_out_m = lo;
         s.line_out_rate_m_s = rate;
         s.reel_resistance_n = if ode.mode.reel == ReelMode::Running {
-            ode.reel_resistance_n(lo, rate)
+            ode.reel_resistance_n(t, lo, rate)
         } else {
             0.0
         };

@@ -380,7 +380,8 @@ impl<'s, O: Observer> Run<'s, O> {
             rate_m_s,
             mode,
             resistance_n: if mode == ReelMode::Running {
-                self.ode.reel_resistance_n(line_out_m, rate_m_s)
+                self.ode
+                    .reel_resistance_n(self.time_s, line_out_m, rate_m_s)
             } else {
                 0.0
             },
@@ -475,7 +476,7 @@ impl<'s, O: Observer> Run<'s, O> {
         self.change_inputs(|ode, y| {
             ode.inputs.reel_resistance_override_n = resistance_n;
             if ode.mode.reel == ReelMode::Stalled
-                && crate::model::features::reel::mode_at_rest(ode, y) == ReelMode::Running
+                && crate::model::features::reel::mode_at_rest(ode, t, y) == ReelMode::Running
             {
                 ode.mode.reel = ReelMode::Running;
                 restarted = true;

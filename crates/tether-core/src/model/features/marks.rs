@@ -1,5 +1,6 @@
 //! Switching times of the applied forces (`[[applied_force]]`, each a
-//! constant force over a window [start, end)).
+//! constant force over a window [start, end)) and the acceleration jumps of
+//! a prescribed path given as velocities (`crate::history`).
 //!
 //! An applied force switches on or off at a time, not at a state: the
 //! right-hand side is discontinuous there, so the integrator must stop on

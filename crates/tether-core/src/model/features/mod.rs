@@ -173,11 +173,13 @@ impl FeatureSet {
         if p.config.environment.ground && p.forces.ground_contact.is_none() {
             set.add(ground::Ground);
         }
+        // Switching times: the applied forces' and a prescribed path's
+        // acceleration jumps (empty without either).
+        if !p.space.marks.is_empty() {
+            set.add(marks::Marks);
+        }
         // The space features are watched only while any space feature is on.
         if p.space.active {
-            if !p.space.marks.is_empty() {
-                set.add(marks::Marks);
-            }
             if p.space.severance.is_some() {
                 set.add(severance::Severance);
             }

@@ -24,9 +24,9 @@ use crate::reel::ReelMode;
 
 /// Whether a reel at rest (s' = 0) starts turning: only if the exit tension
 /// exceeds the resistance (a brake cannot drive the reel backwards).
-pub(crate) fn mode_at_rest(ode: &TetherOde<'_>, y: &[f64]) -> ReelMode {
+pub(crate) fn mode_at_rest(ode: &TetherOde<'_>, t: f64, y: &[f64]) -> ReelMode {
     let r = ode.p.reel_index();
-    let resist = ode.reel_resistance_n(y[r], 0.0);
+    let resist = ode.reel_resistance_n(t, y[r], 0.0);
     if resist == 0.0 || ode.exit_tension(y) > resist {
         ReelMode::Running
     } else {
@@ -60,14 +60,14 @@ impl Feature for ReelLock {
         )
     }
 
-    fn value(&self, ode: &TetherOde<'_>, kind: EventKind, _t: f64, y: &[f64]) -> f64 {
+    fn value(&self, ode: &TetherOde<'_>, kind: EventKind, t: f64, y: &[f64]) -> f64 {
         let p = ode.p;
         match kind {
             EventKind::LineFullyOut => y[p.reel_index()] - p.config.tether.length_m,
             EventKind::ReelStall => y[p.reel_index() + 1],
             EventKind::ReelRestart => {
                 let (s, _) = ode.line_out_at(y);
-                ode.exit_tension(y) - ode.reel_resistance_n(s, 0.0)
+                ode.exit_tension(y) - ode.reel_resistance_n(t, s, 0.0)
             }
             _ => unreachable!("not a reel event: {kind:?}"),
         }
@@ -121,7 +121,7 @@ impl Feature for ReelLock {
     /// exit tension exceeds its resistance.
     fn start(&self, ode: &mut TetherOde<'_>, y0: &[f64]) {
         if !ode.mode.joined && ode.mode.reel == ReelMode::Running {
-            ode.mode.reel = mode_at_rest(ode, y0);
+            ode.mode.reel = mode_at_rest(ode, 0.0, y0);
         }
     }
 }

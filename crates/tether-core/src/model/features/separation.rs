@@ -45,7 +45,7 @@ impl Feature for Separation {
         // A fully deployed line stays locked; so does a reel waiting for
         // its retrieval to start.
         if ode.p.method != Method::FullyDeployed && ode.p.space.retrieval.is_none() {
-            ode.mode.reel = super::reel::mode_at_rest(ode, &run.ybuf);
+            ode.mode.reel = super::reel::mode_at_rest(ode, t, &run.ybuf);
         }
         obs.on_event(&Event {
             time_s: t,
