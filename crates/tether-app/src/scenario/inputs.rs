@@ -22,6 +22,9 @@ pub(crate) const DEFAULT_MODES: u64 = 200;
 /// Default seed.
 pub(crate) const DEFAULT_SEED: u64 = 1;
 
+/// A history's columns in SI (times s, vectors) and where they came from.
+type Columns<'t> = (Vec<f64>, Vec<[f64; 3]>, Origin<'t>);
+
 /// Where a history came from: inline at a table, or a CSV file.
 enum Origin<'a> {
     Inline(Tab<'a>),
@@ -60,12 +63,7 @@ fn history_problem(e: &ConfigError, origin: &Origin, unit: &str) -> Problem {
 impl Reader<'_> {
     /// Times (s) and vectors (in `q`, converted to SI) of a history table
     /// `tab` whose vector column is `what`, inline or from `file`.
-    fn history<'t>(
-        &mut self,
-        tab: &Tab<'t>,
-        what: &str,
-        q: Q,
-    ) -> Result<(Vec<f64>, Vec<[f64; 3]>, Origin<'t>), Problem> {
+    fn history<'t>(&mut self, tab: &Tab<'t>, what: &str, q: Q) -> Result<Columns<'t>, Problem> {
         let ft = Q::Time.to_si(self.units);
         let fv = q.to_si(self.units);
         if let Some(item) = tab.get("file") {

@@ -1545,7 +1545,7 @@ mod tests {
                 EndMotion::Fixed => {}
                 EndMotion::PrescribedVelocity { .. } => set_pos(&mut dydt, i, &vel(y, i)),
                 EndMotion::Path { path } => {
-                    let (v, a) = path.velocity_acceleration(t);
+                    let (v, a) = path.velocity_acceleration(t_s);
                     set_pos(&mut dydt, i, &Vector3::from(v));
                     set_vel(&mut dydt, i, &Vector3::from(a));
                 }
@@ -1565,7 +1565,7 @@ mod tests {
             dydt[r] = if running { rate } else { 0.0 };
             dydt[r + 1] = p
                 .reel
-                .acceleration_m_s2(ode.mode.reel, t, s, rate, exit_tension);
+                .acceleration_m_s2(ode.mode.reel, t_s, s, rate, exit_tension);
         }
         (dydt, tension)
     }
