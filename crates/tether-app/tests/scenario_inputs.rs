@@ -6,8 +6,8 @@
 use std::path::Path;
 
 use tether_app::scenario::Scenario;
-use tether_core::config::EndMotion;
-use tether_core::history::{ForceAxes, PathKind};
+use tether_core::config::{EndMotion, ForceAxes};
+use tether_core::history::PathKind;
 use tether_core::reel::ResistanceLaw;
 use tether_core::turbulence::{Spectrum, TurbulenceScales};
 use tether_core::units::FOOT_M;

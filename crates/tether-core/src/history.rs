@@ -82,31 +82,6 @@ pub fn check_vector_table(
     Ok(())
 }
 
-/// The axes a force history is given in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum ForceAxes {
-    /// The simulation frame (default).
-    #[default]
-    World,
-    /// The body axes of a rigid end body (turned with its attitude).
-    Body,
-}
-
-/// A force against time on one node (`[[force_history]]`): linear between
-/// the points, the first / last value held outside, acting at the node (a
-/// rigid end: at its attachment point).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ForceHistoryConfig {
-    /// The node it acts on.
-    pub target: crate::config::ForceTarget,
-    /// The axes of the force (default the simulation frame).
-    #[serde(default)]
-    pub axes: ForceAxes,
-    /// The force, N, against time, s.
-    pub force: VectorHistory,
-}
-
 /// The interval index i with `xs[i] <= x < xs[i + 1]` (x inside the table).
 #[inline]
 fn interval(xs: &[f64], x: f64) -> usize {

@@ -25,8 +25,10 @@
 //! - A one-point reel resistance table against time equals the same
 //!   constant resistance against line out, bit for bit.
 
-use tether_core::config::{AppliedForceConfig, Damping, Deployment, EndMotion, ForceTarget};
-use tether_core::history::{ForceAxes, ForceHistoryConfig, MotionPath, PathKind, VectorHistory};
+use tether_core::config::{
+    AppliedForceConfig, Damping, Deployment, EndMotion, ForceAxes, ForceHistoryConfig, ForceTarget,
+};
+use tether_core::history::{MotionPath, PathKind, VectorHistory};
 use tether_core::reel::ResistanceLaw;
 use tether_core::table::Table1D;
 use tether_core::{Recorder, Simulation, Summary, SystemConfig};

@@ -7,7 +7,8 @@
 //! relative to the scenario) with the columns `time,x,y,z`; errors in a
 //! file point at its line and column.
 
-use tether_core::history::{ForceAxes, ForceHistoryConfig, MotionPath, PathKind, VectorHistory};
+use tether_core::config::{ForceAxes, ForceHistoryConfig};
+use tether_core::history::{MotionPath, PathKind, VectorHistory};
 use tether_core::turbulence::{low_altitude, Spectrum, TurbulenceConfig, TurbulenceScales};
 use tether_core::ConfigError;
 
@@ -17,10 +18,9 @@ use super::read::{self, raw_text, Tab};
 use super::tables::{config_problem, read_csv, split_index, CsvTable};
 use super::units::Quantity as Q;
 
-/// Default number of modes per component.
-pub(crate) const DEFAULT_MODES: u64 = 200;
-/// Default seed.
-pub(crate) const DEFAULT_SEED: u64 = 1;
+use super::schema::{
+    DEFAULT_TURBULENCE_MODES as DEFAULT_MODES, DEFAULT_TURBULENCE_SEED as DEFAULT_SEED,
+};
 
 /// A history's columns in SI (times s, vectors) and where they came from.
 type Columns<'t> = (Vec<f64>, Vec<[f64; 3]>, Origin<'t>);

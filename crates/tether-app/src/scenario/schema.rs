@@ -11,6 +11,12 @@ use tether_core::units::STANDARD_GRAVITY_M_S2;
 /// Default of `simulation.output_rate`, Hz.
 pub(crate) const DEFAULT_OUTPUT_RATE_HZ: f64 = 100.0;
 
+/// Default of `environment.turbulence.seed`.
+pub(crate) const DEFAULT_TURBULENCE_SEED: u64 = 1;
+
+/// Default of `environment.turbulence.modes` (per component).
+pub(crate) const DEFAULT_TURBULENCE_MODES: u64 = 200;
+
 /// Default of `structure.quad[i].friction` (μ).
 pub(crate) const DEFAULT_QUAD_FRICTION: f64 = tether_core::config::DEFAULT_QUAD_FRICTION;
 
@@ -183,7 +189,7 @@ const TURBULENCE: &[KeySpec] = &[
         "seed",
         Kind::Int,
         None,
-        Some(super::inputs::DEFAULT_SEED as f64),
+        Some(DEFAULT_TURBULENCE_SEED as f64),
     ),
     text("scales"),
     key("sigma", Kind::Vec(3), Some(Q::Speed), None),
@@ -195,7 +201,7 @@ const TURBULENCE: &[KeySpec] = &[
         "modes",
         Kind::Int,
         None,
-        Some(super::inputs::DEFAULT_MODES as f64),
+        Some(DEFAULT_TURBULENCE_MODES as f64),
     ),
     num("min_wavelength", Q::Length, None),
 ];

@@ -49,6 +49,31 @@ pub enum EndMotion {
     },
 }
 
+/// The axes a force history is given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ForceAxes {
+    /// The simulation frame (default).
+    #[default]
+    World,
+    /// The body axes of a rigid end body (turned with its attitude).
+    Body,
+}
+
+/// A force against time on one node (`[[force_history]]`,
+/// [`crate::history`]): linear between the points, the first / last value held outside, acting at the node (a
+/// rigid end: at its attachment point).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ForceHistoryConfig {
+    /// The node it acts on.
+    pub target: ForceTarget,
+    /// The axes of the force (default the simulation frame).
+    #[serde(default)]
+    pub axes: ForceAxes,
+    /// The force, N, against time, s.
+    pub force: crate::history::VectorHistory,
+}
+
 /// One end body: the lead (node 0) or the follower (node n).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BodyConfig {
@@ -610,7 +635,7 @@ pub struct SystemConfig {
     pub space: SpaceConfig,
     /// Forces against time on nodes (default none; [`crate::history`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub force_histories: Vec<crate::history::ForceHistoryConfig>,
+    pub force_histories: Vec<ForceHistoryConfig>,
 }
 
 pub(crate) fn check(
@@ -747,7 +772,7 @@ impl SystemConfig {
                 }
             };
             f.force.validate(&key, "force")?;
-            if f.axes == crate::history::ForceAxes::Body {
+            if f.axes == ForceAxes::Body {
                 let rigid = (node == 0 && self.lead.rigid.is_some())
                     || (node == n && self.follower.rigid.is_some());
                 if !rigid {

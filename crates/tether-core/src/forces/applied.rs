@@ -9,8 +9,8 @@
 use nalgebra::Vector3;
 
 use super::ForceModel;
-use crate::config::{AppliedForceConfig, ForceTarget};
-use crate::history::{ForceAxes, ForceHistoryConfig, VectorHistory};
+use crate::config::{AppliedForceConfig, ForceAxes, ForceHistoryConfig, ForceTarget};
+use crate::history::VectorHistory;
 
 fn node_of(target: ForceTarget, elements: usize) -> usize {
     match target {
