@@ -149,8 +149,18 @@ fn steady_velocity(p: &Params) -> Result<Vector3<f64>, ConfigError> {
             "no [[structure.quad]] (contacts with a structure are not solved statically)",
         );
     }
+    for (key, body) in [("lead.motion", &c.lead), ("follower.motion", &c.follower)] {
+        if matches!(body.motion, EndMotion::Path { .. }) {
+            return err(
+                key,
+                "\"path\"",
+                "\"free\", \"fixed\" or \"prescribed\" (an end on a path has no steady state to \
+                 start from)",
+            );
+        }
+    }
     let held = |m: &EndMotion| match m {
-        EndMotion::Free => None,
+        EndMotion::Free | EndMotion::Path { .. } => None,
         EndMotion::Fixed => Some(Vector3::zeros()),
         EndMotion::PrescribedVelocity { velocity_m_s } => Some(Vector3::from(*velocity_m_s)),
     };

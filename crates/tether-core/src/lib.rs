@@ -37,6 +37,7 @@ pub mod equilibrium;
 pub mod error;
 pub mod forces;
 pub mod geometry;
+pub mod history;
 pub mod integrator;
 pub mod model;
 pub mod output;
@@ -48,6 +49,7 @@ pub mod stability;
 pub mod summary;
 pub mod table;
 pub mod tension;
+pub mod turbulence;
 pub mod units;
 pub mod wind;
 

@@ -30,6 +30,7 @@ mod build;
 mod engine_errors;
 mod errors;
 mod mesh;
+mod inputs;
 mod overrides;
 mod read;
 mod rigid;

@@ -41,6 +41,37 @@ pub enum EndMotion {
         /// Velocity, m/s.
         velocity_m_s: Vec3,
     },
+    /// Follows a time history of positions or velocities whatever the
+    /// forces (a manoeuvring tow aircraft; [`crate::history`]).
+    Path {
+        /// The table.
+        path: crate::history::MotionPath,
+    },
+}
+
+/// The axes a force history is given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ForceAxes {
+    /// The simulation frame (default).
+    #[default]
+    World,
+    /// The body axes of a rigid end body (turned with its attitude).
+    Body,
+}
+
+/// A force against time on one node (`[[force_history]]`,
+/// [`crate::history`]): linear between the points, the first / last value held outside, acting at the node (a
+/// rigid end: at its attachment point).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ForceHistoryConfig {
+    /// The node it acts on.
+    pub target: ForceTarget,
+    /// The axes of the force (default the simulation frame).
+    #[serde(default)]
+    pub axes: ForceAxes,
+    /// The force, N, against time, s.
+    pub force: crate::history::VectorHistory,
 }
 
 /// One end body: the lead (node 0) or the follower (node n).
@@ -437,6 +468,10 @@ pub struct Environment {
     /// A gust added to the wind, against time (default none).
     #[serde(default)]
     pub gust: Option<crate::wind::GustTable>,
+    /// Seeded turbulence added to the wind (default none;
+    /// [`crate::turbulence`]). Flat Earth only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turbulence: Option<crate::turbulence::TurbulenceConfig>,
     /// Whether the ground plane z = 0 stops bodies and beads (default true).
     pub ground: bool,
     /// How the ground acts (`environment.ground_contact`): `None` (default)
@@ -653,6 +688,9 @@ pub struct SystemConfig {
     /// severance, retrieval (default none; see [`space`]).
     #[serde(default)]
     pub space: SpaceConfig,
+    /// Forces against time on nodes (default none; [`crate::history`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub force_histories: Vec<ForceHistoryConfig>,
 }
 
 pub(crate) fn check(
@@ -742,6 +780,68 @@ impl BodyConfig {
 }
 
 impl SystemConfig {
+    /// Checks the time-history inputs: the end bodies' paths (their
+    /// initial velocity must be the path's at t = 0) and the force
+    /// histories.
+    fn validate_histories(&self) -> Result<(), ConfigError> {
+        let n = self.tether.beads + 1;
+        for (key, body) in [("lead", &self.lead), ("follower", &self.follower)] {
+            let EndMotion::Path { path } = &body.motion else {
+                continue;
+            };
+            let (v, _) = path.velocity_acceleration(0.0);
+            let start = if key == "lead" {
+                self.initial.lead_velocity_m_s
+            } else {
+                self.initial
+                    .follower_velocity_m_s
+                    .unwrap_or(self.initial.lead_velocity_m_s)
+            };
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
+            if !(0..3).all(|i| close(v[i], start[i])) {
+                return Err(ConfigError::new(
+                    if key == "lead" {
+                        "release.velocity"
+                    } else {
+                        "follower.initial_velocity"
+                    },
+                    format!("{start:?} m/s"),
+                    format!("the {key} path's velocity at t = 0, {v:?} m/s"),
+                ));
+            }
+        }
+        for (i, f) in self.force_histories.iter().enumerate() {
+            let key = format!("force_history[{i}]");
+            let node = match f.target {
+                crate::config::ForceTarget::Lead => 0,
+                crate::config::ForceTarget::Follower => n,
+                crate::config::ForceTarget::Bead(b) => {
+                    if b < 1 || b >= n {
+                        return Err(ConfigError::new(
+                            format!("{key}.target"),
+                            format!("bead {b}"),
+                            format!("a bead from 1 to {}", n - 1),
+                        ));
+                    }
+                    b
+                }
+            };
+            f.force.validate(&key, "force")?;
+            if f.axes == ForceAxes::Body {
+                let rigid = (node == 0 && self.lead.rigid.is_some())
+                    || (node == n && self.follower.rigid.is_some());
+                if !rigid {
+                    return Err(ConfigError::new(
+                        format!("{key}.axes"),
+                        "\"body\"",
+                        "\"world\" (body axes need a rigid end body as target)",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Checks every parameter; the error names the first invalid one by its
     /// scenario key path, its value and what is allowed.
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -911,6 +1011,17 @@ impl SystemConfig {
         if let Some(g) = &e.gust {
             g.validate()?;
         }
+        if let Some(tb) = &e.turbulence {
+            tb.validate()?;
+            if e.frame != Frame::FlatEarth {
+                return Err(ConfigError::new(
+                    "environment.turbulence",
+                    "turbulence in the orbital frame",
+                    "no turbulence in the orbital frame (its spectra are those of the atmosphere over a flat Earth)",
+                ));
+            }
+        }
+        self.validate_histories()?;
         self.solver.validate()?;
         positive(
             "steady_state.band",
@@ -999,12 +1110,14 @@ impl SystemConfig {
                 wind_m_s: [0.0; 3],
                 wind_profile: crate::wind::WindProfile::Uniform,
                 gust: None,
+                turbulence: None,
                 ground: true,
                 ground_contact: None,
             },
             solver: SolverConfig::default(),
             steady_state: SteadyStateConfig::default(),
             space: SpaceConfig::default(),
+            force_histories: Vec::new(),
         }
     }
 }
