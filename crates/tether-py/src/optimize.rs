@@ -89,6 +89,7 @@ pub fn _optimize<'py>(
             ..Default::default()
         },
         deviation,
+        search_tolerance: None,
     };
     let (config, units, name) = {
         let s = crate::scenario::read(scenario)?;

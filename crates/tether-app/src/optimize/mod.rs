@@ -442,6 +442,53 @@ pub struct OptimizeOptions {
     pub nelder_mead: NelderMeadOptions,
     /// Where d is measured from.
     pub deviation: DeviationReference,
+    /// The integration tolerance of the search runs (rtol = atol,
+    /// dimensionless / SI state units), `None` (the default): the
+    /// scenario's own. With `Some(tol)` every run of the simplex (and the
+    /// reference run d is measured from) uses `rtol = max(rtol, tol)` and
+    /// `atol = max(atol, tol)`, and the best point found is run once more
+    /// (with its reference) at the scenario's own tolerances: the reported
+    /// J, quantities and summary are those of that run, the history the
+    /// search's. See [`default_search_tolerance`].
+    pub search_tolerance: Option<f64>,
+}
+
+/// The search tolerance `tether optimize` uses by default: ten times the
+/// scenario's larger tolerance, at most 1e-5 — `None` (search at the
+/// scenario's own tolerances) when that is not looser than them. At the
+/// default 1e-6 the search runs at 1e-5, where the nominal drop's user
+/// metrics (snatch load, follower acceleration, transient line load, the
+/// impact deviation) stay within a tenth of the issue-20 targets (1 % /
+/// 1 ms / 1 m; docs/benchmarks.md, "Tolerances mean the same thing") and
+/// a 100-bead run costs about half (docs/benchmarks.md, "`tether
+/// optimize` at 100 beads").
+///
+/// ```
+/// use tether_app::optimize::default_search_tolerance;
+/// assert_eq!(default_search_tolerance(1e-6, 1e-6), Some(1e-5));
+/// assert_eq!(default_search_tolerance(1e-8, 1e-9), Some(1e-7));
+/// assert_eq!(default_search_tolerance(1e-5, 1e-6), None);
+/// ```
+pub fn default_search_tolerance(rtol: f64, atol: f64) -> Option<f64> {
+    let own = rtol.max(atol);
+    // Ten times, rounded to 12 significant digits (10 × 1e-6 is
+    // 9.999999999999999e-6 in binary).
+    let tol = format!("{:.11e}", 10.0 * own)
+        .parse::<f64>()
+        .unwrap_or(10.0 * own)
+        .min(1e-5);
+    (tol > own).then_some(tol)
+}
+
+/// `base` with its tolerances loosened to at least `tol` (unchanged for
+/// `None`).
+fn with_search_tolerance(base: &SystemConfig, tol: Option<f64>) -> SystemConfig {
+    let mut c = base.clone();
+    if let Some(tol) = tol {
+        c.solver.rtol = c.solver.rtol.max(tol);
+        c.solver.atol = c.solver.atol.max(tol);
+    }
+    c
 }
 
 /// One evaluation in the history, R1 and R2 in SI.
@@ -507,6 +554,10 @@ pub struct OptimizeResult {
     pub starts: Vec<StartResult>,
     /// The reference deviation subtracted from d, m.
     pub deviation_offset_m: Option<f64>,
+    /// The tolerance the search ran at (`None`: the scenario's own); the
+    /// reported J, quantities and summary are at the scenario's own
+    /// ([`OptimizeOptions::search_tolerance`]).
+    pub search_tolerance: Option<f64>,
 }
 
 impl OptimizeResult {
@@ -612,21 +663,28 @@ pub fn optimize_config_controlled(
             "weights must be finite and >= 0, got {weights:?}"
         )));
     }
-    let offset = match opts.deviation {
-        DeviationReference::Untethered => Some(0.0),
-        DeviationReference::NoResistance => {
-            let mut c = base.clone();
-            c.reel.resistance = ResistanceLaw::None;
-            let s = run_config_controlled(&c, ctl).map_err(|e| {
-                if ctl.stopped() {
-                    OptimizeError::Stopped
-                } else {
-                    OptimizeError::Reference(e)
-                }
-            })?;
-            s.lead_impact_deviation_m
+    let offset_of = |c: &SystemConfig| -> Result<Option<f64>, OptimizeError> {
+        match opts.deviation {
+            DeviationReference::Untethered => Ok(Some(0.0)),
+            DeviationReference::NoResistance => {
+                let mut c = c.clone();
+                c.reel.resistance = ResistanceLaw::None;
+                let s = run_config_controlled(&c, ctl).map_err(|e| {
+                    if ctl.stopped() {
+                        OptimizeError::Stopped
+                    } else {
+                        OptimizeError::Reference(e)
+                    }
+                })?;
+                Ok(s.lead_impact_deviation_m)
+            }
         }
     };
+    let search_base = with_search_tolerance(base, opts.search_tolerance);
+    let search_tolerance = opts
+        .search_tolerance
+        .filter(|_| search_base.solver != base.solver);
+    let offset = offset_of(&search_base)?;
     let transform = Transform::for_law(law);
     let points = start_points(starts);
     let per_start = usize::try_from(opts.nelder_mead.max_iters).unwrap_or(usize::MAX);
@@ -636,7 +694,7 @@ pub fn optimize_config_controlled(
         jobs,
         |k| {
             let cost = ReelCost {
-                base: base.clone(),
+                base: search_base.clone(),
                 law,
                 limits: *limits,
                 weights,
@@ -708,8 +766,34 @@ pub fn optimize_config_controlled(
             }
         }
     }
-    let (_, b) =
+    let (_, mut b) =
         best.ok_or_else(|| OptimizeError::Solver("every run of every start failed".into()))?;
+    let mut offset = offset;
+    if search_tolerance.is_some() {
+        // The best point once more at the scenario's own tolerances: what
+        // the user gets is not loosened by the search's.
+        offset = offset_of(base)?;
+        let own = ReelCost {
+            base: base.clone(),
+            law,
+            limits: *limits,
+            weights,
+            transform,
+            deviation_offset_m: offset,
+            log: Mutex::new(Vec::new()),
+        };
+        let e = own.evaluate_controlled(b.r1, b.r2, ctl);
+        if ctl.stopped() {
+            return Err(OptimizeError::Stopped);
+        }
+        if e.summary.is_none() {
+            return Err(OptimizeError::Solver(format!(
+                "the best point (R1 = {}, R2 = {}, SI) failed at the scenario's own tolerances",
+                b.r1, b.r2
+            )));
+        }
+        b = e;
+    }
     let summary = b.summary.clone().expect("filtered on a summary");
     let transient = b.transient_tension_n.unwrap_or(summary.max_tension_n);
     Ok(OptimizeResult {
@@ -724,6 +808,7 @@ pub fn optimize_config_controlled(
         history,
         starts: results,
         deviation_offset_m: offset,
+        search_tolerance,
     })
 }
 
@@ -768,6 +853,7 @@ pub fn optimum_document(
         "limits_si": r.limits,
         "quantities_si": r.quantities,
         "deviation_offset_m": r.deviation_offset_m,
+        "search_tolerance": r.search_tolerance,
         "starts": r.starts,
         "summary": r.summary,
     })
@@ -788,6 +874,63 @@ mod tests {
             Law::of(&Law::LineOut.resistance(1.0, 2.0)),
             Some((Law::LineOut, 1.0, 2.0))
         );
+    }
+
+    #[test]
+    fn search_at_a_looser_tolerance_reports_the_own_tolerance_run() {
+        let mut base = SystemConfig::frost1999_nominal();
+        base.tether.beads = 4;
+        let opts = |search| OptimizeOptions {
+            nelder_mead: NelderMeadOptions {
+                max_iters: 2,
+                sd_tolerance: 1e-12,
+            },
+            search_tolerance: search,
+            ..Default::default()
+        };
+        let limits = Limits::maximum(Law::LineOut);
+        let w = [1.0; 4];
+        let ctl = Control::default();
+        let r = optimize_config_controlled(
+            &base,
+            Law::LineOut,
+            &limits,
+            w,
+            1,
+            Some(1),
+            &opts(Some(1e-4)),
+            &ctl,
+        )
+        .unwrap();
+        assert_eq!(r.search_tolerance, Some(1e-4));
+        // The reported optimum is the run at the scenario's tolerances.
+        let mut c = base.clone();
+        c.reel.resistance = Law::LineOut.resistance(r.r1, r.r2);
+        let own = run_config_controlled(&c, &ctl).unwrap();
+        assert_eq!(own.steps_accepted, r.summary.steps_accepted);
+        assert_eq!(own.max_tension_n, r.summary.max_tension_n);
+        let mut reference = base.clone();
+        reference.reel.resistance = ResistanceLaw::None;
+        let reference = run_config_controlled(&reference, &ctl).unwrap();
+        assert_eq!(r.deviation_offset_m, reference.lead_impact_deviation_m);
+        // ... and differs from the search's own run of that point.
+        let searched = with_search_tolerance(&c, Some(1e-4));
+        assert_eq!(searched.solver.rtol, 1e-4);
+        let s = run_config_controlled(&searched, &ctl).unwrap();
+        assert_ne!(s.steps_accepted, own.steps_accepted);
+        // Searching at the scenario's own tolerance is the old behaviour.
+        let same = optimize_config_controlled(
+            &base,
+            Law::LineOut,
+            &limits,
+            w,
+            1,
+            Some(1),
+            &opts(None),
+            &ctl,
+        )
+        .unwrap();
+        assert_eq!(same.search_tolerance, None);
     }
 
     #[test]

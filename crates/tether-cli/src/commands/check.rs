@@ -131,7 +131,22 @@ pub struct Derived {
     pub max_steps: u64,
     /// Whether the estimate is within `simulation.max_steps`.
     pub within_max_steps: bool,
+    /// The run's integrator (`simulation.integrator`).
+    pub integrator: tether_core::integrator::MethodKind,
+    /// Whether `expected_steps` binds the run: only under DOPRI5. Under
+    /// `"auto"` or `"rosenbrock"` the stiff phases go to the L-stable
+    /// Rosenbrock-W method, whose steps accuracy sets, and the bound is an
+    /// upper estimate ([`W_METHOD_STEP_RATIOS`]).
+    pub stability_bound_binds: bool,
 }
+
+/// The accepted steps of `simulation.integrator = "auto"` as a fraction of
+/// DOPRI5's stability bound in shipped scenarios at the default
+/// tolerances (docs/benchmarks.md, "`tether check` under auto"): the
+/// nominal drop 23,901 / 42,054 = 0.57, the steady tow
+/// (`scenarios/bench/tow.toml`) 8,220 / 77,072 = 0.11; `tether check`
+/// prints the range under auto and rosenbrock.
+pub const W_METHOD_STEP_RATIOS: (f64, f64) = (0.1, 0.6);
 
 /// Computes the derived quantities of a configuration (an invalid one is
 /// the error).
@@ -180,6 +195,8 @@ pub fn derive(c: &SystemConfig) -> Result<Derived, ConfigError> {
         // held to it.
         within_max_steps: c.solver.method != tether_core::integrator::MethodKind::Dopri5
             || estimate.steps <= c.solver.max_steps as f64,
+        integrator: c.solver.method,
+        stability_bound_binds: c.solver.method == tether_core::integrator::MethodKind::Dopri5,
     };
     if matches!(c.deployment, Deployment::PopOut) {
         let lmin = c.solver.exit_min_length_fraction * l;
@@ -309,12 +326,44 @@ pub fn derived_table(d: &Derived, us: bool) -> QuantityTable {
     )
     .row("end time", Some(d.end_time_s), Dim::Time)
     .row(
-        "DOPRI5 steps at its stability bound",
+        if d.stability_bound_binds {
+            "DOPRI5 steps at its stability bound"
+        } else {
+            "DOPRI5 steps at its stability bound*"
+        },
         Some(d.expected_steps.ceil()),
         Dim::Count,
-    )
-    .row("simulation.max_steps", Some(d.max_steps as f64), Dim::Count);
+    );
+    if !d.stability_bound_binds {
+        let (lo, hi) = W_METHOD_STEP_RATIOS;
+        t.row(
+            "steps expected (W-method), from",
+            Some((lo * d.expected_steps).ceil()),
+            Dim::Count,
+        )
+        .row(
+            "steps expected (W-method), to",
+            Some((hi * d.expected_steps).ceil()),
+            Dim::Count,
+        );
+    }
+    t.row("simulation.max_steps", Some(d.max_steps as f64), Dim::Count);
     t
+}
+
+/// The footnote of the step rows under `"auto"` / `"rosenbrock"`.
+fn w_method_note(d: &Derived) -> Option<String> {
+    (!d.stability_bound_binds).then(|| {
+        let (lo, hi) = W_METHOD_STEP_RATIOS;
+        format!(
+            "*simulation.integrator = \"{}\": the stiff phases (the taut tow, all-out's start) \
+             go to the L-stable Rosenbrock-W method, which is not held to DOPRI5's bound; its \
+             steps are set by accuracy, so the run takes fewer steps than the bound: {lo}-{hi} \
+             times it in the shipped scenarios at the default tolerances (each W-method step \
+             costs about 2-3 DOPRI5 steps; docs/benchmarks.md).\n",
+            d.integrator.as_str()
+        )
+    })
 }
 
 /// Arguments of `tether check`.
@@ -364,6 +413,9 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
             "\nR: DOPRI5 stability radius along the top mode's eigenvalue direction \
              (3.31 on the negative real axis, about 1.0 on the imaginary axis).\n",
         );
+        if let Some(note) = w_method_note(&d) {
+            text.push_str(&note);
+        }
         text.push_str(&output_size_line(&scenario));
         super::print_out(text)?;
     }

@@ -104,6 +104,24 @@ pub fn expensive_runs(base: &tether_core::SystemConfig, opts: &ConvergeOptions) 
             Method::AllOut => "fewer beads, or more line out at the start (--initial-line-out)",
             Method::PopOut => "fewer beads",
         };
+        // Under "auto" / "rosenbrock" the bound is DOPRI5's, not the run's:
+        // the W-method takes the stiff phases (tether check's note).
+        let bound = c.solver.method == tether_core::integrator::MethodKind::Dopri5;
+        if !bound {
+            let (_, hi) = super::check::W_METHOD_STEP_RATIOS;
+            if hi * e.steps * (beads + 1) as f64 > EXPENSIVE_WORK {
+                out.push(format!(
+                    "the {beads}-bead {method} run is estimated to need up to about {} steps of {} \
+                     elements ({hi} x DOPRI5's stability bound of {steps}: simulation.integrator = \
+                     \"{}\" takes the stiff phases with the W-method, whose steps accuracy sets): \
+                     it may take minutes; use {hint} for a quicker study",
+                    format_number(Some((hi * e.steps).ceil()), Dim::Count),
+                    beads + 1,
+                    c.solver.method.as_str()
+                ));
+            }
+            continue;
+        }
         if e.steps > c.solver.max_steps as f64 {
             out.push(format!(
                 "the {beads}-bead {method} run is estimated to need at least about {steps} steps \

@@ -1,5 +1,6 @@
 //! `tether optimize SCENARIO --law line-out|line-out-rate [--limits maximum|conservative|FILE]
-//! [--weights C1,C2,C3,C4] [--starts K] [--jobs J] [--max-iters N] [--deviation-from REF] [--out DIR]`
+//! [--weights C1,C2,C3,C4] [--starts K] [--jobs J] [--max-iters N] [--deviation-from REF]
+//! [--search-tol auto|same|TOL] [--out DIR]`
 //!
 //! Minimises J = C1·Tg + C2·tss + C3·Tt + C4·|d| + barrier over the reel
 //! law's (R1, R2) with argmin's Nelder–Mead from K starts in parallel (see
@@ -9,6 +10,13 @@
 //! limit; writes `optimum.json` (all of that, every start and the optimum
 //! run's summary) and `history.csv` (one row per cost evaluation: `start`,
 //! `iteration`, `r1`, `r2` in the scenario's units, `cost`, `best_cost`).
+//!
+//! The search runs at a looser integration tolerance than the scenario's
+//! (`--search-tol`, default `auto`: ten times the scenario's, at most 1e-5,
+//! [`tether_app::optimize::default_search_tolerance`]); the best point is
+//! then run again at the scenario's own tolerances, and J, the quantities
+//! and the optimum's summary printed and written are that run's.
+//! `--search-tol same` searches at the scenario's tolerances.
 //!
 //! A progress bar on standard error (when it is a terminal, not with
 //! `--quiet`) counts the Nelder–Mead iterations of every start, with the
@@ -30,8 +38,8 @@ use super::ScenarioArgs;
 use crate::exit::CliError;
 use crate::plot::Display;
 use tether_app::optimize::{
-    limits_from_arg, optimize_config_controlled, optimum_document, weights_of, DeviationReference,
-    Law, NelderMeadOptions, OptimizeOptions, OptimizeResult,
+    default_search_tolerance, limits_from_arg, optimize_config_controlled, optimum_document,
+    weights_of, DeviationReference, Law, NelderMeadOptions, OptimizeOptions, OptimizeResult,
 };
 use tether_app::output::atomic::AtomicOutputs;
 use tether_app::output::summary_json::write_json;
@@ -80,6 +88,11 @@ pub struct OptimizeArgs {
     /// Where the lead impact deviation d is measured from.
     #[arg(long, value_enum, default_value_t = DeviationFrom::NoResistance)]
     pub deviation_from: DeviationFrom,
+    /// Integration tolerance (rtol = atol) of the search runs: `auto` (ten
+    /// times the scenario's, at most 1e-5), `same` (the scenario's) or a
+    /// number > 0; the optimum is rerun at the scenario's own tolerances.
+    #[arg(long, default_value = "auto", value_name = "auto|same|TOL")]
+    pub search_tol: String,
     /// Output directory (default `./<scenario name>-optimize/`).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -133,12 +146,37 @@ pub fn report(r: &OptimizeResult, units: Units) -> String {
     }
     let evals: usize = r.starts.iter().map(|s| s.evaluations).sum();
     t.push_str(&format!("\n{} starts, {evals} runs\n", r.starts.len()));
+    if let Some(tol) = r.search_tolerance {
+        t.push_str(&format!(
+            "(searched at rtol = atol = {tol:e}; the optimum above rerun at the scenario's tolerances)\n"
+        ));
+    }
     t
+}
+
+/// The search tolerance of `--search-tol` for a scenario with tolerances
+/// `rtol`, `atol`.
+pub fn search_tolerance(arg: &str, rtol: f64, atol: f64) -> Result<Option<f64>, CliError> {
+    match arg {
+        "auto" => Ok(default_search_tolerance(rtol, atol)),
+        "same" => Ok(None),
+        x => match x.parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(Some(v)),
+            _ => Err(CliError::Settings(format!(
+                "--search-tol: expected auto, same or a number > 0, got {x:?}"
+            ))),
+        },
+    }
 }
 
 /// Runs `tether optimize`.
 pub fn optimize(a: &OptimizeArgs) -> Result<(), CliError> {
     let s = load_scenario(&a.scenario)?;
+    let search = search_tolerance(
+        &a.search_tol,
+        s.config().solver.rtol,
+        s.config().solver.atol,
+    )?;
     let limits =
         limits_from_arg(&a.limits, a.law).map_err(|e| CliError::Settings(e.to_string()))?;
     let weights = weights_of(&a.weights)?;
@@ -154,6 +192,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), CliError> {
             DeviationFrom::NoResistance => DeviationReference::NoResistance,
             DeviationFrom::Untethered => DeviationReference::Untethered,
         },
+        search_tolerance: search,
     };
     let dir = a
         .out
