@@ -359,8 +359,8 @@ fn w_method_note(d: &Derived) -> Option<String> {
             "*simulation.integrator = \"{}\": the stiff phases (the taut tow, all-out's start) \
              go to the L-stable Rosenbrock-W method, which is not held to DOPRI5's bound; its \
              steps are set by accuracy, so the run takes fewer steps than the bound: {lo}-{hi} \
-             times it in the shipped scenarios at the default tolerances (each W-method step \
-             costs about 2-3 DOPRI5 steps; docs/benchmarks.md).\n",
+             times it in the shipped scenarios at the default tolerances (a ROS34PW2 step \
+             costs about 3 DOPRI5 attempts at 100 beads; docs/benchmarks.md).\n",
             d.integrator.as_str()
         )
     })

@@ -108,8 +108,19 @@ pub fn expensive_runs(base: &tether_core::SystemConfig, opts: &ConvergeOptions) 
         // the W-method takes the stiff phases (tether check's note).
         let bound = c.solver.method == tether_core::integrator::MethodKind::Dopri5;
         if !bound {
-            let (_, hi) = super::check::W_METHOD_STEP_RATIOS;
-            if hi * e.steps * (beads + 1) as f64 > EXPENSIVE_WORK {
+            let (lo, hi) = super::check::W_METHOD_STEP_RATIOS;
+            if lo * e.steps > c.solver.max_steps as f64 {
+                out.push(format!(
+                    "the {beads}-bead {method} run is estimated to need at least about {} steps \
+                     ({lo} x DOPRI5's stability bound of {steps}, the fewest the shipped \
+                     scenarios take under simulation.integrator = \"{}\"), more than \
+                     simulation.max_steps = {}: it will likely fail; use {hint}, or raise \
+                     simulation.max_steps",
+                    format_number(Some((lo * e.steps).ceil()), Dim::Count),
+                    c.solver.method.as_str(),
+                    c.solver.max_steps
+                ));
+            } else if hi * e.steps * (beads + 1) as f64 > EXPENSIVE_WORK {
                 out.push(format!(
                     "the {beads}-bead {method} run is estimated to need up to about {} steps of {} \
                      elements ({hi} x DOPRI5's stability bound of {steps}: simulation.integrator = \
