@@ -169,3 +169,34 @@ fn converge_warns_before_a_run_predicted_to_fail() {
     );
     assert!(err.contains("simulation.max_steps = 200"), "{err}");
 }
+
+#[test]
+fn check_does_not_hold_an_auto_run_to_the_dopri5_bound() {
+    // Under "auto" (the default) the W-method takes the stiff phases: the
+    // bound is marked as not binding and the expected range printed; the
+    // nominal drop takes 23,901 steps under auto, inside that range.
+    let path = scenario("nominal");
+    let o = tether(&["check", path.to_str().unwrap()]);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("DOPRI5 steps at its stability bound*"),
+        "{out}"
+    );
+    assert!(out.contains("steps expected (W-method), from"), "{out}");
+    assert!(out.contains("not held to DOPRI5's bound"), "{out}");
+    let v = json(&tether(&["check", path.to_str().unwrap(), "--json"]));
+    assert_eq!(v["stability_bound_binds"], false);
+    let bound = v["expected_steps"].as_f64().unwrap();
+    let (lo, hi) = tether_cli::commands::check::W_METHOD_STEP_RATIOS;
+    assert!(lo * bound < 23_901.0 && 23_901.0 < hi * bound, "{bound}");
+    // Under "dopri5" the bound is the run's, as before.
+    let o = tether(&[
+        "check",
+        path.to_str().unwrap(),
+        "--set",
+        "simulation.integrator=\"dopri5\"",
+        "--json",
+    ]);
+    assert_eq!(json(&o)["stability_bound_binds"], true);
+}
