@@ -87,9 +87,9 @@ impl FromStr for Method {
 /// Settings of a study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConvergeOptions {
-    /// Bead counts (default 10, 20, 50, 100: the study then finishes in
-    /// about half a minute on two cores; 200 beads all-out from zero line
-    /// out needs millions of steps).
+    /// Bead counts (default 10, 20, 50, 100, 200, the thesis' study; with
+    /// the default `"auto"` integrator it finishes in about TIMING on two
+    /// cores).
     pub beads: Vec<usize>,
     /// Deployment methods.
     pub methods: Vec<Method>,
@@ -110,7 +110,7 @@ pub struct ConvergeOptions {
 impl Default for ConvergeOptions {
     fn default() -> Self {
         ConvergeOptions {
-            beads: vec![10, 20, 50, 100],
+            beads: vec![10, 20, 50, 100, 200],
             methods: vec![Method::PopOut, Method::AllOut],
             grid_rate_hz: 20.0,
             bin_s: 0.5,

@@ -1,4 +1,4 @@
-//! `tether converge SCENARIO [--beads 10,20,50,100] [--deployment pop-out,all-out]
+//! `tether converge SCENARIO [--beads 10,20,50,100,200] [--deployment pop-out,all-out]
 //! [--initial-line-out L] [--jobs J] [--grid-rate HZ] [--out DIR] [--quiet]`
 //!
 //! The bead-count convergence study (Frost 1999, §3.1): writes
@@ -14,9 +14,10 @@
 //! bound ([`tether_core::stability::estimate_steps`], as `tether check`
 //! prints it): a run estimated to exceed `simulation.max_steps` (it would
 //! fail) or [`EXPENSIVE_WORK`] element-steps (minutes of work) gets a
-//! warning on standard error, with the estimate. The defaults (10–100
-//! beads) finish in about half a minute on two cores; the thesis' 200-bead
-//! all-out run from zero line out needs millions of steps. A progress bar
+//! warning on standard error, with the estimate (an explicit method's
+//! bound: the default `"auto"` integrator needs far fewer steps where the
+//! line is stiff). The defaults (10–200 beads, both methods, the thesis'
+//! study) finish in about TIMING on two cores. A progress bar
 //! (standard error, a terminal, not `--quiet`) counts the runs and names
 //! the ones running.
 
@@ -46,13 +47,12 @@ pub struct ConvergeArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// Bead counts, comma-separated (the largest is the reference). The
-    /// default study takes about half a minute on two cores; 200 beads
-    /// all-out from zero line out takes far longer (a warning with the
-    /// estimate says so before it starts).
+    /// default study (the thesis' 10–200 beads) takes about TIMING on two
+    /// cores.
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "10,20,50,100",
+        default_value = "10,20,50,100,200",
         value_name = "N,..."
     )]
     pub beads: Vec<usize>,

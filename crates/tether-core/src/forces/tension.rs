@@ -479,6 +479,29 @@ fn blocks(
     jac
 }
 
+/// The blocks of a slack straight element as it goes taut: those of
+/// [`element_jacobian`] at zero tension with slopes `k` (N/m) and `c`
+/// (N·s/m), `∂F_a/∂x_b = u (k u + c P Δv / d)ᵀ`, `∂F_a/∂v_b = c u uᵀ`
+/// (zero for a zero-length element).
+pub fn slack_element_jacobian(
+    pa: &[f64; 3],
+    va: &[f64; 3],
+    pb: &[f64; 3],
+    vb: &[f64; 3],
+    k: f64,
+    c: f64,
+) -> ElementJacobian {
+    let dp: [f64; 3] = std::array::from_fn(|i| pb[i] - pa[i]);
+    let d = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
+    if !(d > 0.0) {
+        return ElementJacobian::default();
+    }
+    let u: [f64; 3] = std::array::from_fn(|i| dp[i] / d);
+    let dv: [f64; 3] = std::array::from_fn(|i| vb[i] - va[i]);
+    let rate = u[0] * dv[0] + u[1] * dv[1] + u[2] * dv[2];
+    blocks(&u, &dv, rate, d, 0.0, k, c)
+}
+
 /// The Jacobian blocks of a straight element's spring-damper force (see
 /// [`ElementJacobian`]; arguments as [`element`]). With `P = I − u uᵀ`:
 ///

@@ -26,6 +26,19 @@
 //!   [`Switching::explicit_steps`] (10) such steps in a row the accuracy,
 //!   not stability, sets the step, and DOPRI5 (5th order, cheaper per step)
 //!   takes over.
+//! - **At the start and after a restart** (an event's state change) under
+//!   DOPRI5: if DOPRI5's proposed step times the system's cheap bound on
+//!   the spectral radius ([`OdeSystem::stiffness_bound`]; the bead chain's
+//!   with every element taut) exceeds [`Switching::restart_h_rho`] (330,
+//!   100 × DOPRI5's stability radius), the Rosenbrock method takes the
+//!   step. Measured on the all-out deployment from zero line out (100
+//!   beads, `h ρ̂ ≈ 7·10⁴` at the start): without it DOPRI5 spends the first
+//!   8 ms on 15,400 steps of 2–4·10⁻⁷ s at `h ρ ≈ 1–2`, set by the accuracy
+//!   of an undamped transverse ringing (geometric stiffness `T/d` of
+//!   elements a few µm long) that its stiffness estimate does not flag,
+//!   where ROS34PW2 from the start takes 70 steps (it damps the ringing
+//!   before it is resolved). The shipped pop-out runs start at `h ρ̂ ≈ 3.5`
+//!   and restart at most at ≈ 174 (unchanged).
 //! - A switch happens between steps, at the current point, without a
 //!   restart: the other method continues from `(t, y, f(t, y))` with the
 //!   proposed step, the same event reference signs and the same end time; no extra
@@ -57,6 +70,15 @@ pub struct Switching {
     pub explicit_h_rho: f64,
     /// Such Rosenbrock steps in a row that make the switch back.
     pub explicit_steps: u32,
+    /// After a restart, `h ρ̂` (DOPRI5's proposed step times the system's
+    /// [`OdeSystem::stiffness_bound`]) above which the Rosenbrock method
+    /// takes the next step (`+inf`: never).
+    #[serde(default = "default_restart_h_rho")]
+    pub restart_h_rho: f64,
+}
+
+fn default_restart_h_rho() -> f64 {
+    330.0
 }
 
 impl Default for Switching {
@@ -67,6 +89,7 @@ impl Default for Switching {
             window: 32,
             explicit_h_rho: 2.5,
             explicit_steps: 10,
+            restart_h_rho: default_restart_h_rho(),
         }
     }
 }
@@ -112,7 +135,7 @@ impl Method for Auto {
         t_end: f64,
     ) -> Result<AutoStepper, IntegrationError> {
         let d = self.dopri5.start(sys, t0, y0, t_end)?;
-        Ok(AutoStepper {
+        let mut a = AutoStepper {
             kind: self.rosenbrock.kind(),
             switching: self.switching,
             max_steps: self.dopri5.max_steps(),
@@ -125,7 +148,9 @@ impl Method for Auto {
             explicit_count: 0,
             switches: 0,
             time_s: [0.0; 2],
-        })
+        };
+        a.stiff_start(sys, t0, y0)?;
+        Ok(a)
     }
 }
 
@@ -191,6 +216,25 @@ impl AutoStepper {
     /// Simulated time each method integrated, s: (DOPRI5, Rosenbrock).
     pub fn time_by_method_s(&self) -> (f64, f64) {
         (self.time_s[0], self.time_s[1])
+    }
+
+    /// At the start and after a restart under DOPRI5: the Rosenbrock method
+    /// takes over at once if DOPRI5's proposed step is far beyond its
+    /// stability limit by the system's bound ([`Switching::restart_h_rho`]).
+    fn stiff_start<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), IntegrationError> {
+        if self.active != Active::Dopri5 || !self.stiff || !self.d.f_valid() {
+            return Ok(());
+        }
+        let bound = sys.stiffness_bound(t, y).unwrap_or(0.0);
+        if self.d.h() * bound > self.switching.restart_h_rho {
+            self.switch_to_rosenbrock(sys)?;
+        }
+        Ok(())
     }
 
     /// Switches to the Rosenbrock method at the current DOPRI5 point.
@@ -315,7 +359,10 @@ impl MethodStepper for AutoStepper {
         y: &[f64],
     ) -> Result<(), IntegrationError> {
         match self.active {
-            Active::Dopri5 => self.d.restart(sys, t, y),
+            Active::Dopri5 => {
+                self.d.restart(sys, t, y)?;
+                self.stiff_start(sys, t, y)
+            }
             Active::Rosenbrock => self.r.as_mut().expect("active").restart(sys, t, y),
         }
     }

@@ -159,4 +159,13 @@ pub trait OdeSystem {
     /// For [`WSupport::Own`]: overwrites `x` with `(σ I − W)⁻¹ x`, using the
     /// last [`OdeSystem::w_factor`]. Must not allocate.
     fn w_solve(&mut self, _x: &mut [f64]) {}
+
+    /// A cheap upper bound on the spectral radius of `∂f/∂y` near `(t, y)`,
+    /// 1/s, valid also where the system's stiff parts may switch on within
+    /// a step (the bead chain: every element taut), without evaluating `f`;
+    /// `None` (the default) if the system has none. Automatic switching
+    /// uses it after a restart to choose the method for the next step.
+    fn stiffness_bound(&mut self, _t: f64, _y: &[f64]) -> Option<f64> {
+        None
+    }
 }

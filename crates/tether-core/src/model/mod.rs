@@ -1216,6 +1216,10 @@ impl OdeSystem for TetherOde<'_> {
         self.chain_w_solve(x)
     }
 
+    fn stiffness_bound(&mut self, _t: f64, y: &[f64]) -> Option<f64> {
+        Some(self.chain_stiffness_bound(y))
+    }
+
     fn component_name(&self, i: usize) -> String {
         let nodes = self.p.nodes();
         for (end, r) in self.p.rigid.iter().enumerate() {

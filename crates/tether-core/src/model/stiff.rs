@@ -36,7 +36,16 @@
 //! the orbital rate), applied and external forces, elements over edge
 //! contacts and cut elements, the face constraint of resting nodes, the
 //! dependence of the masses on `s` (all-out). Slack elements contribute
-//! nothing (their force is zero around the state). While the bodies are
+//! nothing (their force is zero around the state) — except in all-out
+//! deployment, where a slack element longer than 90 % of its rest length
+//! enters with its taut blocks at zero tension, `K = u (k u + c PΔv/d)ᵀ`,
+//! `C = c uuᵀ` ([`slack_element_jacobian`]): from zero line out the
+//! line, a spring between the follower and the reel that its start leaves
+//! almost undamped, goes slack and taut again every cycle (≈ 10 ms at
+//! first), and each re-tautening runs down the chain's short, stiff
+//! elements; with their stiffness already in `W` the step does not have to
+//! collapse to DOPRI5's size when they snap taut (100 beads: 34,406 →
+//! 29,825 steps; pop-out is left as it was, where it gained nothing). While the bodies are
 //! joined `W = 0` (rigid motion). Nodes not integrated (pop-out beads on the
 //! lead, nodes down on the ground, fixed ends) have zero rows; a prescribed
 //! end has zero acceleration rows.
@@ -57,10 +66,15 @@
 //! step, and an explicit step must then still be stable.
 
 use crate::config::EndMotion;
+use crate::forces::tension::slack_element_jacobian;
 use crate::integrator::{BlockTridiagonal, JacobianUnavailable, OdeSystem, WUpdate};
 use crate::reel::ReelMode;
 
 use super::{pos, vel, Method, TetherOde};
+
+/// All-out: a slack element longer than this fraction of its rest length
+/// is in `W` with its taut stiffness (see the module docs).
+pub(crate) const SLACK_IN_W_FRACTION: f64 = 0.9;
 
 /// The factored `W` of the chain, and its scratch (sized on first use; not
 /// part of a checkpoint: `W` is evaluated afresh at every step).
@@ -202,13 +216,7 @@ impl TetherOde<'_> {
             !ode.mode.down[i] && (i != 0 && i != n || matches!(p.motion(i), EndMotion::Free))
         };
         let mut exit_dt: Option<([f64; 3], [f64; 3], usize)> = None;
-        // Bound of the spectral radius with every element taut (a slack
-        // element may go taut within the next step): per node, the sums of
-        // 2√3 k/m and 2√3 c/m over its elements bound the row sums of |P|
-        // and |Q| of straight elements (|u_i| Σ|u_j| ≤ √3), plus T/d.
-        let mut rho_taut: f64 = 0.0;
-        let mut pot = [0.0f64; 2];
-        let mut last_b = usize::MAX;
+        let rho_taut = self.taut_spectral_bound(s, rate);
         for k in 0..self.elements_in_air() {
             let Some(spec) = self.element(k, s, rate) else {
                 break;
@@ -218,25 +226,6 @@ impl TetherOde<'_> {
                 continue;
             }
             let (kk, cc) = self.stiffness_and_damping(&spec, bead_mass);
-            {
-                // The law's steepest tangent (1 for the linear law).
-                let (rk, rc) = p.forces.tension.law.taut_ratios();
-                let (kk, cc) = (kk * rk, cc * rc);
-                let r3 = 2.0 * 3f64.sqrt();
-                let inv_a = self.inverse_mass_bound(spec.a, s);
-                let inv_b = self.inverse_mass_bound(spec.b, s);
-                // Node a collects this element and the previous one.
-                let (pa_, qa_) = if last_b == spec.a {
-                    (pot[0], pot[1])
-                } else {
-                    (0.0, 0.0)
-                };
-                let (pa_, qa_) = (pa_ + r3 * kk * inv_a, qa_ + r3 * cc * inv_a);
-                rho_taut = rho_taut.max(qa_ + pa_.sqrt());
-                pot = [r3 * kk * inv_b, r3 * cc * inv_b];
-                rho_taut = rho_taut.max(pot[1] + pot[0].sqrt());
-                last_b = spec.b;
-            }
             let (pa, va, pb, vb) = (
                 pos(y, spec.a),
                 vel(y, spec.a),
@@ -255,9 +244,23 @@ impl TetherOde<'_> {
                 spec.rest_m,
                 spec.rest_rate_m_s,
             );
-            if jac.stiffness_n_m == [[0.0; 3]; 3] && jac.damping_n_s_m == [[0.0; 3]; 3] {
-                continue;
-            }
+            let jac = if jac.stiffness_n_m == [[0.0; 3]; 3] && jac.damping_n_s_m == [[0.0; 3]; 3] {
+                // All-out: a slack element within 10 % of its rest length
+                // enters with its stiffness as it goes taut (see the
+                // module docs); otherwise a slack element contributes
+                // nothing.
+                let d = (0..3).map(|j| (pb[j] - pa[j]).powi(2)).sum::<f64>().sqrt();
+                if !(p.method == Method::AllOut
+                    && spec.rest_m > 0.0
+                    && d > SLACK_IN_W_FRACTION * spec.rest_m)
+                {
+                    continue;
+                }
+                let (rk, rc) = law.taut_ratios();
+                slack_element_jacobian(&pa, &va, &pb, &vb, kk * rk, cc * rc)
+            } else {
+                jac
+            };
             // Block indices: the element joins consecutive airborne nodes.
             let ia = if spec.a == 0 { 0 } else { spec.a - m + 1 };
             let ib = spec.b - m + 1;
@@ -418,22 +421,89 @@ impl TetherOde<'_> {
         // Bending is not in W (it couples second neighbours): its own bound
         // is added (see forces::bending).
         if let Some(b) = &p.forces.bending {
-            let min_mass = p
-                .chain
-                .bead_mass_kg
-                .min(self.node_mass(0, s))
-                .min(self.node_mass(n, s));
-            let min_rest = p
-                .chain
-                .rest_length_m
-                .iter()
-                .fold(f64::INFINITY, |m, l| m.min(*l));
-            rho += b.spectral_radius_bound(min_mass, min_rest);
+            rho += b.spectral_radius_bound(self.min_node_mass(s), self.min_rest_length());
         }
         WUpdate {
             rhs_evals,
             spectral_radius_bound: rho.max(rho_taut),
         }
+    }
+
+    /// Bound of the spectral radius of `W` with every element taut (a slack
+    /// element may go taut within the next step), 1/s, at line out `s`
+    /// (m) and rate (m/s): per node, the sums of 2√3 k/m and 2√3 c/m over
+    /// its elements bound the row sums of |P| and |Q| of straight elements
+    /// (|u_i| Σ|u_j| ≤ √3); elements over edge contacts and cut elements
+    /// are left out, as in `W`. It needs no state but line out.
+    fn taut_spectral_bound(&self, s: f64, rate: f64) -> f64 {
+        let p = self.p;
+        let bead_mass = self.bead_mass(s);
+        let mut rho_taut: f64 = 0.0;
+        let mut pot = [0.0f64; 2];
+        let mut last_b = usize::MAX;
+        for k in 0..self.elements_in_air() {
+            let Some(spec) = self.element(k, s, rate) else {
+                break;
+            };
+            let e_global = self.element_index(k);
+            if self.scratch.special.iter().any(|sp| sp.element == e_global) {
+                continue;
+            }
+            let (kk, cc) = self.stiffness_and_damping(&spec, bead_mass);
+            // The law's steepest tangent (1 for the linear law).
+            let (rk, rc) = p.forces.tension.law.taut_ratios();
+            let (kk, cc) = (kk * rk, cc * rc);
+            let r3 = 2.0 * 3f64.sqrt();
+            let inv_a = self.inverse_mass_bound(spec.a, s);
+            let inv_b = self.inverse_mass_bound(spec.b, s);
+            // Node a collects this element and the previous one.
+            let (pa_, qa_) = if last_b == spec.a {
+                (pot[0], pot[1])
+            } else {
+                (0.0, 0.0)
+            };
+            let (pa_, qa_) = (pa_ + r3 * kk * inv_a, qa_ + r3 * cc * inv_a);
+            rho_taut = rho_taut.max(qa_ + pa_.sqrt());
+            pot = [r3 * kk * inv_b, r3 * cc * inv_b];
+            rho_taut = rho_taut.max(pot[1] + pot[0].sqrt());
+            last_b = spec.b;
+        }
+        rho_taut
+    }
+
+    /// The spectral-radius bound of `W` with every element taut, plus
+    /// bending's, 1/s, at `y`, without assembling `W` (no right-hand-side
+    /// evaluation); 0 while the bodies are joined. What
+    /// [`OdeSystem::stiffness_bound`] gives the automatic switching.
+    pub(crate) fn chain_stiffness_bound(&self, y: &[f64]) -> f64 {
+        if self.mode.joined {
+            return 0.0;
+        }
+        let (s, rate) = self.line_out(y);
+        let mut rho = self.taut_spectral_bound(s, rate);
+        if let Some(b) = &self.p.forces.bending {
+            rho += b.spectral_radius_bound(self.min_node_mass(s), self.min_rest_length());
+        }
+        rho
+    }
+
+    /// The smallest node mass (beads and end bodies), kg, with line out `s`.
+    fn min_node_mass(&self, s: f64) -> f64 {
+        let n = self.p.chain.elements;
+        self.p
+            .chain
+            .bead_mass_kg
+            .min(self.node_mass(0, s))
+            .min(self.node_mass(n, s))
+    }
+
+    /// The shortest rest length of the chain's elements, m.
+    fn min_rest_length(&self) -> f64 {
+        self.p
+            .chain
+            .rest_length_m
+            .iter()
+            .fold(f64::INFINITY, |m, l| m.min(*l))
     }
 
     /// Factors `σ I − W` of the last update.

@@ -6,7 +6,9 @@
 //!   g = s − L rising. The reel locks (s = L, s' = 0) and the snatch is
 //!   armed ([`super::snatch`]); the summary records the lock time.
 //! - `ReelStall` (running): the line-out rate falls to zero, g = s'
-//!   falling. The reel stops (s' = 0).
+//!   falling. The reel stops (s' = 0) — stalled only if the exit tension
+//!   does not exceed the resistance at rest ([`mode_at_rest`]); otherwise
+//!   it keeps running from s' = 0 and no event is recorded.
 //! - `ReelRestart` (stalled): the exit tension exceeds the resistance at
 //!   rest, g = T_exit − R(s, 0) rising. The reel turns again.
 //!
@@ -101,6 +103,19 @@ impl Feature for ReelLock {
             }
             EventKind::ReelStall => {
                 run.ybuf[r + 1] = 0.0;
+                // A reel at rest stalls only if the exit tension does not
+                // exceed its resistance: with more tension it accelerates
+                // at once (s'' > 0), so the rate cannot really have fallen
+                // through zero — the integrator's stages dipped below it
+                // (DOPRI5 has a negative weight), e.g. at the start of an
+                // all-out run from zero line out, where the rate starts at
+                // 0. Without a resistance law (R = 0) the reel never stalls:
+                // a stalled reel restarts only when `T − R` rises through
+                // zero, which `T ≥ 0` never does, so such a stall would hold
+                // the line at its length for good.
+                if mode_at_rest(ode, &run.ybuf) == ReelMode::Running {
+                    return;
+                }
                 ode.mode.reel = ReelMode::Stalled;
                 EventName::ReelStall
             }
