@@ -10,7 +10,7 @@ use tether_core::atmosphere::Atmosphere;
 use tether_core::config::Damping;
 use tether_core::deployment::{initial_state, release_bead};
 use tether_core::drag_table::DragTable;
-use tether_core::integrator::{Dopri5, OdeSystem, StepOutcome, Stepper};
+use tether_core::integrator::{Dopri5, MethodKind, OdeSystem, StepOutcome, Stepper};
 use tether_core::model::{EventKind, Params, TetherOde};
 use tether_core::reel::{ReelMode, ResistanceLaw};
 use tether_core::units::{FOOT_M, POUND_FORCE_N};
@@ -582,4 +582,49 @@ fn val_nominal_case_loosely_matches_thesis() {
 #[ignore = "heavy: 100 beads over 45 s; run with cargo test --release -- --ignored"]
 fn val_nominal_case_loosely_matches_thesis_100_beads() {
     check_nominal_against_thesis(100);
+}
+
+// ------------------------- all-out from zero line out: a free reel runs on
+
+/// All-out from zero line out with no resistance law: the reel is driven by
+/// the exit tension `T ≥ 0` alone, so its rate, starting at 0, can never
+/// fall (s'' = T / m_reel ≥ 0) and the reel can never stall. Under DOPRI5
+/// at 200 beads the stages once took the rate below zero at 4·10⁻⁵ s, the
+/// reel stalled and (with R = 0, `T − R` never rises through zero) stayed
+/// stalled, holding the line at 7·10⁻¹⁴ m. Now: no stall, the line pays
+/// out, and after 2 ms the line out agrees with the 10-bead run's (the
+/// reel–follower motion hardly depends on the bead count; the stalled run
+/// was 100 % off) to 2 %.
+#[test]
+fn val_all_out_from_zero_line_out_free_reel_never_stalls() {
+    let run = |beads: usize, method: MethodKind| {
+        let mut c = nominal(beads, 0.002);
+        c.deployment = tether_core::config::Deployment::AllOut {
+            initial_line_out_m: 0.0,
+            direction: None,
+        };
+        c.solver.method = method;
+        Simulation::new(&c).unwrap().run_recorded(20_000.0).unwrap()
+    };
+    let (_, coarse) = run(10, MethodKind::Dopri5);
+    let s_ref = *coarse.line_out_m.last().unwrap();
+    for method in [MethodKind::Dopri5, MethodKind::Auto] {
+        let (_, rec) = run(200, method);
+        assert!(
+            events(&rec, EventName::ReelStall).is_empty(),
+            "{method:?}: {:?}",
+            rec.events
+        );
+        let mut prev = 0.0;
+        for (k, &s) in rec.line_out_m.iter().enumerate() {
+            assert!(s >= prev, "{method:?}: line out fell at {}", rec.time_s[k]);
+            prev = s;
+        }
+        let s = *rec.line_out_m.last().unwrap();
+        println!("{method:?}: line out {s} m at 2 ms (10 beads: {s_ref} m)");
+        assert!(
+            (s - s_ref).abs() < 0.02 * s_ref,
+            "{method:?}: line out {s} m, 10 beads {s_ref} m"
+        );
+    }
 }

@@ -493,7 +493,7 @@ pub fn slack_element_jacobian(
 ) -> ElementJacobian {
     let dp: [f64; 3] = std::array::from_fn(|i| pb[i] - pa[i]);
     let d = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
-    if !(d > 0.0) {
+    if d.is_nan() || d <= 0.0 {
         return ElementJacobian::default();
     }
     let u: [f64; 3] = std::array::from_fn(|i| dp[i] / d);

@@ -250,10 +250,10 @@ impl TetherOde<'_> {
                 // module docs); otherwise a slack element contributes
                 // nothing.
                 let d = (0..3).map(|j| (pb[j] - pa[j]).powi(2)).sum::<f64>().sqrt();
-                if !(p.method == Method::AllOut
+                let near_taut = p.method == Method::AllOut
                     && spec.rest_m > 0.0
-                    && d > SLACK_IN_W_FRACTION * spec.rest_m)
-                {
+                    && d > SLACK_IN_W_FRACTION * spec.rest_m;
+                if !near_taut {
                     continue;
                 }
                 let (rk, rc) = law.taut_ratios();
