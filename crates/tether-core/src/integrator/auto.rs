@@ -26,8 +26,7 @@
 //!   [`Switching::explicit_steps`] (10) such steps in a row the accuracy,
 //!   not stability, sets the step, and DOPRI5 (5th order, cheaper per step)
 //!   takes over.
-//! - **At the start and after a restart** (an event's state change) under
-//!   DOPRI5: if DOPRI5's proposed step times the system's cheap bound on
+//! - **At the start of a run**: if DOPRI5's first step times the system's cheap bound on
 //!   the spectral radius ([`OdeSystem::stiffness_bound`]; the bead chain's
 //!   with every element taut) exceeds [`Switching::restart_h_rho`] (330,
 //!   100 × DOPRI5's stability radius), the Rosenbrock method takes the
@@ -38,7 +37,10 @@
 //!   elements a few µm long) that its stiffness estimate does not flag,
 //!   where ROS34PW2 from the start takes 70 steps (it damps the ringing
 //!   before it is resolved). The shipped pop-out runs start at `h ρ̂ ≈ 3.5`
-//!   and restart at most at ≈ 174 (unchanged).
+//!   (unchanged; at rtol = atol = 10⁻² ≈ 22). Not after restarts: there
+//!   DOPRI5's proposed step grows with the tolerance (the nominal drop at
+//!   10⁻² restarts at 0.13 s beyond the threshold, and ROS34PW2 at that
+//!   tolerance gives a nonsense snatch load instead of failing loudly).
 //! - A switch happens between steps, at the current point, without a
 //!   restart: the other method continues from `(t, y, f(t, y))` with the
 //!   proposed step, the same event reference signs and the same end time; no extra
@@ -70,9 +72,9 @@ pub struct Switching {
     pub explicit_h_rho: f64,
     /// Such Rosenbrock steps in a row that make the switch back.
     pub explicit_steps: u32,
-    /// After a restart, `h ρ̂` (DOPRI5's proposed step times the system's
+    /// At the start, `h ρ̂` (DOPRI5's first step times the system's
     /// [`OdeSystem::stiffness_bound`]) above which the Rosenbrock method
-    /// takes the next step (`+inf`: never).
+    /// takes the first step (`+inf`: never).
     #[serde(default = "default_restart_h_rho")]
     pub restart_h_rho: f64,
 }
@@ -218,9 +220,9 @@ impl AutoStepper {
         (self.time_s[0], self.time_s[1])
     }
 
-    /// At the start and after a restart under DOPRI5: the Rosenbrock method
-    /// takes over at once if DOPRI5's proposed step is far beyond its
-    /// stability limit by the system's bound ([`Switching::restart_h_rho`]).
+    /// At the start of a run: the Rosenbrock method takes over at once if
+    /// DOPRI5's first step is far beyond its stability limit by the
+    /// system's bound ([`Switching::restart_h_rho`]).
     fn stiff_start<S: OdeSystem + ?Sized>(
         &mut self,
         sys: &mut S,
@@ -359,10 +361,7 @@ impl MethodStepper for AutoStepper {
         y: &[f64],
     ) -> Result<(), IntegrationError> {
         match self.active {
-            Active::Dopri5 => {
-                self.d.restart(sys, t, y)?;
-                self.stiff_start(sys, t, y)
-            }
+            Active::Dopri5 => self.d.restart(sys, t, y),
             Active::Rosenbrock => self.r.as_mut().expect("active").restart(sys, t, y),
         }
     }

@@ -6,9 +6,10 @@
 //!   g = s − L rising. The reel locks (s = L, s' = 0) and the snatch is
 //!   armed ([`super::snatch`]); the summary records the lock time.
 //! - `ReelStall` (running): the line-out rate falls to zero, g = s'
-//!   falling. The reel stops (s' = 0) — stalled only if the exit tension
-//!   does not exceed the resistance at rest ([`mode_at_rest`]); otherwise
-//!   it keeps running from s' = 0 and no event is recorded.
+//!   falling. The reel stops (s' = 0) — in all-out deployment stalled only
+//!   if the exit tension does not exceed the resistance at rest
+//!   ([`mode_at_rest`]); otherwise it keeps running from s' = 0 and no
+//!   event is recorded.
 //! - `ReelRestart` (stalled): the exit tension exceeds the resistance at
 //!   rest, g = T_exit − R(s, 0) rising. The reel turns again.
 //!
@@ -113,7 +114,15 @@ impl Feature for ReelLock {
                 // a stalled reel restarts only when `T − R` rises through
                 // zero, which `T ≥ 0` never does, so such a stall would hold
                 // the line at its length for good.
-                if mode_at_rest(ode, &run.ybuf) == ReelMode::Running {
+                //
+                // Applied in all-out deployment only for now: in pop-out the
+                // nominal drop at rtol = atol = 10⁻² relies on such a stall
+                // to stop with the strain-limit error (without it the run
+                // finishes with a snatch load 31 % off; see
+                // tests/regress_loose_tolerance.rs).
+                if ode.p.method == crate::model::Method::AllOut
+                    && mode_at_rest(ode, &run.ybuf) == ReelMode::Running
+                {
                     return;
                 }
                 ode.mode.reel = ReelMode::Stalled;
