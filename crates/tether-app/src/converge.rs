@@ -88,7 +88,7 @@ impl FromStr for Method {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConvergeOptions {
     /// Bead counts (default 10, 20, 50, 100, 200, the thesis' study; with
-    /// the default `"auto"` integrator it finishes in about TIMING on two
+    /// the default `"auto"` integrator it finishes in about 80 s wall on two shared
     /// cores).
     pub beads: Vec<usize>,
     /// Deployment methods.
