@@ -29,8 +29,8 @@
 mod build;
 mod engine_errors;
 mod errors;
-mod mesh;
 mod inputs;
+mod mesh;
 mod overrides;
 mod read;
 mod rigid;

@@ -121,7 +121,7 @@ impl Feature for ReelLock {
                 // finishes with a snatch load 31 % off; see
                 // tests/regress_loose_tolerance.rs).
                 if ode.p.method == crate::model::Method::AllOut
-                    && mode_at_rest(ode, &run.ybuf) == ReelMode::Running
+                    && mode_at_rest(ode, t, &run.ybuf) == ReelMode::Running
                 {
                     return;
                 }
