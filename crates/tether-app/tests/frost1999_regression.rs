@@ -358,10 +358,11 @@ fn regress_deployment_methods_at_50_beads() {
     );
     let steps = |m: &Metrics| get(m, "steps_accepted") + get(m, "steps_rejected");
     // The short early line of all-out deployment is stiff: it costs more
-    // steps than pop-out (more than 5× under DOPRI5 alone; about 2× with
-    // the default automatic switching to the L-stable method).
+    // steps than pop-out (more than 10× under DOPRI5 alone; about 1.2× with
+    // the default automatic switching, which starts an all-out run under
+    // the L-stable method: docs/benchmarks.md, the all-out table).
     assert!(
-        steps(&all) > 1.5 * steps(&pop),
+        steps(&all) > 1.1 * steps(&pop),
         "all-out {} vs pop-out {} steps",
         steps(&all),
         steps(&pop)

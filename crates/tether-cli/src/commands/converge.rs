@@ -88,6 +88,15 @@ pub struct ConvergeArgs {
 /// about 12 s, is 2.3e7) gets a warning before the study starts.
 pub const EXPENSIVE_WORK: f64 = 5e7;
 
+/// The upper end of the accepted steps of an all-out run under
+/// `simulation.integrator = "auto"` as a fraction of DOPRI5's stability
+/// bound (docs/benchmarks.md, the all-out table: 5,684 / 22,942 = 0.25 at 10
+/// beads, 29,825 / 231,151 = 0.13 at 100, 51,805 / 462,346 = 0.11 at 200;
+/// the run starts under the W-method, so the bound of its short early line
+/// does not bind). Pop-out runs use the upper end of
+/// [`super::check::W_METHOD_STEP_RATIOS`].
+pub const W_METHOD_ALL_OUT_RATIO: f64 = 0.3;
+
 /// Warnings for the study's runs whose estimated steps
 /// ([`tether_core::stability::estimate_steps`]) exceed
 /// `simulation.max_steps` (they would fail) or whose estimated work
@@ -109,6 +118,10 @@ pub fn expensive_runs(base: &tether_core::SystemConfig, opts: &ConvergeOptions) 
         let bound = c.solver.method == tether_core::integrator::MethodKind::Dopri5;
         if !bound {
             let (lo, hi) = super::check::W_METHOD_STEP_RATIOS;
+            let hi = match method {
+                Method::AllOut => W_METHOD_ALL_OUT_RATIO,
+                Method::PopOut => hi,
+            };
             if lo * e.steps > c.solver.max_steps as f64 {
                 out.push(format!(
                     "the {beads}-bead {method} run is estimated to need at least about {} steps \
@@ -319,20 +332,24 @@ mod tests {
 
     #[test]
     fn default_study_is_not_predicted_expensive() {
-        // The command's defaults are the library's, and none of their runs
-        // is predicted to be expensive (the thesis' 200-bead all-out run
-        // from zero line out was, and took well over ten minutes).
+        // The command's defaults are the library's (10 to 200 beads), and
+        // none of their runs is predicted to be expensive under the default
+        // integrator (the 200-bead all-out run from zero line out takes
+        // 51,805 steps under "auto"); under DOPRI5 alone that run is
+        // (650,611 steps, docs/benchmarks.md).
         let w = Wrap::try_parse_from(["converge", "x.toml"]).unwrap();
         let opts = ConvergeOptions::default();
         assert_eq!(w.a.beads, opts.beads);
         assert_eq!(w.a.deployment, opts.methods);
-        let s = convergence_scenario();
+        assert_eq!(opts.beads.last(), Some(&200));
+        let mut s = convergence_scenario();
         assert_eq!(expensive_runs(s.config(), &opts), Vec::<String>::new());
         let heavy = ConvergeOptions {
             beads: vec![200],
             methods: vec![Method::AllOut],
             ..Default::default()
         };
+        s.set("simulation.integrator=\"dopri5\"").unwrap();
         let w = expensive_runs(s.config(), &heavy);
         assert_eq!(w.len(), 1, "{w:?}");
         assert!(
