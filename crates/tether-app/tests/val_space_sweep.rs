@@ -407,7 +407,7 @@ fn val_space_sweep_keeps_the_line_clear_and_conserves_energy() {
                 );
                 let mut d = done.lock().unwrap();
                 d.push(o);
-                if d.len() % 50 == 0 {
+                if d.len().is_multiple_of(50) {
                     eprintln!("{} runs, {:.0} s", d.len(), start.elapsed().as_secs_f64());
                 }
             });
