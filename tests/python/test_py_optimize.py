@@ -37,11 +37,23 @@ def test_fields(result: tether.OptimizeResult) -> None:
     assert result.weights == [1.0, 1.0, 1.0, 1.0]
     assert len(result.starts) == 2
     assert isinstance(result.feasible, bool)
-    assert result["cost"] == result.cost == result.history["cost"].min()
+    # The search ran at the looser search tolerance (history.csv's costs);
+    # the optimum was rerun at the scenario's own (cost and quantities).
+    assert result.search_tolerance == 1e-5
+    assert result["cost"] == result.cost
+    assert result.cost == pytest.approx(result.history["cost"].min(), rel=1e-4)
     assert list(result.history.columns) == ["start", "iteration", "r1", "r2", "cost", "best_cost"]
     assert set(result.history["start"]) == {0, 1}
     assert result.summary["max_tension_n"] > 0
     assert set(result.quantities_si) == {"accel_g", "tss_s", "tension_n", "deviation_m"}
+
+
+def test_search_at_the_scenarios_tolerance_gives_the_history_minimum() -> None:
+    r = tether.optimize(scenario(), "line-out-rate", starts=1, max_iters=2, search_tol="same")
+    assert r.search_tolerance is None
+    assert r.cost == r.history["cost"].min()
+    with pytest.raises(tether.ScenarioError, match="search_tol"):
+        tether.optimize(scenario(), "line-out-rate", max_iters=1, search_tol="loose")
 
 
 def test_equals_cli(tmp_path: Path, result: tether.OptimizeResult) -> None:

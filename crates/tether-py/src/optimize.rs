@@ -8,8 +8,8 @@ use tether_app::optimize::limits::limits_from_toml;
 use tether_app::optimize::optimum_document;
 use tether_app::optimize::weights_of;
 use tether_app::optimize::{
-    limits_from_arg, optimize_config_controlled, DeviationReference, Law, Limits,
-    NelderMeadOptions, OptimizeOptions,
+    default_search_tolerance, limits_from_arg, optimize_config_controlled, DeviationReference, Law,
+    Limits, NelderMeadOptions, OptimizeOptions,
 };
 use tether_app::AppError;
 
@@ -51,7 +51,7 @@ fn limits_of(limits: &Bound<'_, PyAny>, law: Law) -> PyResult<Limits> {
 /// `r2_si`) and `history`: the rows of `history.csv` (R1, R2 in the
 /// scenario's units).
 #[pyfunction]
-#[pyo3(signature = (scenario, law, limits = None, weights = None, starts = 1, jobs = None, max_iters = 60, deviation_from = "no-resistance", progress = None))]
+#[pyo3(signature = (scenario, law, limits = None, weights = None, starts = 1, jobs = None, max_iters = 60, deviation_from = "no-resistance", progress = None, search_tol = "auto"))]
 #[allow(clippy::too_many_arguments)]
 pub fn _optimize<'py>(
     py: Python<'py>,
@@ -64,6 +64,7 @@ pub fn _optimize<'py>(
     max_iters: u64,
     deviation_from: &str,
     progress: Option<&Bound<'py, PyAny>>,
+    search_tol: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let law: Law = law.parse().map_err(usage)?;
     let limits = match limits {
@@ -95,6 +96,24 @@ pub fn _optimize<'py>(
         let s = crate::scenario::read(scenario)?;
         let s = s.inner();
         (s.config().clone(), s.units(), s.name().to_string())
+    };
+    // As `tether optimize --search-tol`: `auto` (ten times the scenario's
+    // tolerance, at most 1e-5), `same`, or a number > 0.
+    let search_tolerance = match search_tol {
+        "auto" => default_search_tolerance(config.solver.rtol, config.solver.atol),
+        "same" => None,
+        x => match x.parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Some(v),
+            _ => {
+                return Err(usage(format!(
+                    "search_tol: expected \"auto\", \"same\" or a number > 0, got {x:?}"
+                )))
+            }
+        },
+    };
+    let opts = OptimizeOptions {
+        search_tolerance,
+        ..opts
     };
     let stop = AtomicBool::new(false);
     let outcome = interruptible(py, &stop, progress, move |ctl| {

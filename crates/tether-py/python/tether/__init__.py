@@ -439,6 +439,9 @@ class OptimizeResult:
     quantities_si: Dict[str, Optional[float]]
     #: The reference deviation subtracted from the lead's deviation d, m.
     deviation_offset_m: Optional[float]
+    #: The tolerance (rtol = atol) the search ran at, or None when it ran at
+    #: the scenario's own (the optimum is always rerun at the scenario's).
+    search_tolerance: Optional[float]
     #: Each start's outcome, in start order.
     starts: List[Dict[str, Any]]
     #: Every summary metric of the run at the optimum, SI.
@@ -473,6 +476,7 @@ def optimize(
     max_iters: int = 60,
     deviation_from: str = "no-resistance",
     progress: ProgressArg = False,
+    search_tol: Union[str, float] = "auto",
 ) -> OptimizeResult:
     """Choose R1, R2 of a reel resistance law as ``tether optimize`` does.
 
@@ -484,7 +488,12 @@ def optimize(
     each); ``starts`` the number of Nelder-Mead starts, run in parallel on
     ``jobs`` threads (None: every core) without the GIL; ``max_iters`` the
     most iterations per start; ``deviation_from`` where the lead's impact
-    deviation is measured from (``no-resistance`` or ``untethered``).
+    deviation is measured from (``no-resistance`` or ``untethered``);
+    ``search_tol`` the integration tolerance (rtol = atol) of the search
+    runs, as ``tether optimize --search-tol``: ``"auto"`` (ten times the
+    scenario's, at most 1e-5), ``"same"`` (the scenario's) or a number > 0;
+    the optimum is rerun at the scenario's own tolerances and everything
+    returned comes from that run (:attr:`OptimizeResult.search_tolerance`).
     Bad settings raise :class:`ScenarioError` (``jobs`` as for
     :func:`sweep`; ``starts`` and ``max_iters`` whole numbers >= 1); a
     failed reference run :class:`SimulationError`. Ctrl-C stops it within
@@ -510,6 +519,7 @@ def optimize(
             _count("max_iters", max_iters),
             deviation_from,
             report,
+            search_tol if isinstance(search_tol, str) else repr(float(search_tol)),
         )
     history = pd.DataFrame.from_records(d.pop("history"), columns=HISTORY_COLUMNS)
     fields = {k: d[k] for k in OptimizeResult.__dataclass_fields__ if k != "history"}

@@ -263,6 +263,7 @@ def _optimize(
     max_iters: int = 60,
     deviation_from: str = "no-resistance",
     progress: Optional[Callable[[int, int], Any]] = None,
+    search_tol: str = "auto",
 ) -> Dict[str, Any]: ...
 def _dispersion_plan(
     scenario: Scenario, spec_text: str, spec_origin: str, samples: int
