@@ -20,7 +20,11 @@ import pytest
 # The child announces READY <time> just before the work, and on
 # KeyboardInterrupt prints KI <time> and exits 0.
 PRELUDE = """
-import sys, time
+import signal, sys, time
+# A launcher that ignores SIGINT (e.g. a background job of a non-interactive
+# shell) passes that on to its children; the test is about tether's answer
+# to the signal, so the child takes Python's own handler back.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 import tether
 s = tether.Scenario.from_toml({scenario!r})
 # No ground, a day of flight with the explicit method (which the towed line
